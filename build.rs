@@ -1,0 +1,230 @@
+//! Packaging: `cargo build --release` alone leaves a ready `fmu/<id>.fmu` for every registered
+//! model.
+//!
+//! A build script runs before its own crate is compiled, so it cannot package that crate's
+//! library directly. It therefore builds the library once more in a nested cargo invocation
+//! (into `target/fmu-build`, guarded by MVMS_NESTED_BUILD so the nested build does not recurse;
+//! the same approach as substrate-wasm-builder), loads the resulting cdylib with libloading,
+//! reads each model's modelDescription.xml out of it, and zips the FMUs. It also writes the
+//! C header of the exported symbols with cbindgen.
+
+use std::collections::BTreeMap;
+use std::env;
+use std::fs;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+type Failure = Box<dyn std::error::Error>;
+
+fn main() {
+    if let Err(e) = run() {
+        // A failed packaging must fail the build: FMUs that silently went stale are worse.
+        eprintln!("mvms build.rs: {e}");
+        std::process::exit(1);
+    }
+}
+
+fn run() -> Result<(), Failure> {
+    let manifest_dir = PathBuf::from(env::var("CARGO_MANIFEST_DIR")?);
+    let out_dir = PathBuf::from(env::var("OUT_DIR")?);
+    for watched in ["src", "data", "Cargo.toml", "Cargo.lock", "build.rs"] {
+        println!("cargo:rerun-if-changed={watched}");
+    }
+    println!("cargo:rerun-if-env-changed=MVMS_SKIP_PACKAGING");
+
+    let data_dir = manifest_dir.join("data");
+    write_data_digests(&data_dir, &out_dir.join("data_digests.rs"))?;
+
+    if env::var_os("MVMS_NESTED_BUILD").is_some() {
+        return Ok(());
+    }
+    let profile = env::var("PROFILE")?;
+    if profile != "release" || env::var_os("MVMS_SKIP_PACKAGING").is_some() {
+        println!("cargo:warning=FMUs are packaged by `cargo build --release`; this {profile} build leaves fmu/ as it is");
+        return Ok(());
+    }
+
+    let target_root = target_root(&out_dir)?;
+    let library = nested_build(&manifest_dir, &target_root.join("fmu-build"))?;
+    let models = read_models(&library)?;
+
+    let description_dir = manifest_dir.join("modelDescription");
+    let fmu_dir = manifest_dir.join("fmu");
+    fs::create_dir_all(&description_dir)?;
+    fs::create_dir_all(&fmu_dir)?;
+    let platform = platform_folder()?;
+    let binary = fs::read(&library)?;
+    for model in &models {
+        write_if_changed(&description_dir.join(format!("{}.xml", model.identifier)), model.description.as_bytes())?;
+        package(model, &binary, platform, &data_dir, &fmu_dir.join(format!("{}.fmu", model.identifier)))?;
+    }
+    write_header(&manifest_dir, &fmu_dir.join("include").join("mvms_fmi2.h"))?;
+    Ok(())
+}
+
+/// `target/` (or CARGO_TARGET_DIR) from OUT_DIR = <target>/<profile>/build/<pkg>-<hash>/out.
+fn target_root(out_dir: &Path) -> Result<PathBuf, Failure> {
+    out_dir
+        .ancestors()
+        .nth(4)
+        .map(Path::to_path_buf)
+        .ok_or_else(|| format!("cannot find the target directory above {}", out_dir.display()).into())
+}
+
+/// 64-bit FNV-1a: enough to notice that a data file changed; the GUID hashes it again.
+fn fnv1a(bytes: &[u8]) -> u64 {
+    bytes.iter().fold(0xcbf2_9ce4_8422_2325u64, |h, b| (h ^ u64::from(*b)).wrapping_mul(0x0100_0000_01b3))
+}
+
+fn write_data_digests(data_dir: &Path, target: &Path) -> Result<(), Failure> {
+    let mut digests = BTreeMap::new();
+    if data_dir.is_dir() {
+        let mut stack = vec![data_dir.to_path_buf()];
+        while let Some(dir) = stack.pop() {
+            for entry in fs::read_dir(&dir)? {
+                let path = entry?.path();
+                if path.is_dir() {
+                    stack.push(path);
+                } else {
+                    let relative = path.strip_prefix(data_dir)?.to_string_lossy().replace('\\', "/");
+                    digests.insert(relative, format!("{:016x}", fnv1a(&fs::read(&path)?)));
+                }
+            }
+        }
+    }
+    let mut code = String::from("/// (path under data/, digest) of every data file.\npub static DATA_DIGESTS: &[(&str, &str)] = &[\n");
+    for (path, digest) in digests {
+        code.push_str(&format!("    ({path:?}, {digest:?}),\n"));
+    }
+    code.push_str("];\n");
+    write_if_changed(target, code.as_bytes())
+}
+
+fn nested_build(manifest_dir: &Path, target_dir: &Path) -> Result<PathBuf, Failure> {
+    let cargo = env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+    let features: Vec<String> = env::vars()
+        .filter_map(|(k, _)| k.strip_prefix("CARGO_FEATURE_").map(|f| f.to_lowercase().replace('_', "-")))
+        .filter(|f| f != "default")
+        .collect();
+    let mut command = Command::new(cargo);
+    command
+        .args(["build", "--release", "--lib", "--manifest-path"])
+        .arg(manifest_dir.join("Cargo.toml"))
+        .arg("--target-dir")
+        .arg(target_dir)
+        .env("MVMS_NESTED_BUILD", "1")
+        .env_remove("CARGO_TARGET_DIR");
+    if !features.is_empty() {
+        command.arg("--features").arg(features.join(","));
+    }
+    let status = command.status()?;
+    if !status.success() {
+        return Err(format!("the nested build of the FMU library failed ({status})").into());
+    }
+    let name = format!("{}mvms{}", env::consts::DLL_PREFIX, env::consts::DLL_SUFFIX);
+    Ok(target_dir.join("release").join(name))
+}
+
+struct ModelInfo {
+    identifier: String,
+    description: String,
+    resource_files: Vec<String>,
+}
+
+fn read_models(library: &Path) -> Result<Vec<ModelInfo>, Failure> {
+    type Count = unsafe extern "C" fn() -> usize;
+    type Info = unsafe extern "C" fn(usize, u32, *mut std::os::raw::c_char, usize) -> isize;
+    // SAFETY: the library is the one just built from this crate; its symbols have these types
+    // (src/packaging.rs).
+    unsafe {
+        let lib = libloading::Library::new(library)?;
+        let count: libloading::Symbol<Count> = lib.get(b"mvms_model_count")?;
+        let info: libloading::Symbol<Info> = lib.get(b"mvms_model_info")?;
+        let text = |index: usize, what: u32| -> Result<String, Failure> {
+            let len = info(index, what, std::ptr::null_mut(), 0);
+            if len < 0 {
+                return Err(format!("the library could not describe model {index} (info {what})").into());
+            }
+            let mut buffer = vec![0u8; len as usize];
+            info(index, what, buffer.as_mut_ptr() as *mut _, buffer.len());
+            Ok(String::from_utf8(buffer)?)
+        };
+        (0..count())
+            .map(|i| {
+                Ok(ModelInfo {
+                    identifier: text(i, 0)?,
+                    description: text(i, 1)?,
+                    resource_files: text(i, 2)?.lines().map(str::to_owned).collect(),
+                })
+            })
+            .collect()
+    }
+}
+
+fn platform_folder() -> Result<&'static str, Failure> {
+    let os = env::var("CARGO_CFG_TARGET_OS")?;
+    let width = env::var("CARGO_CFG_TARGET_POINTER_WIDTH")?;
+    Ok(match (os.as_str(), width.as_str()) {
+        ("linux", "64") => "linux64",
+        ("linux", _) => "linux32",
+        ("macos", _) => "darwin64",
+        ("windows", "64") => "win64",
+        ("windows", _) => "win32",
+        _ => return Err(format!("no FMI 2.0 platform folder for {os}").into()),
+    })
+}
+
+fn write_if_changed(path: &Path, content: &[u8]) -> Result<(), Failure> {
+    if fs::read(path).map(|old| old == content).unwrap_or(false) {
+        return Ok(());
+    }
+    if let Some(parent) = path.parent() {
+        fs::create_dir_all(parent)?;
+    }
+    fs::write(path, content)?;
+    Ok(())
+}
+
+fn package(model: &ModelInfo, binary: &[u8], platform: &str, data_dir: &Path, target: &Path) -> Result<(), Failure> {
+    // Fixed timestamps so that the same sources give the same archive.
+    let options = zip::write::SimpleFileOptions::default()
+        .compression_method(zip::CompressionMethod::Deflated)
+        .last_modified_time(zip::DateTime::default());
+    let temporary = target.with_extension("fmu.partial");
+    let mut archive = zip::ZipWriter::new(fs::File::create(&temporary)?);
+    archive.start_file("modelDescription.xml", options)?;
+    archive.write_all(model.description.as_bytes())?;
+    let library_name = format!("binaries/{platform}/{}{}", model.identifier, env::consts::DLL_SUFFIX);
+    archive.start_file(library_name, options.unix_permissions(0o755))?;
+    archive.write_all(binary)?;
+    for file in &model.resource_files {
+        let content = fs::read(data_dir.join(file)).map_err(|e| format!("data/{file}: {e}"))?;
+        archive.start_file(format!("resources/{file}"), options)?;
+        archive.write_all(&content)?;
+    }
+    archive.finish()?;
+    // Rename last, so an importer never sees a half-written FMU.
+    fs::rename(&temporary, target)?;
+    Ok(())
+}
+
+fn write_header(manifest_dir: &Path, target: &Path) -> Result<(), Failure> {
+    let config = cbindgen::Config {
+        language: cbindgen::Language::C,
+        include_guard: Some("MVMS_FMI2_H".into()),
+        header: Some("/* The C interface of the MVMS FMUs (FMI 2.0 Co-Simulation). Generated by cbindgen from src/; do not edit. */".into()),
+        sys_includes: vec!["stddef.h".into(), "stdint.h".into()],
+        no_includes: true,
+        // The standard declares sizes as size_t.
+        usize_is_size_t: true,
+        ..Default::default()
+    };
+    let mut header = Vec::new();
+    cbindgen::Builder::new()
+        .with_crate(manifest_dir)
+        .with_config(config)
+        .generate()?
+        .write(&mut header);
+    write_if_changed(target, &header)
+}

@@ -1,0 +1,241 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="2.0" modelName="Mvms2Dof" guid="{e8367b3b-94b3-5733-b82a-8537f7628a80}" description="MVMS 2DoF equivalent plant of the vertical axis (VIBISIO m1, MPLAT m2), optional large ground mass (3DoF), force or voltage-driven voice-coil actuators; exact zero-order-hold stepping" generationTool="mvms-fmu 0.1.0" version="0.1.0" license="Apache-2.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+  <CoSimulation modelIdentifier="Mvms2Dof" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
+  <UnitDefinitions>
+    <Unit name="1">
+      <BaseUnit/>
+    </Unit>
+    <Unit name="1/s">
+      <BaseUnit s="-1"/>
+    </Unit>
+    <Unit name="A">
+      <BaseUnit A="1"/>
+    </Unit>
+    <Unit name="H">
+      <BaseUnit kg="1" m="2" s="-2" A="-2"/>
+    </Unit>
+    <Unit name="Hz">
+      <BaseUnit s="-1"/>
+    </Unit>
+    <Unit name="N">
+      <BaseUnit kg="1" m="1" s="-2"/>
+    </Unit>
+    <Unit name="N.s/m">
+      <BaseUnit kg="1" s="-1"/>
+    </Unit>
+    <Unit name="N/A">
+      <BaseUnit kg="1" m="1" s="-2" A="-1"/>
+    </Unit>
+    <Unit name="N/m">
+      <BaseUnit kg="1" s="-2"/>
+    </Unit>
+    <Unit name="Ohm">
+      <BaseUnit kg="1" m="2" s="-3" A="-2"/>
+    </Unit>
+    <Unit name="V">
+      <BaseUnit kg="1" m="2" s="-3" A="-1"/>
+    </Unit>
+    <Unit name="kg">
+      <BaseUnit kg="1"/>
+    </Unit>
+    <Unit name="m">
+      <BaseUnit m="1"/>
+    </Unit>
+    <Unit name="m/s">
+      <BaseUnit m="1" s="-1"/>
+    </Unit>
+    <Unit name="m/s2">
+      <BaseUnit m="1" s="-2"/>
+    </Unit>
+    <Unit name="s">
+      <BaseUnit s="1"/>
+    </Unit>
+  </UnitDefinitions>
+  <TypeDefinitions>
+    <SimpleType name="Damping" description="Damping model of the isolators">
+      <Enumeration>
+        <Item name="viscous" value="1" description="dashpots c1, c2"/>
+        <Item name="rayleigh" value="2" description="C = alpha M + beta K"/>
+        <Item name="modal" value="3" description="ratio xi on every mode"/>
+      </Enumeration>
+    </SimpleType>
+    <SimpleType name="Excitation" description="How the ground acceleration a0 enters the plant">
+      <Enumeration>
+        <Item name="relative" value="1" description="coordinates relative to the ground, exact"/>
+        <Item name="large_mass" value="2" description="large ground mass on a soft spring driven by m0 a0"/>
+      </Enumeration>
+    </SimpleType>
+    <SimpleType name="Actuators" description="What drives the voice-coil actuators">
+      <Enumeration>
+        <Item name="force" value="1" description="inputs f_c1, f_c2 are forces, saturated at f_sat"/>
+        <Item name="voltage" value="2" description="inputs e1, e2 are coil voltages; coil currents are states"/>
+      </Enumeration>
+    </SimpleType>
+  </TypeDefinitions>
+  <LogCategories>
+    <Category name="logEvents" description="Life-cycle events: instantiation, initialisation, resets, step-size changes"/>
+    <Category name="logStatusWarning" description="Calls that returned fmi2Warning"/>
+    <Category name="logStatusError" description="Calls that returned fmi2Error, with the reason"/>
+    <Category name="logStatusFatal" description="Calls that returned fmi2Fatal, with the reason"/>
+  </LogCategories>
+  <DefaultExperiment startTime="0" stopTime="10" stepSize="0.0001"/>
+  <ModelVariables>
+    <ScalarVariable name="m1" valueReference="0" description="VIBISIO mass (mvms.md 2.5)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg" min="0" start="202.5"/>
+    </ScalarVariable>
+    <ScalarVariable name="m2" valueReference="1" description="MPLAT mass" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg" min="0" start="67.1"/>
+    </ScalarVariable>
+    <ScalarVariable name="k1" valueReference="2" description="VIBISIO Minus-K vertical stiffness" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N/m" min="0" start="2500"/>
+    </ScalarVariable>
+    <ScalarVariable name="k2" valueReference="3" description="MPLAT Minus-K vertical stiffness" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N/m" min="0" start="1499"/>
+    </ScalarVariable>
+    <ScalarVariable name="damping" valueReference="4" description="Damping model: viscous (c1, c2), rayleigh (alpha, beta or from xi, f_m, f_n) or modal (xi)" causality="parameter" variability="fixed" initial="exact">
+      <Enumeration declaredType="Damping" start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="c1" valueReference="5" description="Viscous damping ground-VIBISIO" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.s/m" min="0" start="92.3824"/>
+    </ScalarVariable>
+    <ScalarVariable name="c2" valueReference="6" description="Viscous damping VIBISIO-MPLAT" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.s/m" min="0" start="41.2"/>
+    </ScalarVariable>
+    <ScalarVariable name="rayleigh_alpha" valueReference="7" description="Rayleigh mass-proportional coefficient alpha [2.26]" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/s" min="0" start="0.174"/>
+    </ScalarVariable>
+    <ScalarVariable name="rayleigh_beta" valueReference="8" description="Rayleigh stiffness-proportional coefficient beta [2.26]" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="0" start="0.012243"/>
+    </ScalarVariable>
+    <ScalarVariable name="xi" valueReference="9" description="Damping ratio: of every mode (modal), or at f_m and f_n (rayleigh with rayleigh_from_xi)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" min="0" start="0.05"/>
+    </ScalarVariable>
+    <ScalarVariable name="rayleigh_from_xi" valueReference="10" description="Rayleigh: compute alpha and beta from xi, f_m, f_n instead of taking them as given" causality="parameter" variability="fixed" initial="exact">
+      <Boolean start="false"/>
+    </ScalarVariable>
+    <ScalarVariable name="f_m" valueReference="11" description="First frequency of constant damping ratio for Rayleigh damping" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="Hz" min="0" start="0.4"/>
+    </ScalarVariable>
+    <ScalarVariable name="f_n" valueReference="12" description="Second frequency of constant damping ratio for Rayleigh damping" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="Hz" min="0" start="0.9"/>
+    </ScalarVariable>
+    <ScalarVariable name="excitation" valueReference="13" description="Ground excitation: relative coordinates (exact) or large mass (3DoF)" causality="parameter" variability="fixed" initial="exact">
+      <Enumeration declaredType="Excitation" start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="mass_ratio" valueReference="14" description="Large mass m0 over the structure mass m1 + m2" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" min="0" start="1000000"/>
+    </ScalarVariable>
+    <ScalarVariable name="k0" valueReference="15" description="Soft spring holding the large mass (removes the rigid-body mode)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N/m" min="0" start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="actuators" valueReference="16" description="Actuator inputs: forces or coil voltages" causality="parameter" variability="fixed" initial="exact">
+      <Enumeration declaredType="Actuators" start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="L" valueReference="17" description="Coil inductance (time constant L/R = 0.1 ms)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="H" min="0" start="0.0006"/>
+    </ScalarVariable>
+    <ScalarVariable name="R" valueReference="18" description="Coil resistance" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="Ohm" min="0" start="6"/>
+    </ScalarVariable>
+    <ScalarVariable name="mu" valueReference="19" description="Force constant, also the back-EMF constant in V s/m" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N/A" min="0" start="2.5"/>
+    </ScalarVariable>
+    <ScalarVariable name="f_sat" valueReference="20" description="Saturation of each actuator force in force mode; 0 disables it" causality="parameter" variability="tunable" initial="exact">
+      <Real unit="N" min="0" start="3"/>
+    </ScalarVariable>
+    <ScalarVariable name="a0" valueReference="21" description="Ground acceleration" causality="input" variability="continuous">
+      <Real unit="m/s2" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="f_c1" valueReference="22" description="VIBISIO actuator force demand (force mode)" causality="input" variability="continuous">
+      <Real unit="N" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="f_c2" valueReference="23" description="MPLAT actuator force demand (force mode)" causality="input" variability="continuous">
+      <Real unit="N" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="f_iut" valueReference="24" description="Force of the item under test on the MPLAT" causality="input" variability="continuous">
+      <Real unit="N" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="e1" valueReference="25" description="VIBISIO actuator coil voltage (voltage mode)" causality="input" variability="continuous">
+      <Real unit="V" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="e2" valueReference="26" description="MPLAT actuator coil voltage (voltage mode)" causality="input" variability="continuous">
+      <Real unit="V" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="a1" valueReference="27" description="VIBISIO absolute acceleration" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s2"/>
+    </ScalarVariable>
+    <ScalarVariable name="a2" valueReference="28" description="MPLAT absolute acceleration" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s2"/>
+    </ScalarVariable>
+    <ScalarVariable name="v1" valueReference="29" description="VIBISIO absolute velocity" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="v2" valueReference="30" description="MPLAT absolute velocity" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="u1" valueReference="31" description="VIBISIO absolute displacement" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="u2" valueReference="32" description="MPLAT absolute displacement" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="d_mplat" valueReference="33" description="MPLAT displacement relative to the VIBISIO, u2 - u1 (what the interferometers see)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="f_act1" valueReference="34" description="Force actually applied by the VIBISIO actuator" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="f_act2" valueReference="35" description="Force actually applied by the MPLAT actuator" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="i1" valueReference="36" description="VIBISIO coil current (voltage mode; 0 in force mode)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="A"/>
+    </ScalarVariable>
+    <ScalarVariable name="i2" valueReference="37" description="MPLAT coil current (voltage mode; 0 in force mode)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="A"/>
+    </ScalarVariable>
+    <ScalarVariable name="u0" valueReference="38" description="Ground displacement" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="v0" valueReference="39" description="Ground velocity" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="a_base" valueReference="40" description="Ground acceleration as the plant sees it (the large mass lags a0 slightly)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s2"/>
+    </ScalarVariable>
+  </ModelVariables>
+  <ModelStructure>
+    <Outputs>
+      <Unknown index="28" dependencies="22 23 24 25 26 27"/>
+      <Unknown index="29" dependencies="22 23 24 25 26 27"/>
+      <Unknown index="30" dependencies=""/>
+      <Unknown index="31" dependencies=""/>
+      <Unknown index="32" dependencies=""/>
+      <Unknown index="33" dependencies=""/>
+      <Unknown index="34" dependencies=""/>
+      <Unknown index="35" dependencies="22 23 24 25 26 27"/>
+      <Unknown index="36" dependencies="22 23 24 25 26 27"/>
+      <Unknown index="37" dependencies=""/>
+      <Unknown index="38" dependencies=""/>
+      <Unknown index="39" dependencies=""/>
+      <Unknown index="40" dependencies=""/>
+      <Unknown index="41" dependencies="22 23 24 25 26 27"/>
+    </Outputs>
+    <InitialUnknowns>
+      <Unknown index="28"/>
+      <Unknown index="29"/>
+      <Unknown index="30"/>
+      <Unknown index="31"/>
+      <Unknown index="32"/>
+      <Unknown index="33"/>
+      <Unknown index="34"/>
+      <Unknown index="35"/>
+      <Unknown index="36"/>
+      <Unknown index="37"/>
+      <Unknown index="38"/>
+      <Unknown index="39"/>
+      <Unknown index="40"/>
+      <Unknown index="41"/>
+    </InitialUnknowns>
+  </ModelStructure>
+</fmiModelDescription>

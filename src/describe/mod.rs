@@ -1,0 +1,453 @@
+//! modelDescription.xml, written from a model's variable table and nothing else, and the GUID
+//! derived from it.
+
+use serde::Serialize;
+
+use crate::model::{Causality, Kind, ModelSpec, Unit, Variability, VariableTable};
+
+/// The log categories every FMU declares; `fmi2SetDebugLogging` accepts exactly these.
+pub const LOG_CATEGORIES: &[(&str, &str)] = &[
+    ("logEvents", "Life-cycle events: instantiation, initialisation, resets, step-size changes"),
+    ("logStatusWarning", "Calls that returned fmi2Warning"),
+    ("logStatusError", "Calls that returned fmi2Error, with the reason"),
+    ("logStatusFatal", "Calls that returned fmi2Fatal, with the reason"),
+];
+
+/// The communication step of every DefaultExperiment, s: the actuator time constant L/R.
+pub const DEFAULT_STEP: f64 = 1e-4;
+
+#[derive(Debug, thiserror::Error)]
+pub enum DescribeError {
+    #[error("variable table of {model}: {reason}")]
+    Table { model: &'static str, reason: String },
+    #[error("XML serialisation of {model}: {reason}")]
+    Xml { model: &'static str, reason: String },
+}
+
+#[derive(Serialize)]
+#[serde(rename = "fmiModelDescription")]
+struct ModelDescriptionXml<'a> {
+    #[serde(rename = "@fmiVersion")]
+    fmi_version: &'static str,
+    #[serde(rename = "@modelName")]
+    model_name: &'a str,
+    #[serde(rename = "@guid")]
+    guid: &'a str,
+    #[serde(rename = "@description")]
+    description: &'a str,
+    #[serde(rename = "@generationTool")]
+    generation_tool: String,
+    #[serde(rename = "@version")]
+    version: &'static str,
+    #[serde(rename = "@license")]
+    license: &'static str,
+    #[serde(rename = "@variableNamingConvention")]
+    variable_naming_convention: &'static str,
+    #[serde(rename = "@numberOfEventIndicators")]
+    number_of_event_indicators: u32,
+    #[serde(rename = "CoSimulation")]
+    co_simulation: CoSimulationXml<'a>,
+    #[serde(rename = "UnitDefinitions")]
+    unit_definitions: UnitDefinitionsXml,
+    #[serde(rename = "TypeDefinitions", skip_serializing_if = "Option::is_none")]
+    type_definitions: Option<TypeDefinitionsXml>,
+    #[serde(rename = "LogCategories")]
+    log_categories: LogCategoriesXml,
+    #[serde(rename = "DefaultExperiment")]
+    default_experiment: DefaultExperimentXml,
+    #[serde(rename = "ModelVariables")]
+    model_variables: ModelVariablesXml,
+    #[serde(rename = "ModelStructure")]
+    model_structure: ModelStructureXml,
+}
+
+#[derive(Serialize)]
+struct CoSimulationXml<'a> {
+    #[serde(rename = "@modelIdentifier")]
+    model_identifier: &'a str,
+    #[serde(rename = "@needsExecutionTool")]
+    needs_execution_tool: bool,
+    #[serde(rename = "@canHandleVariableCommunicationStepSize")]
+    can_handle_variable_communication_step_size: bool,
+    #[serde(rename = "@canInterpolateInputs")]
+    can_interpolate_inputs: bool,
+    #[serde(rename = "@maxOutputDerivativeOrder")]
+    max_output_derivative_order: u32,
+    #[serde(rename = "@canRunAsynchronuously")]
+    can_run_asynchronuously: bool,
+    #[serde(rename = "@canBeInstantiatedOnlyOncePerProcess")]
+    can_be_instantiated_only_once_per_process: bool,
+    #[serde(rename = "@canNotUseMemoryManagementFunctions")]
+    can_not_use_memory_management_functions: bool,
+    #[serde(rename = "@canGetAndSetFMUstate")]
+    can_get_and_set_fmu_state: bool,
+    #[serde(rename = "@canSerializeFMUstate")]
+    can_serialize_fmu_state: bool,
+    #[serde(rename = "@providesDirectionalDerivative")]
+    provides_directional_derivative: bool,
+}
+
+#[derive(Serialize)]
+struct UnitDefinitionsXml {
+    #[serde(rename = "Unit")]
+    units: Vec<UnitXml>,
+}
+
+#[derive(Serialize)]
+struct UnitXml {
+    #[serde(rename = "@name")]
+    name: &'static str,
+    #[serde(rename = "BaseUnit")]
+    base_unit: BaseUnitXml,
+}
+
+#[derive(Serialize)]
+struct BaseUnitXml {
+    #[serde(rename = "@kg", skip_serializing_if = "is_zero")]
+    kg: i8,
+    #[serde(rename = "@m", skip_serializing_if = "is_zero")]
+    m: i8,
+    #[serde(rename = "@s", skip_serializing_if = "is_zero")]
+    s: i8,
+    #[serde(rename = "@A", skip_serializing_if = "is_zero")]
+    a: i8,
+    #[serde(rename = "@rad", skip_serializing_if = "is_zero")]
+    rad: i8,
+}
+
+fn is_zero(x: &i8) -> bool {
+    *x == 0
+}
+
+#[derive(Serialize)]
+struct TypeDefinitionsXml {
+    #[serde(rename = "SimpleType")]
+    simple_types: Vec<SimpleTypeXml>,
+}
+
+#[derive(Serialize)]
+struct SimpleTypeXml {
+    #[serde(rename = "@name")]
+    name: &'static str,
+    #[serde(rename = "@description")]
+    description: &'static str,
+    #[serde(rename = "Enumeration")]
+    enumeration: EnumerationXml,
+}
+
+#[derive(Serialize)]
+struct EnumerationXml {
+    #[serde(rename = "Item")]
+    items: Vec<ItemXml>,
+}
+
+#[derive(Serialize)]
+struct ItemXml {
+    #[serde(rename = "@name")]
+    name: &'static str,
+    #[serde(rename = "@value")]
+    value: i32,
+    #[serde(rename = "@description")]
+    description: &'static str,
+}
+
+#[derive(Serialize)]
+struct LogCategoriesXml {
+    #[serde(rename = "Category")]
+    categories: Vec<CategoryXml>,
+}
+
+#[derive(Serialize)]
+struct CategoryXml {
+    #[serde(rename = "@name")]
+    name: &'static str,
+    #[serde(rename = "@description")]
+    description: &'static str,
+}
+
+#[derive(Serialize)]
+struct DefaultExperimentXml {
+    #[serde(rename = "@startTime")]
+    start_time: f64,
+    #[serde(rename = "@stopTime")]
+    stop_time: f64,
+    #[serde(rename = "@stepSize")]
+    step_size: f64,
+}
+
+#[derive(Serialize)]
+struct ModelVariablesXml {
+    #[serde(rename = "ScalarVariable")]
+    variables: Vec<ScalarVariableXml>,
+}
+
+#[derive(Serialize)]
+struct ScalarVariableXml {
+    #[serde(rename = "@name")]
+    name: &'static str,
+    #[serde(rename = "@valueReference")]
+    value_reference: u32,
+    #[serde(rename = "@description")]
+    description: &'static str,
+    #[serde(rename = "@causality")]
+    causality: &'static str,
+    #[serde(rename = "@variability")]
+    variability: &'static str,
+    #[serde(rename = "@initial", skip_serializing_if = "Option::is_none")]
+    initial: Option<&'static str>,
+    #[serde(rename = "$value")]
+    kind: KindXml,
+}
+
+#[derive(Serialize)]
+enum KindXml {
+    Real {
+        #[serde(rename = "@unit")]
+        unit: &'static str,
+        #[serde(rename = "@min", skip_serializing_if = "Option::is_none")]
+        min: Option<f64>,
+        #[serde(rename = "@max", skip_serializing_if = "Option::is_none")]
+        max: Option<f64>,
+        #[serde(rename = "@start", skip_serializing_if = "Option::is_none")]
+        start: Option<f64>,
+    },
+    Integer {
+        #[serde(rename = "@min", skip_serializing_if = "Option::is_none")]
+        min: Option<i32>,
+        #[serde(rename = "@max", skip_serializing_if = "Option::is_none")]
+        max: Option<i32>,
+        #[serde(rename = "@start", skip_serializing_if = "Option::is_none")]
+        start: Option<i32>,
+    },
+    Boolean {
+        #[serde(rename = "@start", skip_serializing_if = "Option::is_none")]
+        start: Option<bool>,
+    },
+    Enumeration {
+        #[serde(rename = "@declaredType")]
+        declared_type: &'static str,
+        #[serde(rename = "@start", skip_serializing_if = "Option::is_none")]
+        start: Option<i32>,
+    },
+}
+
+#[derive(Serialize)]
+struct ModelStructureXml {
+    #[serde(rename = "Outputs", skip_serializing_if = "Option::is_none")]
+    outputs: Option<UnknownsXml>,
+    #[serde(rename = "InitialUnknowns", skip_serializing_if = "Option::is_none")]
+    initial_unknowns: Option<UnknownsXml>,
+}
+
+#[derive(Serialize)]
+struct UnknownsXml {
+    #[serde(rename = "Unknown")]
+    unknowns: Vec<UnknownXml>,
+}
+
+#[derive(Serialize)]
+struct UnknownXml {
+    #[serde(rename = "@index")]
+    index: usize,
+    #[serde(rename = "@dependencies", skip_serializing_if = "Option::is_none")]
+    dependencies: Option<String>,
+}
+
+fn causality_name(c: Causality) -> &'static str {
+    match c {
+        Causality::Parameter => "parameter",
+        Causality::Input => "input",
+        Causality::Output => "output",
+    }
+}
+
+fn variability_name(v: Variability) -> &'static str {
+    match v {
+        Variability::Fixed => "fixed",
+        Variability::Tunable => "tunable",
+        Variability::Discrete => "discrete",
+        Variability::Continuous => "continuous",
+    }
+}
+
+fn kind_xml(var: &crate::model::Variable) -> KindXml {
+    match var.kind {
+        Kind::Real(unit) => KindXml::Real {
+            unit: unit.name,
+            min: var.min,
+            max: var.max,
+            start: var.start,
+        },
+        Kind::Integer => KindXml::Integer {
+            min: var.min.map(|x| x as i32),
+            max: var.max.map(|x| x as i32),
+            start: var.start.map(|x| x as i32),
+        },
+        Kind::Boolean => KindXml::Boolean {
+            start: var.start.map(|x| x != 0.0),
+        },
+        Kind::Enumeration(e) => KindXml::Enumeration {
+            declared_type: e.name,
+            start: var.start.map(|x| x as i32),
+        },
+    }
+}
+
+fn document<'a>(spec: &'a ModelSpec, table: &VariableTable, guid: &'a str) -> ModelDescriptionXml<'a> {
+    let vars = table.variables();
+    let mut units: Vec<Unit> = vars
+        .iter()
+        .filter_map(|v| match v.kind {
+            Kind::Real(u) => Some(u),
+            _ => None,
+        })
+        .collect();
+    units.sort_by_key(|u| u.name);
+    units.dedup();
+
+    let mut enums: Vec<&'static crate::model::EnumerationType> = Vec::new();
+    for v in vars {
+        if let Kind::Enumeration(e) = v.kind {
+            if !enums.iter().any(|known| std::ptr::eq(*known, e)) {
+                enums.push(e);
+            }
+        }
+    }
+
+    // 1-based indices into ModelVariables, as ModelStructure wants them.
+    let input_indices: Vec<String> = vars
+        .iter()
+        .enumerate()
+        .filter(|(_, v)| v.causality == Causality::Input)
+        .map(|(i, _)| (i + 1).to_string())
+        .collect();
+    let outputs: Vec<UnknownXml> = vars
+        .iter()
+        .enumerate()
+        .filter(|(_, v)| v.causality == Causality::Output)
+        .map(|(i, v)| UnknownXml {
+            index: i + 1,
+            dependencies: Some(if v.feedthrough { input_indices.join(" ") } else { String::new() }),
+        })
+        .collect();
+    let initial_unknowns: Vec<UnknownXml> = outputs
+        .iter()
+        .map(|o| UnknownXml { index: o.index, dependencies: None })
+        .collect();
+
+    ModelDescriptionXml {
+        fmi_version: "2.0",
+        model_name: spec.identifier,
+        guid,
+        description: spec.description,
+        generation_tool: format!("mvms-fmu {}", env!("CARGO_PKG_VERSION")),
+        version: env!("CARGO_PKG_VERSION"),
+        license: env!("CARGO_PKG_LICENSE"),
+        variable_naming_convention: "flat",
+        number_of_event_indicators: 0,
+        co_simulation: CoSimulationXml {
+            model_identifier: spec.identifier,
+            needs_execution_tool: false,
+            can_handle_variable_communication_step_size: true,
+            can_interpolate_inputs: false,
+            max_output_derivative_order: 0,
+            can_run_asynchronuously: false,
+            can_be_instantiated_only_once_per_process: false,
+            // The FMU allocates with Rust's allocator and never calls allocateMemory.
+            can_not_use_memory_management_functions: true,
+            can_get_and_set_fmu_state: true,
+            can_serialize_fmu_state: true,
+            provides_directional_derivative: false,
+        },
+        unit_definitions: UnitDefinitionsXml {
+            units: units
+                .into_iter()
+                .map(|u| UnitXml {
+                    name: u.name,
+                    base_unit: BaseUnitXml { kg: u.kg, m: u.m, s: u.s, a: u.a, rad: u.rad },
+                })
+                .collect(),
+        },
+        type_definitions: (!enums.is_empty()).then(|| TypeDefinitionsXml {
+            simple_types: enums
+                .iter()
+                .map(|e| SimpleTypeXml {
+                    name: e.name,
+                    description: e.description,
+                    enumeration: EnumerationXml {
+                        items: e
+                            .items
+                            .iter()
+                            .map(|(name, value, description)| ItemXml { name, value: *value, description })
+                            .collect(),
+                    },
+                })
+                .collect(),
+        }),
+        log_categories: LogCategoriesXml {
+            categories: LOG_CATEGORIES
+                .iter()
+                .map(|(name, description)| CategoryXml { name, description })
+                .collect(),
+        },
+        default_experiment: DefaultExperimentXml {
+            start_time: 0.0,
+            stop_time: spec.default_stop_time,
+            step_size: DEFAULT_STEP,
+        },
+        model_variables: ModelVariablesXml {
+            variables: vars
+                .iter()
+                .map(|v| ScalarVariableXml {
+                    name: v.name,
+                    value_reference: v.vr,
+                    description: v.description,
+                    causality: causality_name(v.causality),
+                    variability: variability_name(v.variability),
+                    initial: match v.causality {
+                        Causality::Parameter => Some("exact"),
+                        Causality::Output => Some("calculated"),
+                        Causality::Input => None,
+                    },
+                    kind: kind_xml(v),
+                })
+                .collect(),
+        },
+        model_structure: ModelStructureXml {
+            outputs: (!outputs.is_empty()).then_some(UnknownsXml { unknowns: outputs }),
+            initial_unknowns: (!initial_unknowns.is_empty())
+                .then_some(UnknownsXml { unknowns: initial_unknowns }),
+        },
+    }
+}
+
+fn serialise(spec: &ModelSpec, guid: &str) -> Result<String, DescribeError> {
+    let table = (spec.variables)();
+    let doc = document(spec, &table, guid);
+    let mut body = String::new();
+    let mut serializer = quick_xml::se::Serializer::new(&mut body);
+    serializer.indent(' ', 2);
+    doc.serialize(serializer).map_err(|e| DescribeError::Xml {
+        model: spec.identifier,
+        reason: e.to_string(),
+    })?;
+    Ok(format!("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n{body}\n"))
+}
+
+/// The GUID of a model: a name-based (v5) UUID of its description with an empty GUID and of
+/// the digests of its embedded data, so that any change of interface or data changes it.
+pub fn guid(spec: &ModelSpec) -> Result<String, DescribeError> {
+    let mut material = serialise(spec, "")?.into_bytes();
+    for file in spec.resource_files {
+        material.extend_from_slice(file.as_bytes());
+        material.extend_from_slice(crate::data_digest(file).unwrap_or("missing").as_bytes());
+    }
+    // A fixed namespace of this project, so that GUIDs are stable across builds and machines.
+    let namespace = uuid::Uuid::from_u128(0x6d76_6d73_2d66_6d75_2d67_7569_642d_0001);
+    Ok(format!("{{{}}}", uuid::Uuid::new_v5(&namespace, &material)))
+}
+
+/// The complete modelDescription.xml of a model.
+pub fn model_description(spec: &ModelSpec) -> Result<String, DescribeError> {
+    serialise(spec, &guid(spec)?)
+}

@@ -1,0 +1,353 @@
+//! Linear time-invariant systems: continuous state space, transfer functions, exact
+//! zero-order-hold discretisation and frequency response.
+
+use nalgebra::{Complex, DMatrix, DVector};
+
+/// Why a linear system could not be built or discretised.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum LtiError {
+    #[error("matrix {name} is {rows}x{cols}, expected {expected_rows}x{expected_cols}")]
+    Dimension {
+        name: &'static str,
+        rows: usize,
+        cols: usize,
+        expected_rows: usize,
+        expected_cols: usize,
+    },
+    #[error("matrix {name} has a non-finite entry at ({row}, {col})")]
+    NonFinite { name: &'static str, row: usize, col: usize },
+    #[error("communication step {0} s must be positive and finite")]
+    Step(f64),
+    #[error("the matrix exponential for step {0} s is not finite (the system is too fast or unstable for this step)")]
+    Exponential(f64),
+    #[error("transfer function: {0}")]
+    TransferFunction(String),
+    #[error("the system is singular at {0} rad/s (a pole on the imaginary axis)")]
+    SingularAt(f64),
+}
+
+fn check_finite(name: &'static str, m: &DMatrix<f64>) -> Result<(), LtiError> {
+    match m.iter().position(|x| !x.is_finite()) {
+        None => Ok(()),
+        // nalgebra stores column-major.
+        Some(k) => Err(LtiError::NonFinite { name, row: k % m.nrows(), col: k / m.nrows() }),
+    }
+}
+
+fn check_shape(name: &'static str, m: &DMatrix<f64>, rows: usize, cols: usize) -> Result<(), LtiError> {
+    if m.nrows() == rows && m.ncols() == cols {
+        Ok(())
+    } else {
+        Err(LtiError::Dimension {
+            name,
+            rows: m.nrows(),
+            cols: m.ncols(),
+            expected_rows: rows,
+            expected_cols: cols,
+        })
+    }
+}
+
+/// x' = A x + B u, y = C x + D u.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StateSpace {
+    a: DMatrix<f64>,
+    b: DMatrix<f64>,
+    c: DMatrix<f64>,
+    d: DMatrix<f64>,
+}
+
+impl StateSpace {
+    /// Checks that the four matrices fit together and hold only finite numbers.
+    pub fn new(a: DMatrix<f64>, b: DMatrix<f64>, c: DMatrix<f64>, d: DMatrix<f64>) -> Result<Self, LtiError> {
+        let n = a.nrows();
+        check_shape("A", &a, n, n)?;
+        check_shape("B", &b, n, b.ncols())?;
+        check_shape("C", &c, c.nrows(), n)?;
+        check_shape("D", &d, c.nrows(), b.ncols())?;
+        for (name, m) in [("A", &a), ("B", &b), ("C", &c), ("D", &d)] {
+            check_finite(name, m)?;
+        }
+        Ok(StateSpace { a, b, c, d })
+    }
+
+    pub fn a(&self) -> &DMatrix<f64> {
+        &self.a
+    }
+    pub fn b(&self) -> &DMatrix<f64> {
+        &self.b
+    }
+    pub fn c(&self) -> &DMatrix<f64> {
+        &self.c
+    }
+    pub fn d(&self) -> &DMatrix<f64> {
+        &self.d
+    }
+    pub fn states(&self) -> usize {
+        self.a.nrows()
+    }
+    pub fn inputs(&self) -> usize {
+        self.b.ncols()
+    }
+    pub fn outputs(&self) -> usize {
+        self.c.nrows()
+    }
+
+    /// Exact discretisation for inputs held constant over `step`: the exponential of the
+    /// augmented matrix [[A, B], [0, 0]] step gives Ad = e^{A h} and Bd = int_0^h e^{A t} dt B
+    /// in one go (Van Loan's construction).
+    pub fn discretize_zoh(&self, step: f64) -> Result<DiscreteStateSpace, LtiError> {
+        if !(step > 0.0 && step.is_finite()) {
+            return Err(LtiError::Step(step));
+        }
+        let (n, m) = (self.states(), self.inputs());
+        let mut augmented = DMatrix::<f64>::zeros(n + m, n + m);
+        augmented.view_mut((0, 0), (n, n)).copy_from(&(&self.a * step));
+        augmented.view_mut((0, n), (n, m)).copy_from(&(&self.b * step));
+        let exponential = augmented.exp();
+        if exponential.iter().any(|x| !x.is_finite()) {
+            return Err(LtiError::Exponential(step));
+        }
+        Ok(DiscreteStateSpace {
+            ad: exponential.view((0, 0), (n, n)).into_owned(),
+            bd: exponential.view((0, n), (n, m)).into_owned(),
+            c: self.c.clone(),
+            d: self.d.clone(),
+            step,
+        })
+    }
+
+    /// The complex gain matrix C (j omega I - A)^-1 B + D at `omega` rad/s.
+    pub fn frequency_response(&self, omega: f64) -> Result<DMatrix<Complex<f64>>, LtiError> {
+        let n = self.states();
+        let to_complex = |m: &DMatrix<f64>| m.map(|x| Complex::new(x, 0.0));
+        let mut resolvent = -to_complex(&self.a);
+        for i in 0..n {
+            resolvent[(i, i)] += Complex::new(0.0, omega);
+        }
+        let solution = resolvent
+            .lu()
+            .solve(&to_complex(&self.b))
+            .ok_or(LtiError::SingularAt(omega))?;
+        Ok(to_complex(&self.c) * solution + to_complex(&self.d))
+    }
+}
+
+/// x[k+1] = Ad x[k] + Bd u[k], y[k] = C x[k] + D u[k], for one step size.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DiscreteStateSpace {
+    ad: DMatrix<f64>,
+    bd: DMatrix<f64>,
+    c: DMatrix<f64>,
+    d: DMatrix<f64>,
+    step: f64,
+}
+
+impl DiscreteStateSpace {
+    pub fn ad(&self) -> &DMatrix<f64> {
+        &self.ad
+    }
+    pub fn bd(&self) -> &DMatrix<f64> {
+        &self.bd
+    }
+    pub fn step(&self) -> f64 {
+        self.step
+    }
+
+    /// x <- Ad x + Bd u, without allocating (`scratch` has the length of x).
+    #[inline]
+    pub fn advance(&self, x: &mut DVector<f64>, u: &DVector<f64>, scratch: &mut DVector<f64>) {
+        scratch.gemv(1.0, &self.ad, x, 0.0);
+        scratch.gemv(1.0, &self.bd, u, 1.0);
+        x.copy_from(scratch);
+    }
+
+    /// y <- C x + D u, without allocating.
+    #[inline]
+    pub fn output(&self, x: &DVector<f64>, u: &DVector<f64>, y: &mut DVector<f64>) {
+        output(&self.c, &self.d, x, u, y);
+    }
+}
+
+#[inline]
+fn output(c: &DMatrix<f64>, d: &DMatrix<f64>, x: &DVector<f64>, u: &DVector<f64>, y: &mut DVector<f64>) {
+    y.gemv(1.0, c, x, 0.0);
+    y.gemv(1.0, d, u, 1.0);
+}
+
+/// A continuous system with its discretisations for the step sizes seen lately, so that a
+/// master may vary the communication step without paying a matrix exponential per step.
+#[derive(Debug, Clone)]
+pub struct ZohCache {
+    system: StateSpace,
+    /// Most recently used first; keyed by the exact bits of the step.
+    entries: Vec<DiscreteStateSpace>,
+    capacity: usize,
+}
+
+impl ZohCache {
+    /// The number of step sizes kept: enough for a master that alternates a few steps (for
+    /// example a regular step and a shorter one to reach an event or the stop time).
+    pub const DEFAULT_CAPACITY: usize = 8;
+
+    pub fn new(system: StateSpace) -> Self {
+        ZohCache { system, entries: Vec::new(), capacity: Self::DEFAULT_CAPACITY }
+    }
+
+    pub fn system(&self) -> &StateSpace {
+        &self.system
+    }
+
+    /// The discretisation for `step`, computed on first use.
+    pub fn get(&mut self, step: f64) -> Result<&DiscreteStateSpace, LtiError> {
+        match self.entries.iter().position(|e| e.step.to_bits() == step.to_bits()) {
+            Some(0) => {}
+            Some(k) => {
+                let hit = self.entries.remove(k);
+                self.entries.insert(0, hit);
+            }
+            None => {
+                let fresh = self.system.discretize_zoh(step)?;
+                self.entries.truncate(self.capacity - 1);
+                self.entries.insert(0, fresh);
+            }
+        }
+        Ok(&self.entries[0])
+    }
+
+    /// y <- C x + D u of the continuous system (the same at every step size).
+    #[inline]
+    pub fn output(&self, x: &DVector<f64>, u: &DVector<f64>, y: &mut DVector<f64>) {
+        output(&self.system.c, &self.system.d, x, u, y);
+    }
+}
+
+/// A single-input single-output transfer function num(s)/den(s), coefficients in descending
+/// powers of s.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TransferFunction {
+    pub numerator: Vec<f64>,
+    pub denominator: Vec<f64>,
+}
+
+impl TransferFunction {
+    pub fn new(numerator: Vec<f64>, denominator: Vec<f64>) -> Result<Self, LtiError> {
+        let strip = |p: Vec<f64>| -> Vec<f64> {
+            let first = p.iter().position(|c| *c != 0.0).unwrap_or(p.len());
+            p[first..].to_vec()
+        };
+        let (numerator, denominator) = (strip(numerator), strip(denominator));
+        if numerator.iter().chain(&denominator).any(|c| !c.is_finite()) {
+            return Err(LtiError::TransferFunction("a coefficient is not finite".into()));
+        }
+        if denominator.is_empty() {
+            return Err(LtiError::TransferFunction("the denominator is zero".into()));
+        }
+        if numerator.len() > denominator.len() {
+            return Err(LtiError::TransferFunction(format!(
+                "improper: numerator degree {} exceeds denominator degree {}",
+                numerator.len() - 1,
+                denominator.len() - 1
+            )));
+        }
+        Ok(TransferFunction { numerator, denominator })
+    }
+
+    /// The controllable canonical realisation.
+    pub fn to_state_space(&self) -> Result<StateSpace, LtiError> {
+        let lead = self.denominator[0];
+        let den: Vec<f64> = self.denominator.iter().map(|c| c / lead).collect();
+        let n = den.len() - 1;
+        // Pad the numerator to the denominator's length, then split off the direct term.
+        let mut num = vec![0.0; den.len() - self.numerator.len()];
+        num.extend(self.numerator.iter().map(|c| c / lead));
+        let direct = num[0];
+        let mut a = DMatrix::zeros(n, n);
+        let mut b = DMatrix::zeros(n, 1);
+        let mut c = DMatrix::zeros(1, n);
+        if n > 0 {
+            for j in 0..n {
+                a[(0, j)] = -den[j + 1];
+                c[(0, j)] = num[j + 1] - direct * den[j + 1];
+            }
+            for i in 1..n {
+                a[(i, i - 1)] = 1.0;
+            }
+            b[(0, 0)] = 1.0;
+        }
+        StateSpace::new(a, b, c, DMatrix::from_element(1, 1, direct))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A first-order lag 1/(tau s + 1) has the closed-form ZOH discretisation
+    /// Ad = e^{-h/tau}, Bd = 1 - e^{-h/tau}.
+    #[test]
+    fn zoh_of_first_order_lag_matches_closed_form() {
+        let tau = 0.37;
+        let ss = TransferFunction::new(vec![1.0], vec![tau, 1.0]).unwrap().to_state_space().unwrap();
+        let h = 0.01;
+        let d = ss.discretize_zoh(h).unwrap();
+        let ad = (-h / tau).exp();
+        assert!((d.ad()[(0, 0)] - ad).abs() < 1e-15);
+        // Bd times C must equal 1 - ad for unit DC gain.
+        let gain = d.bd()[(0, 0)] * ss.c()[(0, 0)];
+        assert!((gain - (1.0 - ad)).abs() < 1e-15);
+    }
+
+    /// A double integrator discretises to [[1, h], [0, 1]], [h^2/2, h] exactly.
+    #[test]
+    fn zoh_of_double_integrator_is_exact() {
+        let a = DMatrix::from_row_slice(2, 2, &[0.0, 1.0, 0.0, 0.0]);
+        let b = DMatrix::from_row_slice(2, 1, &[0.0, 1.0]);
+        let ss = StateSpace::new(a, b, DMatrix::identity(2, 2), DMatrix::zeros(2, 1)).unwrap();
+        let h = 1e-3;
+        let d = ss.discretize_zoh(h).unwrap();
+        assert_eq!(d.ad()[(0, 1)], h);
+        assert!((d.bd()[(0, 0)] - h * h / 2.0).abs() < 1e-20);
+        assert_eq!(d.bd()[(1, 0)], h);
+    }
+
+    #[test]
+    fn frequency_response_of_lag() {
+        let tau = 0.2;
+        let ss = TransferFunction::new(vec![1.0], vec![tau, 1.0]).unwrap().to_state_space().unwrap();
+        let w = 3.0;
+        let g = ss.frequency_response(w).unwrap()[(0, 0)];
+        let expected = Complex::new(1.0, 0.0) / Complex::new(1.0, w * tau);
+        assert!((g - expected).norm() < 1e-14);
+    }
+
+    #[test]
+    fn cache_reuses_and_evicts() {
+        let ss = TransferFunction::new(vec![1.0], vec![1.0, 1.0]).unwrap().to_state_space().unwrap();
+        let mut cache = ZohCache::new(ss);
+        for k in 0..20 {
+            let h = 1e-3 * (1.0 + k as f64);
+            assert_eq!(cache.get(h).unwrap().step(), h);
+        }
+        assert_eq!(cache.entries.len(), ZohCache::DEFAULT_CAPACITY);
+        assert!(cache.get(0.0).is_err());
+        assert!(cache.get(f64::NAN).is_err());
+    }
+
+    #[test]
+    fn bad_shapes_and_values_are_refused() {
+        let a = DMatrix::from_element(2, 2, 1.0);
+        let b = DMatrix::from_element(3, 1, 1.0);
+        assert!(matches!(
+            StateSpace::new(a.clone(), b, DMatrix::zeros(1, 2), DMatrix::zeros(1, 1)),
+            Err(LtiError::Dimension { name: "B", .. })
+        ));
+        let mut bad = a.clone();
+        bad[(1, 0)] = f64::NAN;
+        assert_eq!(
+            StateSpace::new(bad, DMatrix::zeros(2, 1), DMatrix::zeros(1, 2), DMatrix::zeros(1, 1)),
+            Err(LtiError::NonFinite { name: "A", row: 1, col: 0 })
+        );
+        assert!(TransferFunction::new(vec![1.0, 0.0, 0.0], vec![1.0, 1.0]).is_err());
+    }
+}

@@ -1,0 +1,159 @@
+//! The contract between the FMI plumbing and the physics.
+//!
+//! A model declares its variables once (a [`Variable`] table), and everything else is derived
+//! from that table: the value store the plumbing keeps, the checks on every get/set, and the
+//! modelDescription.xml. Models never see an FMI C type; the plumbing never names a physical
+//! quantity.
+
+mod registry;
+mod variable;
+
+pub use registry::{find_by_guid, find_by_identifier, registry, ModelSpec};
+pub use variable::{
+    Causality, EnumerationType, Kind, Unit, Variability, Variable, VariableTable,
+};
+
+use std::path::Path;
+
+/// A value reference: the index of a variable in its model's table (dense, from 0).
+pub type ValueReference = u32;
+
+/// Why a model refused a request. The message is shown to the user through the importer's
+/// logger, so it names the variable and the value at fault.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ModelError {
+    /// A parameter value that the physics cannot accept (negative mass, zero stiffness, ...).
+    #[error("invalid parameter {name} = {value}: {reason}")]
+    InvalidParameter {
+        name: &'static str,
+        value: f64,
+        reason: &'static str,
+    },
+    /// A resource file is missing, unreadable or malformed.
+    #[error("resource {path}: {reason}")]
+    Resource { path: String, reason: String },
+    /// The numerics failed (a matrix exponential that is not finite, a singular system, ...).
+    #[error("numerical failure: {0}")]
+    Numerical(String),
+    /// A snapshot blob does not fit this model.
+    #[error("state does not fit this model: {0}")]
+    BadState(String),
+}
+
+/// The values of all variables of one instance, indexed by value reference.
+///
+/// Every kind is stored as `f64`: a 32-bit integer, an enumeration item and a boolean are
+/// represented exactly, which keeps snapshots a single flat array that serialises bit for bit.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Values(Vec<f64>);
+
+impl Values {
+    /// The start values of a variable table.
+    pub fn from_start(table: &VariableTable) -> Self {
+        Values(table.variables().iter().map(|v| v.start.unwrap_or(0.0)).collect())
+    }
+
+    pub fn from_vec(values: Vec<f64>) -> Self {
+        Values(values)
+    }
+
+    #[inline]
+    pub fn get(&self, vr: ValueReference) -> f64 {
+        self.0[vr as usize]
+    }
+
+    #[inline]
+    pub fn set(&mut self, vr: ValueReference, value: f64) {
+        self.0[vr as usize] = value;
+    }
+
+    /// An integer or enumeration variable.
+    #[inline]
+    pub fn get_int(&self, vr: ValueReference) -> i32 {
+        self.0[vr as usize] as i32
+    }
+
+    pub fn as_slice(&self) -> &[f64] {
+        &self.0
+    }
+
+    pub fn len(&self) -> usize {
+        self.0.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.0.is_empty()
+    }
+}
+
+/// Where a model finds its data: the unpacked FMU's resources/ folder, when the importer gave one.
+#[derive(Debug, Clone, Copy)]
+pub struct Resources<'a>(pub Option<&'a Path>);
+
+/// The behaviour of one FMU, free of FMI types.
+///
+/// The plumbing calls, in order: [`Model::initialize`] when the importer leaves initialisation
+/// mode (and again whenever the initial outputs are asked for after a parameter changed), then
+/// any number of [`Model::update_outputs`] and [`Model::do_step`]. All of them read parameters
+/// and inputs from, and write outputs to, the instance's [`Values`].
+pub trait Model: Send {
+    /// Check the parameters and build everything the stepping needs (discretisation,
+    /// random generators). Resets the internal state to its initial value. On error nothing
+    /// the model had before is lost: the plumbing may call it again with corrected values.
+    fn initialize(&mut self, values: &mut Values) -> Result<(), ModelError>;
+
+    /// Recompute the outputs from the current internal state and the current inputs
+    /// (direct feedthrough). Called before outputs are read after an input changed.
+    fn update_outputs(&mut self, values: &mut Values) -> Result<(), ModelError>;
+
+    /// Advance the internal state from `time` to `time + step` with the inputs held
+    /// (zero-order hold), then update the outputs. On error the state is left as before.
+    fn do_step(&mut self, values: &mut Values, time: f64, step: f64) -> Result<(), ModelError>;
+
+    /// The internal state (continuous states, held samples, random generator state), as a flat
+    /// array that [`Model::restore_state`] takes back bit for bit.
+    fn save_state(&self) -> Vec<f64>;
+
+    /// Restore what [`Model::save_state`] returned; called after [`Model::initialize`] with the
+    /// same parameter values.
+    fn restore_state(&mut self, state: &[f64]) -> Result<(), ModelError>;
+}
+
+/// Checks shared by the models: a parameter that must be strictly positive.
+pub fn require_positive(name: &'static str, value: f64) -> Result<f64, ModelError> {
+    if value > 0.0 && value.is_finite() {
+        Ok(value)
+    } else {
+        Err(ModelError::InvalidParameter {
+            name,
+            value,
+            reason: "must be positive and finite",
+        })
+    }
+}
+
+/// Checks shared by the models: a parameter that must be zero or positive.
+pub fn require_non_negative(name: &'static str, value: f64) -> Result<f64, ModelError> {
+    if value >= 0.0 && value.is_finite() {
+        Ok(value)
+    } else {
+        Err(ModelError::InvalidParameter {
+            name,
+            value,
+            reason: "must be zero or positive and finite",
+        })
+    }
+}
+
+/// Copies a saved state back into a fixed-size slot, refusing one of the wrong length.
+pub fn restore_into(target: &mut [f64], state: &[f64]) -> Result<(), ModelError> {
+    if target.len() != state.len() {
+        return Err(ModelError::BadState(format!(
+            "expected {} internal state values, got {}",
+            target.len(),
+            state.len()
+        )));
+    }
+    target.copy_from_slice(state);
+    Ok(())
+}

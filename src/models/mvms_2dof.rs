@@ -1,0 +1,288 @@
+//! `Mvms2Dof`: the 2DoF equivalent plant of the vertical axis (mvms.md 2.5), optionally with
+//! the large ground mass (3DoF, 2.7), force or voltage actuators.
+
+use nalgebra::DVector;
+
+use crate::lti::ZohCache;
+use crate::model::{
+    Kind, Model, ModelError, ModelSpec, Resources, Unit, Values, Variable, VariableTable,
+};
+use crate::structure::equivalent::{input, output, Actuators, Damping, EquivalentModel, Excitation};
+
+pub const SPEC: ModelSpec = ModelSpec {
+    identifier: "Mvms2Dof",
+    description: "MVMS 2DoF equivalent plant of the vertical axis (VIBISIO m1, MPLAT m2), optional large ground mass (3DoF), force or voltage-driven voice-coil actuators; exact zero-order-hold stepping",
+    variables,
+    create,
+    default_stop_time: 10.0,
+    resource_files: &[],
+};
+
+/// Value references, in table order.
+pub mod vr {
+    use crate::model::ValueReference;
+    pub const M1: ValueReference = 0;
+    pub const M2: ValueReference = 1;
+    pub const K1: ValueReference = 2;
+    pub const K2: ValueReference = 3;
+    pub const DAMPING: ValueReference = 4;
+    pub const C1: ValueReference = 5;
+    pub const C2: ValueReference = 6;
+    pub const RAYLEIGH_ALPHA: ValueReference = 7;
+    pub const RAYLEIGH_BETA: ValueReference = 8;
+    pub const XI: ValueReference = 9;
+    pub const RAYLEIGH_FROM_XI: ValueReference = 10;
+    pub const F_M: ValueReference = 11;
+    pub const F_N: ValueReference = 12;
+    pub const EXCITATION: ValueReference = 13;
+    pub const MASS_RATIO: ValueReference = 14;
+    pub const K0: ValueReference = 15;
+    pub const ACTUATORS: ValueReference = 16;
+    pub const L: ValueReference = 17;
+    pub const R: ValueReference = 18;
+    pub const MU: ValueReference = 19;
+    pub const F_SAT: ValueReference = 20;
+    pub const A0: ValueReference = 21;
+    pub const F_C1: ValueReference = 22;
+    pub const F_C2: ValueReference = 23;
+    pub const F_IUT: ValueReference = 24;
+    pub const E1: ValueReference = 25;
+    pub const E2: ValueReference = 26;
+    /// The first output; outputs follow in the order of `structure::equivalent::output`.
+    pub const FIRST_OUTPUT: ValueReference = 27;
+}
+
+pub static DAMPING_TYPE: crate::model::EnumerationType = crate::model::EnumerationType {
+    name: "Damping",
+    description: "Damping model of the isolators",
+    items: &[
+        ("viscous", 1, "dashpots c1, c2"),
+        ("rayleigh", 2, "C = alpha M + beta K"),
+        ("modal", 3, "ratio xi on every mode"),
+    ],
+};
+
+pub static EXCITATION_TYPE: crate::model::EnumerationType = crate::model::EnumerationType {
+    name: "Excitation",
+    description: "How the ground acceleration a0 enters the plant",
+    items: &[
+        ("relative", 1, "coordinates relative to the ground, exact"),
+        ("large_mass", 2, "large ground mass on a soft spring driven by m0 a0"),
+    ],
+};
+
+pub static ACTUATORS_TYPE: crate::model::EnumerationType = crate::model::EnumerationType {
+    name: "Actuators",
+    description: "What drives the voice-coil actuators",
+    items: &[
+        ("force", 1, "inputs f_c1, f_c2 are forces, saturated at f_sat"),
+        ("voltage", 2, "inputs e1, e2 are coil voltages; coil currents are states"),
+    ],
+};
+
+fn variables() -> VariableTable {
+    use Variable as V;
+    let kg = Kind::Real(Unit::KILOGRAM);
+    let n_per_m = Kind::Real(Unit::NEWTON_PER_METRE);
+    let ns_per_m = Kind::Real(Unit::NEWTON_SECOND_PER_METRE);
+    let newton = Kind::Real(Unit::NEWTON);
+    let metre = Kind::Real(Unit::METRE);
+    let velocity = Kind::Real(Unit::METRE_PER_SECOND);
+    let acceleration = Kind::Real(Unit::METRE_PER_SECOND2);
+    let volt = Kind::Real(Unit::VOLT);
+    let ampere = Kind::Real(Unit::AMPERE);
+    let hz = Kind::Real(Unit::HERTZ);
+    let one = Kind::Real(Unit::ONE);
+    let table = vec![
+        V::parameter(vr::M1, "m1", kg, 202.5, "VIBISIO mass (mvms.md 2.5)").min(0.0),
+        V::parameter(vr::M2, "m2", kg, 67.1, "MPLAT mass").min(0.0),
+        V::parameter(vr::K1, "k1", n_per_m, 2500.0, "VIBISIO Minus-K vertical stiffness").min(0.0),
+        V::parameter(vr::K2, "k2", n_per_m, 1499.0, "MPLAT Minus-K vertical stiffness").min(0.0),
+        V::parameter(vr::DAMPING, "damping", Kind::Enumeration(&DAMPING_TYPE), 1.0, "Damping model: viscous (c1, c2), rayleigh (alpha, beta or from xi, f_m, f_n) or modal (xi)"),
+        V::parameter(vr::C1, "c1", ns_per_m, 92.3824, "Viscous damping ground-VIBISIO").min(0.0),
+        V::parameter(vr::C2, "c2", ns_per_m, 41.2, "Viscous damping VIBISIO-MPLAT").min(0.0),
+        V::parameter(vr::RAYLEIGH_ALPHA, "rayleigh_alpha", Kind::Real(Unit::PER_SECOND), 0.17400, "Rayleigh mass-proportional coefficient alpha [2.26]").min(0.0),
+        V::parameter(vr::RAYLEIGH_BETA, "rayleigh_beta", Kind::Real(Unit::SECOND), 0.012243, "Rayleigh stiffness-proportional coefficient beta [2.26]").min(0.0),
+        V::parameter(vr::XI, "xi", one, 0.05, "Damping ratio: of every mode (modal), or at f_m and f_n (rayleigh with rayleigh_from_xi)").min(0.0),
+        V::parameter(vr::RAYLEIGH_FROM_XI, "rayleigh_from_xi", Kind::Boolean, 0.0, "Rayleigh: compute alpha and beta from xi, f_m, f_n instead of taking them as given"),
+        V::parameter(vr::F_M, "f_m", hz, 0.4, "First frequency of constant damping ratio for Rayleigh damping").min(0.0),
+        V::parameter(vr::F_N, "f_n", hz, 0.9, "Second frequency of constant damping ratio for Rayleigh damping").min(0.0),
+        V::parameter(vr::EXCITATION, "excitation", Kind::Enumeration(&EXCITATION_TYPE), 1.0, "Ground excitation: relative coordinates (exact) or large mass (3DoF)"),
+        V::parameter(vr::MASS_RATIO, "mass_ratio", one, 1e6, "Large mass m0 over the structure mass m1 + m2").min(0.0),
+        V::parameter(vr::K0, "k0", n_per_m, 1.0, "Soft spring holding the large mass (removes the rigid-body mode)").min(0.0),
+        V::parameter(vr::ACTUATORS, "actuators", Kind::Enumeration(&ACTUATORS_TYPE), 1.0, "Actuator inputs: forces or coil voltages"),
+        V::parameter(vr::L, "L", Kind::Real(Unit::HENRY), 6e-4, "Coil inductance (time constant L/R = 0.1 ms)").min(0.0),
+        V::parameter(vr::R, "R", Kind::Real(Unit::OHM), 6.0, "Coil resistance").min(0.0),
+        V::parameter(vr::MU, "mu", Kind::Real(Unit::NEWTON_PER_AMPERE), 2.5, "Force constant, also the back-EMF constant in V s/m").min(0.0),
+        V::parameter(vr::F_SAT, "f_sat", newton, 3.0, "Saturation of each actuator force in force mode; 0 disables it").min(0.0).tunable(),
+        V::input(vr::A0, "a0", acceleration, 0.0, "Ground acceleration"),
+        V::input(vr::F_C1, "f_c1", newton, 0.0, "VIBISIO actuator force demand (force mode)"),
+        V::input(vr::F_C2, "f_c2", newton, 0.0, "MPLAT actuator force demand (force mode)"),
+        V::input(vr::F_IUT, "f_iut", newton, 0.0, "Force of the item under test on the MPLAT"),
+        V::input(vr::E1, "e1", volt, 0.0, "VIBISIO actuator coil voltage (voltage mode)"),
+        V::input(vr::E2, "e2", volt, 0.0, "MPLAT actuator coil voltage (voltage mode)"),
+        V::output(vr::FIRST_OUTPUT, "a1", acceleration, "VIBISIO absolute acceleration").feedthrough(),
+        V::output(vr::FIRST_OUTPUT + 1, "a2", acceleration, "MPLAT absolute acceleration").feedthrough(),
+        V::output(vr::FIRST_OUTPUT + 2, "v1", velocity, "VIBISIO absolute velocity"),
+        V::output(vr::FIRST_OUTPUT + 3, "v2", velocity, "MPLAT absolute velocity"),
+        V::output(vr::FIRST_OUTPUT + 4, "u1", metre, "VIBISIO absolute displacement"),
+        V::output(vr::FIRST_OUTPUT + 5, "u2", metre, "MPLAT absolute displacement"),
+        V::output(vr::FIRST_OUTPUT + 6, "d_mplat", metre, "MPLAT displacement relative to the VIBISIO, u2 - u1 (what the interferometers see)"),
+        V::output(vr::FIRST_OUTPUT + 7, "f_act1", newton, "Force actually applied by the VIBISIO actuator").feedthrough(),
+        V::output(vr::FIRST_OUTPUT + 8, "f_act2", newton, "Force actually applied by the MPLAT actuator").feedthrough(),
+        V::output(vr::FIRST_OUTPUT + 9, "i1", ampere, "VIBISIO coil current (voltage mode; 0 in force mode)"),
+        V::output(vr::FIRST_OUTPUT + 10, "i2", ampere, "MPLAT coil current (voltage mode; 0 in force mode)"),
+        V::output(vr::FIRST_OUTPUT + 11, "u0", metre, "Ground displacement"),
+        V::output(vr::FIRST_OUTPUT + 12, "v0", velocity, "Ground velocity"),
+        V::output(vr::FIRST_OUTPUT + 13, "a_base", acceleration, "Ground acceleration as the plant sees it (the large mass lags a0 slightly)").feedthrough(),
+    ];
+    debug_assert_eq!(table.len(), vr::FIRST_OUTPUT as usize + output::COUNT);
+    VariableTable::new(table).expect("Mvms2Dof variable table")
+}
+
+fn create(_: Resources) -> Result<Box<dyn Model>, ModelError> {
+    Ok(Box::new(Mvms2Dof::default()))
+}
+
+/// The instance: the discretised plant and its state.
+#[derive(Default)]
+struct Mvms2Dof {
+    plant: Option<Plant>,
+    state: DVector<f64>,
+    scratch: DVector<f64>,
+    inputs: DVector<f64>,
+    outputs: DVector<f64>,
+}
+
+struct Plant {
+    zoh: ZohCache,
+    force_mode: bool,
+}
+
+fn structure_error(e: crate::structure::StructureError) -> ModelError {
+    match e {
+        crate::structure::StructureError::Parameter { name, value, reason } => {
+            ModelError::InvalidParameter { name, value, reason }
+        }
+        other => ModelError::Numerical(other.to_string()),
+    }
+}
+
+/// The equivalent model described by the parameter values.
+fn equivalent_model(values: &Values) -> Result<EquivalentModel, ModelError> {
+    let damping = match values.get_int(vr::DAMPING) {
+        1 => Damping::Viscous { c1: values.get(vr::C1), c2: values.get(vr::C2) },
+        2 if values.get(vr::RAYLEIGH_FROM_XI) != 0.0 => {
+            let (f_m, f_n) = (values.get(vr::F_M), values.get(vr::F_N));
+            for (name, f) in [("f_m", f_m), ("f_n", f_n)] {
+                crate::model::require_positive(name, f)?;
+            }
+            Damping::rayleigh_from_ratio(values.get(vr::XI), f_m, f_n)
+        }
+        2 => Damping::Rayleigh {
+            alpha: values.get(vr::RAYLEIGH_ALPHA),
+            beta: values.get(vr::RAYLEIGH_BETA),
+        },
+        _ => Damping::Modal { xi: values.get(vr::XI) },
+    };
+    let excitation = match values.get_int(vr::EXCITATION) {
+        1 => Excitation::Relative,
+        _ => Excitation::LargeMass {
+            mass_ratio: values.get(vr::MASS_RATIO),
+            ground_spring: values.get(vr::K0),
+        },
+    };
+    let actuators = match values.get_int(vr::ACTUATORS) {
+        1 => Actuators::Force,
+        _ => Actuators::Voltage {
+            inductance: values.get(vr::L),
+            resistance: values.get(vr::R),
+            force_constant: values.get(vr::MU),
+        },
+    };
+    Ok(EquivalentModel {
+        m1: values.get(vr::M1),
+        m2: values.get(vr::M2),
+        k1: values.get(vr::K1),
+        k2: values.get(vr::K2),
+        damping,
+        excitation,
+        actuators,
+    })
+}
+
+/// Saturation of a force demand; a level of 0 disables it.
+fn saturate(force: f64, level: f64) -> f64 {
+    if level > 0.0 {
+        force.clamp(-level, level)
+    } else {
+        force
+    }
+}
+
+impl Mvms2Dof {
+    /// The held input vector of the state-space model.
+    fn gather_inputs(&mut self, values: &Values, force_mode: bool) {
+        let (act1, act2) = if force_mode {
+            let level = values.get(vr::F_SAT);
+            (saturate(values.get(vr::F_C1), level), saturate(values.get(vr::F_C2), level))
+        } else {
+            (values.get(vr::E1), values.get(vr::E2))
+        };
+        self.inputs[input::GROUND_ACCELERATION] = values.get(vr::A0);
+        self.inputs[input::ACTUATOR1] = act1;
+        self.inputs[input::ACTUATOR2] = act2;
+        self.inputs[input::IUT_FORCE] = values.get(vr::F_IUT);
+    }
+
+    fn publish_outputs(&mut self, values: &mut Values) {
+        let Some(plant) = &self.plant else { return };
+        plant.zoh.output(&self.state, &self.inputs, &mut self.outputs);
+        for (k, y) in self.outputs.iter().enumerate() {
+            values.set(vr::FIRST_OUTPUT + k as u32, *y);
+        }
+    }
+}
+
+impl Model for Mvms2Dof {
+    fn initialize(&mut self, values: &mut Values) -> Result<(), ModelError> {
+        let system = equivalent_model(values)?.state_space().map_err(structure_error)?;
+        let n = system.states();
+        let force_mode = values.get_int(vr::ACTUATORS) == 1;
+        self.plant = Some(Plant { zoh: ZohCache::new(system), force_mode });
+        self.state = DVector::zeros(n);
+        self.scratch = DVector::zeros(n);
+        self.inputs = DVector::zeros(input::COUNT);
+        self.outputs = DVector::zeros(output::COUNT);
+        self.update_outputs(values)
+    }
+
+    fn update_outputs(&mut self, values: &mut Values) -> Result<(), ModelError> {
+        let force_mode = self.plant.as_ref().map(|p| p.force_mode).unwrap_or(true);
+        self.gather_inputs(values, force_mode);
+        self.publish_outputs(values);
+        Ok(())
+    }
+
+    fn do_step(&mut self, values: &mut Values, _time: f64, step: f64) -> Result<(), ModelError> {
+        let Some(plant) = self.plant.as_ref() else {
+            return Err(ModelError::Numerical("the plant was not initialised".into()));
+        };
+        let force_mode = plant.force_mode;
+        self.gather_inputs(values, force_mode);
+        let plant = self.plant.as_mut().expect("checked above");
+        let discrete = plant.zoh.get(step).map_err(|e| ModelError::Numerical(e.to_string()))?;
+        discrete.advance(&mut self.state, &self.inputs, &mut self.scratch);
+        self.publish_outputs(values);
+        Ok(())
+    }
+
+    fn save_state(&self) -> Vec<f64> {
+        self.state.as_slice().to_vec()
+    }
+
+    fn restore_state(&mut self, state: &[f64]) -> Result<(), ModelError> {
+        crate::model::restore_into(self.state.as_mut_slice(), state)?;
+        Ok(())
+    }
+}
