@@ -1,1 +1,71 @@
-fn main() {}
+//! `cargo bench`: the cost of one communication step of Mvms2Dof at h = 1e-4 s through the C
+//! interface (inputs set, step, outputs read), beside scipy.signal.dlsim computing the same
+//! trajectory in the same run. Prints figures; asserts nothing about time.
+
+#[path = "../tests/common/mod.rs"]
+mod common;
+
+use std::process::Command;
+use std::time::Instant;
+
+use fmi::traits::FmiImport;
+use mvms::fmi2::types::*;
+
+const STEPS: usize = 1_000_000;
+const STEP: f64 = 1e-4;
+
+/// The input sequence, the same formula as benches/dlsim_peer.py.
+fn inputs(k: usize) -> [f64; 4] {
+    let t = k as f64 * STEP;
+    [1e-3 * (7.0 * t).sin(), 0.5 * (3.0 * t).sin(), 0.2 * (11.0 * t).cos(), 0.01 * (29.0 * t).sin()]
+}
+
+fn main() {
+    let import: fmi::fmi2::import::Fmi2Import = fmi::import::from_path(common::fmu("Mvms2Dof")).expect("import");
+    let guid = import.model_description().guid.clone();
+    let resources = import.canonical_resource_path_string();
+    let (_library, api) = common::load(&import, "Mvms2Dof");
+    let vr = |name| common::vr("Mvms2Dof", name);
+    let input_vrs = [vr("a0"), vr("f_c1"), vr("f_c2"), vr("f_iut")];
+    let output_names = ["a1", "a2", "v1", "v2", "u1", "u2", "d_mplat", "f_act1", "f_act2", "i1", "i2", "u0", "v0", "a_base"];
+    let output_vrs: Vec<u32> = output_names.iter().map(|n| vr(n)).collect();
+    let table: Vec<[f64; 4]> = (0..STEPS).map(inputs).collect();
+
+    let mut best = f64::INFINITY;
+    let mut checksum = 0.0;
+    for _ in 0..5 {
+        // SAFETY: the FMU's own entry points, called as the standard says.
+        unsafe {
+            let c = common::start(&api, &guid, &resources, &[(vr("f_sat"), 0.0)]);
+            let mut y = vec![0.0; output_vrs.len()];
+            let begin = Instant::now();
+            for (k, u) in table.iter().enumerate() {
+                (api.set_real)(c, input_vrs.as_ptr(), 4, u.as_ptr());
+                (api.do_step)(c, k as f64 * STEP, STEP, 1);
+                (api.get_real)(c, output_vrs.as_ptr(), y.len(), y.as_mut_ptr());
+            }
+            best = best.min(begin.elapsed().as_secs_f64());
+            checksum = y[4];
+            (api.free)(c);
+        }
+    }
+    let ns_per_step = best / STEPS as f64 * 1e9;
+    println!("Mvms2Dof, h = 1e-4 s, {STEPS} steps, best of 5");
+    println!("  FMU through the C interface (set 4 inputs, fmi2DoStep, get 14 outputs): {ns_per_step:8.1} ns/step  ({:.0}x faster than real time)", STEP / (ns_per_step * 1e-9));
+
+    let python = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("target/venv/bin/python");
+    let script = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("benches/dlsim_peer.py");
+    match Command::new(&python).arg(&script).arg(STEPS.to_string()).output() {
+        Ok(out) if out.status.success() => {
+            let text = String::from_utf8_lossy(&out.stdout);
+            let mut fields = text.split_whitespace();
+            let seconds: f64 = fields.next().and_then(|s| s.parse().ok()).unwrap_or(f64::NAN);
+            let peer_u1: f64 = fields.next().and_then(|s| s.parse().ok()).unwrap_or(f64::NAN);
+            let scipy_ns = seconds / STEPS as f64 * 1e9;
+            println!("  scipy.signal.dlsim, same system and inputs:                            {scipy_ns:8.1} ns/step");
+            println!("  ratio dlsim / FMU: {:.2}", scipy_ns / ns_per_step);
+            println!("  same trajectory: u1 at the end {checksum:.12e} (FMU) vs {peer_u1:.12e} (SciPy)");
+        }
+        other => println!("  scipy peer not run ({other:?}); run the README's test command once to create target/venv"),
+    }
+}

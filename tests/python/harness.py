@@ -1,0 +1,147 @@
+"""Drives the project's FMUs through FMPy's FMU2Slave (the C interface), for the tests.
+
+The stepping loop follows scipy.signal.dlsim's convention so that results compare one to one:
+at step k the inputs u[k] are set, the outputs y[k] = C x[k] + D u[k] are read, then the FMU
+advances x[k] -> x[k+1] over the step with u[k] held.
+"""
+
+import ctypes
+import os
+import pathlib
+import shutil
+import tempfile
+
+import numpy as np
+from fmpy import extract, read_model_description
+from fmpy.fmi1 import FMICallException
+from fmpy.fmi2 import (
+    FMU2Slave,
+    fmi2CallbackFunctions,
+    fmi2CallbackLoggerTYPE,
+    fmi2CallbackAllocateMemoryTYPE,
+    fmi2CallbackFreeMemoryTYPE,
+    fmi2Real,
+    fmi2ValueReference,
+)
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+FMU_DIR = ROOT / "fmu"
+
+
+def fmu_path(identifier):
+    path = FMU_DIR / f"{identifier}.fmu"
+    assert path.is_file(), f"{path} is missing: run `cargo build --release` first"
+    return str(path)
+
+
+class Logbook:
+    """Collects what the FMU logs, through a callback of our own (FMPy's C proxy formats the
+    printf-style message first, as any C importer would)."""
+
+    def __init__(self):
+        self.messages = []
+
+        def log(env, instance_name, status, category, message):
+            self.messages.append((status, category.decode(), message.decode()))
+
+        self.callbacks = fmi2CallbackFunctions()
+        self.callbacks.logger = fmi2CallbackLoggerTYPE(log)
+        libc = ctypes.CDLL(None)
+        libc.calloc.restype = ctypes.c_void_p
+        self.callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(libc.calloc)
+        self.callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(libc.free)
+        try:
+            from fmpy.logging import addLoggerProxy
+
+            addLoggerProxy(ctypes.byref(self.callbacks))
+        except Exception:  # pragma: no cover - FMPy without its C proxy
+            pass
+
+    def clear(self):
+        self.messages.clear()
+
+    def errors(self):
+        return [m for s, c, m in self.messages if s >= 3]
+
+
+class Slave:
+    """One FMU instance, instantiated and optionally initialised."""
+
+    def __init__(self, identifier, parameters=None, initialise=True, unzip_dir=None, name="test"):
+        self.identifier = identifier
+        self.path = fmu_path(identifier)
+        self.description = read_model_description(self.path)
+        self.variables = {v.name: v for v in self.description.modelVariables}
+        self.unzip_dir = unzip_dir or extract(self.path)
+        self.logbook = Logbook()
+        self.fmu = FMU2Slave(
+            guid=self.description.guid,
+            unzipDirectory=self.unzip_dir,
+            modelIdentifier=self.description.coSimulation.modelIdentifier,
+            instanceName=name,
+        )
+        self.fmu.instantiate(callbacks=self.logbook.callbacks)
+        self.time = 0.0
+        if initialise:
+            self.fmu.setupExperiment(startTime=0.0)
+            self.fmu.enterInitializationMode()
+            self.set(parameters or {})
+            self.fmu.exitInitializationMode()
+
+    def vr(self, name):
+        return self.variables[name].valueReference
+
+    def set(self, values):
+        for name, value in values.items():
+            v = self.variables[name]
+            if v.type == "Real":
+                self.fmu.setReal([v.valueReference], [float(value)])
+            elif v.type in ("Integer", "Enumeration"):
+                self.fmu.setInteger([v.valueReference], [int(value)])
+            elif v.type == "Boolean":
+                self.fmu.setBoolean([v.valueReference], [bool(value)])
+            else:
+                raise TypeError(name)
+
+    def get(self, names):
+        return np.array(self.fmu.getReal([self.vr(n) for n in names]))
+
+    def run(self, inputs, input_names, output_names, step):
+        """Steps len(inputs) times; returns y[k] read after setting u[k], before the step."""
+        inputs = np.atleast_2d(np.asarray(inputs, dtype=float))
+        n_in, n_out = len(input_names), len(output_names)
+        vr_in = (fmi2ValueReference * n_in)(*[self.vr(n) for n in input_names])
+        vr_out = (fmi2ValueReference * n_out)(*[self.vr(n) for n in output_names])
+        u = (fmi2Real * n_in)()
+        y = (fmi2Real * n_out)()
+        y_view = np.ctypeslib.as_array(y)
+        rows = inputs.tolist()
+        result = np.empty((len(rows), n_out))
+        set_real, get_real, do_step = self.fmu.fmi2SetReal, self.fmu.fmi2GetReal, self.fmu.fmi2DoStep
+        component = self.fmu.component
+        t = self.time
+        for k, row in enumerate(rows):
+            u[:] = row
+            set_real(component, vr_in, n_in, u)
+            get_real(component, vr_out, n_out, y)
+            result[k] = y_view
+            do_step(component, t, step, 1)
+            t += step
+        self.time = t
+        return result
+
+    def free(self):
+        self.fmu.freeInstance()
+
+
+def call_status(function, *args):
+    """The fmi2Status of an FMPy call (FMPy raises above fmi2Warning)."""
+    try:
+        function(*args)
+        return 0
+    except FMICallException as e:
+        return e.status
+
+
+def cleanup(directory):
+    shutil.rmtree(directory, ignore_errors=True)
