@@ -627,3 +627,82 @@ pub extern "C" fn fmi2GetContinuousStates(c: fmi2Component, _x: *mut fmi2Real, _
 pub extern "C" fn fmi2GetNominalsOfContinuousStates(c: fmi2Component, _x_nominal: *mut fmi2Real, _nx: usize) -> fmi2Status {
     model_exchange(c, "fmi2GetNominalsOfContinuousStates")
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::ffi::CString;
+    use std::sync::Mutex;
+
+    type Log = Mutex<Vec<(fmi2Status, String)>>;
+
+    /// A logger that records messages into the Mutex<Vec<..>> behind the environment pointer.
+    /// Rust cannot define a C-variadic function; on the platforms we build for, a function
+    /// that ignores the variadic part is called correctly through the variadic pointer.
+    unsafe extern "C" fn record(env: fmi2ComponentEnvironment, _: fmi2String, status: fmi2Status, _: fmi2String, message: fmi2String) {
+        let log = &*(env as *const Log);
+        log.lock().unwrap().push((status, CStr::from_ptr(message).to_string_lossy().into_owned()));
+    }
+
+    fn instantiate(log: &Log) -> fmi2Component {
+        let spec = crate::model::find_by_identifier("Mvms2Dof").unwrap();
+        let guid = CString::new(crate::describe::guid(spec).unwrap()).unwrap();
+        let callbacks = fmi2CallbackFunctions {
+            // SAFETY: see `record`.
+            logger: unsafe { std::mem::transmute::<*const (), fmi2CallbackLogger>(record as *const ()) },
+            allocateMemory: None,
+            freeMemory: None,
+            stepFinished: None,
+            componentEnvironment: log as *const _ as fmi2ComponentEnvironment,
+        };
+        fmi2Instantiate(c"unit".as_ptr(), fmi2CoSimulation, guid.as_ptr(), std::ptr::null(), &callbacks, 0, 0)
+    }
+
+    #[test]
+    fn a_panic_becomes_fmi2_fatal_and_the_instance_refuses_further_calls() {
+        let log: Log = Mutex::new(Vec::new());
+        let c = instantiate(&log);
+        assert!(!c.is_null());
+        assert_eq!(call(c, "fmi2DoStep", |_| panic!("deliberate")), fmi2Fatal);
+        assert_eq!(fmi2EnterInitializationMode(c), fmi2Error);
+        let messages = log.lock().unwrap().clone();
+        assert_eq!(messages[0].0, fmi2Fatal);
+        assert!(messages[0].1.contains("deliberate"), "{messages:?}");
+        assert!(messages[1].1.contains("internal error earlier"), "{messages:?}");
+        fmi2FreeInstance(c);
+    }
+
+    #[test]
+    fn freed_and_foreign_pointers_are_refused() {
+        let log: Log = Mutex::new(Vec::new());
+        let c = instantiate(&log);
+        // A pointer to memory that is not an instance.
+        let mut not_an_instance = [0u64; 64];
+        assert_eq!(fmi2Reset(not_an_instance.as_mut_ptr() as fmi2Component), fmi2Error);
+        fmi2FreeInstance(c);
+        fmi2FreeInstance(std::ptr::null_mut());
+    }
+
+    #[test]
+    fn model_exchange_and_bad_arguments_to_instantiate_give_null() {
+        let log: Log = Mutex::new(Vec::new());
+        let spec = crate::model::find_by_identifier("Mvms2Dof").unwrap();
+        let guid = CString::new(crate::describe::guid(spec).unwrap()).unwrap();
+        assert!(fmi2Instantiate(c"x".as_ptr(), fmi2CoSimulation, guid.as_ptr(), std::ptr::null(), std::ptr::null(), 0, 0).is_null());
+        let callbacks = fmi2CallbackFunctions {
+            // SAFETY: see `record`.
+            logger: unsafe { std::mem::transmute::<*const (), fmi2CallbackLogger>(record as *const ()) },
+            allocateMemory: None,
+            freeMemory: None,
+            stepFinished: None,
+            componentEnvironment: &log as *const _ as fmi2ComponentEnvironment,
+        };
+        assert!(fmi2Instantiate(c"x".as_ptr(), fmi2ModelExchange, guid.as_ptr(), std::ptr::null(), &callbacks, 0, 0).is_null());
+        assert!(fmi2Instantiate(c"".as_ptr(), fmi2CoSimulation, guid.as_ptr(), std::ptr::null(), &callbacks, 0, 0).is_null());
+        assert!(fmi2Instantiate(c"x".as_ptr(), 7, guid.as_ptr(), std::ptr::null(), &callbacks, 0, 0).is_null());
+        let messages = log.lock().unwrap().clone();
+        assert_eq!(messages.len(), 3, "{messages:?}");
+        assert!(messages[0].1.contains("Co-Simulation"));
+        assert!(messages[1].1.contains("instance name"));
+    }
+}

@@ -98,13 +98,14 @@ pub struct Variable {
 }
 
 impl Variable {
+    /// An output by default; the constructors below set what differs.
     fn new(vr: ValueReference, name: &'static str, kind: Kind, description: &'static str) -> Self {
         Variable {
             vr,
             name,
             kind,
             causality: Causality::Output,
-            variability: Variability::Continuous,
+            variability: Self::discrete_or_continuous(kind),
             description,
             start: None,
             min: None,
@@ -121,47 +122,29 @@ impl Variable {
     }
 
     /// A parameter, fixed after initialisation unless `.tunable()` follows.
-    pub fn parameter(
-        vr: ValueReference,
-        name: &'static str,
-        kind: Kind,
-        start: f64,
-        description: &'static str,
-    ) -> Self {
+    pub fn parameter(vr: ValueReference, name: &'static str, kind: Kind, start: f64, description: &'static str) -> Self {
         Variable {
             causality: Causality::Parameter,
             variability: Variability::Fixed,
-            start: Some(start),
-            ..Variable::new(vr, name, kind, description)
+            ..Variable::new(vr, name, kind, description).with_start(start)
         }
     }
 
-    pub fn input(
-        vr: ValueReference,
-        name: &'static str,
-        kind: Kind,
-        start: f64,
-        description: &'static str,
-    ) -> Self {
+    pub fn input(vr: ValueReference, name: &'static str, kind: Kind, start: f64, description: &'static str) -> Self {
         Variable {
             causality: Causality::Input,
-            variability: Self::discrete_or_continuous(kind),
-            start: Some(start),
-            ..Variable::new(vr, name, kind, description)
+            ..Variable::new(vr, name, kind, description).with_start(start)
         }
     }
 
-    /// An output that depends only on the internal state.
-    pub fn output(
-        vr: ValueReference,
-        name: &'static str,
-        kind: Kind,
-        description: &'static str,
-    ) -> Self {
-        Variable {
-            variability: Self::discrete_or_continuous(kind),
-            ..Variable::new(vr, name, kind, description)
-        }
+    fn with_start(mut self, start: f64) -> Self {
+        self.start = Some(start);
+        self
+    }
+
+    /// An output that depends only on the internal state (see `.feedthrough()`).
+    pub fn output(vr: ValueReference, name: &'static str, kind: Kind, description: &'static str) -> Self {
+        Variable::new(vr, name, kind, description)
     }
 
     pub fn tunable(mut self) -> Self {

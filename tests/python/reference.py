@@ -4,6 +4,7 @@ Nothing here is computed by the project's code: the tests compare the FMUs again
 """
 
 import numpy as np
+from scipy import signal
 
 # mvms.md 2.5 and 1 (actuators).
 STUDY = dict(
@@ -149,3 +150,10 @@ def fmu_parameters(damping="viscous", excitation="relative", actuators="force", 
     }
     values.update(extra)
     return values
+
+
+def dlsim(u, step, p=STUDY, **configuration):
+    """Outputs y[k] = C x[k] + D u[k] of the plant discretised by SciPy (zero-order hold)."""
+    A, B, C, D = plant(p, **configuration)
+    Ad, Bd, Cd, Dd, _ = signal.cont2discrete((A, B, C, D), step, method="zoh")
+    return signal.dlsim((Ad, Bd, Cd, Dd, step), u)[1]

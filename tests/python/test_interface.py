@@ -12,7 +12,7 @@ from fmpy.fmi2 import fmi2FMUstate, fmi2Real, fmi2ValueReference
 from fmpy.validation import validate_fmu
 
 from harness import FMU_DIR, Slave, call_status
-from reference import OUTPUTS, STUDY, fmu_parameters, plant
+from reference import OUTPUTS, STUDY, dlsim, fmu_parameters
 
 ERROR = 3
 ALL_FMUS = sorted(FMU_DIR.glob("*.fmu"))
@@ -123,9 +123,7 @@ def test_non_finite_and_non_physical_values_are_refused_without_corrupting_the_i
     u = np.zeros((100, 4))
     u[:, 1] = 1.0
     y = s.run(u, ["a0", "f_c1", "f_c2", "f_iut"], ["u1"], 1e-3)
-    from scipy import signal
-    A, B, C, D = plant(STUDY)
-    _, ref, _ = signal.dlsim(signal.cont2discrete((A, B, C, D), 1e-3, method="zoh")[:4] + (1e-3,), u)
+    ref = dlsim(u, 1e-3)
     assert np.allclose(y[:, 0], ref[:, OUTPUTS.index("u1")], rtol=1e-10, atol=1e-18)
     s.free()
 
@@ -236,12 +234,10 @@ def test_two_instances_with_different_parameters_in_one_process():
     # a1 at the first instant is f / m1 (no displacement or velocity yet).
     assert y_light[0, 0] == pytest.approx(1 / 100.0, rel=1e-15)
     assert y_heavy[0, 0] == pytest.approx(1 / 400.0, rel=1e-15)
-    from scipy import signal
     for m1, y in [(100.0, y_light), (400.0, y_heavy)]:
-        A, B, C, D = plant(dict(STUDY, m1=m1))
         uu = np.zeros((500, 4))
         uu[:, 1] = 1.0
-        _, ref, _ = signal.dlsim(signal.cont2discrete((A, B, C, D), 1e-3, method="zoh")[:4] + (1e-3,), uu)
+        ref = dlsim(uu, 1e-3, dict(STUDY, m1=m1))
         assert np.allclose(y[:, 0], ref[:, 0], rtol=1e-9, atol=1e-15)
     light.free()
     heavy.free()

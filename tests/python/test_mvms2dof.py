@@ -8,7 +8,7 @@ from scipy import signal
 from fmpy import simulate_fmu
 
 from harness import Slave, fmu_path
-from reference import OUTPUTS, STUDY, closed_form_paths, fmu_parameters, plant
+from reference import OUTPUTS, STUDY, closed_form_paths, dlsim, fmu_parameters, plant
 
 CONFIGURATIONS = list(itertools.product(["viscous", "rayleigh", "modal"], ["relative", "large_mass"], ["force", "voltage"]))
 
@@ -38,9 +38,7 @@ def test_fmu2slave_matches_scipy_dlsim(damping, excitation, actuators):
     y_fmu = slave.run(u, input_names(actuators), OUTPUTS, step)
     slave.free()
 
-    A, B, C, D = plant(STUDY, damping, excitation, actuators)
-    Ad, Bd, Cd, Dd, _ = signal.cont2discrete((A, B, C, D), step, method="zoh")
-    _, y_ref, _ = signal.dlsim((Ad, Bd, Cd, Dd, step), u)
+    y_ref = dlsim(u, step, damping=damping, excitation=excitation, actuators=actuators)
     error = relative_error(y_fmu, y_ref)
     worst = int(np.argmax(error))
     assert error.max() < 1e-9, f"{OUTPUTS[worst]} deviates by {error[worst]:.2e} relative"
