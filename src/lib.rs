@@ -8,12 +8,16 @@
 //! - [`models`]: one file per FMU;
 //! - [`structure`], [`lti`]: the physics and the numerics, free of FMI.
 
+pub mod control;
 pub mod describe;
 pub mod fmi2;
+pub mod io;
 pub mod lti;
 pub mod model;
 pub mod models;
+pub mod noise;
 pub mod packaging;
+pub mod sensors;
 pub mod structure;
 
 // Digests of the files under data/, computed by build.rs, so that the GUID of an FMU changes

@@ -234,7 +234,7 @@ impl Instance {
     fn ensure_initialized(&mut self, function: &str) -> Result<(), Refusal> {
         if self.needs_initialize {
             self.model
-                .initialize(&mut self.values)
+                .initialize(&mut self.values, self.start_time)
                 .map_err(|e| Refusal::error(format!("{function}: {e}")))?;
             self.needs_initialize = false;
             self.outputs_stale = false;
@@ -299,7 +299,7 @@ impl Instance {
         }
         if self.outputs_stale && matches!(self.phase, Phase::InitializationMode | Phase::StepComplete) {
             self.model
-                .update_outputs(&mut self.values)
+                .update_outputs(&mut self.values, self.time)
                 .map_err(|e| Refusal::error(format!("{function}: {e}")))?;
             self.outputs_stale = false;
         }
@@ -458,7 +458,7 @@ impl Instance {
         if !snapshot.needs_initialize {
             let mut scratch = Values::from_vec(snapshot.values.clone());
             model
-                .initialize(&mut scratch)
+                .initialize(&mut scratch, snapshot.start_time)
                 .and_then(|()| model.restore_state(&snapshot.model_state))
                 .map_err(|e| Refusal::error(format!("fmi2SetFMUstate: {e}")))?;
         }

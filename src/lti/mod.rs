@@ -222,6 +222,77 @@ impl ZohCache {
     }
 }
 
+/// A continuous system being stepped: its state, its held inputs and its outputs, with the
+/// discretisations cached per step size. Allocates nothing per step.
+#[derive(Debug, Clone)]
+pub struct LinearBlock {
+    zoh: ZohCache,
+    state: DVector<f64>,
+    scratch: DVector<f64>,
+    input: DVector<f64>,
+    output: DVector<f64>,
+}
+
+impl LinearBlock {
+    /// Starts at rest (zero state, zero inputs).
+    pub fn new(system: StateSpace) -> Self {
+        let (n, m, p) = (system.states(), system.inputs(), system.outputs());
+        LinearBlock {
+            zoh: ZohCache::new(system),
+            state: DVector::zeros(n),
+            scratch: DVector::zeros(n),
+            input: DVector::zeros(m),
+            output: DVector::zeros(p),
+        }
+    }
+
+    pub fn system(&self) -> &StateSpace {
+        self.zoh.system()
+    }
+
+    /// The inputs held from now on.
+    pub fn input_mut(&mut self) -> &mut [f64] {
+        self.input.as_mut_slice()
+    }
+
+    /// y = C x + D u for the current state and inputs.
+    pub fn update_output(&mut self) -> &[f64] {
+        self.zoh.output(&self.state, &self.input, &mut self.output);
+        self.output.as_slice()
+    }
+
+    pub fn output(&self) -> &[f64] {
+        self.output.as_slice()
+    }
+
+    /// Advances the state over `step` with the inputs held, then updates the outputs. On
+    /// error (a step the exponential cannot take) the state is unchanged.
+    pub fn advance(&mut self, step: f64) -> Result<&[f64], LtiError> {
+        let discrete = self.zoh.get(step)?;
+        discrete.advance(&mut self.state, &self.input, &mut self.scratch);
+        Ok(self.update_output())
+    }
+
+    pub fn state(&self) -> &[f64] {
+        self.state.as_slice()
+    }
+
+    /// Restores a state saved with [`LinearBlock::state`].
+    pub fn set_state(&mut self, state: &[f64]) -> Result<(), LtiError> {
+        if state.len() != self.state.len() {
+            return Err(LtiError::Dimension {
+                name: "state",
+                rows: state.len(),
+                cols: 1,
+                expected_rows: self.state.len(),
+                expected_cols: 1,
+            });
+        }
+        self.state.copy_from_slice(state);
+        Ok(())
+    }
+}
+
 /// A single-input single-output transfer function num(s)/den(s), coefficients in descending
 /// powers of s.
 #[derive(Debug, Clone, PartialEq)]

@@ -29,6 +29,10 @@ pub enum ModelError {
         value: f64,
         reason: &'static str,
     },
+    /// Parameter values that do not fit together, or a model built from them that cannot be
+    /// used; the message names the parameters.
+    #[error("invalid configuration: {0}")]
+    Configuration(String),
     /// A resource file is missing, unreadable or malformed.
     #[error("resource {path}: {reason}")]
     Resource { path: String, reason: String },
@@ -100,11 +104,12 @@ pub trait Model: Send {
     /// Check the parameters and build everything the stepping needs (discretisation,
     /// random generators). Resets the internal state to its initial value. On error nothing
     /// the model had before is lost: the plumbing may call it again with corrected values.
-    fn initialize(&mut self, values: &mut Values) -> Result<(), ModelError>;
+    /// `start_time` is the time of the first communication point.
+    fn initialize(&mut self, values: &mut Values, start_time: f64) -> Result<(), ModelError>;
 
-    /// Recompute the outputs from the current internal state and the current inputs
+    /// Recompute the outputs at `time` from the current internal state and the current inputs
     /// (direct feedthrough). Called before outputs are read after an input changed.
-    fn update_outputs(&mut self, values: &mut Values) -> Result<(), ModelError>;
+    fn update_outputs(&mut self, values: &mut Values, time: f64) -> Result<(), ModelError>;
 
     /// Advance the internal state from `time` to `time + step` with the inputs held
     /// (zero-order hold), then update the outputs. On error the state is left as before.

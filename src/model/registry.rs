@@ -20,7 +20,16 @@ pub struct ModelSpec {
     pub resource_files: &'static [&'static str],
 }
 
-static REGISTRY: &[ModelSpec] = &[models::mvms_2dof::SPEC];
+static REGISTRY: &[ModelSpec] = &[
+    models::mvms_2dof::SPEC,
+    models::seismometer::SPEC,
+    models::interferometer::SPEC,
+    models::ground_noise::SPEC,
+    models::iut_disturbance::SPEC,
+    models::skyhook_feedback::SPEC,
+    models::disturbance_feedforward::SPEC,
+    models::hinf_controller::SPEC,
+];
 
 /// All registered models, in a fixed order.
 pub fn registry() -> &'static [ModelSpec] {

@@ -31,6 +31,7 @@ impl Unit {
     pub const NEWTON_SECOND_PER_METRE: Unit = Unit::new("N.s/m", 1, 0, -1, 0, 0);
     pub const AMPERE: Unit = Unit::new("A", 0, 0, 0, 1, 0);
     pub const VOLT: Unit = Unit::new("V", 1, 2, -3, -1, 0);
+    pub const VOLT_SECOND_PER_METRE: Unit = Unit::new("V.s/m", 1, 1, -2, -1, 0);
     pub const OHM: Unit = Unit::new("Ohm", 1, 2, -3, -2, 0);
     pub const HENRY: Unit = Unit::new("H", 1, 2, -2, -2, 0);
     pub const NEWTON_PER_AMPERE: Unit = Unit::new("N/A", 1, 1, -2, -1, 0);

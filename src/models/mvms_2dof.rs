@@ -1,9 +1,9 @@
 //! `Mvms2Dof`: the 2DoF equivalent plant of the vertical axis (mvms.md 2.5), optionally with
 //! the large ground mass (3DoF, 2.7), force or voltage actuators.
 
-use nalgebra::DVector;
-
-use crate::lti::ZohCache;
+use crate::control::saturate;
+use super::linear::{Linear, LinearModel};
+use crate::lti::StateSpace;
 use crate::model::{
     Kind, Model, ModelError, ModelSpec, Resources, Unit, Values, Variable, VariableTable,
 };
@@ -141,21 +141,11 @@ fn variables() -> VariableTable {
 }
 
 fn create(_: Resources) -> Result<Box<dyn Model>, ModelError> {
-    Ok(Box::new(Mvms2Dof::default()))
+    Ok(Linear::boxed(Mvms2Dof { force_mode: true }))
 }
 
-/// The instance: the discretised plant and its state.
-#[derive(Default)]
 struct Mvms2Dof {
-    plant: Option<Plant>,
-    state: DVector<f64>,
-    scratch: DVector<f64>,
-    inputs: DVector<f64>,
-    outputs: DVector<f64>,
-}
-
-struct Plant {
-    zoh: ZohCache,
+    /// Whether the actuator inputs are forces (else coil voltages).
     force_mode: bool,
 }
 
@@ -211,78 +201,29 @@ fn equivalent_model(values: &Values) -> Result<EquivalentModel, ModelError> {
     })
 }
 
-/// Saturation of a force demand; a level of 0 disables it.
-fn saturate(force: f64, level: f64) -> f64 {
-    if level > 0.0 {
-        force.clamp(-level, level)
-    } else {
-        force
+impl LinearModel for Mvms2Dof {
+    fn build(&mut self, values: &Values) -> Result<StateSpace, ModelError> {
+        self.force_mode = values.get_int(vr::ACTUATORS) == 1;
+        equivalent_model(values)?.state_space().map_err(structure_error)
     }
-}
 
-impl Mvms2Dof {
-    /// The held input vector of the state-space model.
-    fn gather_inputs(&mut self, values: &Values, force_mode: bool) {
-        let (act1, act2) = if force_mode {
+    /// The saturated forces in force mode, the voltages in voltage mode.
+    fn hold_inputs(&self, values: &Values, u: &mut [f64]) {
+        let (act1, act2) = if self.force_mode {
             let level = values.get(vr::F_SAT);
             (saturate(values.get(vr::F_C1), level), saturate(values.get(vr::F_C2), level))
         } else {
             (values.get(vr::E1), values.get(vr::E2))
         };
-        self.inputs[input::GROUND_ACCELERATION] = values.get(vr::A0);
-        self.inputs[input::ACTUATOR1] = act1;
-        self.inputs[input::ACTUATOR2] = act2;
-        self.inputs[input::IUT_FORCE] = values.get(vr::F_IUT);
+        u[input::GROUND_ACCELERATION] = values.get(vr::A0);
+        u[input::ACTUATOR1] = act1;
+        u[input::ACTUATOR2] = act2;
+        u[input::IUT_FORCE] = values.get(vr::F_IUT);
     }
 
-    fn publish_outputs(&mut self, values: &mut Values) {
-        let Some(plant) = &self.plant else { return };
-        plant.zoh.output(&self.state, &self.inputs, &mut self.outputs);
-        for (k, y) in self.outputs.iter().enumerate() {
-            values.set(vr::FIRST_OUTPUT + k as u32, *y);
+    fn publish(&self, y: &[f64], _time: f64, values: &mut Values) {
+        for (k, value) in y.iter().enumerate() {
+            values.set(vr::FIRST_OUTPUT + k as u32, *value);
         }
-    }
-}
-
-impl Model for Mvms2Dof {
-    fn initialize(&mut self, values: &mut Values) -> Result<(), ModelError> {
-        let system = equivalent_model(values)?.state_space().map_err(structure_error)?;
-        let n = system.states();
-        let force_mode = values.get_int(vr::ACTUATORS) == 1;
-        self.plant = Some(Plant { zoh: ZohCache::new(system), force_mode });
-        self.state = DVector::zeros(n);
-        self.scratch = DVector::zeros(n);
-        self.inputs = DVector::zeros(input::COUNT);
-        self.outputs = DVector::zeros(output::COUNT);
-        self.update_outputs(values)
-    }
-
-    fn update_outputs(&mut self, values: &mut Values) -> Result<(), ModelError> {
-        let force_mode = self.plant.as_ref().map(|p| p.force_mode).unwrap_or(true);
-        self.gather_inputs(values, force_mode);
-        self.publish_outputs(values);
-        Ok(())
-    }
-
-    fn do_step(&mut self, values: &mut Values, _time: f64, step: f64) -> Result<(), ModelError> {
-        let Some(plant) = self.plant.as_ref() else {
-            return Err(ModelError::Numerical("the plant was not initialised".into()));
-        };
-        let force_mode = plant.force_mode;
-        self.gather_inputs(values, force_mode);
-        let plant = self.plant.as_mut().expect("checked above");
-        let discrete = plant.zoh.get(step).map_err(|e| ModelError::Numerical(e.to_string()))?;
-        discrete.advance(&mut self.state, &self.inputs, &mut self.scratch);
-        self.publish_outputs(values);
-        Ok(())
-    }
-
-    fn save_state(&self) -> Vec<f64> {
-        self.state.as_slice().to_vec()
-    }
-
-    fn restore_state(&mut self, state: &[f64]) -> Result<(), ModelError> {
-        crate::model::restore_into(self.state.as_mut_slice(), state)?;
-        Ok(())
     }
 }

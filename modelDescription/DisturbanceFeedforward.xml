@@ -1,0 +1,53 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="2.0" modelName="DisturbanceFeedforward" guid="{15501563-1eb2-5fff-be56-2302fd2b14a4}" description="VIBISIO disturbance feedforward FF(s) = -1/(s+alpha) (c1_hat + k1_hat/(s+alpha)) on the measured ground acceleration (mvms.md 3.3); c1_hat = k1_hat = 0 switches it off" generationTool="mvms-fmu 0.1.0" version="0.1.0" license="Apache-2.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+  <CoSimulation modelIdentifier="DisturbanceFeedforward" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
+  <UnitDefinitions>
+    <Unit name="N">
+      <BaseUnit kg="1" m="1" s="-2"/>
+    </Unit>
+    <Unit name="N.s/m">
+      <BaseUnit kg="1" s="-1"/>
+    </Unit>
+    <Unit name="N/m">
+      <BaseUnit kg="1" s="-2"/>
+    </Unit>
+    <Unit name="m/s2">
+      <BaseUnit m="1" s="-2"/>
+    </Unit>
+    <Unit name="rad/s">
+      <BaseUnit s="-1" rad="1"/>
+    </Unit>
+  </UnitDefinitions>
+  <LogCategories>
+    <Category name="logEvents" description="Life-cycle events: instantiation, initialisation, resets, step-size changes"/>
+    <Category name="logStatusWarning" description="Calls that returned fmi2Warning"/>
+    <Category name="logStatusError" description="Calls that returned fmi2Error, with the reason"/>
+    <Category name="logStatusFatal" description="Calls that returned fmi2Fatal, with the reason"/>
+  </LogCategories>
+  <DefaultExperiment startTime="0" stopTime="10" stepSize="0.0001"/>
+  <ModelVariables>
+    <ScalarVariable name="alpha" valueReference="0" description="Leak of the two integrators" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad/s" min="0" start="1.3131857292005336"/>
+    </ScalarVariable>
+    <ScalarVariable name="c1_hat" valueReference="1" description="Estimate of the VIBISIO damping c1" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.s/m" min="0" start="92.3824"/>
+    </ScalarVariable>
+    <ScalarVariable name="k1_hat" valueReference="2" description="Estimate of the VIBISIO stiffness k1" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N/m" min="0" start="2500"/>
+    </ScalarVariable>
+    <ScalarVariable name="a0_meas" valueReference="3" description="Measured ground acceleration" causality="input" variability="continuous">
+      <Real unit="m/s2" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="f_ff" valueReference="4" description="Feedforward force demand" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+  </ModelVariables>
+  <ModelStructure>
+    <Outputs>
+      <Unknown index="5" dependencies=""/>
+    </Outputs>
+    <InitialUnknowns>
+      <Unknown index="5"/>
+    </InitialUnknowns>
+  </ModelStructure>
+</fmiModelDescription>

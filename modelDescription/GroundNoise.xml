@@ -1,0 +1,47 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="2.0" modelName="GroundNoise" guid="{95f0fa15-cf40-5574-b1c8-0706c109e528}" description="Band-limited white ground acceleration (Simulink Band-Limited White Noise semantics): a seeded Gaussian sample of variance noise_power/sample_time held over each sample_time, scaled by k" generationTool="mvms-fmu 0.1.0" version="0.1.0" license="Apache-2.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+  <CoSimulation modelIdentifier="GroundNoise" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
+  <UnitDefinitions>
+    <Unit name="1">
+      <BaseUnit/>
+    </Unit>
+    <Unit name="m/s2">
+      <BaseUnit m="1" s="-2"/>
+    </Unit>
+    <Unit name="s">
+      <BaseUnit s="1"/>
+    </Unit>
+  </UnitDefinitions>
+  <LogCategories>
+    <Category name="logEvents" description="Life-cycle events: instantiation, initialisation, resets, step-size changes"/>
+    <Category name="logStatusWarning" description="Calls that returned fmi2Warning"/>
+    <Category name="logStatusError" description="Calls that returned fmi2Error, with the reason"/>
+    <Category name="logStatusFatal" description="Calls that returned fmi2Fatal, with the reason"/>
+  </LogCategories>
+  <DefaultExperiment startTime="0" stopTime="1000" stepSize="0.0001"/>
+  <ModelVariables>
+    <ScalarVariable name="noise_power" valueReference="0" description="Height of the power spectral density of the unscaled noise, per Hz" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" min="0" start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="sample_time" valueReference="1" description="Time each sample is held (1/fs)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="0" start="0.01"/>
+    </ScalarVariable>
+    <ScalarVariable name="k" valueReference="2" description="Scale from the unit noise to the ground acceleration" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s2" start="0.00045"/>
+    </ScalarVariable>
+    <ScalarVariable name="seed" valueReference="3" description="Seed of the noise" causality="parameter" variability="fixed" initial="exact">
+      <Integer start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="a0" valueReference="4" description="Ground acceleration" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s2"/>
+    </ScalarVariable>
+  </ModelVariables>
+  <ModelStructure>
+    <Outputs>
+      <Unknown index="5" dependencies=""/>
+    </Outputs>
+    <InitialUnknowns>
+      <Unknown index="5"/>
+    </InitialUnknowns>
+  </ModelStructure>
+</fmiModelDescription>

@@ -1,0 +1,48 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="2.0" modelName="HinfController" guid="{5fd23d3e-2bb5-517f-a23e-50f94c7a4dd8}" description="MPLAT controller f_c = sat(K(s) d_meas), K read from resources/hinf_controller.json (state space or transfer function; replace the file to use another design). The shipped K is a PLACEHOLDER: a PID with roll-off that stabilises Mvms2Dof in sensor mode, until the project's H-infinity design replaces it" generationTool="mvms-fmu 0.1.0" version="0.1.0" license="Apache-2.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+  <CoSimulation modelIdentifier="HinfController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
+  <UnitDefinitions>
+    <Unit name="N">
+      <BaseUnit kg="1" m="1" s="-2"/>
+    </Unit>
+    <Unit name="m">
+      <BaseUnit m="1"/>
+    </Unit>
+  </UnitDefinitions>
+  <LogCategories>
+    <Category name="logEvents" description="Life-cycle events: instantiation, initialisation, resets, step-size changes"/>
+    <Category name="logStatusWarning" description="Calls that returned fmi2Warning"/>
+    <Category name="logStatusError" description="Calls that returned fmi2Error, with the reason"/>
+    <Category name="logStatusFatal" description="Calls that returned fmi2Fatal, with the reason"/>
+  </LogCategories>
+  <DefaultExperiment startTime="0" stopTime="10" stepSize="0.0001"/>
+  <ModelVariables>
+    <ScalarVariable name="f_sat" valueReference="0" description="Saturation of the force command; 0 disables it" causality="parameter" variability="tunable" initial="exact">
+      <Real unit="N" min="0" start="3"/>
+    </ScalarVariable>
+    <ScalarVariable name="d_meas" valueReference="1" description="Measured MPLAT displacement" causality="input" variability="continuous">
+      <Real unit="m" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="f_c" valueReference="2" description="MPLAT actuator force command, saturated" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="f_demand" valueReference="3" description="Force demanded before the saturation" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="saturated" valueReference="4" description="Whether the demand exceeds the saturation" causality="output" variability="discrete" initial="calculated">
+      <Boolean/>
+    </ScalarVariable>
+  </ModelVariables>
+  <ModelStructure>
+    <Outputs>
+      <Unknown index="3" dependencies="2"/>
+      <Unknown index="4" dependencies="2"/>
+      <Unknown index="5" dependencies="2"/>
+    </Outputs>
+    <InitialUnknowns>
+      <Unknown index="3"/>
+      <Unknown index="4"/>
+      <Unknown index="5"/>
+    </InitialUnknowns>
+  </ModelStructure>
+</fmiModelDescription>

@@ -1,0 +1,50 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="2.0" modelName="Interferometer" guid="{93a99aee-c9cb-5985-afea-3aaa7978980e}" description="Interferometer: high-pass H_int(s) = s/(s+h), h = 2 pi f_high_pass, plus measurement noise uniform in +-noise, a new seeded sample every sample_time" generationTool="mvms-fmu 0.1.0" version="0.1.0" license="Apache-2.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+  <CoSimulation modelIdentifier="Interferometer" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
+  <UnitDefinitions>
+    <Unit name="Hz">
+      <BaseUnit s="-1"/>
+    </Unit>
+    <Unit name="m">
+      <BaseUnit m="1"/>
+    </Unit>
+    <Unit name="s">
+      <BaseUnit s="1"/>
+    </Unit>
+  </UnitDefinitions>
+  <LogCategories>
+    <Category name="logEvents" description="Life-cycle events: instantiation, initialisation, resets, step-size changes"/>
+    <Category name="logStatusWarning" description="Calls that returned fmi2Warning"/>
+    <Category name="logStatusError" description="Calls that returned fmi2Error, with the reason"/>
+    <Category name="logStatusFatal" description="Calls that returned fmi2Fatal, with the reason"/>
+  </LogCategories>
+  <DefaultExperiment startTime="0" stopTime="10" stepSize="0.0001"/>
+  <ModelVariables>
+    <ScalarVariable name="f_high_pass" valueReference="0" description="Corner frequency of the high-pass" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="Hz" min="0" start="0.001"/>
+    </ScalarVariable>
+    <ScalarVariable name="noise" valueReference="1" description="Amplitude of the uniform measurement noise (0 switches it off)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="0" start="0.000000001"/>
+    </ScalarVariable>
+    <ScalarVariable name="sample_time" valueReference="2" description="Time each noise sample is held" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="0" start="0.0001"/>
+    </ScalarVariable>
+    <ScalarVariable name="seed" valueReference="3" description="Seed of the noise" causality="parameter" variability="fixed" initial="exact">
+      <Integer start="3"/>
+    </ScalarVariable>
+    <ScalarVariable name="d" valueReference="4" description="Displacement seen by the interferometer" causality="input" variability="continuous">
+      <Real unit="m" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="d_meas" valueReference="5" description="Measured displacement" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+  </ModelVariables>
+  <ModelStructure>
+    <Outputs>
+      <Unknown index="6" dependencies="5"/>
+    </Outputs>
+    <InitialUnknowns>
+      <Unknown index="6"/>
+    </InitialUnknowns>
+  </ModelStructure>
+</fmiModelDescription>

@@ -1,0 +1,3 @@
+//! File formats. So far: the linear controller file read by the `HinfController` FMU.
+
+pub mod controller;

@@ -1,0 +1,78 @@
+//! `HinfController`: the MPLAT controller, any linear time-invariant controller read from
+//! resources/hinf_controller.json (format: src/io/controller.rs and the README), with an
+//! optional saturation.
+
+use std::path::PathBuf;
+
+use super::linear::{Linear, LinearModel};
+use super::skyhook_feedback::publish_saturated;
+use crate::io::controller::ControllerFile;
+use crate::lti::StateSpace;
+use crate::model::{Kind, Model, ModelError, ModelSpec, Resources, Unit, Values, Variable, VariableTable};
+
+pub const RESOURCE: &str = "hinf_controller.json";
+
+pub const SPEC: ModelSpec = ModelSpec {
+    identifier: "HinfController",
+    description: "MPLAT controller f_c = sat(K(s) d_meas), K read from resources/hinf_controller.json (state space or transfer function; replace the file to use another design). The shipped K is a PLACEHOLDER: a PID with roll-off that stabilises Mvms2Dof in sensor mode, until the project's H-infinity design replaces it",
+    variables,
+    create,
+    default_stop_time: 10.0,
+    resource_files: &[RESOURCE],
+};
+
+pub mod vr {
+    use crate::model::ValueReference;
+    pub const F_SAT: ValueReference = 0;
+    pub const D_MEAS: ValueReference = 1;
+    pub const F_C: ValueReference = 2;
+    pub const F_DEMAND: ValueReference = 3;
+    pub const SATURATED: ValueReference = 4;
+}
+
+fn variables() -> VariableTable {
+    use Variable as V;
+    let newton = Kind::Real(Unit::NEWTON);
+    VariableTable::new(vec![
+        V::parameter(vr::F_SAT, "f_sat", newton, 3.0, "Saturation of the force command; 0 disables it").min(0.0).tunable(),
+        V::input(vr::D_MEAS, "d_meas", Kind::Real(Unit::METRE), 0.0, "Measured MPLAT displacement"),
+        V::output(vr::F_C, "f_c", newton, "MPLAT actuator force command, saturated").feedthrough(),
+        V::output(vr::F_DEMAND, "f_demand", newton, "Force demanded before the saturation").feedthrough(),
+        V::output(vr::SATURATED, "saturated", Kind::Boolean, "Whether the demand exceeds the saturation").feedthrough(),
+    ])
+    .expect("HinfController variable table")
+}
+
+/// Reads and checks the controller file when the FMU is instantiated, so that a missing or
+/// malformed file is reported at once.
+fn create(resources: Resources) -> Result<Box<dyn Model>, ModelError> {
+    let folder = resources.0.ok_or_else(|| ModelError::Resource {
+        path: RESOURCE.into(),
+        reason: "the importer gave no resource location".into(),
+    })?;
+    let path: PathBuf = folder.join(RESOURCE);
+    let file = ControllerFile::read(&path).map_err(|e| ModelError::Resource {
+        path: path.display().to_string(),
+        reason: e.to_string(),
+    })?;
+    let system = file.state_space_model().map_err(ModelError::Configuration)?;
+    Ok(Linear::boxed(HinfController { system }))
+}
+
+struct HinfController {
+    system: StateSpace,
+}
+
+impl LinearModel for HinfController {
+    fn build(&mut self, _: &Values) -> Result<StateSpace, ModelError> {
+        Ok(self.system.clone())
+    }
+
+    fn hold_inputs(&self, values: &Values, u: &mut [f64]) {
+        u[0] = values.get(vr::D_MEAS);
+    }
+
+    fn publish(&self, y: &[f64], _time: f64, values: &mut Values) {
+        publish_saturated(y[0], values.get(vr::F_SAT), values, [vr::F_C, vr::F_DEMAND, vr::SATURATED]);
+    }
+}

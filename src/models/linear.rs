@@ -1,0 +1,73 @@
+//! The shape shared by every FMU that is one linear system between its inputs and outputs
+//! (filters, sensors, controllers, plants): build the system from the parameters, hold the
+//! inputs, advance exactly, publish the outputs.
+
+use crate::lti::{LinearBlock, LtiError, StateSpace};
+use crate::model::{Model, ModelError, Values};
+
+/// What a linear FMU adds to its [`LinearBlock`].
+pub trait LinearModel: Send {
+    /// The continuous system for the current parameter values.
+    fn build(&mut self, values: &Values) -> Result<StateSpace, ModelError>;
+    /// Writes the held input vector from the FMU's inputs.
+    fn hold_inputs(&self, values: &Values, u: &mut [f64]);
+    /// Writes the FMU's outputs from the system's outputs `y` at `time`.
+    fn publish(&self, y: &[f64], time: f64, values: &mut Values);
+}
+
+/// A [`Model`] made of a [`LinearModel`] and its block.
+pub struct Linear<M> {
+    model: M,
+    block: Option<LinearBlock>,
+}
+
+impl<M: LinearModel + 'static> Linear<M> {
+    pub fn boxed(model: M) -> Box<dyn Model> {
+        Box::new(Linear { model, block: None })
+    }
+}
+
+impl<M: LinearModel> Linear<M> {
+    /// The model and its block, once initialised.
+    fn parts(&mut self) -> Result<(&mut M, &mut LinearBlock), ModelError> {
+        match &mut self.block {
+            Some(block) => Ok((&mut self.model, block)),
+            None => Err(ModelError::Numerical("the model was not initialised".into())),
+        }
+    }
+}
+
+pub fn configuration(e: LtiError) -> ModelError {
+    ModelError::Configuration(e.to_string())
+}
+
+impl<M: LinearModel> Model for Linear<M> {
+    fn initialize(&mut self, values: &mut Values, start_time: f64) -> Result<(), ModelError> {
+        let system = self.model.build(values)?;
+        self.block = Some(LinearBlock::new(system));
+        self.update_outputs(values, start_time)
+    }
+
+    fn update_outputs(&mut self, values: &mut Values, time: f64) -> Result<(), ModelError> {
+        let (model, block) = self.parts()?;
+        model.hold_inputs(values, block.input_mut());
+        model.publish(block.update_output(), time, values);
+        Ok(())
+    }
+
+    fn do_step(&mut self, values: &mut Values, time: f64, step: f64) -> Result<(), ModelError> {
+        let (model, block) = self.parts()?;
+        model.hold_inputs(values, block.input_mut());
+        let y = block.advance(step).map_err(|e| ModelError::Numerical(e.to_string()))?;
+        model.publish(y, time + step, values);
+        Ok(())
+    }
+
+    fn save_state(&self) -> Vec<f64> {
+        self.block.as_ref().map(|b| b.state().to_vec()).unwrap_or_default()
+    }
+
+    fn restore_state(&mut self, state: &[f64]) -> Result<(), ModelError> {
+        self.parts()?.1.set_state(state).map_err(|e| ModelError::BadState(e.to_string()))
+    }
+}

@@ -1,0 +1,64 @@
+//! Sensor models of mvms.md 1 as linear systems.
+
+use nalgebra::DMatrix;
+
+use crate::lti::{LtiError, StateSpace, TransferFunction};
+
+const TWO_PI: f64 = 2.0 * std::f64::consts::PI;
+
+fn corner(name: &str, f: f64) -> Result<f64, LtiError> {
+    if f > 0.0 && f.is_finite() {
+        Ok(TWO_PI * f)
+    } else {
+        Err(LtiError::TransferFunction(format!("{name} = {f} Hz must be positive and finite")))
+    }
+}
+
+/// The seismometer (Guralp CMG-3T) as the band-pass H(s) = s/(s+a) b/(s+b) on acceleration
+/// [3.38], a = 2 pi f_low, b = 2 pi f_high. Outputs: [band-passed acceleration, band-passed
+/// velocity], the velocity being H(s)/s times the acceleration (what the instrument's
+/// velocity output measures).
+pub fn seismometer(f_low: f64, f_high: f64) -> Result<StateSpace, LtiError> {
+    let (a, b) = (corner("f_low", f_low)?, corner("f_high", f_high)?);
+    if a >= b {
+        return Err(LtiError::TransferFunction(format!("f_low = {f_low} Hz must be below f_high = {f_high} Hz")));
+    }
+    // Velocity: G(s) = b / ((s + a)(s + b)); acceleration: s G(s), whose realisation shares
+    // the states: C_acc = C A, D_acc = C B.
+    let velocity = TransferFunction::new(vec![b], vec![1.0, a + b, a * b])?.to_state_space()?;
+    let c_acc = velocity.c() * velocity.a();
+    let d_acc = velocity.c() * velocity.b();
+    let mut c = DMatrix::zeros(2, 2);
+    c.row_mut(0).copy_from(&c_acc.row(0));
+    c.row_mut(1).copy_from(&velocity.c().row(0));
+    let mut d = DMatrix::zeros(2, 1);
+    d[(0, 0)] = d_acc[(0, 0)];
+    StateSpace::new(velocity.a().clone(), velocity.b().clone(), c, d)
+}
+
+/// The interferometer's high-pass H_int(s) = s / (s + h), h = 2 pi f_high_pass [3.74].
+pub fn interferometer(f_high_pass: f64) -> Result<StateSpace, LtiError> {
+    let h = corner("f_high_pass", f_high_pass)?;
+    TransferFunction::new(vec![1.0, 0.0], vec![1.0, h])?.to_state_space()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::Complex;
+
+    #[test]
+    fn seismometer_matches_its_transfer_function() {
+        let ss = seismometer(0.01, 100.0).unwrap();
+        let (a, b) = (TWO_PI * 0.01, TWO_PI * 100.0);
+        for f in [0.001, 0.01, 1.0, 100.0, 1000.0] {
+            let s = Complex::new(0.0, TWO_PI * f);
+            let h = s / (s + a) * b / (s + b);
+            let g = ss.frequency_response(TWO_PI * f).unwrap();
+            assert!((g[(0, 0)] - h).norm() < 1e-12 * h.norm().max(1e-3), "{f}");
+            assert!((g[(1, 0)] - h / s).norm() < 1e-12 * (h / s).norm(), "{f}");
+        }
+        assert!(seismometer(100.0, 10.0).is_err());
+        assert!(seismometer(0.0, 10.0).is_err());
+    }
+}
