@@ -1,0 +1,272 @@
+"""Sensors, sources and controllers through FMPy, against python-control / SciPy on the
+transfer functions of mvms.md."""
+
+import json
+import pathlib
+import shutil
+
+import control as ct
+import numpy as np
+import pytest
+from fmpy import extract, read_model_description
+from fmpy.fmi2 import FMU2Slave
+from scipy import signal
+
+from harness import Logbook, Slave, call_status, fmu_path
+
+TWO_PI = 2 * np.pi
+
+
+def zoh_response(system, u, step):
+    """SciPy's exact zero-order-hold simulation of a python-control system, y[k] with u[k]."""
+    ss = ct.ss(system)
+    discrete = signal.cont2discrete((ss.A, ss.B, ss.C, ss.D), step, method="zoh")
+    return signal.dlsim(discrete[:4] + (step,), u)[1]
+
+
+def inputs(n, step, columns=1):
+    """A step in the first half, a sine in the second: the two responses the issue asks for."""
+    t = np.arange(n) * step
+    u = np.where(t < t[n // 2], 1.0, np.sin(TWO_PI * 3.0 * t))
+    return np.column_stack([u * (1 + 0.5 * j) for j in range(columns)])
+
+
+def assert_close(actual, expected, tolerance=1e-9):
+    scale = np.max(np.abs(expected), axis=0)
+    error = np.max(np.abs(actual - expected), axis=0) / scale
+    assert error.max() < tolerance, error
+
+
+def seismometer_tf(f_low=0.01, f_high=100.0):
+    a, b = TWO_PI * f_low, TWO_PI * f_high
+    return ct.tf([b, 0], [1, a + b, a * b])   # [3.38] s/(s+a) b/(s+b)
+
+
+def test_seismometer_matches_its_transfer_function():
+    step, n = 1e-4, 20_000
+    s = Slave("Seismometer", {"f_low": 0.02, "f_high": 50.0})
+    u = inputs(n, step)
+    y = s.run(u, ["a"], ["a_meas", "v_meas", "volt"], step)
+    s.free()
+    H = seismometer_tf(0.02, 50.0)
+    assert_close(y[:, 0], zoh_response(H, u, step)[:, 0])
+    velocity = H * ct.tf([1], [1, 0])
+    velocity = ct.tf(velocity.num[0][0][:-1], velocity.den[0][0][:-1])  # cancel the s
+    assert_close(y[:, 1], zoh_response(velocity, u, step)[:, 0])
+    assert np.allclose(y[:, 2], 2000.0 * y[:, 1], rtol=1e-15, atol=0)
+
+
+def test_interferometer_without_noise_is_its_high_pass():
+    step, n = 1e-2, 20_000
+    s = Slave("Interferometer", {"noise": 0.0, "f_high_pass": 0.05})
+    u = inputs(n, step)
+    y = s.run(u, ["d"], ["d_meas"], step)
+    s.free()
+    assert_close(y[:, 0], zoh_response(ct.tf([1, 0], [1, TWO_PI * 0.05]), u, step)[:, 0])   # [3.74]
+
+
+def test_interferometer_noise_is_uniform_bounded_and_held():
+    s = Slave("Interferometer", {"noise": 1e-9, "sample_time": 1e-3, "seed": 9})
+    y = s.run(np.zeros((50_000, 1)), ["d"], ["d_meas"], 1e-4)[:, 0]
+    s.free()
+    assert np.abs(y).max() <= 1e-9
+    held = y.reshape(-1, 10)
+    assert np.all(held == held[:, :1]), "each sample is held for sample_time = 10 steps"
+    samples = held[:, 0] / 1e-9
+    assert abs(samples.mean()) < 0.03 and abs(samples.var() - 1 / 3) < 0.02
+
+
+def test_skyhook_feedback_matches_its_transfer_function():
+    step, n = 1e-3, 20_000
+    s = Slave("SkyhookFeedback", {"f_sat": 0.0, "g": 824.83, "xi": 0.707, "f_int": 0.01})
+    u = inputs(n, step, columns=2) * [1e-3, 0.2]
+    y = s.run(u, ["a_meas", "f_ff"], ["f_c", "f_demand"], step)
+    s.free()
+    w = TWO_PI * 0.01
+    pseudo_integrator = ct.tf([1, 0], [1, 2 * 0.707 * w, w * w])         # [3.41]
+    expected = zoh_response(-824.83 * pseudo_integrator, u[:, :1], step)[:, 0] + u[:, 1]
+    assert_close(y[:, 0], expected)
+    assert np.array_equal(y[:, 0], y[:, 1])
+
+
+def test_skyhook_saturation_and_flag():
+    s = Slave("SkyhookFeedback", {"f_sat": 3.0, "g": 0.0})
+    f_c = s.run([[0.0, 5.0], [0.0, -2.0], [0.0, -7.0]], ["a_meas", "f_ff"], ["f_c", "f_demand"], 1e-3)
+    flags = s.fmu.getBoolean([s.vr("saturated")])
+    s.free()
+    assert f_c.tolist() == [[3.0, 5.0], [-2.0, -2.0], [-3.0, -7.0]]
+    assert flags == [True]
+
+
+def test_disturbance_feedforward_matches_its_transfer_function():
+    step, n = 1e-3, 20_000
+    alpha, c1, k1 = TWO_PI * 0.209, 92.3824, 2500.0
+    s = Slave("DisturbanceFeedforward")
+    u = inputs(n, step) * 1e-3
+    y = s.run(u, ["a0_meas"], ["f_ff"], step)
+    s.free()
+    leaky = ct.tf([1], [1, alpha])
+    feedforward = -leaky * (c1 + k1 * leaky)                                 # [3.54]
+    assert_close(y[:, 0], zoh_response(feedforward, u, step)[:, 0])
+
+
+def controller_fmu(tmp_path, content):
+    """HinfController unpacked with `content` as its controller file."""
+    directory = extract(fmu_path("HinfController"), unzipdir=str(tmp_path / "hinf"))
+    (pathlib.Path(directory) / "resources" / "hinf_controller.json").write_text(content)
+    return directory
+
+
+def state_space_file(system, description="written by python-control"):
+    ss = ct.ss(system)
+    return json.dumps({
+        "format": "mvms-lti-controller", "version": 1, "description": description,
+        "state_space": {"A": ss.A.tolist(), "B": ss.B.tolist(), "C": ss.C.tolist(), "D": ss.D.tolist()},
+    })
+
+
+def test_controller_fmu_runs_a_controller_written_by_python_control(tmp_path):
+    rng = np.random.default_rng(11)
+    controller = ct.rss(5, 1, 1, strictly_proper=False)
+    while np.max(np.real(ct.poles(controller))) > -0.1:   # a clearly stable random controller
+        controller = ct.rss(5, 1, 1, strictly_proper=False)
+    directory = controller_fmu(tmp_path, state_space_file(controller))
+    s = Slave("HinfController", {"f_sat": 0.0}, unzip_dir=directory)
+    step, n = 1e-3, 20_000
+    u = inputs(n, step) * rng.uniform(0.5, 2.0)
+    y = s.run(u, ["d_meas"], ["f_c"], step)
+    s.free()
+    assert_close(y[:, 0], zoh_response(controller, u, step)[:, 0])
+
+
+def test_shipped_controller_is_the_documented_placeholder_and_stabilises_the_plant():
+    from reference import STUDY, relative_mck
+    directory = extract(fmu_path("HinfController"))
+    doc = json.loads((pathlib.Path(directory) / "resources" / "hinf_controller.json").read_text())
+    assert "PLACEHOLDER" in doc["description"]
+    s = Slave("HinfController", unzip_dir=directory)
+    assert "PLACEHOLDER" in s.description.description
+    s.free()
+    K = ct.tf(doc["transfer_function"]["numerator"], doc["transfer_function"]["denominator"])
+    M, C, Kmat = relative_mck(STUDY)
+    Minv = np.linalg.inv(M)
+    A = np.block([[np.zeros((2, 2)), np.eye(2)], [-Minv @ Kmat, -Minv @ C]])
+    B = np.vstack([np.zeros((2, 1)), Minv @ [[-1.0], [1.0]]])   # f_c2 pushes m2 up, m1 down
+    plant = ct.ss(A, B, [[-1.0, 1.0, 0.0, 0.0]], 0)              # d = u2 - u1
+    interferometer = ct.tf([1, 0], [1, TWO_PI * 1e-3])
+    closed = ct.feedback(plant, interferometer * K, sign=+1)    # f_c = K H_int d
+    assert np.max(np.real(ct.poles(closed))) < 0
+
+
+def refused_instantiation(directory):
+    """Instantiating HinfController from `directory` fails; returns the logged errors."""
+    logbook = Logbook()
+    guid = read_model_description(fmu_path("HinfController")).guid
+    fmu = FMU2Slave(guid=guid, unzipDirectory=directory, modelIdentifier="HinfController", instanceName="bad")
+    with pytest.raises(Exception):
+        fmu.instantiate(callbacks=logbook.callbacks)
+    return logbook.errors()
+
+
+@pytest.mark.parametrize("content,mentions", [
+    ('{"format": "mvms-lti-controller", "version": 1, "state_space": '
+     '{"A": [[1.0, 2.0]], "B": [[1.0]], "C": [[1.0]], "D": [[0.0]]}}', "matrix A must be 1x1"),
+    ('{"format": "mvms-lti-controller", "version": 1, "transfer_function": '
+     '{"numerator": [1e999], "denominator": [1.0, 2.0]}}', "line 1"),
+    ('{"format": "mvms-lti-controller", "version": 1, "transfer_function": '
+     '{"numerator": [NaN], "denominator": [1.0, 2.0]}}', "hinf_controller.json"),
+    ('{"format": "something-else", "version": 1}', "is not \"mvms-lti-controller\""),
+    ('not json at all', "line 1"),
+])
+def test_bad_controller_files_are_refused_at_instantiation(tmp_path, content, mentions):
+    errors = refused_instantiation(controller_fmu(tmp_path, content))
+    assert any(mentions in m for m in errors), errors
+
+
+def test_missing_controller_file_is_refused_at_instantiation(tmp_path):
+    directory = controller_fmu(tmp_path, "{}")
+    (pathlib.Path(directory) / "resources" / "hinf_controller.json").unlink()
+    errors = refused_instantiation(directory)
+    assert any("hinf_controller.json" in m and "cannot read" in m for m in errors), errors
+
+
+def test_nan_measurements_are_refused_and_change_nothing():
+    s = Slave("SkyhookFeedback")
+    before = s.run([[1e-3, 0.0]], ["a_meas", "f_ff"], ["f_c"], 1e-3)
+    assert call_status(s.fmu.setReal, [s.vr("a_meas")], [float("nan")]) == 3
+    assert any("finite" in m for m in s.logbook.errors())
+    assert s.get(["a_meas"])[0] == 1e-3
+    s.free()
+    c = Slave("HinfController")
+    assert call_status(c.fmu.setReal, [c.vr("d_meas")], [float("inf")]) == 3
+    c.free()
+
+
+def run_source(identifier, parameters, step, n, output):
+    s = Slave(identifier, parameters)
+    y = s.run(np.zeros((n, 0)), [], [output], step)[:, 0]
+    s.free()
+    return y
+
+
+def test_ground_noise_level_matches_the_band_limited_white_noise_block():
+    """1000 s at fs = 100 Hz: variance k^2 P / Ts, one-sided PSD 2 k^2 P, within 5 %."""
+    k, power, ts = 0.00045, 1.0, 0.01
+    a0 = run_source("GroundNoise", {}, ts, 100_000, "a0")
+    variance = k**2 * power / ts
+    assert abs(a0.mean()) < 4 * np.sqrt(variance / a0.size)
+    assert abs(a0.var() / variance - 1) < 0.05
+    f, psd = signal.welch(a0, fs=1 / ts, window="hann", nperseg=8192)
+    band = (f > 0.1) & (f < 40)
+    assert abs(psd[band].mean() / (2 * k**2 * power) - 1) < 0.05
+    # Flat: each tenth of the band is within 5 % too (about 400 averaged bins each).
+    for chunk in np.array_split(psd[band], 10):
+        assert abs(chunk.mean() / (2 * k**2 * power) - 1) < 0.05
+
+
+def test_ground_noise_does_not_depend_on_the_communication_step():
+    reference = run_source("GroundNoise", {"seed": 4}, 0.01, 300, "a0")
+    for step in [1e-3, 2.5e-3, 1e-4]:
+        y = run_source("GroundNoise", {"seed": 4}, step, int(round(3.0 / step)), "a0")
+        per_sample = int(round(0.01 / step))
+        assert np.array_equal(y[::per_sample].view(np.uint64), reference.view(np.uint64)), step
+    # Irregular steps, as a variable-step master takes them: the value at each time is the
+    # sample of the 10 ms slot it falls into.
+    s = Slave("GroundNoise", {"seed": 4})
+    rng = np.random.default_rng(0)
+    t = 0.0
+    while t < 2.9:
+        value = s.get(["a0"])[0]
+        assert value == reference[int(np.floor(t / 0.01 + 1e-9))]
+        h = rng.choice([1e-3, 3e-3, 7e-3, 1.3e-2])
+        s.fmu.doStep(t, h)
+        t += h
+    s.free()
+
+
+def test_ground_noise_seeds_are_reproducible_and_uncorrelated():
+    a = run_source("GroundNoise", {"seed": 1}, 0.01, 20_000, "a0")
+    again = run_source("GroundNoise", {"seed": 1}, 0.01, 20_000, "a0")
+    b = run_source("GroundNoise", {"seed": 2}, 0.01, 20_000, "a0")
+    assert np.array_equal(a.view(np.uint64), again.view(np.uint64))
+    limit = 4 / np.sqrt(a.size)
+    assert abs(np.corrcoef(a, b)[0, 1]) < limit
+    # Nor shifted copies of each other.
+    lagged = [abs(np.corrcoef(a[lag:], b[:-lag])[0, 1]) for lag in range(1, 50)]
+    assert max(lagged) < limit
+
+
+def test_iut_disturbance_random_harmonic_and_both():
+    ts = 0.01
+    random_only = run_source("IutDisturbance", {}, ts, 50_000, "f_iut")
+    assert random_only.min() >= 1e-5 and random_only.max() <= 0.1
+    assert abs(random_only.mean() - (1e-5 + 0.1) / 2) < 0.002
+    t = np.arange(2000) * 1e-3
+    harmonic = run_source("IutDisturbance", {"random": False, "harmonic": True, "amplitude": 0.02,
+                                             "frequency": 7.0, "phase": 0.3}, 1e-3, 2000, "f_iut")
+    # The master accumulates its clock (t += h), which differs from k h by rounding only.
+    assert np.allclose(harmonic, 0.02 * np.sin(TWO_PI * 7.0 * t + 0.3), rtol=0, atol=1e-12)
+    both = run_source("IutDisturbance", {"harmonic": True, "amplitude": 0.02, "frequency": 7.0,
+                                         "phase": 0.3}, 1e-3, 2000, "f_iut")
+    random_part = run_source("IutDisturbance", {}, 1e-3, 2000, "f_iut")
+    assert np.allclose(both, random_part + harmonic, rtol=0, atol=1e-15)
