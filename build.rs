@@ -28,7 +28,7 @@ fn main() {
 fn run() -> Result<(), Failure> {
     let manifest_dir = PathBuf::from(env::var("CARGO_MANIFEST_DIR")?);
     let out_dir = PathBuf::from(env::var("OUT_DIR")?);
-    for watched in ["src", "data", "Cargo.toml", "Cargo.lock", "build.rs"] {
+    for watched in ["src", "data", "ssp", "Cargo.toml", "Cargo.lock", "build.rs"] {
         println!("cargo:rerun-if-changed={watched}");
     }
     println!("cargo:rerun-if-env-changed=MVMS_SKIP_PACKAGING");
@@ -59,7 +59,45 @@ fn run() -> Result<(), Failure> {
         write_if_changed(&description_dir.join(format!("{}.xml", model.identifier)), model.description.as_bytes())?;
         package(model, &binary, platform, &data_dir, &fmu_dir.join(format!("{}.fmu", model.identifier)))?;
     }
+    package_system_structures(&manifest_dir.join("ssp"), &fmu_dir)?;
     write_header(&manifest_dir, &fmu_dir.join("include").join("mvms_fmi2.h"))?;
+    Ok(())
+}
+
+/// Every ssp/<name>.ssd becomes fmu/<name>.ssp: the description as SystemStructure.ssd and
+/// the FMUs it names (source="resources/<id>.fmu") under resources/.
+fn package_system_structures(ssp_dir: &Path, fmu_dir: &Path) -> Result<(), Failure> {
+    let Ok(entries) = fs::read_dir(ssp_dir) else { return Ok(()) };
+    let mut descriptions: Vec<PathBuf> = entries
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|x| x == "ssd"))
+        .collect();
+    descriptions.sort();
+    for ssd in descriptions {
+        let text = fs::read_to_string(&ssd)?;
+        let mut sources: Vec<&str> = text
+            .split("source=\"resources/")
+            .skip(1)
+            .filter_map(|rest| rest.split('"').next())
+            .collect();
+        sources.sort();
+        sources.dedup();
+        let options = zip::write::SimpleFileOptions::default()
+            .compression_method(zip::CompressionMethod::Stored)
+            .last_modified_time(zip::DateTime::default());
+        let target = fmu_dir.join(ssd.with_extension("ssp").file_name().ok_or("ssd without a name")?);
+        let temporary = target.with_extension("ssp.partial");
+        let mut archive = zip::ZipWriter::new(fs::File::create(&temporary)?);
+        archive.start_file("SystemStructure.ssd", options)?;
+        archive.write_all(text.as_bytes())?;
+        for source in sources {
+            let fmu = fs::read(fmu_dir.join(source)).map_err(|e| format!("{}: component {source}: {e}", ssd.display()))?;
+            archive.start_file(format!("resources/{source}"), options)?;
+            archive.write_all(&fmu)?;
+        }
+        archive.finish()?;
+        fs::rename(&temporary, &target)?;
+    }
     Ok(())
 }
 

@@ -10,6 +10,7 @@
 
 pub mod control;
 pub mod describe;
+pub mod estimate;
 pub mod fmi2;
 pub mod io;
 pub mod lti;

@@ -1,0 +1,148 @@
+"""The two closed loops of the study (ssp/ActuatorMode.ssd, ssp/SensorMode.ssd) run by two real
+masters, libcosim and an FMPy master, against the closed forms of mvms.md 3.1."""
+
+import subprocess
+
+import numpy as np
+import pytest
+from scipy import signal
+
+from harness import ROOT
+from masters import FmpyMaster, SystemStructure, run_libcosim
+from reference import STUDY, closed_form_paths
+
+TWO_PI = 2 * np.pi
+STEP, STOP = 1e-3, 1000.0
+FS, SEGMENT = 100.0, 8192
+RECORD = [("ground", "a0"), ("plant", "a1"), ("plant", "a2"), ("skyhook", "f_demand"), ("skyhook", "f_c")]
+
+
+def tfestimate(x, y):
+    """MATLAB tfestimate's H1 with the study's settings (mvms.md 3.4), by SciPy."""
+    window = signal.windows.hann(SEGMENT, sym=True)
+    f, pxy = signal.csd(x, y, fs=FS, window=window, noverlap=SEGMENT // 2, detrend=False)
+    _, pxx = signal.welch(x, fs=FS, window=window, noverlap=SEGMENT // 2, detrend=False)
+    return f, pxy / pxx
+
+
+def closed_loop(f, g, feedforward):
+    """T1 = a1/a0 and T2 = a2/a0 of mvms.md 3.1 with the seismometer H(s) on both
+    measurements: f_c = FF H a0 - g H~ H a1."""
+    P1, P2, S1, S2 = closed_form_paths(f, STUDY)
+    s = 2j * np.pi * f
+    a, b = TWO_PI * 0.01, TWO_PI * 100.0
+    H = s / (s + a) * b / (s + b)                                   # [3.38]
+    w = TWO_PI * 0.01
+    FB = g * s / (s * s + 2 * 0.707 * w * s + w * w)                # [3.41]
+    alpha = TWO_PI * 0.209
+    FF = -1 / (s + alpha) * (92.3824 + 2500.0 / (s + alpha)) if feedforward else 0 * s   # [3.54]
+    T1 = (P1 + S1 * FF * H) / (1 + S1 * FB * H)
+    T2 = P2 + S2 * FF * H - S2 * FB * H * T1
+    return T1, T2
+
+
+def overrides(g, feedforward, f_sat=0.0):
+    values = {"skyhook": {"g": g, "f_sat": f_sat}}
+    if not feedforward:
+        values["feedforward"] = {"c1_hat": 0.0, "k1_hat": 0.0}
+    return values
+
+
+def at_100_hz(history):
+    return history[:: int(round(1 / (FS * STEP)))]
+
+
+CASES = [(g, ff) for ff in (False, True) for g in (0.0, 200.0, 400.0, 824.83)]
+
+
+@pytest.mark.parametrize("g,feedforward", CASES, ids=[f"g{g:g}-{'ff' if ff else 'noff'}" for g, ff in CASES])
+def test_actuator_mode_transmissibility_in_both_masters(g, feedforward):
+    structure = SystemStructure("ActuatorMode")
+    times, cosim, cosim_wall = run_libcosim(structure, STEP, STOP, RECORD, overrides(g, feedforward))
+    master = FmpyMaster(structure, overrides(g, feedforward))
+    _, fmpy = master.run(STEP, STOP, RECORD)
+    master.free()
+    n = len(times)
+    assert n >= STOP / STEP
+    report = [f"g = {g}, FF {'on' if feedforward else 'off'}: libcosim {cosim_wall:.1f} s, FMPy master {master.wall_time:.1f} s"]
+    # Same update order, same histories.
+    for key in RECORD:
+        a, b = cosim[key], fmpy[key][:n]
+        assert np.all(np.isfinite(a))
+        assert np.max(np.abs(a - b)) <= 1e-12 * np.max(np.abs(a)), key
+    for name, history in (("libcosim", cosim), ("FMPy", fmpy)):
+        a0 = at_100_hz(history[("ground", "a0")][:n])
+        f, T1 = tfestimate(a0, at_100_hz(history[("plant", "a1")][:n]))
+        _, T2 = tfestimate(a0, at_100_hz(history[("plant", "a2")][:n]))
+        expected1, expected2 = closed_loop(f, g, feedforward)
+        for f_check in (0.45, 0.93):
+            k = int(np.argmin(np.abs(f - f_check)))
+            e1 = 20 * np.log10(abs(T1[k]) / abs(expected1[k]))
+            e2 = 20 * np.log10(abs(T2[k]) / abs(expected2[k]))
+            report.append(f"  {name} {f[k]:.4f} Hz: |T1| {20 * np.log10(abs(T1[k])):7.2f} dB (closed form {20 * np.log10(abs(expected1[k])):7.2f}),"
+                          f" |T2| {20 * np.log10(abs(T2[k])):7.2f} dB (closed form {20 * np.log10(abs(expected2[k])):7.2f})")
+            assert abs(e1) < 1.0 and abs(e2) < 1.0, report[-1]
+    demand = cosim[("skyhook", "f_demand")]
+    report.append(f"  largest demanded force {np.max(np.abs(demand)):.3f} N")
+    print("\n" + "\n".join(report))
+
+
+@pytest.mark.parametrize("feedforward", [False, True], ids=["noff", "ff"])
+def test_actuator_mode_saturation_holds_the_force_within_3_newton(feedforward):
+    structure = SystemStructure("ActuatorMode")
+    record = RECORD + [("plant", "f_act1")]
+    _, history, _ = run_libcosim(structure, STEP, STOP, record, overrides(824.83, feedforward, f_sat=3.0))
+    applied, demand = history[("plant", "f_act1")], history[("skyhook", "f_demand")]
+    assert np.all(np.isfinite(applied))
+    assert np.max(np.abs(applied)) <= 3.0
+    assert np.max(np.abs(history[("skyhook", "f_c")])) <= 3.0
+    saturated = np.mean(np.abs(demand) > 3.0)
+    print(f"\nsaturation at 3 N, g = 824.83, FF {'on' if feedforward else 'off'}: largest demand "
+          f"{np.max(np.abs(demand)):.3f} N, {100 * saturated:.3f} % of the samples saturated")
+
+
+def test_our_tfestimate_agrees_with_scipy(tmp_path):
+    """`mvms tfestimate` on a loop's time histories gives SciPy's H1 estimate."""
+    structure = SystemStructure("ActuatorMode")
+    master = FmpyMaster(structure, overrides(400.0, True))
+    _, history = master.run(STEP, 200.0, [("ground", "a0"), ("plant", "a2")])
+    master.free()
+    a0, a2 = at_100_hz(history[("ground", "a0")]), at_100_hz(history[("plant", "a2")])
+    csv = tmp_path / "loop.csv"
+    np.savetxt(csv, np.column_stack([a0, a2]), delimiter=",", header="a0,a2", comments="", fmt="%.17g")
+    done = subprocess.run([str(ROOT / "target" / "release" / "mvms"), "tfestimate", str(csv), "a0", "a2"],
+                          capture_output=True, text=True, check=True)
+    ours = np.loadtxt(done.stdout.splitlines(), delimiter=",", skiprows=1)
+    f, H = tfestimate(a0, a2)
+    assert np.allclose(ours[:, 0], f, rtol=1e-12, atol=0)
+    H_ours = ours[:, 1] + 1j * ours[:, 2]
+    assert np.max(np.abs(H_ours - H)[1:]) <= 1e-9 * np.max(np.abs(H))
+
+
+def test_sensor_mode_loop_is_stable_and_reduces_the_mplat_displacement():
+    step, stop = 1e-4, 100.0
+    structure = SystemStructure("SensorMode")
+    record = [("plant", "d_mplat"), ("controller", "f_c"), ("iut", "f_iut")]
+    times, cosim, wall = run_libcosim(structure, step, stop, record)
+    master = FmpyMaster(structure)
+    _, fmpy = master.run(step, stop, record)
+    master.free()
+    n = len(times)
+    for key in record:
+        assert np.max(np.abs(cosim[key] - fmpy[key][:n])) <= 1e-12 * np.max(np.abs(cosim[key])), key
+    open_loop = FmpyMaster(structure, without={("controller", "f_c", "plant", "f_c2")})
+    _, free = open_loop.run(step, stop, [("plant", "d_mplat")])
+    open_loop.free()
+    closed_d = cosim[("plant", "d_mplat")]
+    assert np.all(np.isfinite(closed_d))
+    last = times >= stop / 2
+    rms_closed = np.sqrt(np.mean(closed_d[last] ** 2))
+    rms_open = np.sqrt(np.mean(free[("plant", "d_mplat")][: n][last] ** 2))
+    force = cosim[("controller", "f_c")]
+    print(f"\nsensor mode, 100 s at 1e-4 s (libcosim {wall:.1f} s, FMPy master {master.wall_time:.1f} s): "
+          f"MPLAT displacement RMS over the last 50 s {rms_open:.3e} m open loop, {rms_closed:.3e} m closed loop; "
+          f"largest force {np.max(np.abs(force)):.3f} N")
+    # Stable: the response does not grow over the second half.
+    quarter = len(closed_d) // 4
+    assert np.max(np.abs(closed_d[-quarter:])) <= 2 * np.max(np.abs(closed_d[-2 * quarter:-quarter])) + 1e-9
+    assert rms_closed < rms_open
