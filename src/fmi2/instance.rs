@@ -157,6 +157,8 @@ pub struct Instance {
     needs_initialize: bool,
     /// An input changed since the outputs were last computed.
     outputs_stale: bool,
+    /// The previous communication step, to report changes of step size.
+    last_step: f64,
 }
 
 impl Instance {
@@ -183,6 +185,7 @@ impl Instance {
             time: 0.0,
             needs_initialize: true,
             outputs_stale: true,
+            last_step: 0.0,
         })
     }
 
@@ -397,6 +400,15 @@ impl Instance {
                 "fmi2DoStep: communication point {current} s is out of sequence, the FMU is at {} s",
                 self.time
             )));
+        }
+        // Report real changes of the step, not the rounding jitter of a master's clock.
+        if (step - self.last_step).abs() > 1e-9 * step {
+            self.logger.log(
+                fmi2OK,
+                "logEvents",
+                &format!("communication step size {step:e} s (was {:e} s) at t = {current} s", self.last_step),
+            );
+            self.last_step = step;
         }
         match self.model.do_step(&mut self.values, current, step) {
             Ok(()) => {

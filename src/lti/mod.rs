@@ -198,9 +198,19 @@ impl ZohCache {
         &self.system
     }
 
-    /// The discretisation for `step`, computed on first use.
+    /// Steps closer than this (relative) share a discretisation. Masters that keep time in
+    /// integers and convert each communication point to a double (libcosim does) pass steps
+    /// that jitter by a few ulps around the nominal one; a fresh matrix exponential for each
+    /// would cost time and make the result depend on the master's rounding (at t = 1000 s an
+    /// ulp of t is 1e-13 s, 1e-10 of a 1 ms step). The master's clock stays the reference for
+    /// time; only the discretisation is shared, and a relative change of 1e-9 in h moves it
+    /// far less than the model's own uncertainty.
+    pub const SAME_STEP: f64 = 1e-9;
+
+    /// The discretisation for `step` (or for a cached step within [`Self::SAME_STEP`] of it),
+    /// computed on first use.
     pub fn get(&mut self, step: f64) -> Result<&DiscreteStateSpace, LtiError> {
-        match self.entries.iter().position(|e| e.step.to_bits() == step.to_bits()) {
+        match self.entries.iter().position(|e| (e.step - step).abs() <= Self::SAME_STEP * e.step) {
             Some(0) => {}
             Some(k) => {
                 let hit = self.entries.remove(k);
@@ -403,6 +413,19 @@ mod tests {
         assert_eq!(cache.entries.len(), ZohCache::DEFAULT_CAPACITY);
         assert!(cache.get(0.0).is_err());
         assert!(cache.get(f64::NAN).is_err());
+    }
+
+    #[test]
+    fn steps_within_rounding_share_one_discretisation() {
+        let ss = TransferFunction::new(vec![1.0], vec![1.0, 1.0]).unwrap().to_state_space().unwrap();
+        let mut cache = ZohCache::new(ss);
+        let nominal = cache.get(1e-3).unwrap().ad()[(0, 0)];
+        // 0.009 - 0.008 in doubles, as a master with an integer clock computes it.
+        let jittered = 0.009f64 - 0.008;
+        assert_ne!(jittered.to_bits(), 1e-3f64.to_bits());
+        assert_eq!(cache.get(jittered).unwrap().ad()[(0, 0)].to_bits(), nominal.to_bits());
+        assert_eq!(cache.entries.len(), 1);
+        assert_eq!(cache.get(1.001e-3).unwrap().step(), 1.001e-3);
     }
 
     #[test]
