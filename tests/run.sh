@@ -43,4 +43,5 @@ cargo test --release
 
 echo "== Python tests (FMPy, SciPy)"
 cd tests/python
-exec ../../$VENV/bin/python -m pytest -q -p no:cacheprovider
+# Two workers: the machine has two cores, and the closed-loop runs dominate.
+exec ../../$VENV/bin/python -m pytest -q -p no:cacheprovider -n 2 -rA --no-header

@@ -41,6 +41,19 @@ def closed_loop(f, g, feedforward):
     return T1, T2
 
 
+def as_estimated(response, f_bins):
+    """What the Welch H1 estimator returns, on average, for a system `response(f)` driven by
+    white noise: the response averaged over the spectral window |W(f_k - f)|^2 of the Hann
+    segment. At the lightly damped open-loop resonance this averaging alone lowers the peak
+    by about 1 dB, so the closed forms are compared as the estimator sees them."""
+    window = signal.windows.hann(SEGMENT, sym=True)
+    offsets = np.linspace(-8, 8, 641) * FS / SEGMENT          # +-8 bins around each bin
+    n = np.arange(SEGMENT)
+    kernel = np.abs(np.exp(-2j * np.pi * np.outer(offsets / FS, n)) @ window) ** 2
+    kernel /= kernel.sum()
+    return np.array([np.sum(response(fk + offsets) * kernel) for fk in f_bins])
+
+
 def overrides(g, feedforward, f_sat=0.0):
     values = {"skyhook": {"g": g, "f_sat": f_sat}}
     if not feedforward:
@@ -74,14 +87,16 @@ def test_actuator_mode_transmissibility_in_both_masters(g, feedforward):
         a0 = at_100_hz(history[("ground", "a0")][:n])
         f, T1 = tfestimate(a0, at_100_hz(history[("plant", "a1")][:n]))
         _, T2 = tfestimate(a0, at_100_hz(history[("plant", "a2")][:n]))
-        expected1, expected2 = closed_loop(f, g, feedforward)
         for f_check in (0.45, 0.93):
             k = int(np.argmin(np.abs(f - f_check)))
-            e1 = 20 * np.log10(abs(T1[k]) / abs(expected1[k]))
-            e2 = 20 * np.log10(abs(T2[k]) / abs(expected2[k]))
-            report.append(f"  {name} {f[k]:.4f} Hz: |T1| {20 * np.log10(abs(T1[k])):7.2f} dB (closed form {20 * np.log10(abs(expected1[k])):7.2f}),"
-                          f" |T2| {20 * np.log10(abs(T2[k])):7.2f} dB (closed form {20 * np.log10(abs(expected2[k])):7.2f})")
-            assert abs(e1) < 1.0 and abs(e2) < 1.0, report[-1]
+            line = f"  {name} {f[k]:.4f} Hz:"
+            for label, T, j in (("T1", T1, 0), ("T2", T2, 1)):
+                exact = closed_loop(np.array([f[k]]), g, feedforward)[j][0]
+                seen = as_estimated(lambda x: closed_loop(x, g, feedforward)[j], [f[k]])[0]
+                db = lambda z: 20 * np.log10(abs(z))
+                line += f" |{label}| {db(T[k]):7.2f} dB (closed form {db(exact):7.2f}, as estimated {db(seen):7.2f})"
+                assert abs(db(T[k]) - db(seen)) < 1.0, line
+            report.append(line)
     demand = cosim[("skyhook", "f_demand")]
     report.append(f"  largest demanded force {np.max(np.abs(demand)):.3f} N")
     print("\n" + "\n".join(report))
