@@ -54,8 +54,73 @@ fn main() {
     println!("  FMU through the C interface (set 4 inputs, fmi2DoStep, get 14 outputs): {ns_per_step:8.1} ns/step  ({:.0}x faster than real time)", STEP / (ns_per_step * 1e-9));
 
     let python = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("target/venv/bin/python");
+    peer_dlsim(&python, ns_per_step, checksum);
+    loop_share(&python);
+}
+
+/// Seconds for `steps` steps of one FMU at h through the C interface, with its inputs set and
+/// its outputs read every step.
+fn fmu_seconds(identifier: &str, inputs: &[&str], outputs: &[&str], steps: usize, step: f64) -> f64 {
+    let import: fmi::fmi2::import::Fmi2Import = fmi::import::from_path(common::fmu(identifier)).expect("import");
+    let guid = import.model_description().guid.clone();
+    let resources = import.canonical_resource_path_string();
+    let (_library, api) = common::load(&import, identifier);
+    let input_vrs: Vec<u32> = inputs.iter().map(|n| common::vr(identifier, n)).collect();
+    let output_vrs: Vec<u32> = outputs.iter().map(|n| common::vr(identifier, n)).collect();
+    let mut y = vec![0.0; output_vrs.len()];
+    let mut u = vec![0.0; input_vrs.len()];
+    // SAFETY: the FMU's own entry points, called as the standard says.
+    unsafe {
+        let c = common::start(&api, &guid, &resources, &[]);
+        let begin = Instant::now();
+        for k in 0..steps {
+            for (j, v) in u.iter_mut().enumerate() {
+                *v = 1e-3 * ((k + j) as f64 * 1e-3).sin();
+            }
+            if !u.is_empty() {
+                (api.set_real)(c, input_vrs.as_ptr(), u.len(), u.as_ptr());
+            }
+            (api.do_step)(c, k as f64 * step, step, 1);
+            (api.get_real)(c, output_vrs.as_ptr(), y.len(), y.as_mut_ptr());
+        }
+        let seconds = begin.elapsed().as_secs_f64();
+        (api.free)(c);
+        seconds
+    }
+}
+
+/// The 1000 s actuator-mode loop at 1 ms: the masters' wall times, and the share of them that
+/// the six FMUs themselves need (each FMU stepped alone through its C interface, summed).
+fn loop_share(python: &std::path::Path) {
+    let steps = 1_000_000;
+    let components: [(&str, &[&str], &[&str]); 6] = [
+        ("GroundNoise", &[], &["a0"]),
+        ("Mvms2Dof", &["a0", "f_c1"], &["a1", "a2"]),
+        ("Seismometer", &["a"], &["a_meas"]),
+        ("Seismometer", &["a"], &["a_meas"]),
+        ("DisturbanceFeedforward", &["a0_meas"], &["f_ff"]),
+        ("SkyhookFeedback", &["a_meas", "f_ff"], &["f_c", "f_demand"]),
+    ];
+    let inside: f64 = components.iter().map(|(id, i, o)| fmu_seconds(id, i, o, steps, 1e-3)).sum();
+    println!("\nActuator-mode loop (6 FMUs), 1000 s at h = 1e-3 s");
+    println!("  the FMUs alone through their C interface: {inside:.2} s");
+    let script = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("benches/loops.py");
+    match Command::new(python).arg(&script).output() {
+        Ok(out) if out.status.success() => {
+            let text = String::from_utf8_lossy(&out.stdout);
+            let times: Vec<f64> = text.split_whitespace().filter_map(|s| s.parse().ok()).collect();
+            if let [libcosim, fmpy] = times[..] {
+                println!("  libcosim (libcosimpy):  {libcosim:6.2} s wall, {:4.1} % of it inside our FMUs", 100.0 * inside / libcosim);
+                println!("  FMPy fixed-step master: {fmpy:6.2} s wall, {:4.1} % of it inside our FMUs", 100.0 * inside / fmpy);
+            }
+        }
+        other => println!("  loop peers not run ({other:?}); run the README's test command once to create target/venv"),
+    }
+}
+
+fn peer_dlsim(python: &std::path::Path, ns_per_step: f64, checksum: f64) {
     let script = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("benches/dlsim_peer.py");
-    match Command::new(&python).arg(&script).arg(STEPS.to_string()).output() {
+    match Command::new(python).arg(&script).arg(STEPS.to_string()).output() {
         Ok(out) if out.status.success() => {
             let text = String::from_utf8_lossy(&out.stdout);
             let mut fields = text.split_whitespace();
