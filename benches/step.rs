@@ -9,7 +9,6 @@ use std::process::Command;
 use std::time::Instant;
 
 use fmi::traits::FmiImport;
-use mvms::fmi2::types::*;
 
 const STEPS: usize = 1_000_000;
 const STEP: f64 = 1e-4;

@@ -66,3 +66,23 @@ fn fmi_crate_sees_a_refusal_as_an_error() {
     assert!(Common::set_real(&mut instance, &[vr(&import, "a0")], &[f64::NAN]).is_err());
     CoSimulation::do_step(&instance, 0.0, 1e-3, true).expect("the instance is still usable");
 }
+
+#[test]
+fn fmi_crate_imports_and_steps_every_fmu() {
+    let dir = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("fmu");
+    let mut seen = 0;
+    for spec in mvms::model::registry() {
+        let import: Fmi2Import = fmi::import::from_path(dir.join(format!("{}.fmu", spec.identifier))).expect("import");
+        assert_eq!(import.model_description().model_name, spec.identifier);
+        let mut instance = import.instantiate_cs(spec.identifier, false, false).expect("instantiate");
+        Common::setup_experiment(&mut instance, None, 0.0, None).expect("setup");
+        Common::enter_initialization_mode(&mut instance).expect("enter");
+        Common::exit_initialization_mode(&mut instance).expect("exit");
+        for k in 0..100 {
+            CoSimulation::do_step(&instance, k as f64 * 1e-3, 1e-3, true).expect("step");
+        }
+        Common::terminate(&mut instance).expect("terminate");
+        seen += 1;
+    }
+    assert!(seen > 0);
+}

@@ -214,7 +214,7 @@ impl Instance {
             return Err(Refusal::error(format!("fmi2SetupExperiment: start time {start_time} is not finite")));
         }
         if let Some(stop) = stop_time {
-            if !(stop >= start_time) {
+            if stop.is_nan() || stop < start_time {
                 return Err(Refusal::error(format!(
                     "fmi2SetupExperiment: stop time {stop} is before the start time {start_time}"
                 )));

@@ -241,3 +241,26 @@ def test_two_instances_with_different_parameters_in_one_process():
         assert np.allclose(y[:, 0], ref[:, 0], rtol=1e-9, atol=1e-15)
     light.free()
     heavy.free()
+
+
+@pytest.mark.parametrize("path", ALL_FMUS, ids=lambda p: p.stem)
+def test_every_fmu_restores_its_state_bit_for_bit_and_refuses_non_finite_inputs(path):
+    """A generic check over the catalogue, from the modelDescription alone: drive every Real
+    input with random values, snapshot, continue, restore, continue again."""
+    s = Slave(path.stem)
+    inputs = [v.name for v in s.description.modelVariables if v.causality == "input" and v.type == "Real"]
+    outputs = [v.name for v in s.description.modelVariables if v.causality == "output" and v.type == "Real"]
+    rng = np.random.default_rng(13)
+    u = rng.normal(size=(400, len(inputs))) * 1e-3
+    s.run(u[:200], inputs, outputs, 1e-3)
+    state = s.fmu.getFMUstate()
+    first = s.run(u[200:], inputs, outputs, 1e-3)
+    s.fmu.setFMUstate(state)
+    s.time = 0.2
+    again = s.run(u[200:], inputs, outputs, 1e-3)
+    assert np.array_equal(first.view(np.uint64), again.view(np.uint64))
+    assert np.all(np.isfinite(first))
+    for name in inputs:
+        refused(s, s.fmu.setReal, [s.vr(name)], [float("nan")], mentions=name)
+    s.fmu.doStep(s.time, 1e-3)
+    s.free()
