@@ -87,15 +87,6 @@ pub fn tfestimate(input: &[f64], output: &[f64], fs: f64, segment: usize) -> Res
     })
 }
 
-impl FrequencyResponseEstimate {
-    /// The estimate at the grid frequency nearest to `f`.
-    pub fn at(&self, f: f64) -> Complex<f64> {
-        let step = self.frequency.get(1).copied().unwrap_or(1.0);
-        let k = ((f / step).round() as usize).min(self.response.len() - 1);
-        self.response[k]
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -111,8 +111,6 @@ impl StateSpace {
         Ok(DiscreteStateSpace {
             ad: exponential.view((0, 0), (n, n)).into_owned(),
             bd: exponential.view((0, n), (n, m)).into_owned(),
-            c: self.c.clone(),
-            d: self.d.clone(),
             step,
         })
     }
@@ -133,13 +131,12 @@ impl StateSpace {
     }
 }
 
-/// x[k+1] = Ad x[k] + Bd u[k], y[k] = C x[k] + D u[k], for one step size.
+/// The state update x[k+1] = Ad x[k] + Bd u[k] for one step size; the output equation is the
+/// continuous system's, the same at every step.
 #[derive(Debug, Clone, PartialEq)]
 pub struct DiscreteStateSpace {
     ad: DMatrix<f64>,
     bd: DMatrix<f64>,
-    c: DMatrix<f64>,
-    d: DMatrix<f64>,
     step: f64,
 }
 
@@ -161,18 +158,6 @@ impl DiscreteStateSpace {
         scratch.gemv(1.0, &self.bd, u, 1.0);
         x.copy_from(scratch);
     }
-
-    /// y <- C x + D u, without allocating.
-    #[inline]
-    pub fn output(&self, x: &DVector<f64>, u: &DVector<f64>, y: &mut DVector<f64>) {
-        output(&self.c, &self.d, x, u, y);
-    }
-}
-
-#[inline]
-fn output(c: &DMatrix<f64>, d: &DMatrix<f64>, x: &DVector<f64>, u: &DVector<f64>, y: &mut DVector<f64>) {
-    y.gemv(1.0, c, x, 0.0);
-    y.gemv(1.0, d, u, 1.0);
 }
 
 /// A continuous system with its discretisations for the step sizes seen lately, so that a
@@ -225,10 +210,12 @@ impl ZohCache {
         Ok(&self.entries[0])
     }
 
-    /// y <- C x + D u of the continuous system (the same at every step size).
+    /// y <- C x + D u of the continuous system (the same at every step size), without
+    /// allocating.
     #[inline]
     pub fn output(&self, x: &DVector<f64>, u: &DVector<f64>, y: &mut DVector<f64>) {
-        output(&self.system.c, &self.system.d, x, u, y);
+        y.gemv(1.0, &self.system.c, x, 0.0);
+        y.gemv(1.0, &self.system.d, u, 1.0);
     }
 }
 
@@ -254,10 +241,6 @@ impl LinearBlock {
             input: DVector::zeros(m),
             output: DVector::zeros(p),
         }
-    }
-
-    pub fn system(&self) -> &StateSpace {
-        self.zoh.system()
     }
 
     /// The inputs held from now on.

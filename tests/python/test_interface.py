@@ -159,19 +159,24 @@ def test_percent_signs_reach_the_logger_as_text():
     s.free()
 
 
+def replay_from_snapshot(s, u, inputs, outputs, split, step=1e-3):
+    """Runs u[:split], takes the FMU state, runs the rest, restores, runs the rest again;
+    returns both continuations."""
+    s.run(u[:split], inputs, outputs, step)
+    state = s.fmu.getFMUstate()
+    first = s.run(u[split:], inputs, outputs, step)
+    s.fmu.setFMUstate(state)
+    s.time = split * step
+    again = s.run(u[split:], inputs, outputs, step)
+    s.fmu.freeFMUstate(state)
+    return first, again
+
+
 def test_fmu_state_get_set_restores_bit_for_bit():
     s = Slave("Mvms2Dof", fmu_parameters(actuators="voltage"))
-    rng = np.random.default_rng(1)
-    u = rng.normal(size=(2000, 4))
-    names = ["a0", "e1", "e2", "f_iut"]
-    s.run(u[:1000], names, OUTPUTS, 1e-3)
-    state = s.fmu.getFMUstate()
-    first = s.run(u[1000:], names, OUTPUTS, 1e-3)
-    s.fmu.setFMUstate(state)
-    s.time = 1.0
-    again = s.run(u[1000:], names, OUTPUTS, 1e-3)
+    u = np.random.default_rng(1).normal(size=(2000, 4))
+    first, again = replay_from_snapshot(s, u, ["a0", "e1", "e2", "f_iut"], OUTPUTS, 1000)
     assert np.array_equal(first.view(np.uint64), again.view(np.uint64))
-    s.fmu.freeFMUstate(state)
     s.free()
 
 
@@ -250,14 +255,8 @@ def test_every_fmu_restores_its_state_bit_for_bit_and_refuses_non_finite_inputs(
     s = Slave(path.stem)
     inputs = [v.name for v in s.description.modelVariables if v.causality == "input" and v.type == "Real"]
     outputs = [v.name for v in s.description.modelVariables if v.causality == "output" and v.type == "Real"]
-    rng = np.random.default_rng(13)
-    u = rng.normal(size=(400, len(inputs))) * 1e-3
-    s.run(u[:200], inputs, outputs, 1e-3)
-    state = s.fmu.getFMUstate()
-    first = s.run(u[200:], inputs, outputs, 1e-3)
-    s.fmu.setFMUstate(state)
-    s.time = 0.2
-    again = s.run(u[200:], inputs, outputs, 1e-3)
+    u = np.random.default_rng(13).normal(size=(400, len(inputs))) * 1e-3
+    first, again = replay_from_snapshot(s, u, inputs, outputs, 200)
     assert np.array_equal(first.view(np.uint64), again.view(np.uint64))
     assert np.all(np.isfinite(first))
     for name in inputs:
