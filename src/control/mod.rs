@@ -1,5 +1,7 @@
 //! Controller building blocks of the VIBISIO control (mvms.md 3).
 
+pub mod riccati;
+
 use crate::lti::{LtiError, TransferFunction};
 
 const TWO_PI: f64 = 2.0 * std::f64::consts::PI;
