@@ -154,7 +154,7 @@ pub fn solve_care(a: &DMatrix<f64>, g: &DMatrix<f64>, q: &DMatrix<f64>) -> Resul
     let x = x_complex.map(|c| c.re) * s;
     let x = (&x + x.transpose()) * 0.5;
     let relative_residual = relative_residual(a, &g, &q, &x);
-    if !(relative_residual <= RESIDUAL_LIMIT) {
+    if relative_residual.is_nan() || relative_residual > RESIDUAL_LIMIT {
         return Err(RiccatiError::Residual(relative_residual));
     }
     Ok(CareSolution { x, relative_residual })
