@@ -465,16 +465,24 @@ impl Instance {
                 self.table.len()
             )));
         }
-        let mut model = (self.spec.create)(Resources(self.resources.as_deref()))
-            .map_err(|e| Refusal::error(format!("fmi2SetFMUstate: {e}")))?;
-        if !snapshot.needs_initialize {
-            let mut scratch = Values::from_vec(snapshot.values.clone());
-            model
-                .initialize(&mut scratch, snapshot.start_time)
-                .and_then(|()| model.restore_state(&snapshot.model_state))
-                .map_err(|e| Refusal::error(format!("fmi2SetFMUstate: {e}")))?;
+        let refuse = |e: crate::model::ModelError| Refusal::error(format!("fmi2SetFMUstate: {e}"));
+        if !snapshot.needs_initialize && !self.needs_initialize && self.same_parameters(&snapshot.values) {
+            // The model already stands on these parameters (the usual rollback of a master):
+            // restoring its state is enough, and keeps its discretisations and resources.
+            // restore_state checks the length before it copies, so a refusal changes nothing.
+            self.model.restore_state(&snapshot.model_state).map_err(refuse)?;
+        } else {
+            // Rebuild into a fresh model and swap it in only when everything fits.
+            let mut model = (self.spec.create)(Resources(self.resources.as_deref())).map_err(refuse)?;
+            if !snapshot.needs_initialize {
+                let mut scratch = Values::from_vec(snapshot.values.clone());
+                model
+                    .initialize(&mut scratch, snapshot.start_time)
+                    .and_then(|()| model.restore_state(&snapshot.model_state))
+                    .map_err(refuse)?;
+            }
+            self.model = model;
         }
-        self.model = model;
         self.values = Values::from_vec(snapshot.values.clone());
         self.phase = snapshot.phase;
         self.start_time = snapshot.start_time;
@@ -482,6 +490,17 @@ impl Instance {
         self.needs_initialize = snapshot.needs_initialize;
         self.outputs_stale = snapshot.outputs_stale;
         Ok(fmi2OK)
+    }
+}
+
+impl Instance {
+    /// Whether every parameter in `values` has, bit for bit, its current value.
+    fn same_parameters(&self, values: &[f64]) -> bool {
+        self.table
+            .variables()
+            .iter()
+            .filter(|v| v.causality == Causality::Parameter)
+            .all(|v| values[v.vr as usize].to_bits() == self.values.get(v.vr).to_bits())
     }
 }
 

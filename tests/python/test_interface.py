@@ -263,3 +263,22 @@ def test_every_fmu_restores_its_state_bit_for_bit_and_refuses_non_finite_inputs(
         refused(s, s.fmu.setReal, [s.vr(name)], [float("nan")], mentions=name)
     s.fmu.doStep(s.time, 1e-3)
     s.free()
+
+
+def test_a_state_restores_into_an_instance_with_other_parameters():
+    """fmi2SetFMUstate brings its parameters along: an instance built with another mass takes
+    the snapshot's model and continues exactly as the original does."""
+    u = np.random.default_rng(3).normal(size=(600, 4))
+    names = ["a0", "f_c1", "f_c2", "f_iut"]
+    original = Slave("Mvms2Dof", {"f_sat": 0.0})
+    original.run(u[:300], names, OUTPUTS, 1e-3)
+    blob = original.fmu.serializeFMUstate(original.fmu.getFMUstate())
+    expected = original.run(u[300:], names, OUTPUTS, 1e-3)
+    original.free()
+    other = Slave("Mvms2Dof", {"m1": 400.0, "f_sat": 0.0})
+    other.fmu.setFMUstate(other.fmu.deSerializeFMUstate(blob))
+    assert other.get(["m1"])[0] == STUDY["m1"]
+    other.time = 0.3
+    continued = other.run(u[300:], names, OUTPUTS, 1e-3)
+    other.free()
+    assert np.array_equal(expected.view(np.uint64), continued.view(np.uint64))
