@@ -18,6 +18,7 @@ pub mod model;
 pub mod models;
 pub mod noise;
 pub mod packaging;
+pub mod plot;
 pub mod sensors;
 pub mod structure;
 

@@ -6,7 +6,7 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 #[derive(Parser)]
-#[command(name = "mvms", version, about = "MVMS FMUs: list, describe, estimate transmissibilities")]
+#[command(name = "mvms", version, about = "MVMS FMUs: list, describe, estimate transmissibilities, design the MPLAT controller")]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -35,7 +35,14 @@ enum Command {
         #[arg(long, default_value_t = mvms::estimate::STUDY_SEGMENT)]
         segment: usize,
     },
+    /// Design the MPLAT controller by H-infinity synthesis (mvms.md 4) on the built-in 2DoF
+    /// plant or a plant file, print gamma, the closed-loop poles and the margins, and write the
+    /// controller in the HinfController format, as an FMU, and as PNG plots.
+    Hinf(hinf_command::HinfArgs),
 }
+
+#[path = "mvms/hinf_command.rs"]
+mod hinf_command;
 
 fn read_columns(file: &PathBuf, names: [&str; 2]) -> Result<[Vec<f64>; 2], String> {
     let text = std::fs::read_to_string(file).map_err(|e| format!("{}: {e}", file.display()))?;
@@ -81,6 +88,7 @@ fn run(cli: Cli) -> Result<(), String> {
                 println!("{f},{},{},{},{},{c}", h.re, h.im, 20.0 * h.norm().log10(), h.arg().to_degrees());
             }
         }
+        Command::Hinf(args) => hinf_command::run(args)?,
     }
     Ok(())
 }

@@ -1,5 +1,8 @@
 //! Controller building blocks of the VIBISIO control (mvms.md 3).
 
+pub mod analysis;
+pub mod mplat;
+pub mod hinf;
 pub mod riccati;
 
 use crate::lti::{LtiError, TransferFunction};

@@ -118,7 +118,8 @@ pub fn solve_care(a: &DMatrix<f64>, g: &DMatrix<f64>, q: &DMatrix<f64>) -> Resul
     let tolerance = 1e3 * f64::EPSILON * h.norm();
 
     let complex = h.map(|x| C64::new(x, 0.0));
-    let schur = nalgebra::linalg::Schur::try_new(complex, f64::EPSILON, 0).ok_or(RiccatiError::Schur)?;
+    // An iteration limit: with none (0) nalgebra's Schur never returns on some inputs.
+    let schur = nalgebra::linalg::Schur::try_new(complex, f64::EPSILON, 400 * n.max(1)).ok_or(RiccatiError::Schur)?;
     let (mut z, mut t) = schur.unpack();
     for i in 0..2 * n {
         let lambda = t[(i, i)];

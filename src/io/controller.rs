@@ -62,7 +62,7 @@ pub struct TransferFunctionCoefficients {
 }
 
 /// Rows of a JSON matrix as a matrix of `rows` x `cols` (an empty list is a 0-row matrix).
-fn matrix(name: &'static str, rows: &[Vec<f64>], expected_rows: usize, expected_cols: usize) -> Result<DMatrix<f64>, String> {
+pub(crate) fn matrix(name: &'static str, rows: &[Vec<f64>], expected_rows: usize, expected_cols: usize) -> Result<DMatrix<f64>, String> {
     if rows.len() != expected_rows || rows.iter().any(|r| r.len() != expected_cols) {
         let shape: Vec<usize> = rows.iter().map(Vec::len).collect();
         return Err(format!(

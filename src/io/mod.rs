@@ -1,3 +1,5 @@
-//! File formats. So far: the linear controller file read by the `HinfController` FMU.
+//! File formats: the linear controller file read by the `HinfController` FMU and the plant file
+//! of `mvms hinf`.
 
 pub mod controller;
+pub mod plant;

@@ -14,7 +14,7 @@ pub const RESOURCE: &str = "hinf_controller.json";
 
 pub const SPEC: ModelSpec = ModelSpec {
     identifier: "HinfController",
-    description: "MPLAT controller f_c = sat(K(s) d_meas), K read from resources/hinf_controller.json (state space or transfer function; replace the file to use another design). The shipped K is a PLACEHOLDER: a PID with roll-off that stabilises Mvms2Dof in sensor mode, until the project's H-infinity design replaces it",
+    description: "MPLAT controller f_c = sat(K(s) d_meas), K read from resources/hinf_controller.json (state space or transfer function; replace the file, or run `mvms hinf --fmu`, to use another design). The shipped K is the project's H-infinity design for Mvms2Dof in sensor mode (`mvms hinf` with its default weights)",
     variables,
     create,
     default_stop_time: 10.0,

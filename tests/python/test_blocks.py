@@ -139,23 +139,33 @@ def test_controller_fmu_runs_a_controller_written_by_python_control(tmp_path):
     assert_close(y[:, 0], zoh_response(controller, u, step)[:, 0])
 
 
-def test_shipped_controller_is_the_documented_placeholder_and_stabilises_the_plant():
+def test_shipped_controller_is_the_h_infinity_design_and_stabilises_the_plant():
+    """The shipped K, put around the sensor-mode plant by python-control: the closed loop is
+    stable with the design's Rayleigh damping and with the FMU's default viscous damping, and
+    the loop holds d far below its open-loop value in the band."""
     from reference import STUDY, relative_mck
     directory = extract(fmu_path("HinfController"))
     doc = json.loads((pathlib.Path(directory) / "resources" / "hinf_controller.json").read_text())
-    assert "PLACEHOLDER" in doc["description"]
+    assert "H-infinity" in doc["description"] and "mvms hinf" in doc["description"]
     s = Slave("HinfController", unzip_dir=directory)
-    assert "PLACEHOLDER" in s.description.description
+    assert "H-infinity design" in s.description.description
     s.free()
-    K = ct.tf(doc["transfer_function"]["numerator"], doc["transfer_function"]["denominator"])
-    M, C, Kmat = relative_mck(STUDY)
-    Minv = np.linalg.inv(M)
-    A = np.block([[np.zeros((2, 2)), np.eye(2)], [-Minv @ Kmat, -Minv @ C]])
-    B = np.vstack([np.zeros((2, 1)), Minv @ [[-1.0], [1.0]]])   # f_c2 pushes m2 up, m1 down
-    plant = ct.ss(A, B, [[-1.0, 1.0, 0.0, 0.0]], 0)              # d = u2 - u1
-    interferometer = ct.tf([1, 0], [1, TWO_PI * 1e-3])
-    closed = ct.feedback(plant, interferometer * K, sign=+1)    # f_c = K H_int d
-    assert np.max(np.real(ct.poles(closed))) < 0
+    K = ct.ss(*(np.array(doc["state_space"][m]) for m in "ABCD"))
+    for damping in ("viscous", "rayleigh"):
+        M, C, Kmat = relative_mck(STUDY, damping)      # rayleigh: the control-design values
+        Minv = np.linalg.inv(M)
+        A = np.block([[np.zeros((2, 2)), np.eye(2)], [-Minv @ Kmat, -Minv @ C]])
+        B = np.hstack([np.vstack([np.zeros((2, 1)), Minv @ [[-1.0], [1.0]]]),   # f_c2: m2 up, m1 down
+                       np.vstack([np.zeros((2, 1)), Minv @ [[0.0], [1.0]]])])   # f_iut on m2
+        plant = ct.ss(A, B, [[-1.0, 1.0, 0.0, 0.0]], 0)                         # d = u2 - u1
+        interferometer = ct.ss(ct.tf([1, 0], [1, TWO_PI * 1e-3]))
+        loop = ct.feedback(plant[0, 0], interferometer * K, sign=+1)           # f_c = K H_int d
+        assert np.max(np.real(ct.poles(loop))) < 0, damping
+        for f in (0.03, 0.1, 0.45, 0.93, 3.0):
+            s_ = 2j * np.pi * f
+            g_control, g_iut = plant(s_)[0, 0], plant(s_)[0, 1]
+            closed = g_iut / (1 - g_control * interferometer(s_) * K(s_))           # f_iut -> d
+            assert abs(g_iut) / abs(closed) > 100, (damping, f, abs(g_iut / closed))
 
 
 def refused_instantiation(directory):

@@ -134,10 +134,12 @@ def test_our_tfestimate_agrees_with_scipy(tmp_path):
     assert np.max(np.abs(H_ours - H)[1:]) <= 1e-9 * np.max(np.abs(H))
 
 
-def test_sensor_mode_loop_is_stable_and_reduces_the_mplat_displacement():
+def test_sensor_mode_loop_holds_the_mplat_and_measures_the_iut_force():
+    """mvms.md 4 through libcosim and the FMPy master: IutDisturbance, Mvms2Dof, Interferometer
+    and the shipped H-infinity HinfController at 1e-4 s for 100 s."""
     step, stop = 1e-4, 100.0
     structure = SystemStructure("SensorMode")
-    record = [("plant", "d_mplat"), ("controller", "f_c"), ("iut", "f_iut")]
+    record = [("plant", "d_mplat"), ("plant", "u2"), ("controller", "f_c"), ("iut", "f_iut")]
     times, cosim, wall = run_libcosim(structure, step, stop, record)
     master = FmpyMaster(structure)
     _, fmpy = master.run(step, stop, record)
@@ -146,18 +148,46 @@ def test_sensor_mode_loop_is_stable_and_reduces_the_mplat_displacement():
     for key in record:
         assert np.max(np.abs(cosim[key] - fmpy[key][:n])) <= 1e-12 * np.max(np.abs(cosim[key])), key
     open_loop = FmpyMaster(structure, without={("controller", "f_c", "plant", "f_c2")})
-    _, free = open_loop.run(step, stop, [("plant", "d_mplat")])
+    _, free = open_loop.run(step, stop, [("plant", "d_mplat"), ("plant", "u2")])
     open_loop.free()
     closed_d = cosim[("plant", "d_mplat")]
     assert np.all(np.isfinite(closed_d))
     last = times >= stop / 2
-    rms_closed = np.sqrt(np.mean(closed_d[last] ** 2))
-    rms_open = np.sqrt(np.mean(free[("plant", "d_mplat")][: n][last] ** 2))
-    force = cosim[("controller", "f_c")]
+    std_closed = np.std(closed_d[last])
+    std_open = np.std(free[("plant", "d_mplat")][:n][last])
+    u2_ratio = np.std(free[("plant", "u2")][:n][last]) / np.std(cosim[("plant", "u2")][last])
+    force, f_iut = cosim[("controller", "f_c")], cosim[("iut", "f_iut")]
+
+    # f_c / f_iut by Welch's H1 at the full 10 kHz rate (decimating f_c would alias the loop's
+    # response above 50 Hz into the band), 2^18-sample Hann segments with 50 % overlap.
+    segment = 2 ** 18
+    window = signal.windows.hann(segment, sym=True)
+    f, pxy = signal.csd(f_iut, force, fs=1 / step, window=window, noverlap=segment // 2, detrend="constant")
+    _, pxx = signal.welch(f_iut, fs=1 / step, window=window, noverlap=segment // 2, detrend="constant")
+    ratio = pxy / pxx
+    within = (np.abs(20 * np.log10(np.abs(ratio))) <= 1.0) & (np.abs(np.abs(np.angle(ratio, deg=True)) - 180) <= 10)
+    first = np.argmax(f >= 0.03)
+    last_bin = first
+    while last_bin + 1 < len(f) and within[last_bin + 1]:
+        last_bin += 1
+    band = (f[first], f[last_bin]) if within[first] else None
+    # Above the combined resonance the VIBISIO, no longer held by the ground, moves with the
+    # plate: with d held at zero, f_c = -f_iut m1 / (m1 + m2) (both masses move as one, and
+    # only m1's share of the IUT force is reacted by the actuator).
+    m1, m2 = STUDY["m1"], STUDY["m2"]
+    high = (f >= 3.0) & (f <= 10.0)
+    share_db = 20 * np.log10(m1 / (m1 + m2))
+    high_db = 20 * np.log10(np.abs(ratio[high]))
+
     print(f"\nsensor mode, 100 s at 1e-4 s (libcosim {wall:.1f} s, FMPy master {master.wall_time:.1f} s): "
-          f"MPLAT displacement RMS over the last 50 s {rms_open:.3e} m open loop, {rms_closed:.3e} m closed loop; "
-          f"largest force {np.max(np.abs(force)):.3f} N")
-    # Stable: the response does not grow over the second half.
+          f"std of d_mplat over the last 50 s {std_open:.3e} m open loop, {std_closed:.3e} m closed loop "
+          f"({std_open / std_closed:.0f} times lower); u2 {u2_ratio:.1f} times lower; largest force {np.max(np.abs(force)):.4f} N; "
+          f"f_c/f_iut within 1 dB of -1 from {band[0] if band else float('nan'):.3f} to {band[1] if band else float('nan'):.3f} Hz; "
+          f"3-10 Hz: {high_db.min():.2f} to {high_db.max():.2f} dB against m1/(m1+m2) = {share_db:.2f} dB")
+    # Stable: the second half does not grow.
     quarter = len(closed_d) // 4
     assert np.max(np.abs(closed_d[-quarter:])) <= 2 * np.max(np.abs(closed_d[-2 * quarter:-quarter])) + 1e-9
-    assert rms_closed < rms_open
+    assert std_open / std_closed >= 100
+    assert np.max(np.abs(force)) <= 3.0
+    assert band is not None and band[0] <= 0.04 and band[1] >= 0.2, band
+    assert np.all(np.abs(high_db - share_db) <= 0.5), (high_db, share_db)
