@@ -32,7 +32,7 @@ def test_readme_controller_files_are_accepted_by_the_fmu(tmp_path):
     from fmpy import extract
     from harness import Slave, fmu_path
     readme = (ROOT / "README.md").read_text()
-    blocks = re.findall(r"```json\n(.*?)```", readme, re.S)
+    blocks = [b for b in re.findall(r"```json\n(.*?)```", readme, re.S) if "mvms-lti-controller" in b]
     assert len(blocks) == 2
     for k, block in enumerate(blocks):
         directory = extract(fmu_path("HinfController"), unzipdir=str(tmp_path / f"c{k}"))
