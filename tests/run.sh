@@ -27,6 +27,19 @@ if ! cmp -s "$REQUIREMENTS" "$VENV/installed-requirements.txt"; then
     cp "$REQUIREMENTS" "$VENV/installed-requirements.txt"
 fi
 
+# pyNastran (which needs numpy < 2.4) in a venv of its own.
+NASTRAN_VENV=target/venv-nastran
+NASTRAN_REQUIREMENTS=tests/python/requirements-nastran.txt
+if [ ! -x "$NASTRAN_VENV/bin/python" ]; then
+    echo "== creating $NASTRAN_VENV"
+    python3 -m venv "$NASTRAN_VENV"
+fi
+if ! cmp -s "$NASTRAN_REQUIREMENTS" "$NASTRAN_VENV/installed-requirements.txt"; then
+    echo "== installing $NASTRAN_REQUIREMENTS"
+    "$NASTRAN_VENV/bin/pip" install -q --disable-pip-version-check -r "$NASTRAN_REQUIREMENTS"
+    cp "$NASTRAN_REQUIREMENTS" "$NASTRAN_VENV/installed-requirements.txt"
+fi
+
 echo "== cargo build --release (every FMU)"
 cargo build --release
 

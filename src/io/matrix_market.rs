@@ -1,0 +1,171 @@
+//! Matrix Market exchange format (NIST): `coordinate` (sparse) and `array` (dense) real,
+//! integer or pattern matrices, general, symmetric or skew-symmetric.
+
+use std::path::Path;
+
+use super::matrix::{read_bytes, MatrixFileError, Triplets};
+
+#[derive(Clone, Copy, PartialEq)]
+enum Field {
+    Real,
+    Integer,
+    Pattern,
+}
+
+#[derive(Clone, Copy, PartialEq)]
+enum Symmetry {
+    General,
+    Symmetric,
+    SkewSymmetric,
+}
+
+/// Reads a Matrix Market file.
+pub fn read(path: &Path) -> Result<Triplets, MatrixFileError> {
+    let bytes = read_bytes(path)?;
+    let shown = path.display().to_string();
+    let text = std::str::from_utf8(&bytes).map_err(|e| MatrixFileError::format(&shown, "byte", format!("not text: {e}")))?;
+    parse(text, &shown)
+}
+
+/// Parses Matrix Market text; `origin` names the source in errors.
+pub fn parse(text: &str, origin: &str) -> Result<Triplets, MatrixFileError> {
+    let err = |line: usize, reason: String| MatrixFileError::format(origin, format!("line {line}"), reason);
+    let mut lines = text.lines().enumerate().map(|(k, l)| (k + 1, l));
+    let (_, banner) = lines.next().ok_or_else(|| err(1, "empty file".into()))?;
+    let words: Vec<String> = banner.split_whitespace().map(|w| w.to_ascii_lowercase()).collect();
+    if words.len() != 5 || words[0] != "%%matrixmarket" || words[1] != "matrix" {
+        return Err(err(1, format!("the banner \"{banner}\" is not \"%%MatrixMarket matrix <format> <field> <symmetry>\"")));
+    }
+    let coordinate = match words[2].as_str() {
+        "coordinate" => true,
+        "array" => false,
+        other => return Err(err(1, format!("format \"{other}\" is neither coordinate nor array"))),
+    };
+    let field = match words[3].as_str() {
+        "real" | "double" => Field::Real,
+        "integer" => Field::Integer,
+        "pattern" if coordinate => Field::Pattern,
+        other => return Err(err(1, format!("field \"{other}\" is not supported (real, integer, pattern)"))),
+    };
+    let symmetry = match words[4].as_str() {
+        "general" => Symmetry::General,
+        "symmetric" => Symmetry::Symmetric,
+        "skew-symmetric" => Symmetry::SkewSymmetric,
+        other => return Err(err(1, format!("symmetry \"{other}\" is not supported (general, symmetric, skew-symmetric)"))),
+    };
+    let mut data = lines.filter(|(_, l)| !l.trim_start().starts_with('%') && !l.trim().is_empty());
+    let (size_line, size) = data.next().ok_or_else(|| err(2, "the size line is missing".into()))?;
+    let numbers: Vec<&str> = size.split_whitespace().collect();
+    let parse_count = |s: &str| s.parse::<usize>().map_err(|_| err(size_line, format!("\"{s}\" is not a count")));
+    let expected = if coordinate { 3 } else { 2 };
+    if numbers.len() != expected {
+        return Err(err(size_line, format!("the size line needs {expected} numbers, it has {}", numbers.len())));
+    }
+    let (rows, cols) = (parse_count(numbers[0])?, parse_count(numbers[1])?);
+    if symmetry != Symmetry::General && rows != cols {
+        return Err(err(size_line, format!("a symmetric matrix must be square, this one is {rows}x{cols}")));
+    }
+    let mut matrix = Triplets::new(rows, cols);
+    let value_of = |line: usize, s: &str| -> Result<f64, MatrixFileError> {
+        let v: f64 = s.parse().map_err(|_| err(line, format!("\"{s}\" is not a number")))?;
+        if !v.is_finite() {
+            return Err(err(line, format!("{s} is not finite")));
+        }
+        if field == Field::Integer && v.fract() != 0.0 {
+            return Err(err(line, format!("{s} is not an integer")));
+        }
+        Ok(v)
+    };
+    let mut push = |i: usize, j: usize, v: f64| {
+        matrix.entries.push((i, j, v));
+        if i != j {
+            match symmetry {
+                Symmetry::General => {}
+                Symmetry::Symmetric => matrix.entries.push((j, i, v)),
+                Symmetry::SkewSymmetric => matrix.entries.push((j, i, -v)),
+            }
+        }
+    };
+    if coordinate {
+        let count = parse_count(numbers[2])?;
+        for k in 0..count {
+            let (line, text) = data.next().ok_or_else(|| err(size_line, format!("the file ends after {k} of {count} entries")))?;
+            let fields: Vec<&str> = text.split_whitespace().collect();
+            let wanted = if field == Field::Pattern { 2 } else { 3 };
+            if fields.len() != wanted {
+                return Err(err(line, format!("an entry needs {wanted} fields, this one has {}", fields.len())));
+            }
+            let index = |s: &str, limit: usize, what: &str| -> Result<usize, MatrixFileError> {
+                let i: usize = s.parse().map_err(|_| err(line, format!("{what} \"{s}\" is not an index")))?;
+                if i == 0 || i > limit {
+                    return Err(err(line, format!("{what} {i} is outside 1..{limit}")));
+                }
+                Ok(i - 1)
+            };
+            let (i, j) = (index(fields[0], rows, "row")?, index(fields[1], cols, "column")?);
+            if symmetry != Symmetry::General && i < j {
+                return Err(err(line, format!("entry ({}, {}) lies above the diagonal of a matrix stored as its lower triangle", i + 1, j + 1)));
+            }
+            let v = if field == Field::Pattern { 1.0 } else { value_of(line, fields[2])? };
+            push(i, j, v);
+        }
+    } else {
+        // Column by column; symmetric storage holds the lower triangle only.
+        for j in 0..cols {
+            let first = match symmetry {
+                Symmetry::General => 0,
+                Symmetry::Symmetric => j,
+                Symmetry::SkewSymmetric => j + 1,
+            };
+            for i in first..rows {
+                let (line, text) = data.next().ok_or_else(|| err(size_line, format!("the file ends before entry ({}, {})", i + 1, j + 1)))?;
+                let v = value_of(line, text.trim())?;
+                if v != 0.0 {
+                    push(i, j, v);
+                }
+            }
+        }
+    }
+    if let Some((line, _)) = data.next() {
+        return Err(err(line, "more entries than the size line announces".into()));
+    }
+    Ok(matrix)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn symmetric_coordinate_is_expanded_and_errors_name_the_line() {
+        let text = "%%MatrixMarket matrix coordinate real symmetric\n% comment\n2 2 2\n1 1 4.0\n2 1 -1.5\n";
+        let m = parse(text, "k.mtx").unwrap().to_dense();
+        assert_eq!(m, nalgebra::DMatrix::from_row_slice(2, 2, &[4.0, -1.5, -1.5, 0.0]));
+        let bad = "%%MatrixMarket matrix coordinate real general\n2 2 1\n1 3 4.0\n";
+        let e = parse(bad, "k.mtx").unwrap_err().to_string();
+        assert!(e.contains("k.mtx: line 3") && e.contains("column 3 is outside 1..2"), "{e}");
+        let truncated = "%%MatrixMarket matrix coordinate real general\n2 2 2\n1 1 4.0\n";
+        assert!(parse(truncated, "k.mtx").unwrap_err().to_string().contains("ends after 1 of 2"));
+        let text_value = "%%MatrixMarket matrix array real general\n1 1\nabc\n";
+        assert!(parse(text_value, "k.mtx").unwrap_err().to_string().contains("\"abc\" is not a number"));
+    }
+}
+
+/// Matrix Market text of a matrix, `coordinate real general`, values with 17 significant
+/// digits so that they read back bit for bit. Duplicates are summed first.
+pub fn to_text(matrix: &Triplets) -> String {
+    let mut sorted: Vec<(usize, usize, f64)> = matrix.entries.clone();
+    sorted.sort_by(|a, b| (a.1, a.0).cmp(&(b.1, b.0)));
+    let mut merged: Vec<(usize, usize, f64)> = Vec::with_capacity(sorted.len());
+    for (i, j, v) in sorted {
+        match merged.last_mut() {
+            Some(last) if last.0 == i && last.1 == j => last.2 += v,
+            _ => merged.push((i, j, v)),
+        }
+    }
+    let mut text = format!("%%MatrixMarket matrix coordinate real general\n{} {} {}\n", matrix.rows, matrix.cols, merged.len());
+    for (i, j, v) in merged {
+        text.push_str(&format!("{} {} {:.16e}\n", i + 1, j + 1, v));
+    }
+    text
+}
