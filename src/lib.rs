@@ -20,6 +20,7 @@ pub mod noise;
 pub mod packaging;
 pub mod plot;
 pub mod sensors;
+pub mod sparse;
 pub mod structure;
 
 // Digests of the files under data/, computed by build.rs, so that the GUID of an FMU changes

@@ -250,11 +250,11 @@ pub fn loop_margins(loop_gain: &StateSpace, omega_min: f64, omega_max: f64) -> R
             // Phase margin: the angle from -1 to L on the unit circle, in (-180, 180].
             let margin = (-l).arg().to_degrees();
             let margin_abs = margin.abs();
-            if margins.phase_margin.map_or(true, |(pm, _)| margin_abs < pm.abs()) {
+            if margins.phase_margin.is_none_or(|(pm, _)| margin_abs < pm.abs()) {
                 margins.phase_margin = Some((margin, crossover));
             }
             let delay = margin.to_radians() / crossover;
-            if margin > 0.0 && margins.delay_margin.map_or(true, |d| delay < d) {
+            if margin > 0.0 && margins.delay_margin.is_none_or(|d| delay < d) {
                 margins.delay_margin = Some(delay);
             }
         }
@@ -264,10 +264,10 @@ pub fn loop_margins(loop_gain: &StateSpace, omega_min: f64, omega_max: f64) -> R
             if l.re < 0.0 {
                 let factor = 1.0 / l.norm();
                 if factor > 1.0 {
-                    if margins.gain_margin_up.map_or(true, |(g, _)| factor < g) {
+                    if margins.gain_margin_up.is_none_or(|(g, _)| factor < g) {
                         margins.gain_margin_up = Some((factor, crossing));
                     }
-                } else if margins.gain_margin_down.map_or(true, |(g, _)| factor > g) {
+                } else if margins.gain_margin_down.is_none_or(|(g, _)| factor > g) {
                     margins.gain_margin_down = Some((factor, crossing));
                 }
             }

@@ -207,7 +207,10 @@ fn orthogonal_complement(u: &DMatrix<f64>) -> DMatrix<f64> {
 const RANK_TOLERANCE: f64 = 1e-10;
 
 /// Thin SVD of a full-rank-by-assumption matrix: (U, singular values, V), or the rank.
-fn svd_full_rank(m: &DMatrix<f64>, wanted: usize) -> Result<(DMatrix<f64>, Vec<f64>, DMatrix<f64>), usize> {
+/// (U, singular values, V) of a thin SVD.
+type Svd = (DMatrix<f64>, Vec<f64>, DMatrix<f64>);
+
+fn svd_full_rank(m: &DMatrix<f64>, wanted: usize) -> Result<Svd, usize> {
     let svd = m.clone().svd(true, true);
     let sigma: Vec<f64> = svd.singular_values.iter().copied().collect();
     let largest = sigma.iter().copied().fold(0.0, f64::max);
@@ -347,7 +350,7 @@ fn split_d11(p: &Blocks) -> D11Parts {
 }
 
 /// The bound below which no controller exists whatever its dynamics: gamma must exceed
-/// max(||[D1111 D1112]||, ||[D1111; D1121]||) (Zhou, Doyle & Glover, Theorem 17.1).
+/// max(||[D1111 D1112]||, ||[D1111; D1121]||) (Zhou, Doyle & Glover, section 17.3).
 fn feedthrough_bound(p: &Blocks) -> f64 {
     let d = split_d11(p);
     let top = if d.d1111.nrows() == 0 { DMatrix::zeros(0, 0) } else { concat_columns(&d.d1111, &d.d1112) };

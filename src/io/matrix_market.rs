@@ -132,6 +132,26 @@ pub fn parse(text: &str, origin: &str) -> Result<Triplets, MatrixFileError> {
     Ok(matrix)
 }
 
+/// Matrix Market text of a matrix, `coordinate real general`, values with 17 significant
+/// digits so that they read back bit for bit. Duplicates are summed first.
+pub fn to_text(matrix: &Triplets) -> String {
+    let mut sorted: Vec<(usize, usize, f64)> = matrix.entries.clone();
+    sorted.sort_by_key(|&(i, j, _)| (j, i));
+    let mut merged: Vec<(usize, usize, f64)> = Vec::with_capacity(sorted.len());
+    for (i, j, v) in sorted {
+        match merged.last_mut() {
+            Some(last) if last.0 == i && last.1 == j => last.2 += v,
+            _ => merged.push((i, j, v)),
+        }
+    }
+    let mut text = format!("%%MatrixMarket matrix coordinate real general\n{} {} {}\n", matrix.rows, matrix.cols, merged.len());
+    for (i, j, v) in merged {
+        text.push_str(&format!("{} {} {:.16e}\n", i + 1, j + 1, v));
+    }
+    text
+}
+
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -149,23 +169,4 @@ mod tests {
         let text_value = "%%MatrixMarket matrix array real general\n1 1\nabc\n";
         assert!(parse(text_value, "k.mtx").unwrap_err().to_string().contains("\"abc\" is not a number"));
     }
-}
-
-/// Matrix Market text of a matrix, `coordinate real general`, values with 17 significant
-/// digits so that they read back bit for bit. Duplicates are summed first.
-pub fn to_text(matrix: &Triplets) -> String {
-    let mut sorted: Vec<(usize, usize, f64)> = matrix.entries.clone();
-    sorted.sort_by(|a, b| (a.1, a.0).cmp(&(b.1, b.0)));
-    let mut merged: Vec<(usize, usize, f64)> = Vec::with_capacity(sorted.len());
-    for (i, j, v) in sorted {
-        match merged.last_mut() {
-            Some(last) if last.0 == i && last.1 == j => last.2 += v,
-            _ => merged.push((i, j, v)),
-        }
-    }
-    let mut text = format!("%%MatrixMarket matrix coordinate real general\n{} {} {}\n", matrix.rows, matrix.cols, merged.len());
-    for (i, j, v) in merged {
-        text.push_str(&format!("{} {} {:.16e}\n", i + 1, j + 1, v));
-    }
-    text
 }

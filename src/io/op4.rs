@@ -274,7 +274,7 @@ fn parse_binary(bytes: &[u8], origin: &str, big_endian: bool) -> Result<Vec<Op4M
             };
             let location = format!("record {}", records.record);
             if irow != 0 {
-                if words % words_per_value != 0 {
+                if !words.is_multiple_of(words_per_value) {
                     return Err(records.error(format!("{words} words do not hold whole values")));
                 }
                 for v in 0..words / words_per_value {
@@ -298,7 +298,7 @@ fn parse_binary(bytes: &[u8], origin: &str, big_endian: bool) -> Result<Vec<Op4M
                     (is / 65536, is % 65536)
                 };
                 let string_words = (count_plus_one - 1).max(0) as usize;
-                if row < 1 || k + string_words > words || string_words % words_per_value != 0 {
+                if row < 1 || k + string_words > words || !string_words.is_multiple_of(words_per_value) {
                     return Err(records.error(format!("a string at row {row} of {string_words} words does not fit the column's {words} words")));
                 }
                 for v in 0..string_words / words_per_value {

@@ -1,5 +1,8 @@
-//! Structural dynamics. So far: the 2DoF/3DoF equivalent model of the vertical axis.
+//! Structural dynamics: the 2DoF/3DoF equivalent model of the vertical axis, and the finite
+//! elements of the full model.
 
+pub mod assembly;
+pub mod elements;
 pub mod equivalent;
 
 pub use equivalent::{Actuators, Damping, EquivalentModel, Excitation, StructureError};
