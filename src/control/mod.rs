@@ -1,4 +1,6 @@
-//! Controller building blocks of the VIBISIO control (mvms.md 3).
+//! Controllers: the building blocks of the VIBISIO control (mvms.md 3) here, and in the
+//! submodules the numerics of the MPLAT H-infinity design (mvms.md 4): Riccati equations,
+//! synthesis, closed-loop analysis and the MPLAT problem.
 
 pub mod analysis;
 pub mod mplat;

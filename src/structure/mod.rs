@@ -4,5 +4,6 @@
 pub mod assembly;
 pub mod elements;
 pub mod equivalent;
+pub mod modal;
 
 pub use equivalent::{Actuators, Damping, EquivalentModel, Excitation, StructureError};
