@@ -2,6 +2,9 @@
 //! slycot) on the same problems in the same run: the MPLAT problem and a 50-state problem.
 //! Run with `cargo bench --bench hinf` after the README's test command has made target/venv.
 
+#[path = "../tests/common/mod.rs"]
+mod common;
+
 use std::path::PathBuf;
 use std::process::Command;
 use std::time::Instant;
@@ -9,29 +12,21 @@ use std::time::Instant;
 use mvms::control::hinf::{synthesize, GeneralizedPlant, HinfOptions};
 use mvms::control::mplat::{generalized_plant, MplatWeights, SensorModePlant};
 use mvms::lti::StateSpace;
-use mvms::noise::SampleStream;
 use nalgebra::DMatrix;
 
 fn random_plant(n: usize) -> GeneralizedPlant {
-    let stream = SampleStream::new(50);
-    let mut k = 0;
-    let mut random = |rows: usize, cols: usize| {
-        DMatrix::from_fn(rows, cols, |_, _| {
-            k += 1;
-            stream.gaussian(k)
-        })
-    };
-    let mut a = random(n, n) * (1.0 / (n as f64).sqrt());
+    let mut random = common::GaussianMatrices::new(50);
+    let mut a = random.next(n, n) * (1.0 / (n as f64).sqrt());
     let abscissa = a.complex_eigenvalues().iter().map(|l| l.re).fold(f64::NEG_INFINITY, f64::max);
     for i in 0..n {
         a[(i, i)] -= abscissa + 0.2;
     }
     let (m1, m2, p1, p2) = (2, 1, 2, 1);
-    let b = random(n, m1 + m2);
-    let c = random(p1 + p2, n);
+    let b = random.next(n, m1 + m2);
+    let c = random.next(p1 + p2, n);
     let mut d = DMatrix::zeros(p1 + p2, m1 + m2);
-    d.view_mut((0, m1), (p1, m2)).copy_from(&random(p1, m2));
-    d.view_mut((p1, 0), (p2, m1)).copy_from(&random(p2, m1));
+    d.view_mut((0, m1), (p1, m2)).copy_from(&random.next(p1, m2));
+    d.view_mut((p1, 0), (p2, m1)).copy_from(&random.next(p2, m1));
     GeneralizedPlant::new(StateSpace::new(a, b, c, d).unwrap(), m2, p2).unwrap()
 }
 

@@ -63,31 +63,27 @@ impl Canvas {
         }
     }
 
-    fn text(&mut self, x: i64, y: i64, text: &str, color: [u8; 3]) {
+    /// Calls `pixel(k, row, column)` for every lit pixel of the k-th character's 8x8 glyph.
+    fn glyph_pixels(text: &str, mut pixel: impl FnMut(i64, i64, i64)) {
         for (k, c) in text.chars().enumerate() {
             let glyph = font8x8::BASIC_FONTS.get(c).unwrap_or([0; 8]);
             for (row, bits) in glyph.iter().enumerate() {
                 for column in 0..8 {
                     if bits & (1 << column) != 0 {
-                        self.put(x + 8 * k as i64 + column, y + row as i64, color);
+                        pixel(k as i64, row as i64, column);
                     }
                 }
             }
         }
     }
 
+    fn text(&mut self, x: i64, y: i64, text: &str, color: [u8; 3]) {
+        Self::glyph_pixels(text, |k, row, column| self.put(x + 8 * k + column, y + row, color));
+    }
+
     fn text_vertical(&mut self, x: i64, y: i64, text: &str, color: [u8; 3]) {
         // Rotated a quarter turn anticlockwise, reading upwards.
-        for (k, c) in text.chars().enumerate() {
-            let glyph = font8x8::BASIC_FONTS.get(c).unwrap_or([0; 8]);
-            for (row, bits) in glyph.iter().enumerate() {
-                for column in 0..8 {
-                    if bits & (1 << column) != 0 {
-                        self.put(x + row as i64, y - 8 * k as i64 - column, color);
-                    }
-                }
-            }
-        }
+        Self::glyph_pixels(text, |k, row, column| self.put(x + row, y - 8 * k - column, color));
     }
 }
 

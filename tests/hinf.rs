@@ -2,28 +2,21 @@
 //! random stable and unstable plants with valid rank conditions, and on the MPLAT problem.
 //! python-control also forms each closed loop from our controller by itself and sweeps it.
 
+mod common;
+
 use std::path::PathBuf;
 use std::process::Command;
 
 use mvms::control::hinf::{synthesize, GeneralizedPlant, HinfOptions};
 use mvms::control::mplat::{generalized_plant, MplatWeights, SensorModePlant};
 use mvms::lti::StateSpace;
-use mvms::noise::SampleStream;
 use nalgebra::DMatrix;
-
-fn random(rows: usize, cols: usize, stream: &SampleStream, offset: &mut i64) -> DMatrix<f64> {
-    DMatrix::from_fn(rows, cols, |_, _| {
-        *offset += 1;
-        stream.gaussian(*offset)
-    })
-}
 
 /// Twenty-four random problems of orders 2 to 20 with one to four disturbances, one or two
 /// performance outputs beyond the controls, one or two controls and measurements; half of them stable, half
 /// with unstable modes (up to real part 0.5); some with D11 and D22 nonzero.
 fn random_problems() -> Vec<(String, GeneralizedPlant)> {
-    let stream = SampleStream::new(6);
-    let mut offset = 0;
+    let mut random = common::GaussianMatrices::new(6);
     let mut list = Vec::new();
     let orders = [2usize, 3, 4, 5, 6, 7, 8, 10, 12, 14, 16, 20];
     for k in 0..24 {
@@ -31,23 +24,23 @@ fn random_problems() -> Vec<(String, GeneralizedPlant)> {
         let (m2, p2) = (1 + k % 2, 1 + (k / 2) % 2);
         let m1 = p2 + k % 3;
         let p1 = m2 + 1 + (k / 3) % 2;
-        let mut a = random(n, n, &stream, &mut offset) * (1.0 / (n as f64).sqrt());
+        let mut a = random.next(n, n) * (1.0 / (n as f64).sqrt());
         // Even problems stable (abscissa -0.2), odd ones with unstable modes up to +0.5.
         let target = if k % 2 == 0 { -0.2 } else { 0.5 };
         let abscissa = a.complex_eigenvalues().iter().map(|l| l.re).fold(f64::NEG_INFINITY, f64::max);
         for i in 0..n {
             a[(i, i)] -= abscissa - target;
         }
-        let b = random(n, m1 + m2, &stream, &mut offset);
-        let c = random(p1 + p2, n, &stream, &mut offset);
+        let b = random.next(n, m1 + m2);
+        let c = random.next(p1 + p2, n);
         let mut d = DMatrix::zeros(p1 + p2, m1 + m2);
-        d.view_mut((0, m1), (p1, m2)).copy_from(&random(p1, m2, &stream, &mut offset));
-        d.view_mut((p1, 0), (p2, m1)).copy_from(&random(p2, m1, &stream, &mut offset));
+        d.view_mut((0, m1), (p1, m2)).copy_from(&random.next(p1, m2));
+        d.view_mut((p1, 0), (p2, m1)).copy_from(&random.next(p2, m1));
         if k % 4 == 1 {
-            d.view_mut((0, 0), (p1, m1)).copy_from(&(random(p1, m1, &stream, &mut offset) * 0.3));
+            d.view_mut((0, 0), (p1, m1)).copy_from(&(random.next(p1, m1) * 0.3));
         }
         if k % 4 == 3 {
-            d.view_mut((p1, m1), (p2, m2)).copy_from(&(random(p2, m2, &stream, &mut offset) * 0.5));
+            d.view_mut((p1, m1), (p2, m2)).copy_from(&(random.next(p2, m2) * 0.5));
         }
         let unstable = a.complex_eigenvalues().iter().filter(|l| l.re > 0.0).count();
         let name = format!("random #{k}: order {n}, {unstable} unstable, w {m1} u {m2} z {p1} v {p2}");

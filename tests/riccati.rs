@@ -2,11 +2,12 @@
 //! detectable problems up to order 50, and on a lightly damped structural problem with modes
 //! from 0.01 Hz to 1 kHz.
 
+mod common;
+
 use std::path::PathBuf;
 use std::process::Command;
 
 use mvms::control::riccati::{relative_residual, solve_care};
-use mvms::noise::SampleStream;
 use nalgebra::DMatrix;
 
 struct Problem {
@@ -15,22 +16,14 @@ struct Problem {
     q: DMatrix<f64>,
 }
 
-fn random(rows: usize, cols: usize, stream: &SampleStream, offset: &mut i64) -> DMatrix<f64> {
-    DMatrix::from_fn(rows, cols, |_, _| {
-        *offset += 1;
-        stream.gaussian(*offset)
-    })
-}
-
 fn problems() -> Vec<(String, Problem)> {
-    let stream = SampleStream::new(2024);
-    let mut offset = 0;
+    let mut random = common::GaussianMatrices::new(2024);
     let mut list = Vec::new();
     for (k, n) in [2usize, 3, 5, 8, 10, 15, 20, 30, 40, 50].into_iter().enumerate() {
         let m = (n / 3).max(1);
-        let a = random(n, n, &stream, &mut offset) * (1.0 / (n as f64).sqrt());
-        let b = random(n, m, &stream, &mut offset);
-        let c = random((n / 2).max(1), n, &stream, &mut offset);
+        let a = random.next(n, n) * (1.0 / (n as f64).sqrt());
+        let b = random.next(n, m);
+        let c = random.next((n / 2).max(1), n);
         list.push((format!("random #{k}, order {n}"), Problem { a, q: c.transpose() * &c, b }));
     }
     // Twenty lightly damped modes (xi = 0.005) from 0.01 Hz to 1 kHz, in modal coordinates.
@@ -43,8 +36,8 @@ fn problems() -> Vec<(String, Problem)> {
         a[(2 * i + 1, 2 * i)] = -w * w;
         a[(2 * i + 1, 2 * i + 1)] = -2.0 * 0.005 * w;
     }
-    let b = random(n, 2, &stream, &mut offset);
-    let c = random(3, n, &stream, &mut offset);
+    let b = random.next(n, 2);
+    let c = random.next(3, n);
     list.push(("structural, 0.01 Hz to 1 kHz".into(), Problem { a, q: c.transpose() * &c, b }));
     list
 }

@@ -104,6 +104,14 @@ impl<S: nalgebra::storage::StorageMut<f64, nalgebra::Dyn, nalgebra::Dyn>> AddAss
     }
 }
 
+/// The largest singular value of a real matrix (0 for an empty one).
+pub fn largest_singular_value(m: &DMatrix<f64>) -> f64 {
+    if m.is_empty() {
+        return 0.0;
+    }
+    m.clone().svd(false, false).singular_values.iter().copied().fold(0.0, f64::max)
+}
+
 /// The largest singular value of G(j omega).
 pub fn largest_gain(system: &StateSpace, omega: f64) -> Result<f64, String> {
     let g = system.frequency_response(omega).map_err(|e| e.to_string())?;
@@ -135,8 +143,7 @@ pub fn hinf_norm(system: &StateSpace, tolerance: f64) -> Result<(f64, f64), Stri
     let (a, b, c, d) = (system.a(), system.b(), system.c(), system.d());
     let n = a.nrows();
     // Initial lower bound: the gains at zero, at infinity and at each pole's natural frequency.
-    let sigma_d = if d.is_empty() { 0.0 } else { d.clone().svd(false, false).singular_values.iter().copied().fold(0.0, f64::max) };
-    let mut best = (sigma_d, f64::INFINITY);
+    let mut best = (largest_singular_value(d), f64::INFINITY);
     let mut candidates = vec![0.0];
     for pole in eigenvalues(a)? {
         candidates.push(pole.norm());

@@ -17,7 +17,7 @@
 
 use nalgebra::DMatrix;
 
-use super::analysis::{eigenvalues, hinf_norm, lower_lft, spectral_abscissa};
+use super::analysis::{eigenvalues, hinf_norm, largest_singular_value, lower_lft, spectral_abscissa};
 use super::riccati::{solve_care, RiccatiError};
 use crate::lti::StateSpace;
 
@@ -303,13 +303,6 @@ fn balance(p: &mut Blocks) {
     }
 }
 
-fn largest_singular_value(m: &DMatrix<f64>) -> f64 {
-    if m.is_empty() {
-        return 0.0;
-    }
-    m.clone().svd(false, false).singular_values.iter().copied().fold(0.0, f64::max)
-}
-
 fn symmetrize(m: DMatrix<f64>) -> DMatrix<f64> {
     (&m + m.transpose()) * 0.5
 }
@@ -426,8 +419,8 @@ fn semidefinite(m: &DMatrix<f64>) -> Result<(), f64> {
 /// for a general D11 (Zhou, Doyle & Glover, section 17.3):
 /// R = D1.^T D1. - diag(gamma^2 I, 0), X_inf = Ric([A 0; -C1^T C1 -A^T] - [B; -C1^T D1.] R^-1 [D1.^T C1 B^T]),
 /// and the dual for Y_inf with R~ = D.1 D.1^T - diag(gamma^2 I, 0).
-fn riccati_pair(p: &Blocks, gamma: f64) -> Result<RiccatiPair, Infeasibility> {
-    let bound = feedthrough_bound(p);
+/// `bound` is [`feedthrough_bound`] of `p`, computed once per problem.
+fn riccati_pair(p: &Blocks, bound: f64, gamma: f64) -> Result<RiccatiPair, Infeasibility> {
     if gamma <= bound * (1.0 + 1e-12) {
         return Err(Infeasibility::Feedthrough(bound));
     }
@@ -588,6 +581,8 @@ fn check_axis_conditions(p: &Blocks) -> Result<(), HinfError> {
 pub struct Problem {
     normalized: Normalized,
     plant: GeneralizedPlant,
+    /// The feedthrough bound of D11, below which no gamma is feasible.
+    floor: f64,
 }
 
 impl Problem {
@@ -597,7 +592,8 @@ impl Problem {
         balance(&mut normalized.blocks);
         check_stabilisable_detectable(&normalized.blocks)?;
         check_axis_conditions(&normalized.blocks)?;
-        Ok(Problem { normalized, plant: plant.clone() })
+        let floor = feedthrough_bound(&normalized.blocks);
+        Ok(Problem { normalized, plant: plant.clone(), floor })
     }
 
     /// The controller of the normalised problem at `gamma`, if gamma is feasible. As in SB10AD,
@@ -605,7 +601,7 @@ impl Problem {
     /// optimum the Riccati tests can pass on rounding while the controller no longer stabilises.
     fn attempt(&self, gamma: f64) -> Result<StateSpace, Infeasibility> {
         let blocks = &self.normalized.blocks;
-        let pair = riccati_pair(blocks, gamma)?;
+        let pair = riccati_pair(blocks, self.floor, gamma)?;
         let k = central_controller(blocks, gamma, &pair).map_err(Infeasibility::Controller)?;
         let shifted = denormalize_shift(&k, &blocks.d22).map_err(|e| Infeasibility::Controller(e.to_string()))?;
         let normalized_plant = blocks.system();
@@ -637,7 +633,7 @@ impl Problem {
         if !(options.gamma_max > 0.0 && options.gamma_max.is_finite()) {
             return Err(HinfError::Option { name: "gamma_max", value: options.gamma_max, reason: "must be positive and finite" });
         }
-        let floor = feedthrough_bound(&self.normalized.blocks);
+        let floor = self.floor;
         let mut trace = Vec::new();
         let mut feasible = |gamma: f64| {
             let verdict = self.attempt(gamma).err().map(|why| why.to_string());

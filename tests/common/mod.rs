@@ -81,3 +81,23 @@ pub fn vr(identifier: &str, name: &str) -> fmi2ValueReference {
     let spec = mvms::model::find_by_identifier(identifier).expect("model");
     (spec.variables)().by_name(name).unwrap_or_else(|| panic!("no variable {name}")).vr
 }
+
+/// Gaussian random matrices drawn one after another from a seeded stream, for the numerical
+/// tests and benchmarks (the same seed gives the same matrices on every machine).
+pub struct GaussianMatrices {
+    stream: mvms::noise::SampleStream,
+    drawn: i64,
+}
+
+impl GaussianMatrices {
+    pub fn new(seed: i64) -> Self {
+        GaussianMatrices { stream: mvms::noise::SampleStream::new(seed), drawn: 0 }
+    }
+
+    pub fn next(&mut self, rows: usize, cols: usize) -> nalgebra::DMatrix<f64> {
+        nalgebra::DMatrix::from_fn(rows, cols, |_, _| {
+            self.drawn += 1;
+            self.stream.gaussian(self.drawn)
+        })
+    }
+}

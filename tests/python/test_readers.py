@@ -112,9 +112,7 @@ def pynastran_write(tmp_path, kind, matrices):
 
 
 def structural(n, seed):
-    k = stiffness(n, seed).toarray()
-    k[np.abs(k) < 1e-300] = 0.0
-    return k
+    return stiffness(n, seed).toarray()
 
 
 @pytest.mark.parametrize("kind", ["op4_dense", "op4_sparse", "op4_bigmat"])
