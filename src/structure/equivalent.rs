@@ -12,6 +12,14 @@ pub enum StructureError {
     Parameter { name: &'static str, value: f64, reason: &'static str },
     #[error(transparent)]
     Lti(#[from] LtiError),
+    /// A structural matrix was refused or could not be factorised.
+    #[error("{matrix}: {source}")]
+    Matrix { matrix: &'static str, source: crate::sparse::SparseError },
+    #[error("the eigensolver did not converge: {0}")]
+    NotConverged(String),
+    /// An interface (boundary) DoF set that a reduction cannot use.
+    #[error("interface DoFs: {0}")]
+    Interface(String),
 }
 
 fn positive(name: &'static str, value: f64) -> Result<(), StructureError> {

@@ -2,7 +2,9 @@
 //! elements of the full model.
 
 pub mod assembly;
+pub mod craig_bampton;
 pub mod elements;
+pub mod eigen;
 pub mod equivalent;
 pub mod modal;
 
