@@ -115,6 +115,11 @@ impl SparseMatrix {
         y
     }
 
+    /// sqrt of the sum of the squared entries.
+    pub fn frobenius_norm(&self) -> f64 {
+        self.inner.val().iter().map(|v| v * v).sum::<f64>().sqrt()
+    }
+
     /// The largest |A - A^T| entry relative to the largest |A| entry (0 for a symmetric matrix).
     pub fn asymmetry(&self) -> f64 {
         let mut difference: std::collections::HashMap<(usize, usize), f64> = std::collections::HashMap::new();

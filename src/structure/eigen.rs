@@ -43,9 +43,11 @@ impl Default for LanczosOptions {
     }
 }
 
-/// A converged mode set is accepted only if every mode's residual ||K phi - w^2 M phi|| is below
-/// this fraction of ||K phi||.
-const ACCEPTED_RESIDUAL: f64 = 1e-6;
+/// A converged mode set is accepted only if every mode's backward error
+/// ||K phi - w^2 M phi|| / ((||K|| + w^2 ||M||) ||phi||) is below this. (Relative to ||K phi||
+/// instead, a low isolator mode of a model with stiff steel members would look inaccurate: its
+/// K phi is a small difference of large terms.)
+const ACCEPTED_RESIDUAL: f64 = 1e-10;
 
 /// Ritz values down to this fraction of the cut-off's theta (frequencies up to sqrt(2) times
 /// the cut-off) must have converged before the iteration stops, so that a mode just below the
@@ -225,7 +227,12 @@ pub fn lowest_modes_factored(stiffness: &SparseMatrix, mass: &SparseMatrix, fact
             let unconverged = |i: usize| (&r * eigen.eigenvectors.view((j0, i), (p, 1))).norm() > options.tolerance * eigen.eigenvalues[i];
             let wanted: Vec<usize> = order.iter().copied().filter(|&i| eigen.eigenvalues[i] >= SAFETY * theta_cut).collect();
             let open = wanted.iter().filter(|&&i| unconverged(i)).count();
-            if open == 0 && order.len() > wanted.len() {
+            // Ritz values converge from the ends of the spectrum inwards, so a converged one
+            // beyond the cut-off (below SAFETY theta_cut) shows that the wanted end is complete.
+            // A Ritz value beyond it that has not converged proves nothing: an early, small
+            // basis has all its Ritz values there.
+            let seen_beyond = order.iter().any(|&i| eigen.eigenvalues[i] < SAFETY * theta_cut && !unconverged(i));
+            if open == 0 && seen_beyond {
                 let modes: Vec<usize> = order.into_iter().filter(|&i| eigen.eigenvalues[i] >= theta_cut).collect();
                 let s = DMatrix::from_fn(m, modes.len(), |row, k| eigen.eigenvectors[(row, modes[k])]);
                 let frequencies = modes.iter().map(|&i| 1.0 / (2.0 * std::f64::consts::PI * eigen.eigenvalues[i].sqrt())).collect();
@@ -276,7 +283,8 @@ fn verify(stiffness: &SparseMatrix, mass: &SparseMatrix, modes: &Modes) -> Resul
     let m_phi = mass.mul_dense(&modes.shapes);
     for (k, f) in modes.frequencies.iter().enumerate() {
         let w2 = (2.0 * std::f64::consts::PI * f).powi(2);
-        let residual = (k_phi.column(k) - m_phi.column(k) * w2).norm() / k_phi.column(k).norm();
+        let scale = (stiffness.frobenius_norm() + w2 * mass.frobenius_norm()) * modes.shapes.column(k).norm();
+        let residual = (k_phi.column(k) - m_phi.column(k) * w2).norm() / scale;
         if residual.is_nan() || residual > ACCEPTED_RESIDUAL {
             return Err(StructureError::NotConverged(format!("mode {} at {f} Hz has a relative residual of {residual:.3e}", k + 1)));
         }

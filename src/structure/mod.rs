@@ -7,5 +7,6 @@ pub mod elements;
 pub mod eigen;
 pub mod equivalent;
 pub mod modal;
+pub mod reference;
 
 pub use equivalent::{Actuators, Damping, EquivalentModel, Excitation, StructureError};

@@ -1,0 +1,717 @@
+//! The project's representative finite-element model of the MVMS (mvms.md 1, 2.1), built from
+//! beams, 6-DoF springs and point masses: the ground base on three feet with its bearing plate,
+//! the VIBISIO isolator, the tetrahedral AISI 316 frame with its top plate, the seismometers and
+//! balancing masses, the MPLAT isolator and plate with the specimen allowance, the 12 actuators
+//! as coil/body node pairs along their axes and the 6 interferometer node pairs.
+//!
+//! ESA's model is not public; this one reproduces its published facts. The plates are beam
+//! grillages (each cell covered by one beam in x and one in y, each carrying half the plate's
+//! density), which gives plate-like bending and drum modes without shell elements. The mesh
+//! density `cells` (cells per plate side, at least 10 nodes per frame member) scales the model
+//! from about 2,000 to beyond 110,000 DoFs.
+//!
+//! Tuning, done when the model is built rather than by hand so that it holds at every mesh:
+//! - balancing masses bring the VIBISIO and MPLAT to m1 and m2 of the 2DoF equivalent
+//!   (mvms.md 2.5), and the ground base to the mass that carries the 33 % vertical share;
+//! - the isolators' vertical stiffnesses are k1 and k2, so the vertical modes are the
+//!   equivalent's 0.4535 and 0.9276 Hz;
+//! - their torsional, lateral and rocking stiffnesses are solved from the rigid-body model of
+//!   the two platforms so that the torsion modes fall at 0.601 and 1.347 Hz and the
+//!   lateral/rocking pairs at 0.396, 0.637 and 1.139 Hz (mvms.md 2.1's first ten modes);
+//! - the feet's stiffness puts the ground base's vertical mode at 46.5 Hz.
+
+use nalgebra::{DMatrix, Matrix3, Matrix6, Vector3};
+
+use super::assembly::{Assembled, FeModel};
+use super::craig_bampton::InterfaceDof;
+use super::elements::{spring, Material, Section};
+use super::modal::rigid_body_vectors;
+use super::StructureError;
+use crate::sparse::SparseMatrix;
+
+/// Which body a node belongs to (they are joined only by the isolator and foot springs).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Part {
+    Ground,
+    Base,
+    Vibisio,
+    Mplat,
+}
+
+/// One voice-coil actuator of mvms.md 1: the coil ("upper") and body ("lower") nodes and the
+/// actuation axis (local DoF 1).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ActuatorNodes {
+    pub label: &'static str,
+    pub coil: usize,
+    pub body: usize,
+    pub axis: Vector3<f64>,
+}
+
+/// One interferometer: the head on the VIBISIO top plate, the mirror on the MPLAT plate and the
+/// measuring axis.
+#[derive(Debug, Clone, PartialEq)]
+pub struct InterferometerNodes {
+    pub head: usize,
+    pub mirror: usize,
+    pub axis: Vector3<f64>,
+}
+
+/// Parameters of the reference model; the defaults are the study's values.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ReferenceOptions {
+    /// Cells per plate side (the mesh density); frame members get max(10, cells) elements.
+    pub cells: usize,
+    /// The specimen allowance on the MPLAT plate, kg (mvms.md 2.1).
+    pub specimen_mass: f64,
+    /// Equivalent masses of the two platforms and the isolators' vertical stiffnesses (mvms.md 2.5).
+    pub vibisio_mass: f64,
+    pub mplat_mass: f64,
+    pub vibisio_vertical_stiffness: f64,
+    pub mplat_vertical_stiffness: f64,
+    /// Mass of the ground base (its free DoFs), kg: 33 % of the vertical effective mass sits
+    /// in its 46.5 Hz mode (mvms.md 2.1), which with m1 + m2 = 269.6 kg carrying the rest
+    /// makes about 143 kg.
+    pub base_mass: f64,
+    /// The ground base's vertical mode on its feet, Hz.
+    pub base_frequency: f64,
+    /// Targets of the isolator tuning, Hz: torsion (two), lateral/rocking pairs (four). The
+    /// fourth pair lies above the study's first ten modes; with this geometry the three given
+    /// pairs can be matched only if it lies above about 2.1 Hz.
+    pub torsion_frequencies: [f64; 2],
+    pub lateral_frequencies: [f64; 4],
+}
+
+impl Default for ReferenceOptions {
+    fn default() -> Self {
+        ReferenceOptions {
+            cells: 8,
+            specimen_mass: 50.0,
+            vibisio_mass: 202.5,
+            mplat_mass: 67.1,
+            vibisio_vertical_stiffness: 2500.0,
+            mplat_vertical_stiffness: 1499.0,
+            base_mass: 143.0,
+            base_frequency: 46.5,
+            torsion_frequencies: [0.601, 1.347],
+            lateral_frequencies: [0.396, 0.637, 1.139, 2.5],
+        }
+    }
+}
+
+/// The reference model: the FE model and its named nodes.
+#[derive(Debug, Clone)]
+pub struct ReferenceModel {
+    pub model: FeModel,
+    /// Foot nodes: their rotations are fixed; their translations are where the ground holds
+    /// (or, through the large mass, drives) the facility.
+    pub feet: [usize; 3],
+    /// Centre node of the MPLAT plate (the IUT interface, mvms.md 2.2).
+    pub mplat_centre: usize,
+    /// Centre node of the VIBISIO top plate.
+    pub vibisio_centre: usize,
+    /// Centre node of the ground base plate.
+    pub base_centre: usize,
+    pub actuators: Vec<ActuatorNodes>,
+    pub interferometers: Vec<InterferometerNodes>,
+    /// Three upper seismometers on the VIBISIO, then the ground one.
+    pub seismometers: [usize; 4],
+    pub part: Vec<Part>,
+    /// The tuned isolator stiffnesses [kx, ky, kz, krx, kry, krz] (VIBISIO, MPLAT) and the
+    /// stiffness of each foot.
+    pub isolators: [[f64; 6]; 2],
+    pub foot_stiffness: [f64; 6],
+}
+
+/// Heights and sizes, m.
+const BASE_SIDE: f64 = 1.0;
+const BASE_Z: f64 = 0.10;
+const BASE_THICKNESS: f64 = 0.010;
+const FOOT_RADIUS: f64 = 0.45;
+const BEARING_SIDE: f64 = 0.4;
+const BEARING_Z: f64 = 0.20;
+const BEARING_THICKNESS: f64 = 0.020;
+const ISOLATOR_Z: f64 = 0.26;
+const FRAME_CORNER_RADIUS: f64 = 0.38;
+const TOP_SIDE: f64 = 0.8;
+const TOP_Z: f64 = 0.90;
+const TOP_THICKNESS: f64 = 0.015;
+const MPLAT_ISOLATOR_Z: f64 = 0.95;
+const MPLAT_SIDE: f64 = 0.44;
+const MPLAT_Z: f64 = 1.00;
+const MPLAT_THICKNESS: f64 = 0.009;
+
+/// Angles (degrees) of the three corners of the frame and the actuator locations: +X at 0,
+/// -X+Y at 120, -X-Y at 240 (mvms.md 1's labels name the quadrant).
+fn at(radius: f64, degrees: f64, z: f64) -> Vector3<f64> {
+    let a = degrees.to_radians();
+    Vector3::new(radius * a.cos(), radius * a.sin(), z)
+}
+
+fn tangent(degrees: f64) -> Vector3<f64> {
+    let a = degrees.to_radians();
+    Vector3::new(-a.sin(), a.cos(), 0.0)
+}
+
+struct Builder {
+    model: FeModel,
+    part: Vec<Part>,
+    steel: Material,
+    stiff: Section,
+}
+
+/// A square grillage plate: its nodes row by row and the node index of grid point (i, j).
+struct Plate {
+    nodes: Vec<usize>,
+    cells: usize,
+    side: f64,
+}
+
+impl Plate {
+    fn node(&self, i: usize, j: usize) -> usize {
+        self.nodes[i * (self.cells + 1) + j]
+    }
+
+    fn centre(&self) -> usize {
+        self.node(self.cells / 2, self.cells / 2)
+    }
+
+    /// The grid node nearest to (x, y).
+    fn nearest(&self, x: f64, y: f64) -> usize {
+        let index = |c: f64| (((c / self.side + 0.5) * self.cells as f64).round().max(0.0) as usize).min(self.cells);
+        self.node(index(x), index(y))
+    }
+}
+
+impl Builder {
+    fn node(&mut self, position: Vector3<f64>, part: Part) -> usize {
+        self.part.push(part);
+        self.model.add_node(position)
+    }
+
+    /// A straight member of `segments` beams from node a to node b.
+    fn member(&mut self, a: usize, b: usize, segments: usize, section: Section, part: Part) -> Result<(), StructureError> {
+        let (pa, pb) = (self.model.nodes()[a], self.model.nodes()[b]);
+        let axis = pb - pa;
+        let up = if axis.normalize().z.abs() > 0.9 { Vector3::x() } else { Vector3::z() };
+        let mut previous = a;
+        for s in 1..=segments {
+            let next = if s == segments { b } else { self.node(pa + axis * (s as f64 / segments as f64), part) };
+            self.model.add_beam(previous, next, up, self.steel, section)?;
+            previous = next;
+        }
+        Ok(())
+    }
+
+    /// A stiff connection (bracket, post) of one element.
+    fn link(&mut self, a: usize, b: usize) -> Result<(), StructureError> {
+        let (pa, pb) = (self.model.nodes()[a], self.model.nodes()[b]);
+        let up = if (pb - pa).normalize().z.abs() > 0.9 { Vector3::x() } else { Vector3::z() };
+        self.model.add_beam(a, b, up, self.steel, self.stiff)
+    }
+
+    fn plate(&mut self, side: f64, z: f64, thickness: f64, cells: usize, part: Part) -> Result<Plate, StructureError> {
+        let step = side / cells as f64;
+        let mut nodes = Vec::with_capacity((cells + 1) * (cells + 1));
+        for i in 0..=cells {
+            for j in 0..=cells {
+                nodes.push(self.node(Vector3::new(-side / 2.0 + step * i as f64, -side / 2.0 + step * j as f64, z), part));
+            }
+        }
+        let plate = Plate { nodes, cells, side };
+        // Each cell's strip carries half the density: the x and y beams overlap.
+        let grillage = Material { density: self.steel.density / 2.0, ..self.steel };
+        for i in 0..=cells {
+            for j in 0..=cells {
+                // Edge strips are half as wide.
+                let width_j = if j == 0 || j == cells { step / 2.0 } else { step };
+                let width_i = if i == 0 || i == cells { step / 2.0 } else { step };
+                if i < cells {
+                    self.model.add_beam(plate.node(i, j), plate.node(i + 1, j), Vector3::z(), grillage, Section::rectangle(width_j, thickness))?;
+                }
+                if j < cells {
+                    self.model.add_beam(plate.node(i, j), plate.node(i, j + 1), Vector3::z(), grillage, Section::rectangle(width_i, thickness))?;
+                }
+            }
+        }
+        Ok(plate)
+    }
+}
+
+/// Rigid-body mass properties of a part: mass, centre of gravity, inertia about it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MassProperties {
+    pub mass: f64,
+    pub centre: Vector3<f64>,
+    pub inertia: Matrix3<f64>,
+}
+
+impl ReferenceModel {
+    pub fn build(options: &ReferenceOptions) -> Result<Self, StructureError> {
+        if options.cells < 2 || options.cells > 400 {
+            return Err(StructureError::Parameter { name: "cells", value: options.cells as f64, reason: "must be 2 to 400" });
+        }
+        let cells = options.cells + options.cells % 2; // even, so that plates have a centre node
+        let segments = cells.max(10);
+        let mut b = Builder { model: FeModel::new(), part: Vec::new(), steel: Material::aisi_316(), stiff: Section::tube(0.04, 0.004) };
+        let frame_tube = Section::tube(0.08, 0.005);
+
+        // Ground base: base plate on three feet, bearing plate on four posts.
+        let base = b.plate(BASE_SIDE, BASE_Z, BASE_THICKNESS, cells, Part::Base)?;
+        let mut feet = [0; 3];
+        for (k, foot) in feet.iter_mut().enumerate() {
+            let angle = 90.0 + 120.0 * k as f64;
+            let p = at(FOOT_RADIUS, angle, 0.0);
+            *foot = b.node(p, Part::Ground);
+            b.model.fix(*foot, &[3, 4, 5])?;
+        }
+        let bearing = b.plate(BEARING_SIDE, BEARING_Z, BEARING_THICKNESS, (cells / 2).max(2), Part::Base)?;
+        for (i, j) in [(0, 0), (0, 1), (1, 0), (1, 1)] {
+            let corner = bearing.node(i * bearing.cells, j * bearing.cells);
+            let p = b.model.nodes()[corner];
+            let below = base.nearest(p.x, p.y);
+            b.link(below, corner)?;
+        }
+        let vibisio_seat = b.node(Vector3::new(0.0, 0.0, ISOLATOR_Z), Part::Base);
+        b.link(bearing.centre(), vibisio_seat)?;
+
+        // VIBISIO: hub on the isolator, tetrahedral frame to the top plate.
+        let hub = b.node(Vector3::new(0.0, 0.0, ISOLATOR_Z), Part::Vibisio);
+        let top = b.plate(TOP_SIDE, TOP_Z, TOP_THICKNESS, cells, Part::Vibisio)?;
+        let mut corners = Vec::new();
+        for k in 0..3 {
+            let p = at(FRAME_CORNER_RADIUS, 120.0 * k as f64, TOP_Z - 0.05);
+            let corner = b.node(p, Part::Vibisio);
+            b.member(hub, corner, segments, frame_tube, Part::Vibisio)?;
+            let above = top.nearest(p.x, p.y);
+            b.link(corner, above)?;
+            corners.push(corner);
+        }
+        for k in 0..3 {
+            b.member(corners[k], corners[(k + 1) % 3], segments, frame_tube, Part::Vibisio)?;
+        }
+        // Seismometers hung 15 cm below the top plate, and one on the base plate.
+        let mut seismometers = [0; 4];
+        for (k, seismometer) in seismometers.iter_mut().take(3).enumerate() {
+            let p = at(0.3, 60.0 + 120.0 * k as f64, TOP_Z - 0.15);
+            let node = b.node(p, Part::Vibisio);
+            b.link(top.nearest(p.x, p.y), node)?;
+            b.model.add_point_mass(node, 15.0, Vector3::repeat(0.05))?;
+            *seismometer = node;
+        }
+        let ground_seismometer = at(0.3, 60.0, BASE_Z);
+        seismometers[3] = base.nearest(ground_seismometer.x, ground_seismometer.y);
+        b.model.add_point_mass(seismometers[3], 15.0, Vector3::repeat(0.05))?;
+
+        // MPLAT on its isolator over the top plate centre.
+        let mplat_seat = b.node(Vector3::new(0.0, 0.0, MPLAT_ISOLATOR_Z), Part::Vibisio);
+        b.link(top.centre(), mplat_seat)?;
+        let mplat_hub = b.node(Vector3::new(0.0, 0.0, MPLAT_ISOLATOR_Z), Part::Mplat);
+        let mplat = b.plate(MPLAT_SIDE, MPLAT_Z, MPLAT_THICKNESS, cells, Part::Mplat)?;
+        b.link(mplat_hub, mplat.centre())?;
+        let specimen_share = options.specimen_mass / mplat.nodes.len() as f64;
+        for &node in &mplat.nodes {
+            b.model.add_point_mass(node, specimen_share, Vector3::zeros())?;
+        }
+
+        // Actuators: VIBISIO pairs between the base plate and posts under the frame corners
+        // (coil on the VIBISIO), MPLAT pairs between the top plate and the MPLAT plate (coil
+        // on the MPLAT). Longitudinal = vertical, horizontal = tangential.
+        let mut actuators = Vec::new();
+        let vibisio_labels = [("ACT_VB_L_-X-Y", "ACT_VB_H_-X-Y", 240.0), ("ACT_VB_L_-X+Y", "ACT_VB_H_-X+Y", 120.0), ("ACT_VB_L_+X", "ACT_VB_H_+X", 0.0)];
+        for (longitudinal, horizontal, angle) in vibisio_labels {
+            let corner = corners[((angle / 120.0) as usize) % 3];
+            let p = at(FRAME_CORNER_RADIUS, angle, 0.5);
+            let coil = b.node(p, Part::Vibisio);
+            b.link(corner, coil)?;
+            let body = b.node(p, Part::Base);
+            b.link(base.nearest(p.x, p.y), body)?;
+            actuators.push(ActuatorNodes { label: longitudinal, coil, body, axis: Vector3::z() });
+            let q = at(FRAME_CORNER_RADIUS + 0.04, angle, 0.5);
+            let (coil_h, body_h) = (b.node(q, Part::Vibisio), b.node(q, Part::Base));
+            b.link(coil, coil_h)?;
+            b.link(body, body_h)?;
+            actuators.push(ActuatorNodes { label: horizontal, coil: coil_h, body: body_h, axis: tangent(angle) });
+        }
+        let mplat_labels = [
+            ("ACT_MP_L_+X", 0.0, true),
+            ("ACT_MP_L_-X-Y", 240.0, true),
+            ("ACT_MP_L_-X+Y", 120.0, true),
+            ("ACT_MP_H_-X", 180.0, false),
+            ("ACT_MP_H_+X-Y", 300.0, false),
+            ("ACT_MP_H_+X+Y", 60.0, false),
+        ];
+        let actuator_z = (TOP_Z + MPLAT_Z) / 2.0 - 0.01;
+        for (label, angle, longitudinal) in mplat_labels {
+            let p = at(0.2, angle, actuator_z);
+            let coil = b.node(p, Part::Mplat);
+            b.link(mplat.nearest(p.x, p.y), coil)?;
+            let body = b.node(p, Part::Vibisio);
+            b.link(top.nearest(p.x, p.y), body)?;
+            actuators.push(ActuatorNodes { label, coil, body, axis: if longitudinal { Vector3::z() } else { tangent(angle) } });
+        }
+        // The study's order (mvms.md 1): 1..6 VIBISIO L/H pairs, then MPLAT 7..12.
+        let order = ["ACT_VB_L_-X-Y", "ACT_VB_H_-X-Y", "ACT_VB_L_-X+Y", "ACT_VB_H_-X+Y", "ACT_VB_L_+X", "ACT_VB_H_+X", "ACT_MP_L_+X", "ACT_MP_L_-X-Y", "ACT_MP_L_-X+Y", "ACT_MP_H_-X", "ACT_MP_H_+X-Y", "ACT_MP_H_+X+Y"];
+        actuators.sort_by_key(|a| order.iter().position(|l| *l == a.label));
+
+        // Interferometers: plate-to-plate, three vertical and three tangential.
+        let interferometers = (0..6)
+            .map(|k| {
+                let angle = 30.0 + 60.0 * k as f64;
+                let p = at(0.15, angle, 0.0);
+                InterferometerNodes { head: top.nearest(p.x, p.y), mirror: mplat.nearest(p.x, p.y), axis: if k % 2 == 0 { Vector3::z() } else { tangent(angle) } }
+            })
+            .collect();
+
+        // Balancing masses: spread over the perimeter of each plate so that the in-plane
+        // inertia stays isotropic.
+        for (part, target, plate) in [(Part::Base, options.base_mass, &base), (Part::Vibisio, options.vibisio_mass, &top), (Part::Mplat, options.mplat_mass, &mplat)] {
+            let have = mass_properties(&b.model, &b.part, part)?.mass;
+            if have > target {
+                return Err(StructureError::Parameter { name: "part mass", value: have, reason: "of the structure alone exceeds the target mass; lower the plate thicknesses or raise the target" });
+            }
+            let perimeter: Vec<usize> = (0..=plate.cells)
+                .flat_map(|i| (0..=plate.cells).map(move |j| (i, j)))
+                .filter(|&(i, j)| i == 0 || j == 0 || i == plate.cells || j == plate.cells)
+                .map(|(i, j)| plate.node(i, j))
+                .collect();
+            let share = (target - have) / perimeter.len() as f64;
+            for node in perimeter {
+                b.model.add_point_mass(node, share, Vector3::zeros())?;
+            }
+        }
+
+        // Feet: the base's vertical mode on three springs [k = w^2 m / 3 each], as stiff
+        // laterally as vertically, from the foot node to a bracket under the base plate.
+        let base_mass = mass_properties(&b.model, &b.part, Part::Base)?.mass;
+        let foot = (2.0 * std::f64::consts::PI * options.base_frequency).powi(2) * base_mass / 3.0;
+        let foot_stiffness = [foot, foot, foot, 0.0, 0.0, 0.0];
+        for &foot_node in &feet {
+            let p = b.model.nodes()[foot_node];
+            let top_of_foot = b.node(p, Part::Base);
+            b.model.add_spring(foot_node, top_of_foot, foot_stiffness, Matrix3::identity())?;
+            b.link(top_of_foot, base.nearest(p.x, p.y))?;
+        }
+
+        // Isolators, tuned on the rigid-body model of the two platforms.
+        let vibisio = mass_properties(&b.model, &b.part, Part::Vibisio)?;
+        let mplat_properties = mass_properties(&b.model, &b.part, Part::Mplat)?;
+        let seats = [Vector3::new(0.0, 0.0, ISOLATOR_Z), Vector3::new(0.0, 0.0, MPLAT_ISOLATOR_Z)];
+        let isolators = tune_isolators(&vibisio, &mplat_properties, seats, options)?;
+        b.model.add_spring(vibisio_seat, hub, isolators[0], Matrix3::identity())?;
+        b.model.add_spring(mplat_seat, mplat_hub, isolators[1], Matrix3::identity())?;
+        Ok(ReferenceModel {
+            model: b.model,
+            feet,
+            mplat_centre: mplat.centre(),
+            vibisio_centre: top.centre(),
+            base_centre: base.centre(),
+            actuators,
+            interferometers,
+            seismometers,
+            part: b.part,
+            isolators,
+            foot_stiffness,
+        })
+    }
+
+    /// K and M with the feet's translations free (the Craig-Bampton and large-mass form) or
+    /// held (the study's full model, fixed at its feet).
+    pub fn assemble(&self, feet_fixed: bool) -> Result<Assembled, StructureError> {
+        if feet_fixed {
+            let mut model = self.model.clone();
+            for &foot in &self.feet {
+                model.fix(foot, &[0, 1, 2])?;
+            }
+            model.assemble()
+        } else {
+            self.model.assemble()
+        }
+    }
+
+    /// Mass, centre of gravity and inertia of one part.
+    pub fn mass_properties(&self, part: Part) -> Result<MassProperties, StructureError> {
+        mass_properties(&self.model, &self.part, part)
+    }
+
+    /// The MVMS interface set of mvms.md 2.2 for a reduction of `assembled` (feet free): each
+    /// actuator's coil and body DoF along its axis, the feet translations, the six DoFs of the
+    /// MPLAT and VIBISIO plate centres, the seismometers' translations and the interferometers'
+    /// head and mirror DoFs along their axes.
+    pub fn interface(&self, assembled: &Assembled) -> Result<Vec<InterfaceDof>, StructureError> {
+        let missing = |node: usize| StructureError::Interface(format!("node {node} has no free translations in this assembly (are the feet fixed?)"));
+        let translations = |node: usize| Self::translations(assembled, node).ok_or_else(|| missing(node));
+        let mut interface = Vec::new();
+        for actuator in &self.actuators {
+            interface.push(InterfaceDof::Along { translations: translations(actuator.coil)?, axis: actuator.axis });
+            interface.push(InterfaceDof::Along { translations: translations(actuator.body)?, axis: actuator.axis });
+        }
+        for &foot in &self.feet {
+            interface.extend(translations(foot)?.map(InterfaceDof::Row));
+        }
+        for centre in [self.mplat_centre, self.vibisio_centre] {
+            for dof in 0..6 {
+                interface.push(InterfaceDof::Row(assembled.row(centre, dof).ok_or_else(|| missing(centre))?));
+            }
+        }
+        for &seismometer in &self.seismometers {
+            interface.extend(translations(seismometer)?.map(InterfaceDof::Row));
+        }
+        for interferometer in &self.interferometers {
+            interface.push(InterfaceDof::Along { translations: translations(interferometer.head)?, axis: interferometer.axis });
+            interface.push(InterfaceDof::Along { translations: translations(interferometer.mirror)?, axis: interferometer.axis });
+        }
+        Ok(interface)
+    }
+
+    /// Rows of the free DoFs a node's translations occupy in an assembly.
+    pub fn translations(assembled: &Assembled, node: usize) -> Option<[usize; 3]> {
+        Some([assembled.row(node, 0)?, assembled.row(node, 1)?, assembled.row(node, 2)?])
+    }
+}
+
+/// Mass, centre of gravity and inertia of one part, from its share of the assembled mass
+/// matrix (R^T M R over the part's DoFs).
+fn mass_properties(model: &FeModel, part_of: &[Part], part: Part) -> Result<MassProperties, StructureError> {
+    let assembled = model.assemble()?;
+    let mut rigid = rigid_body_vectors(&assembled, model.nodes(), Vector3::zeros());
+    for (row, &(node, _)) in assembled.dofs.iter().enumerate() {
+        if part_of[node] != part {
+            rigid.row_mut(row).fill(0.0);
+        }
+    }
+    let m = SparseMatrix::from_triplets(&assembled.mass).map_err(|source| StructureError::Matrix { matrix: "mass", source })?.mul_dense(&rigid);
+    let rigid_mass = rigid.transpose() * m;
+    let mass = rigid_mass[(0, 0)];
+    if mass.is_nan() || mass <= 0.0 {
+        return Err(StructureError::Parameter { name: "part mass", value: mass, reason: "must be positive" });
+    }
+    // Static moments: rigid_mass[(i, 3 + j)] = m (e_j x c)_i.
+    let centre = Vector3::new(rigid_mass[(1, 5)], rigid_mass[(2, 3)], rigid_mass[(0, 4)]) / mass;
+    let about_origin = Matrix3::from_fn(|i, j| rigid_mass[(3 + i, 3 + j)]);
+    let c = centre;
+    let parallel = (Matrix3::identity() * c.norm_squared() - c * c.transpose()) * mass;
+    Ok(MassProperties { mass, centre, inertia: about_origin - parallel })
+}
+
+/// The 12-DoF rigid-body model (VIBISIO, MPLAT; each [x, y, z, rx, ry, rz] at its centre of
+/// gravity) on the two isolators, as (K, M).
+fn rigid_model(vibisio: &MassProperties, mplat: &MassProperties, seats: [Vector3<f64>; 2], isolators: &[[f64; 6]; 2]) -> Result<(DMatrix<f64>, DMatrix<f64>), StructureError> {
+    // Displacement of a point p of a body: u_p = u_c + theta x (p - c) = T [u_c; theta].
+    let kinematics = |p: Vector3<f64>, c: Vector3<f64>| {
+        let r = p - c;
+        let mut t = Matrix6::identity();
+        // theta x r = -r x theta: the skew matrix of -r.
+        let skew = Matrix3::new(0.0, r.z, -r.y, -r.z, 0.0, r.x, r.y, -r.x, 0.0);
+        t.fixed_view_mut::<3, 3>(0, 3).copy_from(&skew);
+        t
+    };
+    let mut k = DMatrix::zeros(12, 12);
+    let mut m = DMatrix::zeros(12, 12);
+    for (b, body) in [vibisio, mplat].iter().enumerate() {
+        for d in 0..3 {
+            m[(6 * b + d, 6 * b + d)] = body.mass;
+        }
+        m.view_mut((6 * b + 3, 6 * b + 3), (3, 3)).copy_from(&body.inertia);
+    }
+    // Isolator 0: ground (fixed) to VIBISIO; isolator 1: VIBISIO to MPLAT.
+    for (s, stiffness) in isolators.iter().enumerate() {
+        let element = spring(*stiffness, &Matrix3::identity())?;
+        let mut t = DMatrix::zeros(12, 12);
+        if s == 1 {
+            t.view_mut((0, 0), (6, 6)).copy_from(&kinematics(seats[1], vibisio.centre));
+        }
+        let body = if s == 0 { vibisio } else { mplat };
+        t.view_mut((6, 6 * s), (6, 6)).copy_from(&kinematics(seats[s], body.centre));
+        let local = DMatrix::from_fn(12, 12, |i, j| element[(i, j)]);
+        k += t.transpose() * local * t;
+    }
+    Ok((k, m))
+}
+
+/// Frequencies (Hz, sorted) of the sub-problem of the rigid model on the listed DoFs.
+fn block_frequencies(k: &DMatrix<f64>, m: &DMatrix<f64>, dofs: &[usize]) -> Result<Vec<f64>, StructureError> {
+    let pick = |a: &DMatrix<f64>| DMatrix::from_fn(dofs.len(), dofs.len(), |i, j| a[(dofs[i], dofs[j])]);
+    Ok(super::modal::dense_modes(&pick(k), &pick(m))?.frequencies)
+}
+
+/// Solves the isolators' lateral, rocking and torsional stiffnesses so that the rigid-body
+/// model has the target frequencies (Newton on the logarithms of the stiffnesses; the
+/// directions decouple because both isolators and both centres of gravity lie on the z axis).
+fn tune_isolators(vibisio: &MassProperties, mplat: &MassProperties, seats: [Vector3<f64>; 2], options: &ReferenceOptions) -> Result<[[f64; 6]; 2], StructureError> {
+    let build = |lateral: [f64; 2], rocking: [f64; 2], torsion: [f64; 2]| {
+        [
+            [lateral[0], lateral[0], options.vibisio_vertical_stiffness, rocking[0], rocking[0], torsion[0]],
+            [lateral[1], lateral[1], options.mplat_vertical_stiffness, rocking[1], rocking[1], torsion[1]],
+        ]
+    };
+    // Torsion: a two-inertia chain, solved by Newton as the rest.
+    let solve = |dofs: &[usize], targets: &[f64], start: Vec<f64>, make: &dyn Fn(&[f64]) -> [[f64; 6]; 2]| -> Result<Vec<f64>, StructureError> {
+        let mut x: Vec<f64> = start.iter().map(|v| v.ln()).collect();
+        let residual = |x: &[f64]| -> Result<Vec<f64>, StructureError> {
+            let values: Vec<f64> = x.iter().map(|v| v.exp()).collect();
+            let (k, m) = rigid_model(vibisio, mplat, seats, &make(&values))?;
+            let f = block_frequencies(&k, &m, dofs)?;
+            Ok(f.iter().zip(targets).map(|(f, t)| (f / t).ln()).collect())
+        };
+        for _ in 0..60 {
+            let r = residual(&x)?;
+            if r.iter().all(|e| e.abs() < 1e-12) {
+                return Ok(x.iter().map(|v| v.exp()).collect());
+            }
+            let n = x.len();
+            let mut jacobian = DMatrix::zeros(targets.len(), n);
+            for j in 0..n {
+                let mut shifted = x.clone();
+                shifted[j] += 1e-6;
+                let rj = residual(&shifted)?;
+                for i in 0..targets.len() {
+                    jacobian[(i, j)] = (rj[i] - r[i]) / 1e-6;
+                }
+            }
+            let step = jacobian.svd(true, true).solve(&nalgebra::DVector::from_vec(r.clone()), 1e-12).map_err(|e| StructureError::NotConverged(e.to_string()))?;
+            let scale = (1.0f64).min(1.0 / step.amax().max(1e-300));
+            for j in 0..n {
+                x[j] -= scale * step[j];
+            }
+        }
+        Err(StructureError::NotConverged(format!("the isolator tuning found no stiffnesses for the targets {targets:?} Hz")))
+    };
+    let torsion = solve(&[5, 11], &options.torsion_frequencies, vec![50.0, 20.0], &|t| build([1.0, 1.0], [1.0, 1.0], [t[0], t[1]]))?;
+    let lateral = solve(&[0, 4, 6, 10], &options.lateral_frequencies, vec![5000.0, 1000.0, 2000.0, 20.0], &|v| build([v[0], v[2]], [v[1], v[3]], [torsion[0], torsion[1]]))?;
+    Ok(build([lateral[0], lateral[2]], [lateral[1], lateral[3]], [torsion[0], torsion[1]]))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::structure::eigen::{lowest_modes, LanczosOptions};
+    use crate::structure::modal::{effective_masses, participation};
+
+    fn modes_of(reference: &ReferenceModel, max_frequency: f64) -> (Assembled, crate::structure::modal::Modes, DMatrix<f64>) {
+        let assembled = reference.assemble(true).unwrap();
+        let k = SparseMatrix::from_triplets(&assembled.stiffness).unwrap();
+        let m = SparseMatrix::from_triplets(&assembled.mass).unwrap();
+        let modes = lowest_modes(&k, &m, &LanczosOptions { max_frequency, ..LanczosOptions::default() }).unwrap();
+        let rigid = rigid_body_vectors(&assembled, reference.model.nodes(), Vector3::zeros());
+        let gamma = modes.shapes.transpose() * m.mul_dense(&rigid);
+        let _ = participation;
+        (assembled, modes, effective_masses(&gamma))
+    }
+
+    /// The study's first ten modes (mvms.md 2.1), the two vertical ones within 1 % and with
+    /// their vertical effective-mass shares, the others within 5 %.
+    #[test]
+    fn the_first_ten_modes_are_the_studys() {
+        let reference = ReferenceModel::build(&ReferenceOptions::default()).unwrap();
+        let (assembled, modes, effective) = modes_of(&reference, 60.0);
+        assert!(assembled.dofs.len() > 2000, "{} DoFs", assembled.dofs.len());
+        let study = [0.396, 0.397, 0.454, 0.601, 0.637, 0.640, 0.928, 1.139, 1.141, 1.347];
+        for (k, (ours, theirs)) in modes.frequencies.iter().zip(study).enumerate() {
+            assert!((ours / theirs - 1.0).abs() < 0.05, "mode {}: {ours} Hz vs {theirs} Hz", k + 1);
+        }
+        let vertical_total: f64 = effective.column(2).sum();
+        // Below 60 Hz the vertical effective masses must already hold most of the free mass.
+        let free_mass = reference.mass_properties(Part::Base).unwrap().mass + 202.5 + 67.1;
+        assert!(vertical_total > 0.9 * free_mass, "{vertical_total} of {free_mass}");
+        for (index, frequency, share) in [(2, 0.4535, 0.625), (6, 0.9276, 0.029)] {
+            assert!((modes.frequencies[index] / frequency - 1.0).abs() < 0.01, "{} vs {frequency}", modes.frequencies[index]);
+            let ours = effective[(index, 2)] / free_mass;
+            assert!((ours - share).abs() < 0.1 * share, "mode {}: vertical share {ours} vs {share}", index + 1);
+        }
+    }
+
+    /// The vertical modes agree with the 2DoF equivalent of mvms.md 2.5 (closed form of m1, m2,
+    /// k1, k2), and refining the mesh moves none of the first ten modes by more than 0.5 %.
+    #[test]
+    fn vertical_modes_match_the_2dof_equivalent_and_do_not_move_with_the_mesh() {
+        let options = ReferenceOptions::default();
+        let coarse = ReferenceModel::build(&options).unwrap();
+        // 32 cells (about 23,000 DoFs): a mesh whose random start vectors are dominated by
+        // high modes, which once stopped the Lanczos iteration before it had found any.
+        let fine = ReferenceModel::build(&ReferenceOptions { cells: 32, ..options }).unwrap();
+        let (_, coarse_modes, _) = modes_of(&coarse, 2.0);
+        let (fine_assembled, fine_modes, _) = modes_of(&fine, 2.0);
+        assert!(fine_assembled.dofs.len() > 8 * coarse.assemble(true).unwrap().dofs.len(), "{} DoFs", fine_assembled.dofs.len());
+        for (a, b) in coarse_modes.frequencies.iter().zip(&fine_modes.frequencies).take(10) {
+            assert!((a / b - 1.0).abs() < 0.005, "{a} vs {b}");
+        }
+        let (m1, m2, k1, k2) = (options.vibisio_mass, options.mplat_mass, options.vibisio_vertical_stiffness, options.mplat_vertical_stiffness);
+        let (b, c) = (-(m1 * k2 + m2 * (k1 + k2)) / (m1 * m2), k1 * k2 / (m1 * m2));
+        for (index, root) in [(2, (-b - (b * b - 4.0 * c).sqrt()) / 2.0), (6, (-b + (b * b - 4.0 * c).sqrt()) / 2.0)] {
+            let expected = root.sqrt() / (2.0 * std::f64::consts::PI);
+            assert!((coarse_modes.frequencies[index] / expected - 1.0).abs() < 0.002, "{} vs {expected}", coarse_modes.frequencies[index]);
+        }
+    }
+
+    /// Every actuator's coil and body nodes sit at one point on different bodies, with the
+    /// study's labels in the study's order; the masses are the equivalent's.
+    #[test]
+    fn actuators_and_masses_are_where_the_study_puts_them() {
+        let reference = ReferenceModel::build(&ReferenceOptions::default()).unwrap();
+        let labels: Vec<&str> = reference.actuators.iter().map(|a| a.label).collect();
+        assert_eq!(labels[0], "ACT_VB_L_-X-Y");
+        assert_eq!(labels[6], "ACT_MP_L_+X");
+        assert_eq!(labels[11], "ACT_MP_H_+X+Y");
+        for actuator in &reference.actuators {
+            let nodes = reference.model.nodes();
+            assert!((nodes[actuator.coil] - nodes[actuator.body]).norm() < 1e-12);
+            assert_ne!(reference.part[actuator.coil], reference.part[actuator.body]);
+            let p = nodes[actuator.coil];
+            let quadrant = actuator.label.rsplit('_').next().unwrap();
+            assert_eq!(quadrant.contains("+X"), p.x > 1e-9, "{} at {p:?}", actuator.label);
+            assert_eq!(quadrant.contains("-X"), p.x < -1e-9, "{} at {p:?}", actuator.label);
+            assert_eq!(quadrant.contains("+Y"), p.y > 1e-9, "{} at {p:?}", actuator.label);
+            assert_eq!(quadrant.contains("-Y"), p.y < -1e-9, "{} at {p:?}", actuator.label);
+        }
+        assert!((reference.mass_properties(Part::Vibisio).unwrap().mass - 202.5).abs() < 1e-9);
+        assert!((reference.mass_properties(Part::Mplat).unwrap().mass - 67.1).abs() < 1e-9);
+    }
+
+    /// The Craig-Bampton model of the reference model on the MVMS interface with modes to
+    /// 500 Hz against the full model, both fixed at the feet: the first 30 frequencies within
+    /// 0.5 %, and the effective masses of every mode above a 1 % share within 2 % (issue 4).
+    #[test]
+    fn craig_bampton_model_matches_the_full_model() {
+        use crate::structure::craig_bampton::CraigBampton;
+        use crate::structure::modal::dense_modes;
+        let reference = ReferenceModel::build(&ReferenceOptions::default()).unwrap();
+        let (_, full, full_effective) = modes_of(&reference, 400.0);
+        let free = reference.assemble(false).unwrap();
+        let interface = reference.interface(&free).unwrap();
+        assert!((60..=80).contains(&interface.len()), "{} interface DoFs", interface.len());
+        let cb = CraigBampton::reduce(&free.stiffness, &free.mass, &interface, &LanczosOptions::default()).unwrap();
+        // Hold the feet: drop their nine boundary coordinates.
+        let foot_rows: Vec<usize> = reference.feet.iter().flat_map(|&f| (0..3).map(move |d| (f, d))).map(|(f, d)| free.row(f, d).unwrap()).collect();
+        let feet: Vec<usize> = (0..interface.len()).filter(|&b| matches!(interface[b], InterfaceDof::Row(r) if foot_rows.contains(&r))).collect();
+        assert_eq!(feet.len(), 9);
+        let keep: Vec<usize> = (0..cb.mass.nrows()).filter(|i| !feet.contains(i)).collect();
+        let pick = |a: &DMatrix<f64>| DMatrix::from_fn(keep.len(), keep.len(), |i, j| a[(keep[i], keep[j])]);
+        let reduced = dense_modes(&pick(&cb.stiffness), &pick(&cb.mass)).unwrap();
+        for k in 0..30 {
+            let (ours, reference_frequency) = (reduced.frequencies[k], full.frequencies[k]);
+            assert!((ours / reference_frequency - 1.0).abs() < 0.005, "mode {}: CB {ours} Hz, full {reference_frequency} Hz", k + 1);
+        }
+        // The fixed model's influence vectors: rigid motion of every DoF but the held feet (a
+        // unit ground motion), expressed in CB coordinates. With the feet rows zeroed first, the
+        // modal coordinates pick up what the feet's constraint modes would have carried.
+        let mut rigid = rigid_body_vectors(&free, reference.model.nodes(), Vector3::zeros());
+        for &foot in &reference.feet {
+            for d in 0..3 {
+                rigid.row_mut(free.row(foot, d).unwrap()).fill(0.0);
+            }
+        }
+        let rigid_cb = cb.coordinates_of(&rigid);
+        let rigid_kept = DMatrix::from_fn(keep.len(), 6, |i, d| rigid_cb[(keep[i], d)]);
+        let cb_effective = effective_masses(&(reduced.shapes.transpose() * pick(&cb.mass) * rigid_kept));
+        for d in 0..3 {
+            let total: f64 = full_effective.column(d).sum();
+            for k in 0..30 {
+                if full_effective[(k, d)] > 0.01 * total {
+                    let (ours, theirs) = (cb_effective[(k, d)], full_effective[(k, d)]);
+                    assert!((ours / theirs - 1.0).abs() < 0.02, "mode {} direction {d}: CB {ours} kg, full {theirs} kg", k + 1);
+                }
+            }
+        }
+    }
+}
