@@ -327,6 +327,47 @@ impl CraigBampton {
         self.frame.to_global(&local)
     }
 
+    /// The rows of T for physical DoFs `rows` of the original model (original axes):
+    /// u[rows] = recovery(rows) [u_b; q]. This is how a DoF outside the interface (a sensor) is
+    /// observed.
+    pub fn recovery(&self, rows: &[usize]) -> Result<DMatrix<f64>, StructureError> {
+        let (nb, nk) = (self.boundary_len(), self.modal_len());
+        let n = nb + self.interior.len();
+        let mut boundary_of = vec![usize::MAX; n];
+        for (b, &row) in self.boundary.iter().enumerate() {
+            boundary_of[row] = b;
+        }
+        let mut interior_of = vec![usize::MAX; n];
+        for (i, &row) in self.interior.iter().enumerate() {
+            interior_of[row] = i;
+        }
+        // A row of T in the rotated (local) coordinates.
+        let local_row = |row: usize| -> DMatrix<f64> {
+            let mut out = DMatrix::zeros(1, nb + nk);
+            if boundary_of[row] != usize::MAX {
+                out[(0, boundary_of[row])] = 1.0;
+            } else {
+                let i = interior_of[row];
+                out.view_mut((0, 0), (1, nb)).copy_from(&self.constraint_modes.row(i));
+                out.view_mut((0, nb), (1, nk)).copy_from(&self.fixed_interface_modes.row(i));
+            }
+            out
+        };
+        let spread = self.frame.spread(n);
+        let mut out = DMatrix::zeros(rows.len(), nb + nk);
+        for (k, &row) in rows.iter().enumerate() {
+            if row >= n {
+                return Err(StructureError::Interface(format!("row {row} does not exist: the model has {n} DoFs")));
+            }
+            for &(local, coefficient) in &spread[row] {
+                let contribution = local_row(local) * coefficient;
+                let mut target = out.row_mut(k);
+                target += contribution.row(0);
+            }
+        }
+        Ok(out)
+    }
+
     /// CB coordinates of physical displacement fields (the inverse of `expand` on the span of
     /// T; elsewhere its M-orthogonal projection on the modes): u_b from the interface rows,
     /// q = Phi^T M_ii (u_i - Psi u_b). Used for the rigid-body vectors of effective masses.
@@ -408,6 +449,13 @@ mod tests {
         let at_corner = Vector3::new(u[(corners[0][0], 0)], u[(corners[0][1], 0)], u[(corners[0][2], 0)]);
         assert!((at_corner.dot(&skew.normalize()) - 1.0).abs() < 1e-12, "{at_corner:?}");
         assert!(at_corner.dot(&Vector3::new(1.0, -1.0, 0.0)).abs() < 1e-12, "{at_corner:?}");
+        // recovery gives the rows of expand.
+        let rows = [corners[0][0], corners[0][2], corners[2][1], 5, 17];
+        let recovered = cb.recovery(&rows).unwrap() * &unit;
+        for (k, &row) in rows.iter().enumerate() {
+            assert!((recovered[(k, 0)] - u[(row, 0)]).abs() < 1e-12, "row {row}");
+        }
+        assert!(cb.recovery(&[k.rows]).is_err());
         // coordinates_of inverts expand.
         let coordinates = DMatrix::from_fn(cb.mass.nrows(), 2, |i, j| ((3 * i + 5 * j) % 7) as f64 - 3.0);
         assert!((cb.coordinates_of(&cb.expand(&coordinates)) - &coordinates).amax() < 1e-9);
