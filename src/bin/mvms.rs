@@ -6,7 +6,7 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 #[derive(Parser)]
-#[command(name = "mvms", version, about = "MVMS FMUs: list, describe, estimate transmissibilities, design the MPLAT controller")]
+#[command(name = "mvms", version, about = "MVMS FMUs: list, describe, estimate transmissibilities, design the MPLAT controller, build and reduce structural models")]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -51,10 +51,21 @@ enum Command {
         #[arg(long)]
         variable: Option<String>,
     },
+    /// Write the project's reference MVMS finite-element model (K, M, influence vectors, the
+    /// MVMS interface set, the DoF table) at a chosen mesh density.
+    Reference(structure_command::ReferenceArgs),
+    /// Craig-Bampton reduction of a user's K and M onto a list of interface DoFs, writing
+    /// M_CB and K_CB [2.9-2.10] as Matrix Market.
+    Reduce(structure_command::ReduceArgs),
+    /// The modal table of a model: frequencies and, with influence vectors, the effective masses
+    /// T1..R3 [2.38-2.42].
+    Modes(structure_command::ModesArgs),
 }
 
 #[path = "mvms/hinf_command.rs"]
 mod hinf_command;
+#[path = "mvms/structure_command.rs"]
+mod structure_command;
 
 fn read_columns(file: &PathBuf, names: [&str; 2]) -> Result<[Vec<f64>; 2], String> {
     let text = std::fs::read_to_string(file).map_err(|e| format!("{}: {e}", file.display()))?;
@@ -142,6 +153,9 @@ fn run(cli: Cli) -> Result<(), String> {
             }
         }
         Command::Hinf(args) => hinf_command::run(args)?,
+        Command::Reference(args) => structure_command::reference(args)?,
+        Command::Reduce(args) => structure_command::reduce(args)?,
+        Command::Modes(args) => structure_command::modes(args)?,
         Command::Convert { input, output, variable } => {
             let matrix = read_matrix(&input, variable.as_deref())?;
             std::fs::write(&output, mvms::io::matrix_market::to_text(&matrix)).map_err(|e| format!("{}: {e}", output.display()))?;
