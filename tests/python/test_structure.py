@@ -54,7 +54,8 @@ def test_modal_table_agrees_with_scipy(pipeline):
     rows = [line.split() for line in outputs[1].splitlines() if re.match(r"\s*\d+\s", line)]
     assert len(rows) == len(frequencies)
     ours = np.array([[float(x) for x in row] for row in rows])
-    np.testing.assert_allclose(ours[:, 1], frequencies, rtol=0, atol=6e-7)  # printed with 6 decimals
+    # Printed with 6 decimals; ARPACK itself varies by a few 1e-7 between random starts.
+    np.testing.assert_allclose(ours[:, 1], frequencies, rtol=2e-6, atol=6e-7)
     # Effective-mass shares [2.40]: (phi^T M r)^2 / (r^T M r), per direction, in %.
     gamma = phi.T @ m @ r
     shares = 100 * gamma**2 / np.diag(r.T @ m @ r)

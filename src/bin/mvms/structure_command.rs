@@ -29,8 +29,9 @@ pub struct ReferenceArgs {
     output: PathBuf,
 }
 
+/// A model's K and M, from any format the readers take.
 #[derive(Args)]
-pub struct ReduceArgs {
+pub struct MatrixPair {
     /// Stiffness matrix (.mtx, .mat, .op4, .pch/.bdf/.dat/.blk).
     #[arg(long)]
     stiffness: PathBuf,
@@ -43,6 +44,12 @@ pub struct ReduceArgs {
     /// Variable or matrix name of the mass.
     #[arg(long)]
     mass_variable: Option<String>,
+}
+
+#[derive(Args)]
+pub struct ReduceArgs {
+    #[command(flatten)]
+    matrices: MatrixPair,
     /// Interface DoFs, one per line, 1-based rows: `ROW`, or `RX RY RZ AX AY AZ` for the
     /// translation along the axis (AX, AY, AZ) of the node whose x, y, z are rows RX, RY, RZ.
     /// `#` starts a comment.
@@ -58,14 +65,8 @@ pub struct ReduceArgs {
 
 #[derive(Args)]
 pub struct ModesArgs {
-    #[arg(long)]
-    stiffness: PathBuf,
-    #[arg(long)]
-    mass: PathBuf,
-    #[arg(long)]
-    stiffness_variable: Option<String>,
-    #[arg(long)]
-    mass_variable: Option<String>,
+    #[command(flatten)]
+    matrices: MatrixPair,
     /// Influence vectors (one column per direction T1, T2, T3, R1, R2, R3: the rigid motion of a
     /// unit ground displacement) for the effective masses; `mvms reference` writes them.
     #[arg(long)]
@@ -167,11 +168,11 @@ pub fn parse_interface(text: &str, origin: &str, size: usize) -> Result<Vec<Inte
     Ok(interface)
 }
 
-fn read_pair(stiffness: &Path, stiffness_variable: Option<&str>, mass: &Path, mass_variable: Option<&str>) -> Result<(Triplets, Triplets), String> {
-    let k = super::read_matrix(stiffness, stiffness_variable)?;
-    let m = super::read_matrix(mass, mass_variable)?;
-    check_symmetric("stiffness matrix", &k).map_err(|e| format!("{}: {e}", stiffness.display()))?;
-    check_symmetric("mass matrix", &m).map_err(|e| format!("{}: {e}", mass.display()))?;
+fn read_pair(pair: &MatrixPair) -> Result<(Triplets, Triplets), String> {
+    let k = super::read_matrix(&pair.stiffness, pair.stiffness_variable.as_deref())?;
+    let m = super::read_matrix(&pair.mass, pair.mass_variable.as_deref())?;
+    check_symmetric("stiffness matrix", &k).map_err(|e| format!("{}: {e}", pair.stiffness.display()))?;
+    check_symmetric("mass matrix", &m).map_err(|e| format!("{}: {e}", pair.mass.display()))?;
     if (k.rows, k.cols) != (m.rows, m.cols) {
         return Err(format!("the stiffness is {} x {} but the mass {} x {}", k.rows, k.cols, m.rows, m.cols));
     }
@@ -179,7 +180,7 @@ fn read_pair(stiffness: &Path, stiffness_variable: Option<&str>, mass: &Path, ma
 }
 
 pub fn reduce(args: ReduceArgs) -> Result<(), String> {
-    let (k, m) = read_pair(&args.stiffness, args.stiffness_variable.as_deref(), &args.mass, args.mass_variable.as_deref())?;
+    let (k, m) = read_pair(&args.matrices)?;
     let text = std::fs::read_to_string(&args.interface).map_err(|e| format!("{}: {e}", args.interface.display()))?;
     let interface = parse_interface(&text, &args.interface.display().to_string(), k.rows)?;
     let started = Instant::now();
@@ -208,7 +209,7 @@ pub fn reduce(args: ReduceArgs) -> Result<(), String> {
 /// The modal table: frequency and, with influence vectors, effective masses per direction as
 /// a share of the total and cumulated, as the study tabulates them [2.38-2.42].
 pub fn modes(args: ModesArgs) -> Result<(), String> {
-    let (k, m) = read_pair(&args.stiffness, args.stiffness_variable.as_deref(), &args.mass, args.mass_variable.as_deref())?;
+    let (k, m) = read_pair(&args.matrices)?;
     let influence = match &args.influence {
         Some(path) => {
             let r = super::read_matrix(path, None)?.to_dense();
