@@ -120,6 +120,19 @@ impl SparseMatrix {
         self.inner.val().iter().map(|v| v * v).sum::<f64>().sqrt()
     }
 
+    /// y = A x for one vector, into a buffer (no allocation).
+    pub fn mul_vector(&self, x: &[f64], y: &mut [f64]) {
+        assert!(x.len() == self.ncols() && y.len() == self.nrows(), "product of a {} x {} sparse matrix with a vector of {}", self.nrows(), self.ncols(), x.len());
+        y.fill(0.0);
+        for ((rows, values), &xj) in self.columns().zip(x) {
+            if xj != 0.0 {
+                for (&i, &a) in rows.iter().zip(values) {
+                    y[i] += a * xj;
+                }
+            }
+        }
+    }
+
     /// The largest |A - A^T| entry relative to the largest |A| entry (0 for a symmetric matrix).
     pub fn asymmetry(&self) -> f64 {
         let mut difference: std::collections::HashMap<(usize, usize), f64> = std::collections::HashMap::new();
@@ -200,6 +213,9 @@ mod tests {
         assert_eq!(sparse.asymmetry(), 0.0);
         let b = DMatrix::from_fn(n, 3, |i, j| ((i * 7 + j * 3) % 11) as f64 - 5.0);
         assert!((sparse.mul_dense(&b) - &dense * &b).amax() < 1e-13);
+        let mut y = vec![0.0; n];
+        sparse.mul_vector(b.column(1).as_slice(), &mut y);
+        assert!((nalgebra::DVector::from_vec(y) - &dense * b.column(1)).amax() < 1e-13);
         let mut x = b.clone();
         sparse.cholesky().unwrap().solve_in_place(&mut x);
         let expected = dense.clone().cholesky().unwrap().solve(&b);

@@ -49,10 +49,11 @@ impl Default for LanczosOptions {
 /// K phi is a small difference of large terms.)
 const ACCEPTED_RESIDUAL: f64 = 1e-10;
 
-/// Ritz values down to this fraction of the cut-off's theta (frequencies up to sqrt(2) times
-/// the cut-off) must have converged before the iteration stops, so that a mode just below the
-/// cut-off is not missed while its Ritz value is still climbing towards it.
-const SAFETY: f64 = 0.5;
+/// Ritz values down to this fraction of the cut-off's theta (frequencies up to 1.118 times the
+/// cut-off) must have converged, and one beyond it, before the iteration stops: Ritz values
+/// converge from the end of the spectrum inwards, so a mode just below the cut-off whose Ritz
+/// value is still climbing towards it is not missed.
+const SAFETY: f64 = 0.8;
 
 /// Deterministic uniform numbers in [-1, 1] for the starting block (SplitMix64).
 struct StartVectors(u64);
@@ -81,16 +82,29 @@ impl Basis {
     }
 
     /// Removes from w its M-projection on the basis, twice ("twice is enough", Kahan-Parlett),
-    /// and returns the coefficients Q^T M w.
+    /// and returns the coefficients Q^T M w. The two products are faer's blocked matrix
+    /// products on the basis in place: this is where a Lanczos step spends its time.
     fn orthogonalise(&self, w: &mut DMatrix<f64>) -> DMatrix<f64> {
-        let mut coefficients = DMatrix::zeros(self.len, w.ncols());
-        if self.len == 0 {
+        let (n, p, len) = (w.nrows(), w.ncols(), self.len);
+        let mut coefficients = DMatrix::zeros(len, p);
+        if len == 0 {
             return coefficients;
         }
+        let q = faer::MatRef::from_column_major_slice(&self.q.as_slice()[..n * len], n, len);
+        let mq = faer::MatRef::from_column_major_slice(&self.mq.as_slice()[..n * len], n, len);
+        let mut c = DMatrix::<f64>::zeros(len, p);
         for _ in 0..2 {
-            let c = self.mq.columns(0, self.len).transpose() * &*w;
-            w.gemm(-1.0, &self.q.columns(0, self.len), &c, 1.0);
-            coefficients += c;
+            {
+                let source = faer::MatRef::from_column_major_slice(w.as_slice(), n, p);
+                let target = faer::MatMut::from_column_major_slice_mut(c.as_mut_slice(), len, p);
+                faer::linalg::matmul::matmul(target, faer::Accum::Replace, mq.transpose(), source, 1.0, faer::Par::Seq);
+            }
+            {
+                let projection = faer::MatRef::from_column_major_slice(c.as_slice(), len, p);
+                let target = faer::MatMut::from_column_major_slice_mut(w.as_mut_slice(), n, p);
+                faer::linalg::matmul::matmul(target, faer::Accum::Add, q, projection, -1.0, faer::Par::Seq);
+            }
+            coefficients += &c;
         }
         coefficients
     }
@@ -122,6 +136,7 @@ fn m_orthonormalise(mut w: DMatrix<f64>, scales: &[f64], mass: &SparseMatrix, ba
     let (n, p) = w.shape();
     let mut r = DMatrix::zeros(p, p);
     let mut mw = DMatrix::zeros(n, p);
+    let mut m_column = nalgebra::DVector::zeros(n);
     for c in 0..p {
         let mut column = w.column(c).clone_owned();
         let mut scale = scales[c];
@@ -136,14 +151,14 @@ fn m_orthonormalise(mut w: DMatrix<f64>, scales: &[f64], mass: &SparseMatrix, ba
                     }
                 }
             }
-            let m_column = mass.mul_dense(&DMatrix::from_column_slice(n, 1, column.as_slice()));
-            let norm = column.dot(&m_column.column(0)).max(0.0).sqrt();
+            mass.mul_vector(column.as_slice(), m_column.as_mut_slice());
+            let norm = column.dot(&m_column).max(0.0).sqrt();
             if norm > 1e-10 * scale && norm > 0.0 {
                 if !fresh {
                     r[(c, c)] = norm;
                 }
-                w.column_mut(c).copy_from(&(column / norm));
-                mw.column_mut(c).copy_from(&(m_column.column(0) / norm));
+                w.column_mut(c).copy_from(&(&column / norm));
+                mw.column_mut(c).copy_from(&(&m_column / norm));
                 break;
             }
             // Deflation: a new direction, orthogonal to the basis, stands in for this column.
