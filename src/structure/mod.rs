@@ -2,6 +2,7 @@
 //! elements of the full model.
 
 pub mod assembly;
+pub mod condensed;
 pub mod craig_bampton;
 pub mod elements;
 pub mod eigen;

@@ -557,8 +557,9 @@ impl ReferenceModel {
 
     /// The MVMS interface set of mvms.md 2.2 for a reduction of `assembled` (feet free): each
     /// actuator's coil and body DoF along its axis, the feet translations, the six DoFs of the
-    /// MPLAT plate centre (the IUT interface) and the interferometers' head and mirror DoFs
-    /// along their axes: 51 DoFs. The seismometers are observed through
+    /// MPLAT plate centre (the IUT interface), the vertical DoF of the VIBISIO top plate centre
+    /// (the VIBISIO DoF of the condensed model, mvms.md 2.8) and the interferometers' head and
+    /// mirror DoFs along their axes: 52 DoFs. The seismometers are observed through
     /// `CraigBampton::recovery` instead: as interface DoFs their 15 kg masses would be held in
     /// the fixed-interface problem, and the top plate's 129 Hz mode would need modes well
     /// beyond 500 Hz to come within 0.5 % (it came out 0.57 % high).
@@ -576,6 +577,7 @@ impl ReferenceModel {
         for dof in 0..6 {
             interface.push(InterfaceDof::Row(assembled.row(self.mplat_centre, dof).ok_or_else(|| missing(self.mplat_centre))?));
         }
+        interface.push(InterfaceDof::Row(assembled.row(self.vibisio_centre, 2).ok_or_else(|| missing(self.vibisio_centre))?));
         for interferometer in &self.interferometers {
             interface.push(InterfaceDof::Along { translations: translations(interferometer.head)?, axis: interferometer.axis });
             interface.push(InterfaceDof::Along { translations: translations(interferometer.mirror)?, axis: interferometer.axis });
@@ -854,7 +856,7 @@ mod tests {
         let (_, full, full_effective) = modes_of(&reference, 400.0);
         let free = reference.assemble(false).unwrap();
         let interface = reference.interface(&free).unwrap();
-        assert_eq!(interface.len(), 51);
+        assert_eq!(interface.len(), 52);
         let foot_rows: Vec<usize> = reference.feet.iter().flat_map(|&f| (0..3).map(move |d| (f, d))).map(|(f, d)| free.row(f, d).unwrap()).collect();
         let feet: Vec<usize> = (0..interface.len()).filter(|&b| matches!(interface[b], InterfaceDof::Row(r) if foot_rows.contains(&r))).collect();
         assert_eq!(feet.len(), 9);
@@ -908,6 +910,90 @@ mod tests {
             for (component, frequency) in study {
                 let (_, ours) = reference.lowest_mode_of(component, &modes.frequencies, &shares, 100.0).unwrap_or_else(|| panic!("no {component:?} mode below 260 Hz"));
                 assert!((ours / frequency - 1.0).abs() < 0.15, "{cells} cells: {component:?} at {ours} Hz, the study's at {frequency} Hz");
+            }
+        }
+    }
+
+    /// The validation chain of the study (mvms.md 2): vertical transmissibilities a_MPLAT/a_base
+    /// and a_VIBISIO/a_base of the full model (a sparse solve per frequency, [2.23]), its
+    /// Craig-Bampton model and the 14-DoF condensed model agree within 0.5 dB from 0.1 to
+    /// 20 Hz, and the 2DoF equivalent within 1 dB at both resonances; every model's resonances
+    /// lie within 1 % of the study's 0.4535 and 0.9276 Hz. With the ground motion enforced and
+    /// by the large-mass method. Structural damping eta = 0.04 (mvms.md 2.5) in every model.
+    #[test]
+    fn vertical_transmissibilities_of_the_whole_model_chain_overlap() {
+        use crate::structure::condensed::{condense, tie, transmissibility, GroundMotion};
+        use crate::structure::craig_bampton::CraigBampton;
+        use nalgebra::Complex;
+        let options = ReferenceOptions::default();
+        let reference = ReferenceModel::build(&options).unwrap();
+        let free = reference.assemble(false).unwrap();
+        let feet = |d: usize| reference.feet.iter().map(|&f| free.row(f, d).unwrap()).collect::<Vec<_>>();
+        let (vertical, horizontal) = (feet(2), [feet(0), feet(1)].concat());
+        let (mplat, vibisio) = (free.row(reference.mplat_centre, 2).unwrap(), free.row(reference.vibisio_centre, 2).unwrap());
+        // Full model: feet tied vertically to one ground DoF, held horizontally.
+        let full = tie(&free.stiffness, &free.mass, &vertical, &horizontal).unwrap();
+        let full_rows = [full.row_of[mplat].unwrap(), full.row_of[vibisio].unwrap()];
+        // CB model of the free model, its feet coordinates tied the same way.
+        let interface = reference.interface(&free).unwrap();
+        let position = |row: usize| interface.iter().position(|d| *d == InterfaceDof::Row(row)).unwrap();
+        let cb = CraigBampton::reduce(&free.stiffness, &free.mass, &interface, &LanczosOptions::default()).unwrap();
+        let (cb_k, cb_m) = (crate::sparse::Triplets::from_dense(&cb.stiffness), crate::sparse::Triplets::from_dense(&cb.mass));
+        let cb_tied = tie(&cb_k, &cb_m, &vertical.iter().map(|&r| position(r)).collect::<Vec<_>>(), &horizontal.iter().map(|&r| position(r)).collect::<Vec<_>>()).unwrap();
+        let cb_rows = [cb_tied.row_of[position(mplat)].unwrap(), cb_tied.row_of[position(vibisio)].unwrap()];
+        // Condensed model: MPLAT, VIBISIO and ground vertical plus 11 modal DoFs (mvms.md 2.8).
+        let condensed = condense(&cb_tied.stiffness, &cb_tied.mass, &[cb_rows[0], cb_rows[1], cb_tied.tied], 11, 1e6).unwrap();
+        assert_eq!(condensed.mass.nrows(), 14);
+        let (co_k, co_m) = (crate::sparse::Triplets::from_dense(&condensed.stiffness), crate::sparse::Triplets::from_dense(&condensed.mass));
+
+        let eta = 0.04;
+        let band: Vec<f64> = (0..=120).map(|k| 0.1 * 200f64.powf(k as f64 / 120.0)).collect();
+        let near = |centre: f64| -> Vec<f64> { (0..=60).map(|k| centre * (0.97 + 0.06 * k as f64 / 60.0)).collect() };
+        let (m1, m2, k1, k2) = (options.vibisio_mass, options.mplat_mass, options.vibisio_vertical_stiffness, options.mplat_vertical_stiffness);
+        // The 2DoF equivalent, closed form: [[k1' + k2' - w^2 m1, -k2'], [-k2', k2' - w^2 m2]] u = [k1'; 0].
+        let two_dof = |f: f64| -> [Complex<f64>; 2] {
+            let w2 = (2.0 * std::f64::consts::PI * f).powi(2);
+            let (a, b) = (Complex::new(k1, eta * k1), Complex::new(k2, eta * k2));
+            let (d11, d12, d22) = (a + b - w2 * m1, -b, b - w2 * m2);
+            let det = d11 * d22 - d12 * d12;
+            [(-d12 * a) / det, (d22 * a) / det] // [MPLAT, VIBISIO]
+        };
+        let db = |z: Complex<f64>| 20.0 * z.norm().log10();
+        let total_mass = options.vibisio_mass + options.mplat_mass + options.base_mass;
+        for motion in [GroundMotion::Enforced, GroundMotion::LargeMass { mass: 1e6 * total_mass, spring: 1.0 }] {
+            let run = |k: &crate::sparse::Triplets, m: &crate::sparse::Triplets, ground: usize, rows: [usize; 2], frequencies: &[f64]| transmissibility(k, m, eta, ground, &rows, frequencies, motion).unwrap();
+            let full_t = run(&full.stiffness, &full.mass, full.tied, full_rows, &band);
+            let cb_t = run(&cb_tied.stiffness, &cb_tied.mass, cb_tied.tied, cb_rows, &band);
+            let co_t = run(&co_k, &co_m, 2, [0, 1], &band);
+            for (column, f) in band.iter().enumerate() {
+                for output in 0..2 {
+                    let reference_db = db(full_t[(output, column)]);
+                    for (name, other) in [("CB", &cb_t), ("condensed", &co_t)] {
+                        let ours = db(other[(output, column)]);
+                        assert!((ours - reference_db).abs() < 0.5, "{motion:?} {name} output {output} at {f:.3} Hz: {ours:.3} dB vs full {reference_db:.3} dB");
+                    }
+                }
+            }
+            // Resonances: the peaks of a_VIBISIO/a_base near each of the study's frequencies.
+            for study in [0.4535, 0.9276] {
+                let grid = near(study);
+                let peak = |t: &DMatrix<Complex<f64>>| {
+                    let best = (0..grid.len()).max_by(|&a, &b| t[(1, a)].norm().total_cmp(&t[(1, b)].norm())).unwrap();
+                    (grid[best], db(t[(0, best)]), db(t[(1, best)]))
+                };
+                let peaks = [
+                    peak(&run(&full.stiffness, &full.mass, full.tied, full_rows, &grid)),
+                    peak(&run(&cb_tied.stiffness, &cb_tied.mass, cb_tied.tied, cb_rows, &grid)),
+                    peak(&run(&co_k, &co_m, 2, [0, 1], &grid)),
+                ];
+                let equivalent: Vec<[Complex<f64>; 2]> = grid.iter().map(|&f| two_dof(f)).collect();
+                let best = (0..grid.len()).max_by(|&a, &b| equivalent[a][1].norm().total_cmp(&equivalent[b][1].norm())).unwrap();
+                for (name, (frequency, mplat_db, vibisio_db)) in ["full", "CB", "condensed"].iter().zip(peaks) {
+                    assert!((frequency / study - 1.0).abs() < 0.01, "{motion:?} {name}: resonance at {frequency} Hz, the study's at {study} Hz");
+                    let (two_mplat, two_vibisio) = (db(two_dof(frequency)[0]), db(two_dof(frequency)[1]));
+                    assert!((mplat_db - two_mplat).abs() < 1.0 && (vibisio_db - two_vibisio).abs() < 1.0, "{motion:?} {name} at {frequency} Hz: {mplat_db:.2}/{vibisio_db:.2} dB, 2DoF {two_mplat:.2}/{two_vibisio:.2} dB");
+                }
+                assert!((grid[best] / study - 1.0).abs() < 0.01, "2DoF resonance at {} Hz", grid[best]);
             }
         }
     }

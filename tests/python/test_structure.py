@@ -76,11 +76,11 @@ def test_modal_table_agrees_with_scipy(pipeline):
 
 def test_craig_bampton_reduction_agrees_with_the_full_model(pipeline):
     folder, outputs = pipeline
-    assert "51 interface DoFs" in outputs[3], outputs[3]
+    assert "52 interface DoFs" in outputs[3], outputs[3]
     mcb, kcb = dense(folder / "ref_cb/mass_cb.mtx"), dense(folder / "ref_cb/stiffness_cb.mtx")
     modal = np.loadtxt(folder / "ref_cb/fixed_interface_modes.csv", delimiter=",", skiprows=1, ndmin=2)[:, 1]
     nb = mcb.shape[0] - len(modal)
-    assert nb == 51 and len(modal) > 20 and modal.max() <= 500.0
+    assert nb == 52 and len(modal) > 20 and modal.max() <= 500.0
     # [2.9-2.10]: identity on the modal block, K_CB block diagonal with Omega^2.
     np.testing.assert_allclose(mcb[nb:, nb:], np.eye(len(modal)), atol=1e-9)
     np.testing.assert_allclose(np.diag(kcb)[nb:], (2 * np.pi * modal) ** 2, rtol=1e-12)
@@ -101,7 +101,7 @@ def test_craig_bampton_reduction_agrees_with_the_full_model(pipeline):
     full = np.sqrt(full_w2) / (2 * np.pi)
     assert len(full) > 25
     np.testing.assert_allclose(ours, full, rtol=5e-3)
-    assert len(boundary) == 15  # 9 feet rows and the MPLAT centre's 6
+    assert len(boundary) == 16  # 9 feet rows, the MPLAT centre's 6, the VIBISIO centre's z
 
 
 def test_reduce_refuses_bad_input_with_reasons(tmp_path, pipeline):
