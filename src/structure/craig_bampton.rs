@@ -215,12 +215,20 @@ pub fn check_symmetric(matrix: &'static str, a: &Triplets) -> Result<SparseMatri
     Ok(s)
 }
 
+/// Refuses a mass matrix that is not symmetric positive definite (a DoF without mass, a
+/// negative mass, a sign error), naming which.
+pub fn check_mass(a: &Triplets) -> Result<SparseMatrix, StructureError> {
+    let s = check_symmetric("mass matrix", a)?;
+    s.cholesky().map_err(|source| StructureError::Matrix { matrix: "mass matrix (a DoF without mass, or a negative mass?)", source })?;
+    Ok(s)
+}
+
 impl CraigBampton {
     /// Reduces (K, M) onto `interface` and the fixed-interface modes below
     /// `options.max_frequency`.
     pub fn reduce(stiffness: &Triplets, mass: &Triplets, interface: &[InterfaceDof], options: &LanczosOptions) -> Result<Self, StructureError> {
         check_symmetric("stiffness matrix", stiffness)?;
-        check_symmetric("mass matrix", mass)?;
+        check_mass(mass)?;
         let n = stiffness.rows;
         if mass.rows != n {
             return Err(StructureError::Parameter { name: "mass matrix size", value: mass.rows as f64, reason: "differs from the stiffness matrix's" });
@@ -510,5 +518,9 @@ mod tests {
         let mut skew = k.clone();
         skew.entries.push((0, 1, 1e3));
         assert!(message(&[InterfaceDof::Row(0)], &skew).contains("not symmetric"));
+        let mut negative = m.clone();
+        negative.entries.push((4, 4, -1e3));
+        let error = CraigBampton::reduce(&k, &negative, &[InterfaceDof::Row(0)], &options).unwrap_err().to_string();
+        assert!(error.contains("mass matrix") && error.contains("not positive definite"), "{error}");
     }
 }

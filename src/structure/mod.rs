@@ -6,6 +6,7 @@ pub mod condensed;
 pub mod craig_bampton;
 pub mod elements;
 pub mod eigen;
+pub mod electromechanical;
 pub mod equivalent;
 pub mod modal;
 pub mod reference;

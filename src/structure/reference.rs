@@ -162,6 +162,7 @@ struct PlateSpec {
 const BASE_Z: f64 = 0.10;
 const BASE: PlateSpec = PlateSpec { side: 1.0, z: BASE_Z, depth: 0.065, fill: 0.154 };
 const FOOT_RADIUS: f64 = 0.45;
+const FOOT_PAD_MASS: f64 = 2.0;
 const BEARING: PlateSpec = PlateSpec { side: 0.4, z: 0.20, depth: 0.0075, fill: 1.0 };
 const ISOLATOR_Z: f64 = 0.26;
 const FRAME_CORNER_RADIUS: f64 = 0.38;
@@ -318,6 +319,9 @@ impl ReferenceModel {
             let p = at(FOOT_RADIUS, angle, 0.0);
             *foot = b.node(p, Part::Ground);
             b.model.fix(*foot, &[3, 4, 5])?;
+            // The foot pad: with the feet free (a reduction, the large mass) its translations
+            // need a mass of their own, or M would be singular.
+            b.model.add_point_mass(*foot, FOOT_PAD_MASS, Vector3::zeros())?;
         }
         let bearing = b.plate(BEARING, (cells / 2).max(2), Part::Base, Component::BearingPlate)?;
         b.current = Component::BearingPlate;
@@ -996,5 +1000,47 @@ mod tests {
                 assert!((grid[best] / study - 1.0).abs() < 0.01, "2DoF resonance at {} Hz", grid[best]);
             }
         }
+    }
+
+    /// The reference CB model, feet held, with its 12 voice coils (mvms.md 2.3): one volt on
+    /// each of the three vertical VIBISIO actuators lifts the VIBISIO and the MPLAT statically
+    /// by 3 mu (1 V / R) / k1, as the 2DoF equivalent's isolator spring says (within 0.5 %: the
+    /// structure is not rigid), and each coil
+    /// adds its electrical pole near -R/L.
+    #[test]
+    fn the_cb_model_with_its_voice_coils_has_the_equivalents_static_gain() {
+        use crate::structure::craig_bampton::CraigBampton;
+        use crate::structure::electromechanical::{ActuatorCoordinates, SecondOrder};
+        use crate::structure::equivalent::Actuators;
+        let options = ReferenceOptions::default();
+        let reference = ReferenceModel::build(&options).unwrap();
+        let free = reference.assemble(false).unwrap();
+        let interface = reference.interface(&free).unwrap();
+        let cb = CraigBampton::reduce(&free.stiffness, &free.mass, &interface, &LanczosOptions::default()).unwrap();
+        let foot_rows: Vec<usize> = reference.feet.iter().flat_map(|&f| (0..3).map(move |d| (f, d))).map(|(f, d)| free.row(f, d).unwrap()).collect();
+        let keep: Vec<usize> = (0..cb.mass.nrows()).filter(|&i| !(i < interface.len() && matches!(interface[i], InterfaceDof::Row(r) if foot_rows.contains(&r)))).collect();
+        let new_index = |old: usize| keep.iter().position(|&k| k == old).unwrap();
+        let pick = |a: &DMatrix<f64>| DMatrix::from_fn(keep.len(), keep.len(), |i, j| a[(keep[i], keep[j])]);
+        let model = SecondOrder { mass: pick(&cb.mass), damping: pick(&cb.modal_damping(0.02)), stiffness: pick(&cb.stiffness) };
+        // The interface lists each actuator's coil, then body, in the study's order.
+        let actuators: Vec<ActuatorCoordinates> = (0..12).map(|j| ActuatorCoordinates { coil: new_index(2 * j), body: new_index(2 * j + 1) }).collect();
+        let position = |row: usize| new_index(interface.iter().position(|d| *d == InterfaceDof::Row(row)).unwrap());
+        let observed = [position(free.row(reference.mplat_centre, 2).unwrap()), position(free.row(reference.vibisio_centre, 2).unwrap())];
+        let coil = Actuators::Voltage { inductance: 0.6e-3, resistance: 6.0, force_constant: 2.5 };
+        let system = model.state_space(&actuators, coil, &DMatrix::zeros(keep.len(), 0), &observed).unwrap();
+        assert_eq!(system.states(), 2 * keep.len() + 12);
+        assert_eq!(system.inputs(), 12);
+        let dc = system.frequency_response(2.0 * std::f64::consts::PI * 1e-4).unwrap();
+        let vertical_vibisio = [0, 2, 4]; // ACT_VB_L_-X-Y, ACT_VB_L_-X+Y, ACT_VB_L_+X
+        let expected = 3.0 * 2.5 / 6.0 / options.vibisio_vertical_stiffness;
+        for (k, name) in ["MPLAT", "VIBISIO"].iter().enumerate() {
+            let lift: f64 = vertical_vibisio.iter().map(|&j| dc[(k, j)].re).sum();
+            // The structure's own compliance (feet, base plate, frame) adds about 0.1 %.
+            assert!(lift > expected && lift / expected - 1.0 < 5e-3, "{name}: {lift} m per volt, expected {expected}");
+        }
+        let eigenvalues = crate::control::analysis::eigenvalues(system.a()).unwrap();
+        let electrical = eigenvalues.iter().filter(|l| (l.re / (-6.0 / 0.6e-3) - 1.0).abs() < 0.05 && l.im.abs() < 1.0).count();
+        assert_eq!(electrical, 12, "poles near -R/L");
+        assert!(eigenvalues.iter().all(|l| l.re < 0.0));
     }
 }

@@ -10,7 +10,7 @@ use nalgebra::{DMatrix, Vector3};
 
 use mvms::io::matrix::Triplets;
 use mvms::sparse::SparseMatrix;
-use mvms::structure::craig_bampton::{check_symmetric, CraigBampton, InterfaceDof};
+use mvms::structure::craig_bampton::{check_mass, check_symmetric, CraigBampton, InterfaceDof};
 use mvms::structure::eigen::{lowest_modes, LanczosOptions};
 use mvms::structure::modal::rigid_body_vectors;
 use mvms::structure::reference::{ReferenceModel, ReferenceOptions};
@@ -172,7 +172,7 @@ fn read_pair(pair: &MatrixPair) -> Result<(Triplets, Triplets), String> {
     let k = super::read_matrix(&pair.stiffness, pair.stiffness_variable.as_deref())?;
     let m = super::read_matrix(&pair.mass, pair.mass_variable.as_deref())?;
     check_symmetric("stiffness matrix", &k).map_err(|e| format!("{}: {e}", pair.stiffness.display()))?;
-    check_symmetric("mass matrix", &m).map_err(|e| format!("{}: {e}", pair.mass.display()))?;
+    check_mass(&m).map_err(|e| format!("{}: {e}", pair.mass.display()))?;
     if (k.rows, k.cols) != (m.rows, m.cols) {
         return Err(format!("the stiffness is {} x {} but the mass {} x {}", k.rows, k.cols, m.rows, m.cols));
     }
