@@ -132,7 +132,7 @@ fn m_norms(w: &DMatrix<f64>, mass: &SparseMatrix) -> Vec<f64> {
 /// caller has removed the basis): w = V R with R upper triangular. A column whose M-norm falls
 /// below 1e-10 of `scales` (its norm before any orthogonalisation: the Krylov space has become
 /// invariant) is replaced by a fresh start vector, with R's diagonal 0. Returns (V, M V, R).
-fn m_orthonormalise(mut w: DMatrix<f64>, scales: &[f64], mass: &SparseMatrix, basis: &Basis, start: &mut StartVectors) -> (DMatrix<f64>, DMatrix<f64>, DMatrix<f64>) {
+fn m_orthonormalise(mut w: DMatrix<f64>, scales: &[f64], mass: &SparseMatrix, basis: &Basis, start: &mut StartVectors) -> Result<(DMatrix<f64>, DMatrix<f64>, DMatrix<f64>), StructureError> {
     let (n, p) = w.shape();
     let mut r = DMatrix::zeros(p, p);
     let mut mw = DMatrix::zeros(n, p);
@@ -162,7 +162,9 @@ fn m_orthonormalise(mut w: DMatrix<f64>, scales: &[f64], mass: &SparseMatrix, ba
                 break;
             }
             // Deflation: a new direction, orthogonal to the basis, stands in for this column.
-            assert!(attempt < 3, "no new M-orthogonal direction after three fresh start vectors");
+            if attempt == 3 {
+                return Err(StructureError::NotConverged("no new M-orthogonal direction after three fresh start vectors (is M zero on most DoFs?)".into()));
+            }
             fresh = true;
             let mut candidate = DMatrix::from_fn(n, 1, |_, _| start.next());
             scale = m_norms(&candidate, mass)[0];
@@ -170,7 +172,7 @@ fn m_orthonormalise(mut w: DMatrix<f64>, scales: &[f64], mass: &SparseMatrix, ba
             column = candidate.column(0).clone_owned();
         }
     }
-    (w, mw, r)
+    Ok((w, mw, r))
 }
 
 fn check(stiffness: &SparseMatrix, mass: &SparseMatrix, options: &LanczosOptions) -> Result<(), StructureError> {
@@ -213,11 +215,15 @@ pub fn lowest_modes_factored(stiffness: &SparseMatrix, mass: &SparseMatrix, fact
 
     let first = DMatrix::from_fn(n, p, |_, _| start.next());
     let scales = m_norms(&first, mass);
-    let (mut block, mut m_block, _) = m_orthonormalise(first, &scales, mass, &basis, &mut start);
+    let (mut block, mut m_block, _) = m_orthonormalise(first, &scales, mass, &basis, &mut start)?;
     loop {
         let j0 = basis.len;
         if j0 + 2 * p > n {
-            return Err(StructureError::NotConverged(format!("the Krylov basis would exceed the model's {n} DoFs; the model is small enough for a dense solver")));
+            // The cut-off lies above (nearly) the whole spectrum: a dense solve, where that fits.
+            if n <= DENSE_FALLBACK_LIMIT {
+                return dense_lowest_modes(stiffness, mass, options.max_frequency);
+            }
+            return Err(StructureError::NotConverged(format!("the Krylov basis would exceed the model's {n} DoFs: lower max_frequency")));
         }
         basis.push(&block, &m_block);
         let m = basis.len;
@@ -228,7 +234,7 @@ pub fn lowest_modes_factored(stiffness: &SparseMatrix, mass: &SparseMatrix, fact
         let scales = m_norms(&w, mass);
         let coefficients = basis.orthogonalise(&mut w);
         h.view_mut((0, j0), (m, p)).copy_from(&coefficients);
-        let (next, m_next, r) = m_orthonormalise(w, &scales, mass, &basis, &mut start);
+        let (next, m_next, r) = m_orthonormalise(w, &scales, mass, &basis, &mut start)?;
 
         // Rayleigh-Ritz on the symmetric part of H, checked at a geometric series of basis sizes
         // so that the dense eigenproblems cost a small multiple of the last one. The residual
@@ -271,6 +277,8 @@ pub fn lowest_modes_factored(stiffness: &SparseMatrix, mass: &SparseMatrix, fact
 
 /// Below this many DoFs the dense symmetric eigensolver is used.
 const DENSE_LIMIT: usize = 400;
+/// Up to this many DoFs a Lanczos basis that would outgrow the model falls back to it.
+const DENSE_FALLBACK_LIMIT: usize = 2000;
 
 /// The same problem by a dense solve for small models: with K = L L^T, the symmetric
 /// L^-1 M L^-T y = theta y, phi = L^-T y / sqrt(theta) (mass-normalised), w^2 = 1/theta. Works
@@ -383,6 +391,18 @@ mod tests {
         for (ours, reference) in all.frequencies.iter().zip(&small_dense.frequencies) {
             assert!((ours / reference - 1.0).abs() < 1e-9, "{ours} vs {reference}");
         }
+    }
+
+    /// A cut-off above the whole spectrum of a mid-size model: the basis would outgrow the
+    /// model, and the dense solver answers instead, with every mode.
+    #[test]
+    fn a_cut_off_above_the_spectrum_falls_back_to_the_dense_solver() {
+        let (n, k, m) = (600, 1.0e4, 1.0);
+        let (kt, mt) = chain(n, k, m);
+        let modes = lowest_modes(&SparseMatrix::from_triplets(&kt).unwrap(), &SparseMatrix::from_triplets(&mt).unwrap(), &LanczosOptions { max_frequency: 1e9, ..LanczosOptions::default() }).unwrap();
+        assert_eq!(modes.frequencies.len(), n);
+        let highest = 2.0 * (k / m).sqrt() * ((2 * n - 1) as f64 * std::f64::consts::PI / (4 * n + 2) as f64).sin() / (2.0 * std::f64::consts::PI);
+        assert!((modes.frequencies[n - 1] / highest - 1.0).abs() < 1e-9);
     }
 
     #[test]
