@@ -122,6 +122,13 @@ impl Basis {
     }
 }
 
+/// A new M-orthonormal block V, M V, and R of W = V R.
+struct Block {
+    vectors: DMatrix<f64>,
+    m_vectors: DMatrix<f64>,
+    r: DMatrix<f64>,
+}
+
 /// The M-norm of every column.
 fn m_norms(w: &DMatrix<f64>, mass: &SparseMatrix) -> Vec<f64> {
     let mw = mass.mul_dense(w);
@@ -131,8 +138,8 @@ fn m_norms(w: &DMatrix<f64>, mass: &SparseMatrix) -> Vec<f64> {
 /// M-orthonormalises the columns of `w` against each other by modified Gram-Schmidt (the
 /// caller has removed the basis): w = V R with R upper triangular. A column whose M-norm falls
 /// below 1e-10 of `scales` (its norm before any orthogonalisation: the Krylov space has become
-/// invariant) is replaced by a fresh start vector, with R's diagonal 0. Returns (V, M V, R).
-fn m_orthonormalise(mut w: DMatrix<f64>, scales: &[f64], mass: &SparseMatrix, basis: &Basis, start: &mut StartVectors) -> Result<(DMatrix<f64>, DMatrix<f64>, DMatrix<f64>), StructureError> {
+/// invariant) is replaced by a fresh start vector, with R's diagonal 0.
+fn m_orthonormalise(mut w: DMatrix<f64>, scales: &[f64], mass: &SparseMatrix, basis: &Basis, start: &mut StartVectors) -> Result<Block, StructureError> {
     let (n, p) = w.shape();
     let mut r = DMatrix::zeros(p, p);
     let mut mw = DMatrix::zeros(n, p);
@@ -172,7 +179,7 @@ fn m_orthonormalise(mut w: DMatrix<f64>, scales: &[f64], mass: &SparseMatrix, ba
             column = candidate.column(0).clone_owned();
         }
     }
-    Ok((w, mw, r))
+    Ok(Block { vectors: w, m_vectors: mw, r })
 }
 
 fn check(stiffness: &SparseMatrix, mass: &SparseMatrix, options: &LanczosOptions) -> Result<(), StructureError> {
@@ -215,7 +222,7 @@ pub fn lowest_modes_factored(stiffness: &SparseMatrix, mass: &SparseMatrix, fact
 
     let first = DMatrix::from_fn(n, p, |_, _| start.next());
     let scales = m_norms(&first, mass);
-    let (mut block, mut m_block, _) = m_orthonormalise(first, &scales, mass, &basis, &mut start)?;
+    let Block { vectors: mut block, m_vectors: mut m_block, .. } = m_orthonormalise(first, &scales, mass, &basis, &mut start)?;
     loop {
         let j0 = basis.len;
         if j0 + 2 * p > n {
@@ -234,7 +241,7 @@ pub fn lowest_modes_factored(stiffness: &SparseMatrix, mass: &SparseMatrix, fact
         let scales = m_norms(&w, mass);
         let coefficients = basis.orthogonalise(&mut w);
         h.view_mut((0, j0), (m, p)).copy_from(&coefficients);
-        let (next, m_next, r) = m_orthonormalise(w, &scales, mass, &basis, &mut start)?;
+        let Block { vectors: next, m_vectors: m_next, r } = m_orthonormalise(w, &scales, mass, &basis, &mut start)?;
 
         // Rayleigh-Ritz on the symmetric part of H, checked at a geometric series of basis sizes
         // so that the dense eigenproblems cost a small multiple of the last one. The residual
