@@ -765,7 +765,7 @@ fn tune_isolators(vibisio: &MassProperties, mplat: &MassProperties, seats: [Vect
 mod tests {
     use super::*;
     use crate::structure::eigen::{lowest_modes, LanczosOptions};
-    use crate::structure::modal::{effective_masses, participation};
+    use crate::structure::modal::effective_masses;
 
     fn modes_of(reference: &ReferenceModel, max_frequency: f64) -> (Assembled, crate::structure::modal::Modes, DMatrix<f64>) {
         let assembled = reference.assemble(true).unwrap();
@@ -773,8 +773,8 @@ mod tests {
         let m = SparseMatrix::from_triplets(&assembled.mass).unwrap();
         let modes = lowest_modes(&k, &m, &LanczosOptions { max_frequency, ..LanczosOptions::default() }).unwrap();
         let rigid = rigid_body_vectors(&assembled, reference.model.nodes(), Vector3::zeros());
+        // Gamma = Phi^T M R [2.39], with the sparse M.
         let gamma = modes.shapes.transpose() * m.mul_dense(&rigid);
-        let _ = participation;
         (assembled, modes, effective_masses(&gamma))
     }
 
