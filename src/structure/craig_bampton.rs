@@ -251,8 +251,9 @@ impl CraigBampton {
         let (nb, ni) = (boundary.len(), interior.len());
         let k_ii = sparse("interior stiffness", &block(&k, &interior_of, ni, &interior_of, ni))?;
         let m_ii = sparse("interior mass", &block(&m, &interior_of, ni, &interior_of, ni))?;
-        let k_ib = sparse("stiffness", &block(&k, &interior_of, ni, &position, nb))?;
-        let m_ib = sparse("mass", &block(&m, &interior_of, ni, &position, nb))?;
+        // The coupling blocks are dense anyway once multiplied into Psi: build them so, once.
+        let k_ib = block(&k, &interior_of, ni, &position, nb).to_dense();
+        let m_ib = block(&m, &interior_of, ni, &position, nb).to_dense();
         let k_bb = block(&k, &position, nb, &position, nb).to_dense();
         let m_bb = block(&m, &position, nb, &position, nb).to_dense();
 
@@ -261,7 +262,7 @@ impl CraigBampton {
             source,
         })?;
         // [2.4] Psi = -K_ii^-1 K_ib
-        let mut psi = -k_ib.mul_dense(&DMatrix::identity(nb, nb));
+        let mut psi = -&k_ib;
         factor.solve_in_place(&mut psi);
         // [2.5-2.6] fixed-interface modes
         let modes = lowest_modes_factored(&k_ii, &m_ii, &factor, options)?;
@@ -270,11 +271,10 @@ impl CraigBampton {
 
         // [2.9] M_CB; K_CB [2.10]
         let m_ii_psi = m_ii.mul_dense(&psi);
-        let m_ib_dense = m_ib.mul_dense(&DMatrix::identity(nb, nb));
-        let coupling = &m_ib_dense + &m_ii_psi; // M_ib + M_ii Psi
-        let m_bb_cb = &m_bb + m_ib_dense.transpose() * &psi + psi.transpose() * &coupling;
-        let m_kb = phi.transpose() * &coupling;
-        let k_bb_cb = &k_bb + k_ib.mul_dense(&DMatrix::identity(nb, nb)).transpose() * &psi;
+        let coupling = &m_ib + &m_ii_psi; // M_ib + M_ii Psi
+        let m_bb_cb = &m_bb + m_ib.tr_mul(&psi) + psi.tr_mul(&coupling);
+        let m_kb = phi.tr_mul(&coupling);
+        let k_bb_cb = &k_bb + k_ib.tr_mul(&psi);
         let size = nb + nk;
         let mut mass_cb = DMatrix::zeros(size, size);
         let mut stiffness_cb = DMatrix::zeros(size, size);

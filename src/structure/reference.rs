@@ -499,11 +499,7 @@ impl ReferenceModel {
                 break (model, isolators);
             }
             pass += 1;
-            let mut fixed = model.clone();
-            for &foot in &feet {
-                fixed.fix(foot, &[0, 1, 2])?;
-            }
-            let assembled = fixed.assemble()?;
+            let assembled = held_at_feet(&model, &feet)?.assemble()?;
             let k = SparseMatrix::from_triplets(&assembled.stiffness).map_err(|source| StructureError::Matrix { matrix: "stiffness", source })?;
             let m = SparseMatrix::from_triplets(&assembled.mass).map_err(|source| StructureError::Matrix { matrix: "mass", source })?;
             let highest = lateral.iter().chain(&torsion).fold(0.0f64, |a, b| a.max(*b));
@@ -544,11 +540,7 @@ impl ReferenceModel {
     /// held (the study's full model, fixed at its feet).
     pub fn assemble(&self, feet_fixed: bool) -> Result<Assembled, StructureError> {
         if feet_fixed {
-            let mut model = self.model.clone();
-            for &foot in &self.feet {
-                model.fix(foot, &[0, 1, 2])?;
-            }
-            model.assemble()
+            held_at_feet(&self.model, &self.feet)?.assemble()
         } else {
             self.model.assemble()
         }
@@ -640,6 +632,15 @@ fn mass_properties(model: &FeModel, part_of: &[Part], part: Part) -> Result<Mass
     let c = centre;
     let parallel = (Matrix3::identity() * c.norm_squared() - c * c.transpose()) * mass;
     Ok(MassProperties { mass, centre, inertia: about_origin - parallel })
+}
+
+/// The model with the feet's translations held too (their rotations always are).
+fn held_at_feet(model: &FeModel, feet: &[usize; 3]) -> Result<FeModel, StructureError> {
+    let mut held = model.clone();
+    for &foot in feet {
+        held.fix(foot, &[0, 1, 2])?;
+    }
+    Ok(held)
 }
 
 /// The 12-DoF rigid-body model (VIBISIO, MPLAT; each [x, y, z, rx, ry, rz] at its centre of
