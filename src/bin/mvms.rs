@@ -60,10 +60,15 @@ enum Command {
     /// The modal table of a model: frequencies and, with influence vectors, the effective masses
     /// T1..R3 [2.38-2.42].
     Modes(structure_command::ModesArgs),
+    /// Write the plant data of the MvmsCB and MvmsCondensedCB FMUs (the project's data/) from
+    /// the reference model: its Craig-Bampton model with ports, and the 14-DoF condensed model.
+    ReferencePlants(plant_command::ReferencePlantsArgs),
 }
 
 #[path = "mvms/hinf_command.rs"]
 mod hinf_command;
+#[path = "mvms/plant_command.rs"]
+mod plant_command;
 #[path = "mvms/structure_command.rs"]
 mod structure_command;
 
@@ -156,6 +161,7 @@ fn run(cli: Cli) -> Result<(), String> {
         Command::Reference(args) => structure_command::reference(args)?,
         Command::Reduce(args) => structure_command::reduce(args)?,
         Command::Modes(args) => structure_command::modes(args)?,
+        Command::ReferencePlants(args) => plant_command::reference_plants(&args)?,
         Command::Convert { input, output, variable } => {
             let matrix = read_matrix(&input, variable.as_deref())?;
             std::fs::write(&output, mvms::io::matrix_market::to_text(&matrix)).map_err(|e| format!("{}: {e}", output.display()))?;

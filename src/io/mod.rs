@@ -8,3 +8,4 @@ pub mod matrix;
 pub mod matrix_market;
 pub mod op4;
 pub mod plant;
+pub mod plant_data;

@@ -1,6 +1,10 @@
 //! Linear time-invariant systems: continuous state space, transfer functions, exact
 //! zero-order-hold discretisation and frequency response.
 
+mod modal;
+
+pub use modal::{ModalBlock, ModalDiscrete, ModalError, ModalForm};
+
 use nalgebra::{Complex, DMatrix, DVector};
 
 /// Why a linear system could not be built or discretised.
@@ -283,6 +287,67 @@ impl LinearBlock {
         }
         self.state.copy_from_slice(state);
         Ok(())
+    }
+}
+
+/// How a [`Stepper`] advances its system: both are the exact zero-order hold.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Stepping {
+    /// x <- Ad x + Bd u with dense Ad, Bd (the reference).
+    Dense,
+    /// The real block-diagonal modal form ([`ModalForm`]): cost n (m + p) per step.
+    Modal,
+}
+
+/// A linear system being stepped in either form, behind one interface.
+#[derive(Debug, Clone)]
+pub enum Stepper {
+    Dense(LinearBlock),
+    Modal(ModalBlock),
+}
+
+impl Stepper {
+    pub fn new(system: StateSpace, stepping: Stepping) -> Result<Self, ModalError> {
+        Ok(match stepping {
+            Stepping::Dense => Stepper::Dense(LinearBlock::new(system)),
+            Stepping::Modal => Stepper::Modal(ModalBlock::new(ModalForm::new(&system)?)),
+        })
+    }
+
+    pub fn input_mut(&mut self) -> &mut [f64] {
+        match self {
+            Stepper::Dense(b) => b.input_mut(),
+            Stepper::Modal(b) => b.input_mut(),
+        }
+    }
+
+    pub fn update_output(&mut self) -> &[f64] {
+        match self {
+            Stepper::Dense(b) => b.update_output(),
+            Stepper::Modal(b) => b.update_output(),
+        }
+    }
+
+    pub fn advance(&mut self, step: f64) -> Result<&[f64], LtiError> {
+        match self {
+            Stepper::Dense(b) => b.advance(step),
+            Stepper::Modal(b) => b.advance(step),
+        }
+    }
+
+    /// The state in the stepper's own coordinates (x, or the modal z).
+    pub fn state(&self) -> &[f64] {
+        match self {
+            Stepper::Dense(b) => b.state(),
+            Stepper::Modal(b) => b.state(),
+        }
+    }
+
+    pub fn set_state(&mut self, state: &[f64]) -> Result<(), LtiError> {
+        match self {
+            Stepper::Dense(b) => b.set_state(state),
+            Stepper::Modal(b) => b.set_state(state),
+        }
     }
 }
 

@@ -22,6 +22,8 @@ pub struct ModelSpec {
 
 static REGISTRY: &[ModelSpec] = &[
     models::mvms_2dof::SPEC,
+    models::mvms_condensed_cb::SPEC,
+    models::mvms_cb::SPEC,
     models::seismometer::SPEC,
     models::interferometer::SPEC,
     models::ground_noise::SPEC,

@@ -1,8 +1,8 @@
 //! The shape shared by every FMU that is one linear system between its inputs and outputs
 //! (filters, sensors, controllers, plants): build the system from the parameters, hold the
-//! inputs, advance exactly, publish the outputs.
+//! inputs, advance exactly (dense or modal zero-order hold), publish the outputs.
 
-use crate::lti::{LinearBlock, LtiError, StateSpace};
+use crate::lti::{LtiError, StateSpace, Stepper, Stepping};
 use crate::model::{Model, ModelError, Values};
 
 /// What a linear FMU adds to its [`LinearBlock`].
@@ -13,12 +13,16 @@ pub trait LinearModel: Send {
     fn hold_inputs(&self, values: &Values, u: &mut [f64]);
     /// Writes the FMU's outputs from the system's outputs `y` at `time`.
     fn publish(&self, y: &[f64], time: f64, values: &mut Values);
+    /// How the system is stepped; [`LinearModel::build`] has run with the same values.
+    fn stepping(&self, _values: &Values) -> Stepping {
+        Stepping::Dense
+    }
 }
 
-/// A [`Model`] made of a [`LinearModel`] and its block.
+/// A [`Model`] made of a [`LinearModel`] and its stepper.
 pub struct Linear<M> {
     model: M,
-    block: Option<LinearBlock>,
+    block: Option<Stepper>,
 }
 
 impl<M: LinearModel + 'static> Linear<M> {
@@ -29,7 +33,7 @@ impl<M: LinearModel + 'static> Linear<M> {
 
 impl<M: LinearModel> Linear<M> {
     /// The model and its block, once initialised.
-    fn parts(&mut self) -> Result<(&mut M, &mut LinearBlock), ModelError> {
+    fn parts(&mut self) -> Result<(&mut M, &mut Stepper), ModelError> {
         match &mut self.block {
             Some(block) => Ok((&mut self.model, block)),
             None => Err(ModelError::Numerical("the model was not initialised".into())),
@@ -44,7 +48,8 @@ pub fn configuration(e: LtiError) -> ModelError {
 impl<M: LinearModel> Model for Linear<M> {
     fn initialize(&mut self, values: &mut Values, start_time: f64) -> Result<(), ModelError> {
         let system = self.model.build(values)?;
-        self.block = Some(LinearBlock::new(system));
+        let stepping = self.model.stepping(values);
+        self.block = Some(Stepper::new(system, stepping).map_err(|e| ModelError::Configuration(format!("{e} (the dense stepping works for any system)")))?);
         self.update_outputs(values, start_time)
     }
 

@@ -86,14 +86,9 @@ fn variables() -> VariableTable {
     let n_per_m = Kind::Real(Unit::NEWTON_PER_METRE);
     let ns_per_m = Kind::Real(Unit::NEWTON_SECOND_PER_METRE);
     let newton = Kind::Real(Unit::NEWTON);
-    let metre = Kind::Real(Unit::METRE);
-    let velocity = Kind::Real(Unit::METRE_PER_SECOND);
-    let acceleration = Kind::Real(Unit::METRE_PER_SECOND2);
-    let volt = Kind::Real(Unit::VOLT);
-    let ampere = Kind::Real(Unit::AMPERE);
     let hz = Kind::Real(Unit::HERTZ);
     let one = Kind::Real(Unit::ONE);
-    let table = vec![
+    let mut table = vec![
         V::parameter(vr::M1, "m1", kg, 202.5, "VIBISIO mass (mvms.md 2.5)").min(0.0),
         V::parameter(vr::M2, "m2", kg, 67.1, "MPLAT mass").min(0.0),
         V::parameter(vr::K1, "k1", n_per_m, 2500.0, "VIBISIO Minus-K vertical stiffness").min(0.0),
@@ -115,29 +110,45 @@ fn variables() -> VariableTable {
         V::parameter(vr::R, "R", Kind::Real(Unit::OHM), 6.0, "Coil resistance").min(0.0),
         V::parameter(vr::MU, "mu", Kind::Real(Unit::NEWTON_PER_AMPERE), 2.5, "Force constant, also the back-EMF constant in V s/m").min(0.0),
         V::parameter(vr::F_SAT, "f_sat", newton, 3.0, "Saturation of each actuator force in force mode; 0 disables it").min(0.0).tunable(),
-        V::input(vr::A0, "a0", acceleration, 0.0, "Ground acceleration"),
-        V::input(vr::F_C1, "f_c1", newton, 0.0, "VIBISIO actuator force demand (force mode)"),
-        V::input(vr::F_C2, "f_c2", newton, 0.0, "MPLAT actuator force demand (force mode)"),
-        V::input(vr::F_IUT, "f_iut", newton, 0.0, "Force of the item under test on the MPLAT"),
-        V::input(vr::E1, "e1", volt, 0.0, "VIBISIO actuator coil voltage (voltage mode)"),
-        V::input(vr::E2, "e2", volt, 0.0, "MPLAT actuator coil voltage (voltage mode)"),
-        V::output(vr::FIRST_OUTPUT, "a1", acceleration, "VIBISIO absolute acceleration").feedthrough(),
-        V::output(vr::FIRST_OUTPUT + 1, "a2", acceleration, "MPLAT absolute acceleration").feedthrough(),
-        V::output(vr::FIRST_OUTPUT + 2, "v1", velocity, "VIBISIO absolute velocity"),
-        V::output(vr::FIRST_OUTPUT + 3, "v2", velocity, "MPLAT absolute velocity"),
-        V::output(vr::FIRST_OUTPUT + 4, "u1", metre, "VIBISIO absolute displacement"),
-        V::output(vr::FIRST_OUTPUT + 5, "u2", metre, "MPLAT absolute displacement"),
-        V::output(vr::FIRST_OUTPUT + 6, "d_mplat", metre, "MPLAT displacement relative to the VIBISIO, u2 - u1 (what the interferometers see)"),
-        V::output(vr::FIRST_OUTPUT + 7, "f_act1", newton, "Force actually applied by the VIBISIO actuator").feedthrough(),
-        V::output(vr::FIRST_OUTPUT + 8, "f_act2", newton, "Force actually applied by the MPLAT actuator").feedthrough(),
-        V::output(vr::FIRST_OUTPUT + 9, "i1", ampere, "VIBISIO coil current (voltage mode; 0 in force mode)"),
-        V::output(vr::FIRST_OUTPUT + 10, "i2", ampere, "MPLAT coil current (voltage mode; 0 in force mode)"),
-        V::output(vr::FIRST_OUTPUT + 11, "u0", metre, "Ground displacement"),
-        V::output(vr::FIRST_OUTPUT + 12, "v0", velocity, "Ground velocity"),
-        V::output(vr::FIRST_OUTPUT + 13, "a_base", acceleration, "Ground acceleration as the plant sees it (the large mass lags a0 slightly)").feedthrough(),
     ];
+    table.extend(vertical_plant_io(vr::A0, vr::FIRST_OUTPUT));
     debug_assert_eq!(table.len(), vr::FIRST_OUTPUT as usize + output::COUNT);
     VariableTable::new(table).expect("Mvms2Dof variable table")
+}
+
+/// The inputs (a0, f_c1, f_c2, f_iut, e1, e2 from `first_input`) and outputs (in the order of
+/// `structure::equivalent::output`, from `first_output`) of the vertical plants, `Mvms2Dof`
+/// and `MvmsCondensedCB`, which share their names (fmus.md).
+pub(super) fn vertical_plant_io(first_input: crate::model::ValueReference, first_output: crate::model::ValueReference) -> Vec<Variable> {
+    use Variable as V;
+    let newton = Kind::Real(Unit::NEWTON);
+    let metre = Kind::Real(Unit::METRE);
+    let velocity = Kind::Real(Unit::METRE_PER_SECOND);
+    let acceleration = Kind::Real(Unit::METRE_PER_SECOND2);
+    let volt = Kind::Real(Unit::VOLT);
+    let ampere = Kind::Real(Unit::AMPERE);
+    vec![
+        V::input(first_input, "a0", acceleration, 0.0, "Ground acceleration"),
+        V::input(first_input + 1, "f_c1", newton, 0.0, "VIBISIO actuator force demand (force mode)"),
+        V::input(first_input + 2, "f_c2", newton, 0.0, "MPLAT actuator force demand (force mode)"),
+        V::input(first_input + 3, "f_iut", newton, 0.0, "Force of the item under test on the MPLAT"),
+        V::input(first_input + 4, "e1", volt, 0.0, "VIBISIO actuator coil voltage (voltage mode)"),
+        V::input(first_input + 5, "e2", volt, 0.0, "MPLAT actuator coil voltage (voltage mode)"),
+        V::output(first_output, "a1", acceleration, "VIBISIO absolute acceleration").feedthrough(),
+        V::output(first_output + 1, "a2", acceleration, "MPLAT absolute acceleration").feedthrough(),
+        V::output(first_output + 2, "v1", velocity, "VIBISIO absolute velocity"),
+        V::output(first_output + 3, "v2", velocity, "MPLAT absolute velocity"),
+        V::output(first_output + 4, "u1", metre, "VIBISIO absolute displacement"),
+        V::output(first_output + 5, "u2", metre, "MPLAT absolute displacement"),
+        V::output(first_output + 6, "d_mplat", metre, "MPLAT displacement relative to the VIBISIO, u2 - u1 (what the interferometers see)"),
+        V::output(first_output + 7, "f_act1", newton, "Force actually applied by the VIBISIO actuator").feedthrough(),
+        V::output(first_output + 8, "f_act2", newton, "Force actually applied by the MPLAT actuator").feedthrough(),
+        V::output(first_output + 9, "i1", ampere, "VIBISIO coil current (voltage mode; 0 in force mode)"),
+        V::output(first_output + 10, "i2", ampere, "MPLAT coil current (voltage mode; 0 in force mode)"),
+        V::output(first_output + 11, "u0", metre, "Ground displacement"),
+        V::output(first_output + 12, "v0", velocity, "Ground velocity"),
+        V::output(first_output + 13, "a_base", acceleration, "Ground acceleration as the plant sees it (the large mass lags a0 slightly)").feedthrough(),
+    ]
 }
 
 fn create(_: Resources) -> Result<Box<dyn Model>, ModelError> {

@@ -9,6 +9,8 @@ pub mod eigen;
 pub mod electromechanical;
 pub mod equivalent;
 pub mod modal;
+pub mod plant;
 pub mod reference;
+pub mod reference_plant;
 
 pub use equivalent::{Actuators, Damping, EquivalentModel, Excitation, StructureError};

@@ -1,0 +1,133 @@
+//! What the structural plant FMUs (`MvmsCondensedCB`, `MvmsCB`) share: reading their plant
+//! data from resources/, finding its ports, and the parameters that choose damping, actuators
+//! and the stepping form.
+
+use std::path::PathBuf;
+
+use crate::io::plant_data::PlantData;
+use crate::lti::{StateSpace, Stepping};
+use crate::model::{EnumerationType, ModelError, Resources, Values};
+use crate::structure::plant::{PlantOptions, StructuralPlant};
+use crate::structure::{Actuators, StructureError};
+
+pub static STEPPING_TYPE: EnumerationType = EnumerationType {
+    name: "Stepping",
+    description: "How the exact zero-order hold is evaluated",
+    items: &[
+        ("modal", 1, "real block-diagonal modal form, cost n (m + p) per step"),
+        ("dense", 2, "dense Ad, Bd (the reference), cost n (n + m + p) per step"),
+    ],
+};
+
+pub static DAMPING_TYPE: EnumerationType = EnumerationType {
+    name: "Damping",
+    description: "Damping model of the structure",
+    items: &[
+        ("viscous", 1, "dashpots c1, c2 along the two actuators (condensed model only)"),
+        ("rayleigh", 2, "C = alpha M + beta K of the structure"),
+        ("modal", 3, "ratio xi on every mode of the plant with its large mass"),
+        ("fixed_interface", 4, "ratio xi on the Craig-Bampton modal DoFs only, Damp_CB of [2.2]"),
+        ("matrix", 5, "the damping matrix of the plant file (user plants)"),
+    ],
+};
+
+/// Reads and checks `file` from the FMU's resources when it is instantiated, so that a missing,
+/// truncated or inconsistent plant file is reported at once.
+pub fn load(resources: Resources, file: &str) -> Result<PlantData, ModelError> {
+    let folder = resources.0.ok_or_else(|| ModelError::Resource { path: file.into(), reason: "the importer gave no resource location".into() })?;
+    let path: PathBuf = folder.join(file);
+    PlantData::read(&path).map_err(|e| ModelError::Resource { path: path.display().to_string(), reason: e.to_string() })
+}
+
+/// The indices of the named ports; the error names the first one the plant lacks.
+pub fn ports(data: &PlantData, names: &[&str]) -> Result<Vec<usize>, ModelError> {
+    names
+        .iter()
+        .map(|name| {
+            data.ports.iter().position(|p| p.name == *name).ok_or_else(|| ModelError::Resource {
+                path: "plant data".into(),
+                reason: format!("the plant has no port named \"{name}\""),
+            })
+        })
+        .collect()
+}
+
+pub fn stepping(values: &Values, vr: u32) -> Stepping {
+    if values.get_int(vr) == 2 {
+        Stepping::Dense
+    } else {
+        Stepping::Modal
+    }
+}
+
+/// Force (1) or voltage (2) actuators from the `actuators`, `L`, `R`, `mu` parameters.
+pub fn actuators(values: &Values, [kind, inductance, resistance, force_constant]: [u32; 4]) -> Actuators {
+    if values.get_int(kind) == 1 {
+        Actuators::Force
+    } else {
+        Actuators::Voltage { inductance: values.get(inductance), resistance: values.get(resistance), force_constant: values.get(force_constant) }
+    }
+}
+
+pub fn build(data: &PlantData, options: &PlantOptions) -> Result<StateSpace, ModelError> {
+    StructuralPlant::build(data, options).map(|p| p.system).map_err(|e| match e {
+        StructureError::Parameter { name, value, reason } => ModelError::InvalidParameter { name, value, reason },
+        other => ModelError::Configuration(other.to_string()),
+    })
+}
+
+#[cfg(test)]
+pub(crate) mod tests {
+    use crate::model::{find_by_identifier, Model, Resources, Values};
+    use std::path::Path;
+
+    /// An instance of a plant FMU's model on the project's data/, initialised with `overrides`.
+    pub fn instance(identifier: &str, overrides: &[(&str, f64)]) -> (Box<dyn Model>, Values, crate::model::VariableTable) {
+        let spec = find_by_identifier(identifier).unwrap();
+        let table = (spec.variables)();
+        let mut values = Values::from_start(&table);
+        for (name, value) in overrides {
+            values.set(table.by_name(name).unwrap_or_else(|| panic!("{name}")).vr, *value);
+        }
+        let data = Path::new(env!("CARGO_MANIFEST_DIR")).join("data");
+        let mut model = (spec.create)(Resources(Some(&data))).unwrap();
+        model.initialize(&mut values, 0.0).unwrap();
+        (model, values, table)
+    }
+
+    /// Drives the modal and the dense form of one plant with the same random inputs for
+    /// `steps` steps; returns the worst relative difference of any output (relative to that
+    /// output's largest magnitude).
+    pub fn modal_against_dense(identifier: &str, overrides: &[(&str, f64)], inputs: &[&str], steps: usize) -> f64 {
+        let mut modal_overrides = overrides.to_vec();
+        modal_overrides.push(("stepping", 1.0));
+        let mut dense_overrides = overrides.to_vec();
+        dense_overrides.push(("stepping", 2.0));
+        let (mut modal, mut modal_values, table) = instance(identifier, &modal_overrides);
+        let (mut dense, mut dense_values, _) = instance(identifier, &dense_overrides);
+        let inputs: Vec<u32> = inputs.iter().map(|n| table.by_name(n).unwrap().vr).collect();
+        let outputs: Vec<u32> = table.variables().iter().filter(|v| v.causality == crate::model::Causality::Output).map(|v| v.vr).collect();
+        let stream = crate::noise::SampleStream::new(11);
+        let (mut worst, mut scale) = (vec![0.0f64; outputs.len()], vec![0.0f64; outputs.len()]);
+        let step = 1e-4;
+        for k in 0..steps {
+            for (j, &vr) in inputs.iter().enumerate() {
+                // Piecewise-constant random inputs that change every 50 steps.
+                let u = stream.gaussian((k / 50 * inputs.len() + j) as i64);
+                modal_values.set(vr, u);
+                dense_values.set(vr, u);
+            }
+            let t = k as f64 * step;
+            modal.do_step(&mut modal_values, t, step).unwrap();
+            dense.do_step(&mut dense_values, t, step).unwrap();
+            for (o, &vr) in outputs.iter().enumerate() {
+                let (a, b) = (modal_values.get(vr), dense_values.get(vr));
+                assert!(a.is_finite() && b.is_finite());
+                worst[o] = worst[o].max((a - b).abs());
+                scale[o] = scale[o].max(b.abs());
+            }
+        }
+        worst.iter().zip(&scale).map(|(w, s)| if *s > 0.0 { w / s } else { *w }).fold(0.0, f64::max)
+    }
+}
+

@@ -1,0 +1,493 @@
+//! A structural plant as the plant FMUs step it: plant data (mass, stiffness, ports; see
+//! `io::plant_data`) with its ground rows tied to one DoF per direction and driven by the
+//! large-mass method (mvms.md 2.7), damping, voice-coil actuators (mvms.md 2.3), written as a
+//! state space in scaled modal coordinates.
+//!
+//! The coordinates are the undamped modes of the tied model with its large masses (mass
+//! normalised, u = Phi q), and the state is x = [omega q; q'; i]. Scaling the displacement by
+//! omega makes each mode's block [[0, omega], [-omega, -2 xi omega]]: every entry of A is of the
+//! size of a rate, never of its square, so a stiff link at 1e7 rad/s and the 0.45 Hz isolator
+//! mode sit in one matrix with their eigenvalues accurate to eps x 1e7 rad/s rather than
+//! eps x 1e14. With modal or Rayleigh damping and force actuators A is block diagonal, which
+//! `lti::ModalZoh` exploits; voltage actuators couple the modes through the coil currents.
+
+use nalgebra::{DMatrix, DVector};
+
+use super::equivalent::Actuators;
+use super::StructureError;
+use crate::io::plant_data::PlantData;
+use crate::lti::StateSpace;
+
+/// How the plant is damped.
+#[derive(Debug, Clone, PartialEq)]
+pub enum PlantDamping {
+    /// Dashpots along ports (index into the plant's ports, coefficient N s/m).
+    Viscous(Vec<(usize, f64)>),
+    /// C = alpha M + beta K of the structure (without the large masses) [2.26].
+    Rayleigh { alpha: f64, beta: f64 },
+    /// Ratio xi on every mode of the tied model: 2 xi omega on the modal diagonal.
+    Modal { xi: f64 },
+    /// Ratio xi on the Craig-Bampton modal rows only, Damp_CB of [2.2].
+    FixedInterface { xi: f64 },
+    /// The plant file's damping matrix.
+    Matrix,
+}
+
+/// The derivative of a displacement that an output reads.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Derivative {
+    Displacement,
+    Velocity,
+    Acceleration,
+}
+
+/// One output of the plant.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Observation {
+    /// The displacement (or a derivative) along a port: p^T u.
+    Port(usize, Derivative),
+    /// The motion of a ground DoF (index of the ground group).
+    Ground(usize, Derivative),
+    /// The coil current of an actuator (zero in force mode).
+    Current(usize),
+    /// The force an actuator applies.
+    Force(usize),
+}
+
+/// What to build from the data. Inputs of the state space, in order: one ground acceleration
+/// per ground group, the actuator commands (forces, or coil voltages), the load ports' forces.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlantOptions {
+    pub damping: PlantDamping,
+    /// Each large mass is this ratio times the structure's mass along its direction.
+    pub mass_ratio: f64,
+    /// The soft spring that holds each large mass, N/m.
+    pub ground_spring: f64,
+    pub actuators: Actuators,
+    /// The actuator ports (coil +1, body -1), as indices into the plant's ports.
+    pub actuator_ports: Vec<usize>,
+    pub load_ports: Vec<usize>,
+    pub outputs: Vec<Observation>,
+}
+
+/// The built plant.
+#[derive(Debug, Clone)]
+pub struct StructuralPlant {
+    pub system: StateSpace,
+    /// Undamped natural frequencies of the tied model with its large masses, Hz, ascending.
+    pub frequencies: Vec<f64>,
+    /// The structure's mass along each ground direction, kg, and the large mass added there.
+    pub structure_mass: Vec<f64>,
+    pub large_mass: Vec<f64>,
+}
+
+fn parameter(name: &'static str, value: f64, reason: &'static str) -> StructureError {
+    StructureError::Parameter { name, value, reason }
+}
+
+/// The data with its ground groups tied: each group's rows become one DoF (appended after
+/// the free rows, in group order). `tie` maps old rows to new ones (u_old = T u_new).
+struct TiedPlant {
+    mass: DMatrix<f64>,
+    stiffness: DMatrix<f64>,
+    damping: Option<DMatrix<f64>>,
+    tie: DMatrix<f64>,
+    free: usize,
+    /// New row of each old row.
+    row_of: Vec<usize>,
+}
+
+fn tie_ground(data: &PlantData) -> TiedPlant {
+    let n = data.dofs();
+    let group_of = |row: usize| data.ground.iter().position(|g| g.rows.contains(&row));
+    let free = (0..n).filter(|&r| group_of(r).is_none()).count();
+    let mut row_of = vec![0; n];
+    let mut next = 0;
+    for (row, slot) in row_of.iter_mut().enumerate() {
+        *slot = match group_of(row) {
+            Some(g) => free + g,
+            None => {
+                next += 1;
+                next - 1
+            }
+        };
+    }
+    let size = free + data.ground.len();
+    let mut tie = DMatrix::zeros(n, size);
+    for (row, &new) in row_of.iter().enumerate() {
+        tie[(row, new)] = 1.0;
+    }
+    let congruent = |a: &DMatrix<f64>| tie.transpose() * a * &tie;
+    TiedPlant {
+        mass: congruent(&data.mass),
+        stiffness: congruent(&data.stiffness),
+        damping: data.damping.as_ref().map(congruent),
+        tie,
+        free,
+        row_of,
+    }
+}
+
+/// Symmetric part, so that the eigensolver sees an exactly symmetric matrix.
+fn symmetric(a: DMatrix<f64>) -> DMatrix<f64> {
+    (&a + a.transpose()) * 0.5
+}
+
+impl StructuralPlant {
+    pub fn build(data: &PlantData, options: &PlantOptions) -> Result<Self, StructureError> {
+        data.check().map_err(|e| StructureError::Interface(e.to_string()))?;
+        let ports = data.ports.len();
+        for &p in options.actuator_ports.iter().chain(&options.load_ports) {
+            if p >= ports {
+                return Err(StructureError::Interface(format!("port index {p}, the plant has {ports} ports")));
+            }
+        }
+        if !(options.mass_ratio > 0.0 && options.mass_ratio.is_finite()) {
+            return Err(parameter("mass_ratio", options.mass_ratio, "must be positive and finite"));
+        }
+        if !(options.ground_spring > 0.0 && options.ground_spring.is_finite()) {
+            return Err(parameter("k0", options.ground_spring, "must be positive and finite (it holds the large mass)"));
+        }
+        let tied = tie_ground(data);
+        let size = tied.mass.nrows();
+        let groups = data.ground.len();
+        let ground_row = |g: usize| tied.free + g;
+        let port = |p: usize| tied.tie.transpose() * &data.ports[p].vector;
+
+        // The structure's mass along each ground direction: the ground DoF moved by one with
+        // the rest statically following, s^T M s (a rigid translation for a model held only at
+        // its ground rows).
+        let mut structure_mass = Vec::with_capacity(groups);
+        if groups > 0 {
+            let free_stiffness = tied.stiffness.view((0, 0), (tied.free, tied.free)).into_owned();
+            let factor = free_stiffness.cholesky().ok_or_else(|| {
+                StructureError::Interface("the stiffness of the DoFs off the ground is not positive definite: the plant is not held by its ground rows alone (or has a mechanism)".into())
+            })?;
+            for g in 0..groups {
+                let coupling = tied.stiffness.view((0, ground_row(g)), (tied.free, 1)).into_owned();
+                let mut shape = DVector::zeros(size);
+                shape.rows_mut(0, tied.free).copy_from(&(-factor.solve(&coupling)));
+                shape[ground_row(g)] = 1.0;
+                structure_mass.push(shape.dot(&(&tied.mass * &shape)));
+            }
+        }
+        let large_mass: Vec<f64> = structure_mass.iter().map(|m| m * options.mass_ratio).collect();
+
+        // Physical damping, before the large masses (a Rayleigh alpha on them would brake the
+        // ground itself).
+        let physical_damping = match &options.damping {
+            PlantDamping::Viscous(dashpots) => {
+                let mut c = DMatrix::zeros(size, size);
+                for &(p, coefficient) in dashpots {
+                    if p >= ports || !(coefficient >= 0.0 && coefficient.is_finite()) {
+                        return Err(parameter("dashpot", coefficient, "must be zero or positive and finite, along an existing port"));
+                    }
+                    let v = port(p);
+                    c += &v * v.transpose() * coefficient;
+                }
+                Some(c)
+            }
+            PlantDamping::Rayleigh { alpha, beta } => {
+                for (name, value) in [("rayleigh_alpha", *alpha), ("rayleigh_beta", *beta)] {
+                    if !(value >= 0.0 && value.is_finite()) {
+                        return Err(parameter(name, value, "must be zero or positive and finite"));
+                    }
+                }
+                Some(&tied.mass * *alpha + &tied.stiffness * *beta)
+            }
+            PlantDamping::FixedInterface { xi } => {
+                if !(*xi >= 0.0 && xi.is_finite()) {
+                    return Err(parameter("xi", *xi, "must be zero or positive and finite"));
+                }
+                if data.modal.is_empty() {
+                    return Err(StructureError::Interface("fixed-interface modal damping needs the plant's modal rows, and it names none".into()));
+                }
+                let mut c = DMatrix::zeros(size, size);
+                for &r in &data.modal {
+                    let row = tied.row_of[r];
+                    c[(row, row)] += 2.0 * xi * (tied.stiffness[(row, row)] * tied.mass[(row, row)]).max(0.0).sqrt();
+                }
+                Some(c)
+            }
+            PlantDamping::Matrix => Some(tied.damping.clone().ok_or_else(|| StructureError::Interface("damping from the plant's matrix, but the plant file has no damping matrix".into()))?),
+            PlantDamping::Modal { xi } => {
+                if !(*xi >= 0.0 && xi.is_finite()) {
+                    return Err(parameter("xi", *xi, "must be zero or positive and finite"));
+                }
+                None
+            }
+        };
+        let (mut mass, mut stiffness) = (tied.mass.clone(), tied.stiffness.clone());
+        for g in 0..groups {
+            mass[(ground_row(g), ground_row(g))] += large_mass[g];
+            stiffness[(ground_row(g), ground_row(g))] += options.ground_spring;
+        }
+
+        // Undamped modes: M = L L^T, L^-1 K L^-T = Psi W Psi^T, Phi = L^-T Psi.
+        let l = mass.clone().cholesky().ok_or_else(|| parameter("mass matrix", size as f64, "is not positive definite after tying the ground rows"))?.unpack();
+        let l_inv = l.clone().try_inverse().ok_or_else(|| parameter("mass matrix", size as f64, "is singular"))?;
+        let eigen = symmetric(&l_inv * &stiffness * l_inv.transpose()).symmetric_eigen();
+        let mut order: Vec<usize> = (0..size).collect();
+        order.sort_by(|&a, &b| eigen.eigenvalues[a].total_cmp(&eigen.eigenvalues[b]));
+        let largest = eigen.eigenvalues.amax();
+        let mut omega2 = Vec::with_capacity(size);
+        for &k in &order {
+            let w2 = eigen.eigenvalues[k];
+            if w2 < -1e-12 * largest {
+                return Err(StructureError::Interface(format!("the stiffness has a negative eigenvalue ({w2:.3e} rad^2/s^2): the tied plant is unstable")));
+            }
+            omega2.push(w2.max(0.0));
+        }
+        let psi = DMatrix::from_fn(size, size, |i, j| eigen.eigenvectors[(i, order[j])]);
+        let phi = l_inv.transpose() * psi;
+        let omega: Vec<f64> = omega2.iter().map(|w| w.sqrt()).collect();
+        // Displacement scale of each mode: omega, or 1 for a mode without stiffness.
+        let scale: Vec<f64> = omega.iter().map(|&w| if w > 0.0 { w } else { 1.0 }).collect();
+        let modal_damping = match (&options.damping, physical_damping) {
+            (PlantDamping::Modal { xi }, _) => DMatrix::from_diagonal(&DVector::from_iterator(size, omega.iter().map(|w| 2.0 * xi * w))),
+            (_, Some(c)) => phi.transpose() * c * &phi,
+            (_, None) => DMatrix::zeros(size, size),
+        };
+
+        let na = options.actuator_ports.len();
+        let nl = options.load_ports.len();
+        let (currents, force_constant) = match options.actuators {
+            Actuators::Force => (0, 0.0),
+            Actuators::Voltage { inductance, resistance, force_constant } => {
+                for (name, value) in [("L", inductance), ("R", resistance), ("mu", force_constant)] {
+                    if !(value > 0.0 && value.is_finite()) {
+                        return Err(parameter(name, value, "must be positive and finite"));
+                    }
+                }
+                (na, force_constant)
+            }
+        };
+        let n = 2 * size + currents;
+        let inputs = groups + na + nl;
+        let (velocity, current) = (size, 2 * size);
+        let mut a = DMatrix::zeros(n, n);
+        let mut b = DMatrix::zeros(n, inputs);
+        for i in 0..size {
+            a[(i, velocity + i)] = scale[i];
+            a[(velocity + i, i)] = -omega2[i] / scale[i];
+        }
+        a.view_mut((velocity, velocity), (size, size)).copy_from(&(-&modal_damping));
+        // Modal participation of a physical force pattern (tied coordinates).
+        let modal = |v: &DVector<f64>| phi.transpose() * v;
+        let unit = |row: usize| {
+            let mut e = DVector::zeros(size);
+            e[row] = 1.0;
+            e
+        };
+        for (g, &m0) in large_mass.iter().enumerate() {
+            let column = modal(&unit(ground_row(g))) * m0;
+            b.view_mut((velocity, g), (size, 1)).copy_from(&column);
+        }
+        let actuator_modal: Vec<DVector<f64>> = options.actuator_ports.iter().map(|&p| modal(&port(p))).collect();
+        for (j, pattern) in actuator_modal.iter().enumerate() {
+            match options.actuators {
+                Actuators::Force => b.view_mut((velocity, groups + j), (size, 1)).copy_from(pattern),
+                Actuators::Voltage { inductance, resistance, .. } => {
+                    // mvms.md 2.3: the coil pushes with mu i; L di/dt = e - R i - mu v_rel.
+                    a.view_mut((velocity, current + j), (size, 1)).copy_from(&(pattern * force_constant));
+                    a.view_mut((current + j, velocity), (1, size)).copy_from(&(pattern.transpose() * (-force_constant / inductance)));
+                    a[(current + j, current + j)] = -resistance / inductance;
+                    b[(current + j, groups + j)] = 1.0 / inductance;
+                }
+            }
+        }
+        for (k, &p) in options.load_ports.iter().enumerate() {
+            b.view_mut((velocity, groups + na + k), (size, 1)).copy_from(&modal(&port(p)));
+        }
+
+        let p = options.outputs.len();
+        let mut c = DMatrix::zeros(p, n);
+        let mut d = DMatrix::zeros(p, inputs);
+        for (row, observation) in options.outputs.iter().enumerate() {
+            let (shape, derivative) = match *observation {
+                Observation::Port(k, derivative) => {
+                    if k >= ports {
+                        return Err(StructureError::Interface(format!("output along port {k}, the plant has {ports} ports")));
+                    }
+                    (modal(&port(k)), derivative)
+                }
+                Observation::Ground(g, derivative) => {
+                    if g >= groups {
+                        return Err(StructureError::Interface(format!("output of ground group {g}, the plant has {groups}")));
+                    }
+                    (modal(&unit(ground_row(g))), derivative)
+                }
+                Observation::Current(j) | Observation::Force(j) if j >= na => {
+                    return Err(StructureError::Interface(format!("output of actuator {j}, the plant has {na}")));
+                }
+                Observation::Current(j) => {
+                    if currents > 0 {
+                        c[(row, current + j)] = 1.0;
+                    }
+                    continue;
+                }
+                Observation::Force(j) => {
+                    if currents > 0 {
+                        c[(row, current + j)] = force_constant;
+                    } else {
+                        d[(row, groups + j)] = 1.0;
+                    }
+                    continue;
+                }
+            };
+            match derivative {
+                Derivative::Displacement => {
+                    for i in 0..size {
+                        c[(row, i)] = shape[i] / scale[i];
+                    }
+                }
+                Derivative::Velocity => c.view_mut((row, velocity), (1, size)).copy_from(&shape.transpose()),
+                Derivative::Acceleration => {
+                    // q'' is the velocity rows of the state equation.
+                    let acceleration_rows = a.rows(velocity, size);
+                    c.row_mut(row).copy_from(&(shape.transpose() * acceleration_rows));
+                    d.row_mut(row).copy_from(&(shape.transpose() * b.rows(velocity, size)));
+                }
+            }
+        }
+        let system = StateSpace::new(a, b, c, d)?;
+        let frequencies = omega.iter().map(|w| w / (2.0 * std::f64::consts::PI)).collect();
+        Ok(StructuralPlant { system, frequencies, structure_mass, large_mass })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::io::plant_data::{GroundGroup, Port};
+    use nalgebra::Complex;
+
+    /// ground - k1 - m1 - k2 - m2, as plant data with the ground as its third row.
+    fn chain() -> PlantData {
+        let (m1, m2, k1, k2, m_ground) = (202.5, 67.1, 2500.0, 1499.0, 0.0);
+        let mass = DMatrix::from_row_slice(3, 3, &[m1, 0.0, 0.0, 0.0, m2, 0.0, 0.0, 0.0, m_ground + 1.0]);
+        let stiffness = DMatrix::from_row_slice(3, 3, &[k1 + k2, -k2, -k1, -k2, k2, 0.0, -k1, 0.0, k1]);
+        let vector = |v: [f64; 3]| DVector::from_vec(v.to_vec());
+        PlantData {
+            mass,
+            stiffness,
+            damping: None,
+            ground: vec![GroundGroup { name: "z".into(), rows: vec![2] }],
+            modal: vec![],
+            ports: vec![
+                Port { name: "vibisio".into(), vector: vector([1.0, 0.0, 0.0]) },
+                Port { name: "mplat".into(), vector: vector([0.0, 1.0, 0.0]) },
+                Port { name: "actuator1".into(), vector: vector([1.0, 0.0, -1.0]) },
+                Port { name: "actuator2".into(), vector: vector([-1.0, 1.0, 0.0]) },
+            ],
+            description: String::new(),
+        }
+    }
+
+    fn options(damping: PlantDamping, actuators: Actuators) -> PlantOptions {
+        PlantOptions {
+            damping,
+            mass_ratio: 1e6,
+            ground_spring: 1.0,
+            actuators,
+            actuator_ports: vec![2, 3],
+            load_ports: vec![1],
+            outputs: vec![
+                Observation::Port(0, Derivative::Acceleration),
+                Observation::Port(1, Derivative::Displacement),
+                Observation::Port(3, Derivative::Velocity),
+                Observation::Ground(0, Derivative::Acceleration),
+                Observation::Force(1),
+                Observation::Current(1),
+            ],
+        }
+    }
+
+    /// The closed-form response of the same chain: (K + j w C - w^2 M) u = F with the large
+    /// mass on the ground row, solved directly in physical coordinates.
+    fn direct_response(data: &PlantData, c: &DMatrix<f64>, large: f64, omega: f64, force: &DVector<f64>) -> DVector<Complex<f64>> {
+        let mut dynamic = DMatrix::from_fn(3, 3, |i, j| Complex::new(data.stiffness[(i, j)] - omega * omega * data.mass[(i, j)], omega * c[(i, j)]));
+        dynamic[(2, 2)] += Complex::new(1.0 - omega * omega * large, 0.0);
+        dynamic.lu().solve(&force.map(|x| Complex::new(x, 0.0))).unwrap()
+    }
+
+    #[test]
+    fn modal_state_space_matches_the_physical_frequency_response() {
+        let data = chain();
+        let dashpots = PlantDamping::Viscous(vec![(2, 92.3824), (3, 41.2)]);
+        let plant = StructuralPlant::build(&data, &options(dashpots, Actuators::Force)).unwrap();
+        // The structure's vertical mass is m1 + m2 plus the ground row's own 1 kg.
+        assert!((plant.structure_mass[0] - (202.5 + 67.1 + 1.0)).abs() < 1e-9);
+        let large = plant.large_mass[0];
+        let mut c = DMatrix::zeros(3, 3);
+        for (port, coefficient) in [(2, 92.3824), (3, 41.2)] {
+            let v = &data.ports[port].vector;
+            c += v * v.transpose() * coefficient;
+        }
+        for f in [0.05, 0.45, 0.93, 3.0, 20.0] {
+            let omega = 2.0 * std::f64::consts::PI * f;
+            let h = plant.system.frequency_response(omega).unwrap();
+            // Input 0: ground acceleration a0 drives the large mass with m0 a0.
+            let ground = direct_response(&data, &c, large, omega, &DVector::from_vec(vec![0.0, 0.0, large]));
+            let jw = Complex::new(0.0, omega);
+            let expected_acceleration = ground[0] * jw * jw;
+            assert!((h[(0, 0)] - expected_acceleration).norm() < 1e-7 * expected_acceleration.norm(), "a1/a0 at {f} Hz");
+            assert!((h[(3, 0)] - ground[2] * jw * jw).norm() < 1e-7 * (ground[2] * jw * jw).norm());
+            // Input 2 (actuator 2, between VIBISIO and MPLAT): the MPLAT displacement and the
+            // actuator's own relative velocity.
+            let act = direct_response(&data, &c, large, omega, &data.ports[3].vector);
+            assert!((h[(1, 2)] - act[1]).norm() < 1e-7 * act[1].norm(), "u2/f_c2 at {f} Hz");
+            let relative = (act[1] - act[0]) * jw;
+            assert!((h[(2, 2)] - relative).norm() < 1e-7 * relative.norm());
+            // Input 3: the IUT load on the MPLAT.
+            let iut = direct_response(&data, &c, large, omega, &data.ports[1].vector);
+            assert!((h[(1, 3)] - iut[1]).norm() < 1e-7 * iut[1].norm());
+            assert_eq!(h[(4, 2)], Complex::new(1.0, 0.0));
+            assert_eq!(h[(5, 2)], Complex::new(0.0, 0.0));
+        }
+    }
+
+    #[test]
+    fn modal_damping_gives_every_mode_its_ratio() {
+        let plant = StructuralPlant::build(&chain(), &options(PlantDamping::Modal { xi: 0.05 }, Actuators::Force)).unwrap();
+        let poles = crate::control::analysis::eigenvalues(plant.system.a()).unwrap();
+        assert_eq!(poles.len(), 6);
+        for pole in poles {
+            assert!((-pole.re / pole.norm() - 0.05).abs() < 1e-9, "{pole}");
+        }
+        // The isolator modes of the 2DoF equivalent with its large mass (mvms.md 2.5).
+        assert!((plant.frequencies[1] - 0.4535).abs() < 1e-3 && (plant.frequencies[2] - 0.9276).abs() < 1e-3, "{:?}", plant.frequencies);
+    }
+
+    #[test]
+    fn voltage_actuators_add_the_coil_dynamics() {
+        let coil = Actuators::Voltage { inductance: 6e-4, resistance: 6.0, force_constant: 2.5 };
+        let plant = StructuralPlant::build(&chain(), &options(PlantDamping::Modal { xi: 0.05 }, coil)).unwrap();
+        assert_eq!(plant.system.states(), 8);
+        // At low frequency the coil is a resistor: i = e / R and f = mu e / R.
+        let h = plant.system.frequency_response(2.0 * std::f64::consts::PI * 1e-6).unwrap();
+        assert!((h[(5, 2)].re - 1.0 / 6.0).abs() < 1e-6, "{}", h[(5, 2)]);
+        assert!((h[(4, 2)].re - 2.5 / 6.0).abs() < 1e-6);
+    }
+
+    #[test]
+    fn bad_requests_are_refused_with_the_reason() {
+        let data = chain();
+        let mut bad = options(PlantDamping::Modal { xi: 0.05 }, Actuators::Force);
+        bad.actuator_ports = vec![9];
+        assert!(matches!(StructuralPlant::build(&data, &bad), Err(StructureError::Interface(m)) if m.contains("port index 9")));
+        let fixed = options(PlantDamping::FixedInterface { xi: 0.05 }, Actuators::Force);
+        assert!(matches!(StructuralPlant::build(&data, &fixed), Err(StructureError::Interface(m)) if m.contains("modal rows")));
+        let mut loose = data.clone();
+        loose.ground.clear();
+        loose.stiffness = DMatrix::zeros(3, 3);
+        let free = options(PlantDamping::Modal { xi: 0.05 }, Actuators::Force);
+        assert!(StructuralPlant::build(&loose, &PlantOptions { outputs: vec![], ..free }).is_ok());
+        let mut held_nowhere = data;
+        held_nowhere.ground[0].rows = vec![0];
+        held_nowhere.stiffness[(2, 2)] = 0.0;
+        held_nowhere.stiffness[(0, 2)] = 0.0;
+        held_nowhere.stiffness[(2, 0)] = 0.0;
+        assert!(matches!(StructuralPlant::build(&held_nowhere, &options(PlantDamping::Modal { xi: 0.05 }, Actuators::Force)), Err(StructureError::Interface(m)) if m.contains("not held")));
+    }
+}
