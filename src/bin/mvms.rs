@@ -63,10 +63,15 @@ enum Command {
     /// Write the plant data of the MvmsCB and MvmsCondensedCB FMUs (the project's data/) from
     /// the reference model: its Craig-Bampton model with ports, and the 14-DoF condensed model.
     ReferencePlants(plant_command::ReferencePlantsArgs),
+    /// Build an MvmsCB plant FMU from a user's Craig-Bampton (or, with --cut-off, full) mass,
+    /// stiffness and optional damping matrices and a DOF map (TOML).
+    ExportPlant(plant_command::ExportPlantArgs),
 }
 
 #[path = "mvms/hinf_command.rs"]
 mod hinf_command;
+#[path = "mvms/repackage.rs"]
+mod repackage;
 #[path = "mvms/plant_command.rs"]
 mod plant_command;
 #[path = "mvms/structure_command.rs"]
@@ -162,6 +167,7 @@ fn run(cli: Cli) -> Result<(), String> {
         Command::Reduce(args) => structure_command::reduce(args)?,
         Command::Modes(args) => structure_command::modes(args)?,
         Command::ReferencePlants(args) => plant_command::reference_plants(&args)?,
+        Command::ExportPlant(args) => plant_command::export_plant(&args)?,
         Command::Convert { input, output, variable } => {
             let matrix = read_matrix(&input, variable.as_deref())?;
             std::fs::write(&output, mvms::io::matrix_market::to_text(&matrix)).map_err(|e| format!("{}: {e}", output.display()))?;

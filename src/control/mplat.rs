@@ -142,6 +142,31 @@ impl SensorModePlant {
         Ok(SensorModePlant { system })
     }
 
+    /// A structural plant in sensor mode, ground held: inputs the IUT force along `load` and the
+    /// MPLAT actuator force along `actuator` (coil on the MPLAT, body on the VIBISIO), output
+    /// d = the actuator's coil-to-body displacement (u2 - u1); modal damping `xi` on every mode.
+    pub fn from_structural(data: &crate::io::plant_data::PlantData, load: &str, actuator: &str, xi: f64) -> Result<Self, MplatError> {
+        use crate::structure::plant::{Derivative, Observation, PlantDamping, PlantOptions, StructuralPlant};
+        let held = data.with_ground_held();
+        let index = |name: &str| held.ports.iter().position(|p| p.name == name).ok_or_else(|| MplatError::Plant(format!("the plant has no port {name}")));
+        let (load, actuator) = (index(load)?, index(actuator)?);
+        let options = PlantOptions {
+            damping: PlantDamping::Modal { xi },
+            mass_ratio: 1.0,
+            ground_spring: 1.0,
+            actuators: crate::structure::Actuators::Force,
+            actuator_ports: vec![actuator],
+            load_ports: vec![load],
+            outputs: vec![Observation::Port(actuator, Derivative::Displacement)],
+        };
+        let plant = StructuralPlant::build(&held, &options).map_err(|e| MplatError::Plant(e.to_string()))?;
+        let s = &plant.system;
+        // The plant's inputs are [f_c, f_iut]; a sensor-mode plant takes [f_iut, f_c].
+        let b = s.b().select_columns(&[1, 0]);
+        let d = s.d().select_columns(&[1, 0]);
+        SensorModePlant::new(StateSpace::new(s.a().clone(), b, s.c().clone(), d).map_err(|e| MplatError::Plant(e.to_string()))?)
+    }
+
     /// The equivalent model in sensor mode, ground fixed [3.70-3.71]:
     /// M u'' + C u' + K u = [-f_c; f_c + f_iut], d = u2 - u1. Only the structure is used
     /// (masses, stiffnesses, damping); the actuators are taken as force sources.

@@ -171,12 +171,14 @@ impl Instance {
         let table = (spec.variables)();
         let model = (spec.create)(Resources(resources.as_deref()))
             .map_err(|e| Refusal::error(format!("fmi2Instantiate: {e}")))?;
+        let mut values = Values::from_start(&table);
+        model.start_values(&mut values);
         Ok(Instance {
             magic: INSTANCE_MAGIC,
             logger,
             spec,
             guid,
-            values: Values::from_start(&table),
+            values,
             table,
             resources,
             phase: Phase::Instantiated,
@@ -270,6 +272,7 @@ impl Instance {
             .map_err(|e| Refusal::error(format!("fmi2Reset: {e}")))?;
         self.model = model;
         self.values = Values::from_start(&self.table);
+        self.model.start_values(&mut self.values);
         self.phase = Phase::Instantiated;
         self.start_time = 0.0;
         self.time = 0.0;

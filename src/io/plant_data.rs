@@ -16,8 +16,12 @@
 //! u32 modal rows[R]
 //! P x { u16 name length, name, f64[n] vector }
 //! u16 description length, description
+//! u32 defaults D, D x { u16 name length, name, f64 value }
 //! u64 FNV-1a of every byte before it
 //! ```
+//!
+//! The defaults are start values of the FMU's parameters that this plant brings along (the
+//! damping ratio `mvms export-plant --xi` chose, for example).
 //!
 //! [`PlantData::check`] runs at every read: sizes, finiteness, symmetry of M, K (and C),
 //! positive definiteness of M, rows in range, unique names, and the checksum (a truncated or
@@ -62,6 +66,8 @@ pub struct PlantData {
     pub modal: Vec<usize>,
     pub ports: Vec<Port>,
     pub description: String,
+    /// (parameter name, start value) that replace the FMU's own start values.
+    pub defaults: Vec<(String, f64)>,
 }
 
 /// Why plant data was refused; every message names the file part at fault.
@@ -220,11 +226,33 @@ impl PlantData {
                 return Err(PlantDataError::Inconsistent(format!("port {} is named twice", port.name)));
             }
         }
+        if let Some((name, value)) = self.defaults.iter().find(|(_, v)| !v.is_finite()) {
+            return Err(PlantDataError::Inconsistent(format!("the default of parameter {name} is {value}")));
+        }
         let names: Vec<&str> = self.ground.iter().map(|g| g.name.as_str()).collect();
         if (1..names.len()).any(|k| names[..k].contains(&names[k])) {
             return Err(PlantDataError::Inconsistent("a ground group is named twice".into()));
         }
         Ok(())
+    }
+
+    /// The plant with its ground rows held (removed): the structure on a rigid, fixed ground,
+    /// as the sensor-mode design of mvms.md 4 sees it.
+    pub fn with_ground_held(&self) -> PlantData {
+        let held: Vec<usize> = self.ground.iter().flat_map(|g| g.rows.iter().copied()).collect();
+        let keep: Vec<usize> = (0..self.dofs()).filter(|r| !held.contains(r)).collect();
+        let new_row = |r: usize| keep.iter().position(|&k| k == r);
+        let pick = |m: &DMatrix<f64>| DMatrix::from_fn(keep.len(), keep.len(), |i, j| m[(keep[i], keep[j])]);
+        PlantData {
+            mass: pick(&self.mass),
+            stiffness: pick(&self.stiffness),
+            damping: self.damping.as_ref().map(pick),
+            ground: Vec::new(),
+            modal: self.modal.iter().filter_map(|&r| new_row(r)).collect(),
+            ports: self.ports.iter().map(|p| Port { name: p.name.clone(), vector: DVector::from_iterator(keep.len(), keep.iter().map(|&r| p.vector[r])) }).collect(),
+            description: format!("{} (ground held)", self.description),
+            defaults: self.defaults.clone(),
+        }
     }
 
     pub fn to_bytes(&self) -> Vec<u8> {
@@ -256,6 +284,11 @@ impl PlantData {
             }
         }
         put_text(&mut out, &self.description);
+        out.extend_from_slice(&(self.defaults.len() as u32).to_le_bytes());
+        for (name, value) in &self.defaults {
+            put_text(&mut out, name);
+            out.extend_from_slice(&value.to_le_bytes());
+        }
         let digest = fnv1a(&out);
         out.extend_from_slice(&digest.to_le_bytes());
         out
@@ -279,7 +312,7 @@ impl PlantData {
         let matrices = if flags & 1 == 1 { 3 } else { 2 };
         let announced = (n as u128) * (n as u128) * 8 * matrices + (ports as u128) * (n as u128) * 8;
         if announced > body.len() as u128 {
-            return Err(PlantDataError::Format(format!("the header announces {n} DoFs and {ports} ports, more than the file's {} bytes hold", bytes.len())));
+            return Err(PlantDataError::Format(format!("the file is truncated: the header announces {n} DoFs and {ports} ports, more than its {} bytes hold", bytes.len())));
         }
         if fnv1a(body).to_le_bytes() != digest {
             return Err(PlantDataError::Format("the checksum does not match: the file is truncated or was altered".into()));
@@ -303,10 +336,17 @@ impl PlantData {
             port_list.push(Port { name, vector });
         }
         let description = c.text("the description")?;
-        if c.at != body.len() {
-            return Err(PlantDataError::Format(format!("{} bytes follow the description", body.len() - c.at)));
+        let count = c.u32("the defaults")?;
+        let mut defaults = Vec::with_capacity(count.min(1024));
+        for _ in 0..count {
+            let name = c.text("a default's name")?;
+            let value = c.f64s(1, "a default's value")?[0];
+            defaults.push((name, value));
         }
-        let data = PlantData { mass, stiffness, damping, ground, modal, ports: port_list, description };
+        if c.at != body.len() {
+            return Err(PlantDataError::Format(format!("{} bytes follow the defaults", body.len() - c.at)));
+        }
+        let data = PlantData { mass, stiffness, damping, ground, modal, ports: port_list, description, defaults };
         data.check()?;
         Ok(data)
     }
@@ -337,6 +377,7 @@ mod tests {
             modal: vec![],
             ports: vec![Port { name: "tip".into(), vector: DVector::from_vec(vec![1.0, 0.0, 0.0]) }],
             description: "three masses".into(),
+            defaults: vec![("xi".into(), 0.02)],
         }
     }
 

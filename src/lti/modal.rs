@@ -365,15 +365,42 @@ impl ModalDiscrete {
     }
 }
 
-/// y += M x for a column-major M: one axpy per column, with fused multiply-adds.
+/// y += M x for a column-major M, column after column, each with fused multiply-adds. Four
+/// columns are taken per pass over y (y is loaded and stored once for four), but every y_i still
+/// adds its terms in column order, one rounding each: the bits of a plain column-by-column loop.
 #[inline(always)]
 fn accumulate_columns_portable(y: &mut [f64], matrix: &[f64], x: &[f64]) {
     let rows = y.len();
-    for (column, &xj) in matrix.chunks_exact(rows).zip(x) {
-        for (yi, &mij) in y.iter_mut().zip(column) {
-            *yi = mij.mul_add(xj, *yi);
+    if rows == 0 {
+        return;
+    }
+    let mut columns = matrix.chunks_exact(rows).zip(x);
+    loop {
+        let group: [_; 4] = [columns.next(), columns.next(), columns.next(), columns.next()];
+        match group {
+            [Some((c0, &x0)), Some((c1, &x1)), Some((c2, &x2)), Some((c3, &x3))] => {
+                // Equal lengths, visible to the compiler: no bounds checks, so the loop vectorises.
+                let (c0, c1, c2, c3) = (&c0[..rows], &c1[..rows], &c2[..rows], &c3[..rows]);
+                for ((((yi, &a), &b), &c), &d) in y.iter_mut().zip(c0).zip(c1).zip(c2).zip(c3) {
+                    *yi = d.mul_add(x3, c.mul_add(x2, b.mul_add(x1, a.mul_add(x0, *yi))));
+                }
+            }
+            rest => {
+                for (column, &xj) in rest.into_iter().flatten() {
+                    for (yi, &mij) in y.iter_mut().zip(column) {
+                        *yi = mij.mul_add(xj, *yi);
+                    }
+                }
+                return;
+            }
         }
     }
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f,avx2,fma")]
+unsafe fn accumulate_columns_avx512(y: &mut [f64], matrix: &[f64], x: &[f64]) {
+    accumulate_columns_portable(y, matrix, x)
 }
 
 #[cfg(target_arch = "x86_64")]
@@ -387,9 +414,15 @@ unsafe fn accumulate_columns_avx2(y: &mut [f64], matrix: &[f64], x: &[f64]) {
 fn accumulate_columns(y: &mut [f64], matrix: &[f64], x: &[f64]) {
     debug_assert_eq!(matrix.len(), y.len() * x.len());
     #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
-        // SAFETY: the CPU has AVX2 and FMA, checked just above.
-        return unsafe { accumulate_columns_avx2(y, matrix, x) };
+    {
+        if std::arch::is_x86_feature_detected!("avx512f") && std::arch::is_x86_feature_detected!("fma") {
+            // SAFETY: the CPU has AVX-512F and FMA, checked just above.
+            return unsafe { accumulate_columns_avx512(y, matrix, x) };
+        }
+        if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
+            // SAFETY: the CPU has AVX2 and FMA, checked just above.
+            return unsafe { accumulate_columns_avx2(y, matrix, x) };
+        }
     }
     accumulate_columns_portable(y, matrix, x)
 }
@@ -569,9 +602,16 @@ mod tests {
         let rows = 37;
         let matrix: Vec<f64> = (0..rows * 11).map(|k| ((k * 7919) % 1000) as f64 / 997.0 - 0.5).collect();
         let x: Vec<f64> = (0..11).map(|k| (k as f64).sin()).collect();
-        let (mut fast, mut portable) = (vec![0.25; rows], vec![0.25; rows]);
+        let (mut fast, mut portable, mut plain) = (vec![0.25; rows], vec![0.25; rows], vec![0.25; rows]);
         accumulate_columns(&mut fast, &matrix, &x);
         accumulate_columns_portable(&mut portable, &matrix, &x);
+        // The plain column-by-column loop the grouped one must reproduce.
+        for (column, &xj) in matrix.chunks_exact(rows).zip(&x) {
+            for (yi, &mij) in plain.iter_mut().zip(column) {
+                *yi = mij.mul_add(xj, *yi);
+            }
+        }
         assert!(fast.iter().zip(&portable).all(|(a, b)| a.to_bits() == b.to_bits()));
+        assert!(plain.iter().zip(&portable).all(|(a, b)| a.to_bits() == b.to_bits()));
     }
 }

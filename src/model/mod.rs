@@ -122,6 +122,10 @@ pub trait Model: Send {
     /// Restore what [`Model::save_state`] returned; called after [`Model::initialize`] with the
     /// same parameter values.
     fn restore_state(&mut self, state: &[f64]) -> Result<(), ModelError>;
+
+    /// Start values that the model's data bring (a plant file's defaults), applied over the
+    /// variable table's when the instance is created or reset.
+    fn start_values(&self, _values: &mut Values) {}
 }
 
 /// Checks shared by the models: a parameter that must be strictly positive.

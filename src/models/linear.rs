@@ -17,6 +17,8 @@ pub trait LinearModel: Send {
     fn stepping(&self, _values: &Values) -> Stepping {
         Stepping::Dense
     }
+    /// See [`Model::start_values`].
+    fn start_values(&self, _values: &mut Values) {}
 }
 
 /// A [`Model`] made of a [`LinearModel`] and its stepper.
@@ -70,6 +72,10 @@ impl<M: LinearModel> Model for Linear<M> {
 
     fn save_state(&self) -> Vec<f64> {
         self.block.as_ref().map(|b| b.state().to_vec()).unwrap_or_default()
+    }
+
+    fn start_values(&self, values: &mut Values) {
+        self.model.start_values(values)
     }
 
     fn restore_state(&mut self, state: &[f64]) -> Result<(), ModelError> {

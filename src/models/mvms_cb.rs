@@ -183,13 +183,16 @@ fn create(resources: Resources) -> Result<Box<dyn Model>, ModelError> {
     if names != ["x", "y", "z"] {
         return Err(ModelError::Resource { path: RESOURCE.into(), reason: format!("the plant's ground groups are {names:?}, MvmsCB needs x, y, z") });
     }
-    Ok(Linear::boxed(MvmsCB { data, ports, force_mode: false }))
+    let defaults = structural::defaults(&data, &variables())?;
+    Ok(Linear::boxed(MvmsCB { data, ports, force_mode: false, defaults }))
 }
 
 struct MvmsCB {
     data: PlantData,
     ports: Vec<usize>,
     force_mode: bool,
+    /// The plant file's parameter defaults.
+    defaults: Vec<(u32, f64)>,
 }
 
 impl LinearModel for MvmsCB {
@@ -222,6 +225,10 @@ impl LinearModel for MvmsCB {
 
     fn stepping(&self, values: &Values) -> Stepping {
         structural::stepping(values, vr::STEPPING)
+    }
+
+    fn start_values(&self, values: &mut Values) {
+        structural::apply_defaults(&self.defaults, values);
     }
 
     /// Inputs of the plant: a0 x, y, z; the 12 actuator commands; the IUT force and moment.

@@ -116,7 +116,8 @@ fn create(resources: Resources) -> Result<Box<dyn Model>, ModelError> {
     if data.ground.len() != 1 {
         return Err(ModelError::Resource { path: RESOURCE.into(), reason: format!("the condensed plant has one ground DoF (vertical), this file has {} ground groups", data.ground.len()) });
     }
-    Ok(Linear::boxed(MvmsCondensedCB { data, ports, force_mode: true }))
+    let defaults = structural::defaults(&data, &variables())?;
+    Ok(Linear::boxed(MvmsCondensedCB { data, ports, force_mode: true, defaults }))
 }
 
 struct MvmsCondensedCB {
@@ -124,6 +125,8 @@ struct MvmsCondensedCB {
     /// Indices of [`PORTS`] in the data.
     ports: Vec<usize>,
     force_mode: bool,
+    /// The plant file's parameter defaults.
+    defaults: Vec<(u32, f64)>,
 }
 
 impl MvmsCondensedCB {
@@ -169,6 +172,10 @@ impl LinearModel for MvmsCondensedCB {
 
     fn stepping(&self, values: &Values) -> Stepping {
         structural::stepping(values, vr::STEPPING)
+    }
+
+    fn start_values(&self, values: &mut Values) {
+        structural::apply_defaults(&self.defaults, values);
     }
 
     fn hold_inputs(&self, values: &Values, u: &mut [f64]) {

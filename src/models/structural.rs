@@ -6,7 +6,7 @@ use std::path::PathBuf;
 
 use crate::io::plant_data::PlantData;
 use crate::lti::{StateSpace, Stepping};
-use crate::model::{EnumerationType, ModelError, Resources, Values};
+use crate::model::{Causality, EnumerationType, ModelError, Resources, Values, VariableTable};
 use crate::structure::plant::{PlantOptions, StructuralPlant};
 use crate::structure::{Actuators, StructureError};
 
@@ -52,6 +52,24 @@ pub fn ports(data: &PlantData, names: &[&str]) -> Result<Vec<usize>, ModelError>
         .collect()
 }
 
+/// The plant file's parameter defaults as (value reference, value); a name that is not a
+/// parameter of `table` is refused.
+pub fn defaults(data: &PlantData, table: &VariableTable) -> Result<Vec<(u32, f64)>, ModelError> {
+    data.defaults
+        .iter()
+        .map(|(name, value)| match table.by_name(name) {
+            Some(v) if v.causality == Causality::Parameter => Ok((v.vr, *value)),
+            _ => Err(ModelError::Resource { path: "plant data".into(), reason: format!("it sets a default for \"{name}\", which is not a parameter of this FMU") }),
+        })
+        .collect()
+}
+
+pub fn apply_defaults(defaults: &[(u32, f64)], values: &mut Values) {
+    for &(vr, value) in defaults {
+        values.set(vr, value);
+    }
+}
+
 pub fn stepping(values: &Values, vr: u32) -> Stepping {
     if values.get_int(vr) == 2 {
         Stepping::Dense
@@ -91,6 +109,10 @@ pub(crate) mod tests {
         }
         let data = Path::new(env!("CARGO_MANIFEST_DIR")).join("data");
         let mut model = (spec.create)(Resources(Some(&data))).unwrap();
+        model.start_values(&mut values);
+        for (name, value) in overrides {
+            values.set(table.by_name(name).unwrap().vr, *value);
+        }
         model.initialize(&mut values, 0.0).unwrap();
         (model, values, table)
     }
@@ -130,4 +152,5 @@ pub(crate) mod tests {
         worst.iter().zip(&scale).map(|(w, s)| if *s > 0.0 { w / s } else { *w }).fold(0.0, f64::max)
     }
 }
+
 

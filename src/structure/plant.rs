@@ -381,6 +381,7 @@ mod tests {
                 Port { name: "actuator2".into(), vector: vector([-1.0, 1.0, 0.0]) },
             ],
             description: String::new(),
+            defaults: Vec::new(),
         }
     }
 

@@ -92,6 +92,7 @@ pub fn craig_bampton_plant(reference: &ReferenceModel, cut_off: f64) -> Result<P
             cb.boundary_len(),
             cb.modal_len()
         ),
+        defaults: Vec::new(),
     };
     data.check().map_err(|e| StructureError::Interface(e.to_string()))?;
     Ok(data)
@@ -137,6 +138,7 @@ pub fn condensed_plant(reference: &ReferenceModel) -> Result<PlantData, Structur
             condensed.frequencies.len(),
             condensed.frequencies.iter().map(|f| format!("{f:.1}")).collect::<Vec<_>>().join(", ")
         ),
+        defaults: Vec::new(),
     };
     data.check().map_err(|e| StructureError::Interface(e.to_string()))?;
     Ok(data)

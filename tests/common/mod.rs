@@ -25,6 +25,7 @@ pub struct Api {
     pub exit: unsafe extern "C" fn(fmi2Component) -> fmi2Status,
     pub set_real: unsafe extern "C" fn(fmi2Component, *const fmi2ValueReference, usize, *const fmi2Real) -> fmi2Status,
     pub get_real: unsafe extern "C" fn(fmi2Component, *const fmi2ValueReference, usize, *mut fmi2Real) -> fmi2Status,
+    pub set_integer: unsafe extern "C" fn(fmi2Component, *const fmi2ValueReference, usize, *const fmi2Integer) -> fmi2Status,
     pub do_step: unsafe extern "C" fn(fmi2Component, fmi2Real, fmi2Real, fmi2Boolean) -> fmi2Status,
 }
 
@@ -44,6 +45,7 @@ pub fn load(import: &fmi::fmi2::import::Fmi2Import, identifier: &str) -> (libloa
             exit: *library.get(b"fmi2ExitInitializationMode").unwrap(),
             set_real: *library.get(b"fmi2SetReal").unwrap(),
             get_real: *library.get(b"fmi2GetReal").unwrap(),
+            set_integer: *library.get(b"fmi2SetInteger").unwrap(),
             do_step: *library.get(b"fmi2DoStep").unwrap(),
         }
     };
@@ -72,6 +74,25 @@ pub unsafe fn start(api: &Api, guid: &str, resources: &str, parameters: &[(fmi2V
     for (vr, value) in parameters {
         assert_eq!((api.set_real)(c, vr, 1, value), fmi2OK);
     }
+    assert_eq!((api.exit)(c), fmi2OK);
+    c
+}
+
+/// Instantiates and initialises an instance, calling `set` in initialisation mode; no logger.
+///
+/// # Safety
+/// `api` must come from [`load`] with its library still loaded.
+#[allow(dead_code)]
+pub unsafe fn start_with(api: &Api, guid: &str, resources: &str, set: impl Fn(fmi2Component)) -> fmi2Component {
+    let callbacks = fmi2CallbackFunctions { logger: None, allocateMemory: None, freeMemory: None, stepFinished: None, componentEnvironment: null_mut() };
+    let name = CString::new("rust-master").unwrap();
+    let guid = CString::new(guid).unwrap();
+    let resources = CString::new(resources).unwrap();
+    let c = (api.instantiate)(name.as_ptr(), fmi2CoSimulation, guid.as_ptr(), resources.as_ptr(), &callbacks, 0, 0);
+    assert!(!c.is_null(), "fmi2Instantiate failed");
+    assert_eq!((api.setup)(c, 0, 0.0, 0.0, 0, 0.0), fmi2OK);
+    assert_eq!((api.enter)(c), fmi2OK);
+    set(c);
     assert_eq!((api.exit)(c), fmi2OK);
     c
 }

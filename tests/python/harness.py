@@ -67,9 +67,9 @@ class Logbook:
 class Slave:
     """One FMU instance, instantiated and optionally initialised."""
 
-    def __init__(self, identifier, parameters=None, initialise=True, unzip_dir=None, name="test"):
+    def __init__(self, identifier, parameters=None, initialise=True, unzip_dir=None, name="test", path=None):
         self.identifier = identifier
-        self.path = fmu_path(identifier)
+        self.path = str(path) if path else fmu_path(identifier)
         self.description = read_model_description(self.path)
         self.variables = {v.name: v for v in self.description.modelVariables}
         self.unzip_dir = unzip_dir or extract(self.path)

@@ -79,3 +79,27 @@ def test_hinf_refuses_a_plant_file_without_the_named_input(tmp_path):
                           capture_output=True, text=True, timeout=60)
     assert done.returncode != 0
     assert "no input named \"f_c2\"" in done.stderr and "f_iut, force" in done.stderr, done.stderr
+
+
+def test_readme_export_plant_lines_build_a_valid_fmu(tmp_path):
+    """The README's `mvms reference-plants` and `mvms export-plant` lines, run as written in a
+    scratch folder: the exported FMU passes fmpy validate, carries the chosen xi and runs."""
+    from fmpy import read_model_description
+    from fmpy.validation import validate_fmu
+    from harness import Slave
+    readme = (ROOT / "README.md").read_text()
+    block = [b for b in re.findall(r"```sh\n(.*?)```", readme, re.S) if "mvms export-plant" in b][0]
+    for line in block.strip().splitlines():
+        command = line.replace("target/release/mvms", str(ROOT / "target/release/mvms")).split()
+        if command[1] == "export-plant":
+            command += ["--template", str(ROOT / "fmu/MvmsCB.fmu")]
+        done = subprocess.run(command, cwd=tmp_path, capture_output=True, text=True, timeout=300)
+        assert done.returncode == 0, done.stderr
+    fmu = tmp_path / "my_plant" / "MvmsCB.fmu"
+    assert validate_fmu(str(fmu)) == []
+    xi = [v for v in read_model_description(str(fmu)).modelVariables if v.name == "xi"][0]
+    assert float(xi.start) == 0.02
+    s = Slave("MvmsCB", path=fmu)
+    y = s.run([[1.0]] * 2000, ["a0_z"], ["a_top_plate_z", "xi"], 1e-4)
+    s.free()
+    assert y[-1, 1] == 0.02 and abs(y[-1, 0]) > 0

@@ -1,6 +1,5 @@
 //! `mvms hinf`: the MPLAT controller design of mvms.md 4 from the command line.
 
-use std::io::{Read, Write};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -17,6 +16,11 @@ const TWO_PI: f64 = 2.0 * std::f64::consts::PI;
 
 #[derive(clap::Args)]
 pub struct HinfArgs {
+    /// The built-in plant to design for: the 2DoF equivalent (`2dof`, mvms.md 2.5) or the
+    /// condensed Craig-Bampton model that MvmsCondensedCB carries (`condensed-cb`, mvms.md 2.8,
+    /// ground held, modal damping --xi on every mode).
+    #[arg(long, default_value = "2dof", value_parser = ["2dof", "condensed-cb"])]
+    plant: String,
     /// A plant file (format mvms-lti-plant, see the README) with inputs f_iut and f_c2 and
     /// output d_mplat; without it, the built-in 2DoF equivalent model (mvms.md 2.5).
     #[arg(long)]
@@ -98,6 +102,13 @@ fn plant(args: &HinfArgs) -> Result<(SensorModePlant, String), String> {
             let system = file.select(&["f_iut", "f_c2"], &["d_mplat"]).map_err(|e| format!("{}: {e}", path.display()))?;
             let plant = SensorModePlant::new(system).map_err(|e| e.to_string())?;
             Ok((plant, format!("plant file {}", path.display())))
+        }
+        None if args.plant == "condensed-cb" => {
+            // The plant file MvmsCondensedCB carries, as this build has it.
+            let bytes = include_bytes!("../../../data/mvms_condensed_cb.plant");
+            let data = mvms::io::plant_data::PlantData::from_bytes(bytes).map_err(|e| e.to_string())?;
+            let plant = SensorModePlant::from_structural(&data, "mplat", "actuator2", args.xi).map_err(|e| e.to_string())?;
+            Ok((plant, format!("MvmsCondensedCB in sensor mode ({}), modal damping xi {}", data.description, args.xi)))
         }
         None => {
             let model = EquivalentModel {
@@ -267,49 +278,6 @@ fn plots(folder: &Path, plant: &SensorModePlant, weights: &MplatWeights, result:
         .write_png(&folder.join("weighted_sensitivity.png"))
 }
 
-/// The default template: fmu/HinfController.fmu beside this executable's build (target/release/mvms
-/// -> ./fmu), or in the working folder.
-fn default_template() -> PathBuf {
-    let beside = std::env::current_exe().ok().and_then(|exe| Some(exe.parent()?.parent()?.parent()?.join("fmu/HinfController.fmu")));
-    match beside {
-        Some(path) if path.exists() => path,
-        _ => PathBuf::from("fmu/HinfController.fmu"),
-    }
-}
-
-/// Copies the template FMU with resources/hinf_controller.json replaced.
-fn package(template: &Path, output: &Path, json: &str) -> Result<(), String> {
-    let source = std::fs::File::open(template).map_err(|e| format!("{}: {e} (build the FMUs with `cargo build --release`, or give --template)", template.display()))?;
-    let mut archive = zip::ZipArchive::new(source).map_err(|e| format!("{}: {e}", template.display()))?;
-    let target = std::fs::File::create(output).map_err(|e| format!("{}: {e}", output.display()))?;
-    let mut writer = zip::ZipWriter::new(target);
-    let options = zip::write::SimpleFileOptions::default().compression_method(zip::CompressionMethod::Deflated);
-    let resource = format!("resources/{}", mvms::models::hinf_controller::RESOURCE);
-    let mut replaced = false;
-    for i in 0..archive.len() {
-        let mut entry = archive.by_index(i).map_err(|e| format!("{}: {e}", template.display()))?;
-        let name = entry.name().to_string();
-        if entry.is_dir() {
-            writer.add_directory(name, options).map_err(|e| e.to_string())?;
-            continue;
-        }
-        writer.start_file(name.clone(), options).map_err(|e| e.to_string())?;
-        if name == resource {
-            writer.write_all(json.as_bytes()).map_err(|e| e.to_string())?;
-            replaced = true;
-        } else {
-            let mut bytes = Vec::new();
-            entry.read_to_end(&mut bytes).map_err(|e| e.to_string())?;
-            writer.write_all(&bytes).map_err(|e| e.to_string())?;
-        }
-    }
-    if !replaced {
-        return Err(format!("{} has no {resource}: is it HinfController.fmu?", template.display()));
-    }
-    writer.finish().map_err(|e| e.to_string())?;
-    Ok(())
-}
-
 pub fn run(args: HinfArgs) -> Result<(), String> {
     let (plant, plant_text) = plant(&args)?;
     let weights = weights(&args);
@@ -336,8 +304,9 @@ pub fn run(args: HinfArgs) -> Result<(), String> {
         println!("controller written to {}", path.display());
     }
     if let Some(path) = &args.fmu {
-        let template = args.template.clone().unwrap_or_else(default_template);
-        package(&template, path, &json)?;
+        let template = args.template.clone().unwrap_or_else(|| super::repackage::default_template("HinfController.fmu"));
+        let resource = format!("resources/{}", mvms::models::hinf_controller::RESOURCE);
+        super::repackage::repackage(&template, path, &[(resource.as_str(), json.as_bytes())])?;
         println!("FMU written to {} (from {})", path.display(), template.display());
     }
     if let Some(folder) = &args.plots {

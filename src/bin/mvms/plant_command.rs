@@ -20,6 +20,11 @@ pub struct ReferencePlantsArgs {
     /// Directory to write mvms_cb.plant and mvms_condensed_cb.plant (the project's data/).
     #[arg(long)]
     output: PathBuf,
+    /// Also write the Craig-Bampton plant's matrices (stiffness.mtx, mass.mtx) and its DOF
+    /// map (dof_map.toml) here: the input `mvms export-plant` takes. Ports that are not single
+    /// rows (the seismometers and the VIBISIO centre, recovered through T_CB) are left out.
+    #[arg(long)]
+    matrices: Option<PathBuf>,
 }
 
 pub fn reference_plants(args: &ReferencePlantsArgs) -> Result<(), String> {
@@ -31,10 +36,303 @@ pub fn reference_plants(args: &ReferencePlantsArgs) -> Result<(), String> {
         ("mvms_condensed_cb.plant", condensed_plant(&reference)),
     ] {
         let data = data.map_err(|e| e.to_string())?;
+        if let (Some(folder), "mvms_cb.plant") = (&args.matrices, file) {
+            write_matrices(&data, folder)?;
+        }
         let path = args.output.join(file);
         data.write(&path).map_err(|e| format!("{}: {e}", path.display()))?;
         println!("{}: {} DoFs, {} ports; {}", path.display(), data.dofs(), data.ports.len(), data.description);
     }
     println!("built in {:.1} s", begin.elapsed().as_secs_f64());
     Ok(())
+}
+
+/// Writes K, M as Matrix Market and the DOF map of the ports that are single rows.
+fn write_matrices(data: &mvms::io::plant_data::PlantData, folder: &std::path::Path) -> Result<(), String> {
+    use std::fmt::Write as _;
+    use mvms::models::mvms_cb::{ACTUATOR_LABELS, INTERFEROMETER_PORTS, TOP_PLATE_PORTS};
+    std::fs::create_dir_all(folder).map_err(|e| format!("{}: {e}", folder.display()))?;
+    for (name, matrix) in [("stiffness.mtx", &data.stiffness), ("mass.mtx", &data.mass)] {
+        let path = folder.join(name);
+        let text = mvms::io::matrix_market::to_text(&mvms::sparse::Triplets::from_dense(matrix));
+        std::fs::write(&path, text).map_err(|e| format!("{}: {e}", path.display()))?;
+    }
+    let port = |name: &str| data.port(name).map(|p| &p.vector).ok_or(format!("the plant has no port {name}"));
+    // The 1-based row where a port holds `sign`.
+    let row = |name: &str, sign: f64| -> Result<usize, String> { port(name)?.iter().position(|&x| x == sign).map(|r| r + 1).ok_or(format!("port {name} is not a row")) };
+    let mut map = String::from("# DOF map of the reference Craig-Bampton plant (1-based rows of stiffness.mtx and mass.mtx)\n");
+    map.push_str("description = \"MVMS reference model, Craig-Bampton plant\"\n");
+    let feet: Vec<String> = (0..data.ground[0].rows.len()).map(|k| format!("[{}]", data.ground.iter().map(|g| (g.rows[k] + 1).to_string()).collect::<Vec<_>>().join(", "))).collect();
+    let _ = writeln!(map, "# each foot's x, y, z rows: tied to the ground, driven by the large masses\nfeet = [{}]", feet.join(", "));
+    let top: Vec<String> = TOP_PLATE_PORTS.iter().map(|p| row(p, 1.0).map(|r| r.to_string())).collect::<Result<_, _>>()?;
+    let _ = writeln!(map, "# x, y, z, rx, ry, rz of the top-plate centre, where the IUT acts\ntop_plate = [{}]", top.join(", "));
+    let beams: Vec<String> = INTERFEROMETER_PORTS.iter().map(|p| Ok(format!("[{}, {}]", row(p, -1.0)?, row(p, 1.0)?))).collect::<Result<_, String>>()?;
+    let _ = writeln!(map, "# each interferometer's head (VIBISIO) and mirror (MPLAT) rows along its beam\ninterferometer = [{}]", beams.join(", "));
+    if let (Some(first), Some(last)) = (data.modal.first(), data.modal.last()) {
+        let _ = writeln!(map, "# the fixed-interface modal coordinates, first and last row\nmodal = [[{}, {}]]", first + 1, last + 1);
+    }
+    for label in ACTUATOR_LABELS {
+        let _ = writeln!(map, "\n[[actuator]]\nlabel = \"{label}\"\ncoil = {}\nbody = {}", row(label, 1.0)?, row(label, -1.0)?);
+    }
+    let path = folder.join("dof_map.toml");
+    std::fs::write(&path, map).map_err(|e| format!("{}: {e}", path.display()))?;
+    println!("{}: stiffness.mtx, mass.mtx and dof_map.toml of the Craig-Bampton plant", folder.display());
+    Ok(())
+}
+
+#[derive(Args)]
+pub struct ExportPlantArgs {
+    #[command(flatten)]
+    matrices: super::structure_command::MatrixPair,
+    /// Damping matrix (same formats); without it the FMU damps modally with --xi.
+    #[arg(long)]
+    damping: Option<PathBuf>,
+    /// Variable or matrix name of the damping, when the file holds several.
+    #[arg(long)]
+    damping_variable: Option<String>,
+    /// The DOF map (TOML): which rows are actuator coils and bodies with their labels, feet,
+    /// top-plate centre, VIBISIO centre, seismometers, interferometers, and which are modal.
+    /// See the README, "Exporting a plant".
+    #[arg(long)]
+    dof_map: PathBuf,
+    /// Modal damping ratio, the exported FMU's start value of `xi`.
+    #[arg(long, default_value_t = 0.05)]
+    xi: f64,
+    /// Reduce full matrices first: Craig-Bampton onto every row the map names, with the
+    /// fixed-interface modes up to this frequency, Hz.
+    #[arg(long)]
+    cut_off: Option<f64>,
+    /// The MvmsCB.fmu to repackage (default: fmu/MvmsCB.fmu of this build).
+    #[arg(long)]
+    template: Option<PathBuf>,
+    /// Directory to write MvmsCB.fmu and plant.mvmsplant (the plant file it carries).
+    #[arg(long)]
+    output: PathBuf,
+}
+
+/// One actuator of the DOF map.
+#[derive(Debug, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ActuatorRows {
+    label: String,
+    coil: usize,
+    body: usize,
+}
+
+/// The DOF map file; rows are 1-based, as in the matrices' own numbering.
+#[derive(Debug, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+struct DofMap {
+    #[serde(default)]
+    description: String,
+    #[serde(default)]
+    actuator: Vec<ActuatorRows>,
+    /// Each foot's x, y, z rows.
+    feet: Vec<[usize; 3]>,
+    /// x, y, z, rx, ry, rz of the top-plate centre.
+    top_plate: [usize; 6],
+    #[serde(default)]
+    vibisio: Option<[usize; 6]>,
+    /// x, y, z of each seismometer (at most four).
+    #[serde(default)]
+    seismometer: Vec<[usize; 3]>,
+    /// (head, mirror) of each interferometer (at most six), along the beam.
+    #[serde(default)]
+    interferometer: Vec<[usize; 2]>,
+    /// Inclusive ranges [first, last] of modal rows.
+    #[serde(default)]
+    modal: Vec<[usize; 2]>,
+}
+
+impl DofMap {
+    /// Every (what, 1-based row) the map names.
+    fn rows(&self) -> Vec<(String, usize)> {
+        let mut rows = Vec::new();
+        for a in &self.actuator {
+            rows.push((format!("actuator {} coil", a.label), a.coil));
+            rows.push((format!("actuator {} body", a.label), a.body));
+        }
+        for (k, foot) in self.feet.iter().enumerate() {
+            rows.extend(foot.iter().map(|&r| (format!("foot {}", k + 1), r)));
+        }
+        rows.extend(self.top_plate.iter().map(|&r| ("top_plate".to_string(), r)));
+        rows.extend(self.vibisio.iter().flatten().map(|&r| ("vibisio".to_string(), r)));
+        for (k, s) in self.seismometer.iter().enumerate() {
+            rows.extend(s.iter().map(|&r| (format!("seismometer {}", k + 1), r)));
+        }
+        for (k, i) in self.interferometer.iter().enumerate() {
+            rows.extend(i.iter().map(|&r| (format!("interferometer {}", k + 1), r)));
+        }
+        for range in &self.modal {
+            rows.push(("modal range start".to_string(), range[0]));
+            rows.push(("modal range end".to_string(), range[1]));
+        }
+        rows
+    }
+}
+
+fn read_dof_map(path: &std::path::Path) -> Result<DofMap, String> {
+    let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let map: DofMap = toml::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))?;
+    use mvms::models::mvms_cb::ACTUATOR_LABELS;
+    for a in &map.actuator {
+        if !ACTUATOR_LABELS.contains(&a.label.as_str()) {
+            return Err(format!("{}: actuator label \"{}\" is not one of the MVMS actuators ({})", path.display(), a.label, ACTUATOR_LABELS.join(", ")));
+        }
+    }
+    if map.feet.is_empty() || map.seismometer.len() > 4 || map.interferometer.len() > 6 {
+        return Err(format!("{}: a plant needs at least one foot, at most 4 seismometers and 6 interferometers", path.display()));
+    }
+    Ok(map)
+}
+
+pub fn export_plant(args: &ExportPlantArgs) -> Result<(), String> {
+    use mvms::io::plant_data::{GroundGroup, PlantData, Port};
+    use mvms::models::mvms_cb::{ACTUATOR_LABELS, INTERFEROMETER_PORTS, SEISMOMETER_PORTS, TOP_PLATE_PORTS, VIBISIO_PORTS};
+    use nalgebra::{DMatrix, DVector};
+    let begin = Instant::now();
+    let (k, m) = super::structure_command::read_pair(&args.matrices)?;
+    let map = read_dof_map(&args.dof_map)?;
+    if !(args.xi >= 0.0 && args.xi.is_finite()) {
+        return Err(format!("--xi {}: a damping ratio is zero or positive", args.xi));
+    }
+    let n = k.rows;
+    for (what, row) in map.rows() {
+        if row == 0 || row > n {
+            return Err(format!("{}: {what} names row {row}, but the matrices have rows 1 to {n}", args.dof_map.display()));
+        }
+    }
+    let damping = match &args.damping {
+        Some(path) => {
+            let c = super::read_matrix(path, args.damping_variable.as_deref())?;
+            mvms::structure::craig_bampton::check_symmetric("damping matrix", &c).map_err(|e| format!("{}: {e}", path.display()))?;
+            if (c.rows, c.cols) != (n, n) {
+                return Err(format!("{}: the damping is {} x {}, the stiffness {n} x {n}", path.display(), c.rows, c.cols));
+            }
+            Some(c.to_dense())
+        }
+        None => None,
+    };
+    // Rows as the plant file sees them: the original ones, or their CB coordinates.
+    let (mass, stiffness, damping, coordinate, modal, note) = match args.cut_off {
+        None => {
+            let modal: Vec<usize> = map.modal.iter().flat_map(|r| (r[0] - 1)..r[1]).collect();
+            (m.to_dense(), k.to_dense(), damping, (0..n).collect::<Vec<usize>>(), modal, format!("{n} DoFs as given"))
+        }
+        Some(cut_off) => {
+            use mvms::structure::craig_bampton::{CraigBampton, InterfaceDof};
+            if damping.is_some() {
+                return Err("--damping with --cut-off: a damping matrix is not reduced; damp the reduced plant modally (--xi)".into());
+            }
+            let mut named: Vec<usize> = map.rows().into_iter().filter(|(what, _)| !what.starts_with("modal")).map(|(_, r)| r - 1).collect();
+            named.sort_unstable();
+            named.dedup();
+            let interface: Vec<InterfaceDof> = named.iter().map(|&r| InterfaceDof::Row(r)).collect();
+            let cb = CraigBampton::reduce(&k, &m, &interface, &mvms::structure::eigen::LanczosOptions { max_frequency: cut_off, ..Default::default() }).map_err(|e| e.to_string())?;
+            let mut coordinate = vec![usize::MAX; n];
+            for (b, &r) in named.iter().enumerate() {
+                coordinate[r] = b;
+            }
+            let note = format!("reduced from {n} DoFs: {} interface DoFs and {} fixed-interface modes up to {cut_off} Hz", cb.boundary_len(), cb.modal_len());
+            let modal = (cb.boundary_len()..cb.mass.nrows()).collect();
+            ((&cb.mass + cb.mass.transpose()) * 0.5, (&cb.stiffness + cb.stiffness.transpose()) * 0.5, None, coordinate, modal, note)
+        }
+    };
+    let size = mass.nrows();
+    let unit = |row: usize| {
+        let mut e = DVector::zeros(size);
+        e[coordinate[row - 1]] = 1.0;
+        e
+    };
+    let mut ports = Vec::new();
+    let mut absent = Vec::new();
+    let mut port = |name: &str, vector: Option<DVector<f64>>, absent: &mut Vec<String>| {
+        if vector.is_none() {
+            absent.push(name.to_string());
+        }
+        ports.push(Port { name: name.to_string(), vector: vector.unwrap_or_else(|| DVector::zeros(size)) });
+    };
+    for label in ACTUATOR_LABELS {
+        let rows = map.actuator.iter().find(|a| a.label == label);
+        port(label, rows.map(|a| unit(a.coil) - unit(a.body)), &mut absent);
+    }
+    for (d, name) in TOP_PLATE_PORTS.iter().enumerate() {
+        port(name, Some(unit(map.top_plate[d])), &mut absent);
+    }
+    for (d, name) in VIBISIO_PORTS.iter().enumerate() {
+        port(name, map.vibisio.map(|v| unit(v[d])), &mut absent);
+    }
+    for (k, name) in SEISMOMETER_PORTS.iter().enumerate() {
+        port(name, map.seismometer.get(k / 3).map(|s| unit(s[k % 3])), &mut absent);
+    }
+    for (k, name) in INTERFEROMETER_PORTS.iter().enumerate() {
+        port(name, map.interferometer.get(k).map(|[head, mirror]| unit(*mirror) - unit(*head)), &mut absent);
+    }
+    let ground = ["x", "y", "z"].iter().enumerate().map(|(d, name)| GroundGroup { name: (*name).into(), rows: map.feet.iter().map(|f| coordinate[f[d] - 1]).collect() }).collect();
+    let mut defaults = vec![("xi".to_string(), args.xi)];
+    if damping.is_some() {
+        defaults.push(("damping".to_string(), 5.0));
+    }
+    let description = if map.description.is_empty() { format!("user plant ({note})") } else { format!("{} ({note})", map.description) };
+    let data = PlantData { mass, stiffness, damping: damping.map(|c: DMatrix<f64>| (&c + c.transpose()) * 0.5), ground, modal, ports, description, defaults };
+    data.check().map_err(|e| format!("{}: {e}", args.dof_map.display()))?;
+
+    // The FMU's own checks, on its own code path: instantiate the model and initialise it.
+    std::fs::create_dir_all(&args.output).map_err(|e| format!("{}: {e}", args.output.display()))?;
+    let plant_path = args.output.join("plant.mvmsplant");
+    data.write(&plant_path).map_err(|e| format!("{}: {e}", plant_path.display()))?;
+    check_as_the_fmu_would(&data)?;
+
+    let template = args.template.clone().unwrap_or_else(|| super::repackage::default_template("MvmsCB.fmu"));
+    let xml = super::repackage::read_entry(&template, "modelDescription.xml")?;
+    let xml = with_start_values(&xml, &data.defaults)?;
+    let resource = format!("resources/{}", mvms::models::mvms_cb::RESOURCE);
+    let fmu = args.output.join("MvmsCB.fmu");
+    super::repackage::repackage(&template, &fmu, &[(resource.as_str(), &data.to_bytes()), ("modelDescription.xml", xml.as_bytes())])?;
+    println!("{}: {}; {} ports", fmu.display(), data.description, data.ports.len());
+    if !absent.is_empty() {
+        println!("not in the DOF map, so these read 0 (or do nothing): {}", absent.join(", "));
+    }
+    println!("exported in {:.2} s", begin.elapsed().as_secs_f64());
+    Ok(())
+}
+
+/// Creates and initialises the MvmsCB model on `data` with its defaults, as fmi2Instantiate and
+/// fmi2ExitInitializationMode would, so that a plant the FMU would refuse is refused here.
+fn check_as_the_fmu_would(data: &mvms::io::plant_data::PlantData) -> Result<(), String> {
+    use mvms::model::{find_by_identifier, Resources, Values};
+    let folder = tempfile_folder()?;
+    let path = folder.join(mvms::models::mvms_cb::RESOURCE);
+    data.write(&path).map_err(|e| e.to_string())?;
+    let result = (|| {
+        let spec = find_by_identifier("MvmsCB").ok_or("this build has no MvmsCB")?;
+        let mut model = (spec.create)(Resources(Some(&folder))).map_err(|e| e.to_string())?;
+        let mut values = Values::from_start(&(spec.variables)());
+        model.start_values(&mut values);
+        model.initialize(&mut values, 0.0).map_err(|e| format!("the MvmsCB FMU would refuse this plant: {e}"))
+    })();
+    let _ = std::fs::remove_dir_all(&folder);
+    result
+}
+
+fn tempfile_folder() -> Result<PathBuf, String> {
+    let folder = std::env::temp_dir().join(format!("mvms-export-plant-{}", std::process::id()));
+    std::fs::create_dir_all(&folder).map_err(|e| format!("{}: {e}", folder.display()))?;
+    Ok(folder)
+}
+
+/// The modelDescription.xml with the start values of the named parameters replaced (the
+/// variables, their references and the GUID stay: the binary is the same).
+fn with_start_values(xml: &str, defaults: &[(String, f64)]) -> Result<String, String> {
+    let mut text = xml.to_string();
+    for (name, value) in defaults {
+        let key = format!("name=\"{name}\"");
+        let at = text.find(&key).ok_or_else(|| format!("the template's modelDescription.xml has no variable {name}"))?;
+        let end = text[at..].find("</ScalarVariable>").map(|e| at + e).ok_or("malformed modelDescription.xml")?;
+        let start = text[at..end].find("start=\"").map(|s| at + s + 7).ok_or_else(|| format!("variable {name} has no start value"))?;
+        let close = text[start..].find('"').map(|c| start + c).ok_or("malformed modelDescription.xml")?;
+        let formatted = if value.fract() == 0.0 && value.abs() < 1e15 { format!("{}", *value as i64) } else { format!("{value:?}") };
+        text.replace_range(start..close, &formatted);
+    }
+    Ok(text)
 }

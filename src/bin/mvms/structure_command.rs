@@ -168,7 +168,7 @@ pub fn parse_interface(text: &str, origin: &str, size: usize) -> Result<Vec<Inte
     Ok(interface)
 }
 
-fn read_pair(pair: &MatrixPair) -> Result<(Triplets, Triplets), String> {
+pub fn read_pair(pair: &MatrixPair) -> Result<(Triplets, Triplets), String> {
     let k = super::read_matrix(&pair.stiffness, pair.stiffness_variable.as_deref())?;
     let m = super::read_matrix(&pair.mass, pair.mass_variable.as_deref())?;
     check_symmetric("stiffness matrix", &k).map_err(|e| format!("{}: {e}", pair.stiffness.display()))?;

@@ -1,0 +1,126 @@
+"""An independent reader of the plant files the structural FMUs carry (format: the module
+documentation of src/io/plant_data.rs), and their frequency responses computed directly from
+the matrices with NumPy/SciPy: the reference the FMUs' time-domain responses are checked
+against."""
+
+import struct
+
+import numpy as np
+import scipy.linalg
+
+from harness import ROOT
+
+DATA = ROOT / "data"
+
+
+def fnv1a(data):
+    h = 0xCBF29CE484222325
+    for b in data:
+        h = ((h ^ b) * 0x100000001B3) & 0xFFFFFFFFFFFFFFFF
+    return h
+
+
+class Plant:
+    def __init__(self, path):
+        raw = open(path, "rb").read()
+        assert raw[:8] == b"MVMSPLNT"
+        body, digest = raw[:-8], struct.unpack("<Q", raw[-8:])[0]
+        assert fnv1a(body) == digest, "checksum"
+        at = 8
+        version, n, flags, groups, modal, ports = struct.unpack_from("<6I", body, at)
+        at += 24
+        assert version == 1
+
+        def matrix():
+            nonlocal at
+            m = np.frombuffer(body, "<f8", n * n, at).reshape((n, n), order="F").copy()
+            at += 8 * n * n
+            return m
+
+        def text():
+            nonlocal at
+            (length,) = struct.unpack_from("<H", body, at)
+            at += 2
+            value = body[at:at + length].decode()
+            at += length
+            return value
+
+        def u32s(count):
+            nonlocal at
+            values = list(struct.unpack_from(f"<{count}I", body, at))
+            at += 4 * count
+            return values
+
+        self.n = n
+        self.mass, self.stiffness = matrix(), matrix()
+        self.damping = matrix() if flags & 1 else None
+        self.ground = []
+        for _ in range(groups):
+            name = text()
+            (count,) = u32s(1)
+            self.ground.append((name, u32s(count)))
+        self.modal = u32s(modal)
+        self.ports = {}
+        for _ in range(ports):
+            name = text()
+            self.ports[name] = np.frombuffer(body, "<f8", n, at).copy()
+            at += 8 * n
+        self.description = text()
+        (count,) = u32s(1)
+        self.defaults = {}
+        for _ in range(count):
+            name = text()
+            self.defaults[name] = struct.unpack_from("<d", body, at)[0]
+            at += 8
+        assert at == len(body)
+
+    def tied(self):
+        """(T, free): u = T u_tied, each ground group's rows tied to one DoF after the free ones."""
+        grounded = {r: g for g, (_, rows) in enumerate(self.ground) for r in rows}
+        free = [r for r in range(self.n) if r not in grounded]
+        size = len(free) + len(self.ground)
+        T = np.zeros((self.n, size))
+        for new, r in enumerate(free):
+            T[r, new] = 1.0
+        for r, g in grounded.items():
+            T[r, len(free) + g] = 1.0
+        return T, len(free)
+
+
+def transmissibility(plant, f, outputs, ground="z", xi=0.05, mass_ratio=1e6, k0=1.0, coils=None):
+    """a_out / a0 along the named ports for ground acceleration in group `ground`, with the
+    large masses (mass_ratio times the structure's mass in each direction, on springs k0),
+    damping ratio xi on every undamped mode of the tied model, and optionally shorted voice
+    coils (coils = (L, R, mu, actuator port names)): f = -mu^2 / (R + j w L) v_rel."""
+    T, free = plant.tied()
+    M, K = T.T @ plant.mass @ T, T.T @ plant.stiffness @ T
+    size = M.shape[0]
+    groups = [name for name, _ in plant.ground]
+    for g in range(len(groups)):
+        row = free + g
+        s = np.zeros(size)
+        s[row] = 1.0
+        s[:free] = -np.linalg.solve(K[:free, :free], K[:free, row])
+        m0 = mass_ratio * s @ M @ s
+        M[row, row] += m0
+        K[row, row] += k0
+        if groups[g] == ground:
+            drive, m_drive = row, m0
+    w2, phi = scipy.linalg.eigh(K, M)
+    w = np.sqrt(np.maximum(w2, 0.0))
+    C = M @ phi @ np.diag(2 * xi * w) @ phi.T @ M
+    P = np.array([T.T @ plant.ports[name] for name in outputs])
+    coil_ports = [T.T @ plant.ports[name] for name in (coils[3] if coils else [])]
+    F = np.zeros(size)
+    F[drive] = m_drive
+    result = np.empty((len(outputs), len(f)), dtype=complex)
+    for k, fk in enumerate(f):
+        omega = 2 * np.pi * fk
+        Z = K - omega**2 * M + 1j * omega * C
+        if coils:
+            L, R, mu, _ = coils
+            for p in coil_ports:
+                Z += 1j * omega * mu**2 / (R + 1j * omega * L) * np.outer(p, p)
+        u = np.linalg.solve(Z, F)
+        result[:, k] = -(omega**2) * (P @ u)
+    return result
