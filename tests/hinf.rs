@@ -153,3 +153,31 @@ fn shipped_controller_is_the_default_design() {
         assert!((a - b).norm() <= 1e-9 * b.norm(), "{hz} Hz: shipped {a} against today's {b}; run `target/release/mvms hinf --output data/hinf_controller.json`");
     }
 }
+
+/// The second controller the HinfController FMU ships (`design` = 2) is the one `mvms hinf
+/// --plant condensed-cb --design-modes-below 200` designs today on the condensed plant that
+/// MvmsCondensedCB carries, and it stabilises that whole plant, not only the modes it saw.
+#[test]
+fn shipped_condensed_controller_is_todays_design_and_holds_the_whole_plant() {
+    use mvms::control::analysis::poles;
+    use mvms::control::hinf::HinfOptions;
+    use mvms::control::mplat::design;
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    let shipped = mvms::io::controller::ControllerFile::read(&root.join("data/hinf_controller_condensed_cb.json")).unwrap();
+    let shipped = shipped.state_space_model().unwrap();
+    let data = mvms::io::plant_data::PlantData::read(&root.join("data/mvms_condensed_cb.plant")).unwrap();
+    let truncated = SensorModePlant::from_structural(&data, "mplat", "actuator2", 0.05, Some(200.0)).unwrap();
+    let whole = SensorModePlant::from_structural(&data, "mplat", "actuator2", 0.05, None).unwrap();
+    assert!(truncated.system().states() < whole.system().states());
+    let options = HinfOptions { suboptimality: 1.5, ..HinfOptions::default() };
+    let weights = MplatWeights::default();
+    let today = design(&truncated, &weights, &options).unwrap();
+    for hz in [0.001, 0.01, 0.1, 0.48, 1.0, 10.0, 100.0, 1000.0] {
+        let w = 2.0 * std::f64::consts::PI * hz;
+        let (a, b) = (shipped.frequency_response(w).unwrap()[(0, 0)], today.controller.frequency_response(w).unwrap()[(0, 0)]);
+        assert!((a - b).norm() <= 1e-9 * b.norm(), "{hz} Hz: shipped {a} against today's {b}; run `target/release/mvms hinf --plant condensed-cb --design-modes-below 200 --output data/hinf_controller_condensed_cb.json`");
+    }
+    let closed = today.disturbance_response(&whole, &weights).unwrap();
+    let abscissa = poles(&closed).unwrap().iter().map(|p| p.re).fold(f64::NEG_INFINITY, f64::max);
+    assert!(abscissa < 0.0, "the controller leaves the whole condensed plant unstable: {abscissa}");
+}

@@ -145,7 +145,9 @@ impl SensorModePlant {
     /// A structural plant in sensor mode, ground held: inputs the IUT force along `load` and the
     /// MPLAT actuator force along `actuator` (coil on the MPLAT, body on the VIBISIO), output
     /// d = the actuator's coil-to-body displacement (u2 - u1); modal damping `xi` on every mode.
-    pub fn from_structural(data: &crate::io::plant_data::PlantData, load: &str, actuator: &str, xi: f64) -> Result<Self, MplatError> {
+    /// With `max_frequency`, only the modes below it are kept (modal truncation: the design
+    /// model; the controller is then checked on the whole plant).
+    pub fn from_structural(data: &crate::io::plant_data::PlantData, load: &str, actuator: &str, xi: f64, max_frequency: Option<f64>) -> Result<Self, MplatError> {
         use crate::structure::plant::{Derivative, Observation, PlantDamping, PlantOptions, StructuralPlant};
         let held = data.with_ground_held();
         let index = |name: &str| held.ports.iter().position(|p| p.name == name).ok_or_else(|| MplatError::Plant(format!("the plant has no port {name}")));
@@ -161,10 +163,16 @@ impl SensorModePlant {
         };
         let plant = StructuralPlant::build(&held, &options).map_err(|e| MplatError::Plant(e.to_string()))?;
         let s = &plant.system;
+        // States [omega q; q'] of the modes in ascending frequency (structure::plant).
+        let size = plant.frequencies.len();
+        let kept = plant.frequencies.iter().take_while(|&&f| max_frequency.is_none_or(|m| f < m)).count();
+        let states: Vec<usize> = (0..kept).chain(size..size + kept).collect();
+        let a = s.a().select_rows(&states).select_columns(&states);
         // The plant's inputs are [f_c, f_iut]; a sensor-mode plant takes [f_iut, f_c].
-        let b = s.b().select_columns(&[1, 0]);
+        let b = s.b().select_rows(&states).select_columns(&[1, 0]);
+        let c = s.c().select_columns(&states);
         let d = s.d().select_columns(&[1, 0]);
-        SensorModePlant::new(StateSpace::new(s.a().clone(), b, s.c().clone(), d).map_err(|e| MplatError::Plant(e.to_string()))?)
+        SensorModePlant::new(StateSpace::new(a, b, c, d).map_err(|e| MplatError::Plant(e.to_string()))?)
     }
 
     /// The equivalent model in sensor mode, ground fixed [3.70-3.71]:

@@ -11,14 +11,17 @@ use crate::lti::StateSpace;
 use crate::model::{Kind, Model, ModelError, ModelSpec, Resources, Unit, Values, Variable, VariableTable};
 
 pub const RESOURCE: &str = "hinf_controller.json";
+/// The project's design for `MvmsCondensedCB` (`mvms hinf --plant condensed-cb
+/// --design-modes-below 200`), chosen with `design` = 2.
+pub const CONDENSED_RESOURCE: &str = "hinf_controller_condensed_cb.json";
 
 pub const SPEC: ModelSpec = ModelSpec {
     identifier: "HinfController",
-    description: "MPLAT controller f_c = sat(K(s) d_meas), K read from resources/hinf_controller.json (state space or transfer function; replace the file, or run `mvms hinf --fmu`, to use another design). The shipped K is the project's H-infinity design for Mvms2Dof in sensor mode (`mvms hinf` with its default weights)",
+    description: "MPLAT controller f_c = sat(K(s) d_meas), K read from resources/hinf_controller.json (state space or transfer function; replace the file, or run `mvms hinf --fmu`, to use another design). The shipped K is the project's H-infinity design for Mvms2Dof in sensor mode (`mvms hinf` with its default weights); design = 2 takes resources/hinf_controller_condensed_cb.json instead, the project's design for MvmsCondensedCB",
     variables,
     create,
     default_stop_time: 10.0,
-    resource_files: &[RESOURCE],
+    resource_files: &[RESOURCE, CONDENSED_RESOURCE],
 };
 
 pub mod vr {
@@ -28,6 +31,7 @@ pub mod vr {
     pub const F_C: ValueReference = 2;
     pub const F_DEMAND: ValueReference = 3;
     pub const SATURATED: ValueReference = 4;
+    pub const DESIGN: ValueReference = 5;
 }
 
 fn variables() -> VariableTable {
@@ -39,6 +43,7 @@ fn variables() -> VariableTable {
         V::output(vr::F_C, "f_c", newton, "MPLAT actuator force command, saturated").feedthrough(),
         V::output(vr::F_DEMAND, "f_demand", newton, "Force demanded before the saturation").feedthrough(),
         V::output(vr::SATURATED, "saturated", Kind::Boolean, "Whether the demand exceeds the saturation").feedthrough(),
+        V::parameter(vr::DESIGN, "design", Kind::Integer, 1.0, "Which controller file: 1 resources/hinf_controller.json (the design for Mvms2Dof, or what `mvms hinf --fmu` put there), 2 resources/hinf_controller_condensed_cb.json (the project's design for MvmsCondensedCB)").min(1.0).max(2.0),
     ])
     .expect("HinfController variable table")
 }
@@ -50,22 +55,26 @@ fn create(resources: Resources) -> Result<Box<dyn Model>, ModelError> {
         path: RESOURCE.into(),
         reason: "the importer gave no resource location".into(),
     })?;
-    let path: PathBuf = folder.join(RESOURCE);
-    let file = ControllerFile::read(&path).map_err(|e| ModelError::Resource {
-        path: path.display().to_string(),
-        reason: e.to_string(),
-    })?;
-    let system = file.state_space_model().map_err(ModelError::Configuration)?;
-    Ok(Linear::boxed(HinfController { system }))
+    let read = |name: &str| -> Result<StateSpace, ModelError> {
+        let path: PathBuf = folder.join(name);
+        let file = ControllerFile::read(&path).map_err(|e| ModelError::Resource { path: path.display().to_string(), reason: e.to_string() })?;
+        file.state_space_model().map_err(ModelError::Configuration)
+    };
+    Ok(Linear::boxed(HinfController { designs: [read(RESOURCE)?, read(CONDENSED_RESOURCE)?] }))
 }
 
 struct HinfController {
-    system: StateSpace,
+    /// The controllers of the two resource files, in `design` order.
+    designs: [StateSpace; 2],
 }
 
 impl LinearModel for HinfController {
-    fn build(&mut self, _: &Values) -> Result<StateSpace, ModelError> {
-        Ok(self.system.clone())
+    fn build(&mut self, values: &Values) -> Result<StateSpace, ModelError> {
+        match values.get_int(vr::DESIGN) {
+            1 => Ok(self.designs[0].clone()),
+            2 => Ok(self.designs[1].clone()),
+            other => Err(ModelError::InvalidParameter { name: "design", value: f64::from(other), reason: "must be 1 (hinf_controller.json) or 2 (hinf_controller_condensed_cb.json)" }),
+        }
     }
 
     fn hold_inputs(&self, values: &Values, u: &mut [f64]) {

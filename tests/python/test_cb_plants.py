@@ -336,3 +336,30 @@ def test_a_damaged_plant_resource_is_refused_at_instantiation():
         assert any("mvms_cb.plant" in m and "truncated" in m for _, _, m in logbook.messages), logbook.messages
     finally:
         cleanup(folder)
+
+
+def test_the_condensed_design_holds_the_mplat_of_the_condensed_plant_in_sensor_mode():
+    """ssp/SensorMode.ssd with its plant swapped for MvmsCondensedCB and HinfController on its
+    second design (design = 2, the project's design for the condensed plant), through the FMPy
+    master at 1e-4 s for 100 s: stable, the MPLAT displacement at least 100 times lower than in
+    open loop over the last 50 s, the actuator force within 3 N."""
+    step, stop = 1e-4, 100.0
+    structure = SystemStructure("SensorMode")
+    structure.components["plant"] = ("MvmsCondensedCB", structure.components["plant"][1])
+    record = [("plant", "d_mplat"), ("controller", "f_c")]
+    closed = FmpyMaster(structure, {"controller": {"design": 2}})
+    times, history = closed.run(step, stop, record)
+    closed.free()
+    open_loop = FmpyMaster(structure, without={("controller", "f_c", "plant", "f_c2")})
+    _, free = open_loop.run(step, stop, record)
+    open_loop.free()
+    d = history[("plant", "d_mplat")]
+    assert np.all(np.isfinite(d))
+    last = times >= stop / 2
+    reduction = np.std(free[("plant", "d_mplat")][last]) / np.std(d[last])
+    quarter = len(d) // 4
+    print(f"\ncondensed plant, sensor mode, its own H-infinity design: d_mplat {reduction:.0f} times lower than open loop, "
+          f"largest force {np.max(np.abs(history[('controller', 'f_c')])):.4f} N")
+    assert np.max(np.abs(d[-quarter:])) <= 2 * np.max(np.abs(d[-2 * quarter:-quarter])) + 1e-9
+    assert reduction >= 100
+    assert np.max(np.abs(history[("controller", "f_c")])) <= 3.0

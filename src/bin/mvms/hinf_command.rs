@@ -21,6 +21,10 @@ pub struct HinfArgs {
     /// ground held, modal damping --xi on every mode).
     #[arg(long, default_value = "2dof", value_parser = ["2dof", "condensed-cb"])]
     plant: String,
+    /// condensed-cb: design on the modes below this frequency, Hz (modal truncation); the
+    /// closed loop is then checked on the whole plant.
+    #[arg(long)]
+    design_modes_below: Option<f64>,
     /// A plant file (format mvms-lti-plant, see the README) with inputs f_iut and f_c2 and
     /// output d_mplat; without it, the built-in 2DoF equivalent model (mvms.md 2.5).
     #[arg(long)]
@@ -107,8 +111,9 @@ fn plant(args: &HinfArgs) -> Result<(SensorModePlant, String), String> {
             // The plant file MvmsCondensedCB carries, as this build has it.
             let bytes = include_bytes!("../../../data/mvms_condensed_cb.plant");
             let data = mvms::io::plant_data::PlantData::from_bytes(bytes).map_err(|e| e.to_string())?;
-            let plant = SensorModePlant::from_structural(&data, "mplat", "actuator2", args.xi).map_err(|e| e.to_string())?;
-            Ok((plant, format!("MvmsCondensedCB in sensor mode ({}), modal damping xi {}", data.description, args.xi)))
+            let plant = SensorModePlant::from_structural(&data, "mplat", "actuator2", args.xi, args.design_modes_below).map_err(|e| e.to_string())?;
+            let kept = args.design_modes_below.map(|f| format!(", the modes below {f} Hz")).unwrap_or_default();
+            Ok((plant, format!("MvmsCondensedCB in sensor mode ({}), modal damping xi {}{kept}", data.description, args.xi)))
         }
         None => {
             let model = EquivalentModel {
@@ -199,6 +204,11 @@ fn report(plant: &SensorModePlant, weights: &MplatWeights, result: &MplatDesign)
     let show = |list: Vec<nalgebra::Complex<f64>>| list.iter().map(|p| format!("{:.4e}{:+.4e}i", p.re, p.im)).collect::<Vec<_>>().join(", ");
     println!("closed-loop poles (rad/s): {}", show(poles(&synthesis.closed_loop)?));
     println!("controller: {} states; poles (rad/s): {}", result.controller.states(), show(poles(&result.controller)?));
+    performance(plant, weights, result)
+}
+
+/// Margins, disturbance reduction and the measured-force band of the controller on `plant`.
+fn performance(plant: &SensorModePlant, weights: &MplatWeights, result: &MplatDesign) -> Result<(), String> {
     let loop_gain = result.loop_gain(plant, weights).map_err(|e| e.to_string())?;
     let margins = loop_margins(&loop_gain, 1e-4, 1e5)?;
     if let Some((pm, w)) = margins.phase_margin {
@@ -292,6 +302,19 @@ pub fn run(args: HinfArgs) -> Result<(), String> {
     let result = design(&plant, &weights, &options).map_err(|e| e.to_string())?;
     println!("synthesis took {:.1} ms", started.elapsed().as_secs_f64() * 1e3);
     report(&plant, &weights, &result)?;
+    if let (Some(f), None, "condensed-cb") = (args.design_modes_below, &args.plant_file, args.plant.as_str()) {
+        // The design saw the modes below f only: check the controller on the whole plant.
+        let bytes = include_bytes!("../../../data/mvms_condensed_cb.plant");
+        let data = mvms::io::plant_data::PlantData::from_bytes(bytes).map_err(|e| e.to_string())?;
+        let whole = SensorModePlant::from_structural(&data, "mplat", "actuator2", args.xi, None).map_err(|e| e.to_string())?;
+        let closed = result.disturbance_response(&whole, &weights).map_err(|e| e.to_string())?;
+        let abscissa = poles(&closed)?.iter().map(|p| p.re).fold(f64::NEG_INFINITY, f64::max);
+        println!("on the whole condensed plant (all {} states, the design kept the modes below {f} Hz): closed loop {} (largest pole real part {abscissa:.3e} rad/s)", whole.system().states(), if abscissa < 0.0 { "stable" } else { "UNSTABLE" });
+        if abscissa >= 0.0 {
+            return Err("the controller does not stabilise the whole plant: keep more modes in the design".into());
+        }
+        performance(&whole, &weights, &result)?;
+    }
     let description = format!(
         "H-infinity MPLAT controller designed by `mvms hinf` ({}): {plant_text}. Weights: Target gain {:e} m/N with corners {}, {}, {} Hz and band from {} Hz, control effort {:e}, sensor noise {:e} m, IUT force {} N, interferometer high-pass {} Hz. gamma optimum {:.6e}, controller for {:.6e}. f_c = K(s) d_meas.",
         env!("CARGO_PKG_VERSION"), weights.target_gain, weights.target_c_hz, weights.target_d_hz, weights.target_e_hz,
