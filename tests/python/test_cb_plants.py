@@ -363,3 +363,48 @@ def test_the_condensed_design_holds_the_mplat_of_the_condensed_plant_in_sensor_m
     assert np.max(np.abs(d[-quarter:])) <= 2 * np.max(np.abs(d[-2 * quarter:-quarter])) + 1e-9
     assert reduction >= 100
     assert np.max(np.abs(history[("controller", "f_c")])) <= 3.0
+
+
+def test_export_plant_reduces_a_full_model_as_the_shipped_plant_was_reduced(tmp_path):
+    """`mvms reference` writes the full FE model (2,163 DoFs); export-plant --cut-off 500
+    reduces it onto the rows a DOF map names (the vertical actuators, the feet, the top-plate
+    centre, the vertical interferometers; the map is read off the model's interface file). In
+    force mode, driven by slow ground motion, actuator forces and an IUT force, the exported FMU
+    follows the shipped MvmsCB (reduced onto a larger interface): displacements and forces
+    within 1e-5 of each signal. The top plate's acceleration differs by a few per cent: its
+    direct response to a point force (the feedthrough, which dominates its peak) depends on
+    which fixed-interface modes the two reductions keep above 500 Hz."""
+    model = tmp_path / "model"
+    done = subprocess.run([str(MVMS), "reference", "--cells", "8", "--output", str(model)], capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr
+    lines = [l.split() for l in (model / "interface.txt").read_text().splitlines() if l.strip() and not l.startswith("#")]
+    vertical = lambda l: len(l) == 6 and [float(x) for x in l[3:]] == [0.0, 0.0, 1.0]
+    text = []
+    for j, label in enumerate(LABELS):
+        coil, body = lines[2 * j], lines[2 * j + 1]
+        if vertical(coil):
+            text += ["[[actuator]]", f'label = "{label}"', f"coil = {coil[2]}", f"body = {body[2]}"]
+    feet = [[int(lines[24 + 3 * k + d][0]) for d in range(3)] for k in range(3)]
+    top = [int(lines[33 + d][0]) for d in range(6)]
+    beams = [[int(lines[40 + 2 * k][2]), int(lines[41 + 2 * k][2])] for k in range(6) if vertical(lines[40 + 2 * k])]
+    header = [f"feet = {feet}", f"top_plate = {top}", f"interferometer = {beams}"]
+    (tmp_path / "map.toml").write_text("\n".join(header + text) + "\n")
+    done, fmu = export(tmp_path, "full", ["--stiffness", str(model / "stiffness.mtx"), "--mass", str(model / "mass.mtx"),
+                                          "--dof-map", str(tmp_path / "map.toml"), "--cut-off", "500"])
+    assert done.returncode == 0, done.stderr
+    assert "reduced from 2163 DoFs" in done.stdout, done.stdout
+    t = np.arange(20_000) * 1e-3
+    inputs = np.column_stack([0.05 * np.sin(2 * np.pi * 0.3 * t), 0.5 * np.sin(2 * np.pi * 1.7 * t), 0.3 * np.cos(2 * np.pi * 0.7 * t), 0.2 * np.sin(2 * np.pi * 2.3 * t)])
+    driven = ["a0_z", "f_c_ACT_VB_L_+X", "f_c_ACT_MP_L_+X", "f_iut_z"]
+    # The shipped plant's interferometers 1, 3, 5 are the vertical ones, the map's 1, 2, 3.
+    ours_names = ["a_top_plate_z", "d_interferometer1", "d_interferometer2", "a_base_z", "f_act_ACT_MP_L_+X"]
+    shipped_names = ["a_top_plate_z", "d_interferometer1", "d_interferometer3", "a_base_z", "f_act_ACT_MP_L_+X"]
+    results = []
+    for path, names in ((fmu, ours_names), (None, shipped_names)):
+        slave = Slave("MvmsCB", {"actuators": 1, "f_sat": 0.0}, path=path)
+        results.append(slave.run(inputs, driven, names, 1e-3))
+        slave.free()
+    ours, shipped = results
+    error = np.max(np.abs(ours - shipped), axis=0) / np.max(np.abs(shipped), axis=0)
+    print(f"\nexport-plant --cut-off 500 on the full model against the shipped MvmsCB: {dict(zip(shipped_names, np.round(error, 6)))}")
+    assert np.all(error[1:] < 1e-5) and error[0] < 0.05, dict(zip(shipped_names, error))
