@@ -493,13 +493,16 @@ impl ModalBlock {
         next.fill(0.0);
         accumulate_columns(next, discrete.input.as_slice(), self.input.as_slice());
         let z = self.state.as_slice();
+        // Plain products and sums here (f64::mul_add outside a target_feature function is a
+        // library call, several times slower than the multiply and add it replaces); the
+        // order is fixed, so the bits are the same on every CPU.
         for (&(start, size), e) in self.form.blocks.iter().zip(&discrete.transition) {
             if size == 1 {
-                next[start] = e[0].mul_add(z[start], next[start]);
+                next[start] += e[0] * z[start];
             } else {
                 let (z0, z1) = (z[start], z[start + 1]);
-                next[start] = e[1].mul_add(z1, e[0].mul_add(z0, next[start]));
-                next[start + 1] = e[3].mul_add(z1, e[2].mul_add(z0, next[start + 1]));
+                next[start] += e[0] * z0 + e[1] * z1;
+                next[start + 1] += e[2] * z0 + e[3] * z1;
             }
         }
         std::mem::swap(&mut self.state, &mut self.scratch);

@@ -154,3 +154,22 @@ pub(crate) mod tests {
 }
 
 
+
+#[cfg(test)]
+mod timing {
+    /// `cargo test --release --lib time_the_model_step -- --ignored --nocapture`: the model's
+    /// own step, without the FMI plumbing (for profiling; benches/cb_step.rs is the benchmark).
+    #[test]
+    #[ignore]
+    fn time_the_model_step() {
+        for stepping in [1.0, 2.0] {
+            let (mut model, mut values, _) = super::tests::instance("MvmsCB", &[("stepping", stepping)]);
+            let begin = std::time::Instant::now();
+            for k in 0..200_000 {
+                values.set(14, (k as f64 * 1e-3).sin());
+                model.do_step(&mut values, k as f64 * 1e-4, 1e-4).unwrap();
+            }
+            eprintln!("stepping {stepping}: {:.1} ns/step", begin.elapsed().as_secs_f64() / 2e5 * 1e9);
+        }
+    }
+}
