@@ -12,9 +12,10 @@
 //! most two states (one mode of a modally damped structure in `structure::plant`'s scaled
 //! coordinates) is its own block and needs no eigenvectors, which keeps critically damped and
 //! repeated modes exact. A larger component (modes coupled through coil currents) goes through
-//! faer's real eigensolver, whose eigenvalues carry an absolute error of eps ||A||: with a stiff
-//! link at 1e6 rad/s that is 1e-10 rad/s on the 0.45 Hz mode, a phase error that grows with
-//! time and reached 2e-8 of the response within 10 s. Every eigenpair is therefore refined by
+//! faer's real eigensolver, whose eigenvalues carry an absolute error of order eps ||A|| (times
+//! their condition): small against the stiffest mode's rate (3e4 rad/s in MvmsCB), not against
+//! the 0.45 Hz mode's, whose phase error grows with time; unrefined, the modal and the dense
+//! stepping of MvmsCB in voltage mode parted by 2e-8 within 10^5 steps. Every eigenpair is therefore refined by
 //! Newton's method on [A - lambda I, -v; e_k^T, 0] (one complex LU per iteration), whose
 //! residual A v - lambda v is computed with errors relative to the pair's own scale, as in
 //! iterative refinement: the refined slow poles are accurate to their own precision, not the

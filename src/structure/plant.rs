@@ -6,10 +6,11 @@
 //! The coordinates are the undamped modes of the tied model with its large masses (mass
 //! normalised, u = Phi q), and the state is x = [omega q; q'; i]. Scaling the displacement by
 //! omega makes each mode's block [[0, omega], [-omega, -2 xi omega]]: every entry of A is of the
-//! size of a rate, never of its square, so a stiff link at 1e7 rad/s and the 0.45 Hz isolator
-//! mode sit in one matrix with their eigenvalues accurate to eps x 1e7 rad/s rather than
-//! eps x 1e14. With modal or Rayleigh damping and force actuators A is block diagonal, which
-//! `lti::ModalZoh` exploits; voltage actuators couple the modes through the coil currents.
+//! size of a rate, never of its square, so the stiffest mode (omega_max) and the 0.45 Hz
+//! isolator mode sit in one matrix with their eigenvalues accurate to eps omega_max rather than
+//! eps omega_max^2. With modal damping and force actuators A is block diagonal, which
+//! `lti::ModalForm` exploits; voltage actuators couple the modes through the coil currents, and
+//! Rayleigh, viscous and matrix damping through the damping matrix.
 
 use nalgebra::{DMatrix, DVector};
 

@@ -80,12 +80,12 @@ def test_the_plant_files_hold_what_the_fmus_expect():
 
 @pytest.mark.parametrize("identifier", PLANTS)
 def test_vertical_time_responses_agree_with_the_matrices_frequency_responses(identifier):
-    """White ground acceleration through FMPy for 1000 s at 1 ms; the Welch H1 estimate of each
+    """White ground acceleration through FMPy for 3000 s at 1 ms; the Welch H1 estimate of each
     vertical transmissibility against NumPy's (K - w^2 M + j w C) u = m0 a0 on the same matrices
     (modal damping 0.05, large mass, and for MvmsCB its 12 coils shorted by their zero-volt
     amplifiers), within 0.5 dB from 0.1 to 20 Hz."""
     file, ground, outputs, coils = PLANTS[identifier]
-    step, steps, segment = 1e-3, 1_000_000, 2**18
+    step, steps, segment = 1e-3, 3_000_000, 2**18
     a0 = np.random.default_rng(3).standard_normal(steps)
     slave = Slave(identifier)
     begin = time.perf_counter()
