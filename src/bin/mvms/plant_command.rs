@@ -277,11 +277,12 @@ pub fn export_plant(args: &ExportPlantArgs) -> Result<(), String> {
     let data = PlantData { mass, stiffness, damping: damping.map(|c: DMatrix<f64>| (&c + c.transpose()) * 0.5), ground, modal, ports, description, defaults };
     data.check().map_err(|e| format!("{}: {e}", args.dof_map.display()))?;
 
-    // The FMU's own checks, on its own code path: instantiate the model and initialise it.
+    // The FMU's own checks, on its own code path (instantiate the model and initialise it),
+    // before anything is written: a refused plant leaves the output folder as it was.
+    check_as_the_fmu_would(&data)?;
     std::fs::create_dir_all(&args.output).map_err(|e| format!("{}: {e}", args.output.display()))?;
     let plant_path = args.output.join("plant.mvmsplant");
     data.write(&plant_path).map_err(|e| format!("{}: {e}", plant_path.display()))?;
-    check_as_the_fmu_would(&data)?;
 
     let template = args.template.clone().unwrap_or_else(|| super::repackage::default_template("MvmsCB.fmu"));
     let xml = super::repackage::read_entry(&template, "modelDescription.xml")?;
