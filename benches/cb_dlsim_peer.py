@@ -8,11 +8,10 @@ import sys
 import time
 
 import numpy as np
-import scipy.linalg
 from scipy import signal
 
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[1] / "tests" / "python"))
-from plant_file import DATA, Plant  # noqa: E402
+from plant_file import DATA, Plant, assembled  # noqa: E402
 
 LABELS = ["ACT_VB_L_-X-Y", "ACT_VB_H_-X-Y", "ACT_VB_L_-X+Y", "ACT_VB_H_-X+Y", "ACT_VB_L_+X", "ACT_VB_H_+X",
           "ACT_MP_L_+X", "ACT_MP_L_-X-Y", "ACT_MP_L_-X+Y", "ACT_MP_H_-X", "ACT_MP_H_+X-Y", "ACT_MP_H_+X+Y"]
@@ -21,21 +20,9 @@ L, R, MU, XI, RATIO, K0 = 6e-4, 6.0, 2.5, 0.05, 1e6, 1.0
 
 steps, h = int(sys.argv[1]), 1e-4
 plant = Plant(DATA / "mvms_cb.plant")
-T, free = plant.tied()
-M, K = T.T @ plant.mass @ T, T.T @ plant.stiffness @ T
+T, M, K, C, groups = assembled(plant, XI, RATIO, K0)
 size = M.shape[0]
-ground = []
-for g in range(3):
-    row = free + g
-    s = np.zeros(size)
-    s[row] = 1.0
-    s[:free] = -np.linalg.solve(K[:free, :free], K[:free, row])
-    m0 = RATIO * s @ M @ s
-    M[row, row] += m0
-    K[row, row] += K0
-    ground.append((row, m0))
-w2, phi = scipy.linalg.eigh(K, M)
-C = M @ phi @ np.diag(2 * XI * np.sqrt(np.maximum(w2, 0))) @ phi.T @ M
+ground = [groups[name] for name in "xyz"]
 port = lambda name: T.T @ plant.ports[name]
 P = np.column_stack([port(label) for label in LABELS])
 iut = np.column_stack([port(f"top_plate.{d}") for d in DOFS])

@@ -5,9 +5,8 @@
 
 use super::linear::{Linear, LinearModel};
 use super::mvms_2dof::ACTUATORS_TYPE;
-use super::structural::{self, DAMPING_TYPE, STEPPING_TYPE};
+use super::structural::{self, LoadedPlant, DAMPING_TYPE, STEPPING_TYPE};
 use crate::control::saturate;
-use crate::io::plant_data::PlantData;
 use crate::lti::{StateSpace, Stepping};
 use crate::model::{Kind, Model, ModelError, ModelSpec, Resources, Unit, Values, Variable, VariableTable};
 use crate::structure::plant::{Derivative, Observation, PlantDamping, PlantOptions};
@@ -177,22 +176,17 @@ fn variables() -> VariableTable {
 }
 
 fn create(resources: Resources) -> Result<Box<dyn Model>, ModelError> {
-    let data = structural::load(resources, RESOURCE)?;
-    let ports = structural::ports(&data, &port_names())?;
-    let names: Vec<&str> = data.ground.iter().map(|g| g.name.as_str()).collect();
+    let plant = LoadedPlant::load(resources, RESOURCE, &port_names(), &variables())?;
+    let names: Vec<&str> = plant.data.ground.iter().map(|g| g.name.as_str()).collect();
     if names != ["x", "y", "z"] {
         return Err(ModelError::Resource { path: RESOURCE.into(), reason: format!("the plant's ground groups are {names:?}, MvmsCB needs x, y, z") });
     }
-    let defaults = structural::defaults(&data, &variables())?;
-    Ok(Linear::boxed(MvmsCB { data, ports, force_mode: false, defaults }))
+    Ok(Linear::boxed(MvmsCB { plant, force_mode: false }))
 }
 
 struct MvmsCB {
-    data: PlantData,
-    ports: Vec<usize>,
+    plant: LoadedPlant,
     force_mode: bool,
-    /// The plant file's parameter defaults.
-    defaults: Vec<(u32, f64)>,
 }
 
 impl LinearModel for MvmsCB {
@@ -210,17 +204,11 @@ impl LinearModel for MvmsCB {
             mass_ratio: values.get(vr::MASS_RATIO),
             ground_spring: values.get(vr::K0),
             actuators: structural::actuators(values, [vr::ACTUATORS, vr::L, vr::R, vr::MU]),
-            actuator_ports: self.ports[..ACTUATORS].to_vec(),
-            load_ports: self.ports[TOP_PLATE..TOP_PLATE + 6].to_vec(),
-            outputs: observations()
-                .into_iter()
-                .map(|o| match o {
-                    Observation::Port(k, d) => Observation::Port(self.ports[k], d),
-                    other => other,
-                })
-                .collect(),
+            actuator_ports: self.plant.ports[..ACTUATORS].to_vec(),
+            load_ports: self.plant.ports[TOP_PLATE..TOP_PLATE + 6].to_vec(),
+            outputs: self.plant.observations(&observations()),
         };
-        structural::build(&self.data, &options)
+        structural::build(&self.plant.data, &options)
     }
 
     fn stepping(&self, values: &Values) -> Stepping {
@@ -228,7 +216,7 @@ impl LinearModel for MvmsCB {
     }
 
     fn start_values(&self, values: &mut Values) {
-        structural::apply_defaults(&self.defaults, values);
+        self.plant.apply_defaults(values);
     }
 
     /// Inputs of the plant: a0 x, y, z; the 12 actuator commands; the IUT force and moment.
@@ -246,9 +234,7 @@ impl LinearModel for MvmsCB {
     }
 
     fn publish(&self, y: &[f64], _time: f64, values: &mut Values) {
-        for (k, value) in y.iter().enumerate() {
-            values.set(vr::FIRST_OUTPUT + k as u32, *value);
-        }
+        structural::publish(y, vr::FIRST_OUTPUT, values);
     }
 }
 

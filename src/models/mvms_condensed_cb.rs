@@ -4,9 +4,8 @@
 
 use super::linear::{Linear, LinearModel};
 use super::mvms_2dof::{vertical_plant_io, ACTUATORS_TYPE, EXCITATION_TYPE};
-use super::structural::{self, DAMPING_TYPE, STEPPING_TYPE};
+use super::structural::{self, LoadedPlant, DAMPING_TYPE, STEPPING_TYPE};
 use crate::control::saturate;
-use crate::io::plant_data::PlantData;
 use crate::lti::{StateSpace, Stepping};
 use crate::model::{Kind, Model, ModelError, ModelSpec, Resources, Unit, Values, Variable, VariableTable};
 use crate::structure::equivalent::Damping;
@@ -111,28 +110,23 @@ fn variables() -> VariableTable {
 }
 
 fn create(resources: Resources) -> Result<Box<dyn Model>, ModelError> {
-    let data = structural::load(resources, RESOURCE)?;
-    let ports = structural::ports(&data, &PORTS)?;
-    if data.ground.len() != 1 {
-        return Err(ModelError::Resource { path: RESOURCE.into(), reason: format!("the condensed plant has one ground DoF (vertical), this file has {} ground groups", data.ground.len()) });
+    let plant = LoadedPlant::load(resources, RESOURCE, &PORTS, &variables())?;
+    if plant.data.ground.len() != 1 {
+        return Err(ModelError::Resource { path: RESOURCE.into(), reason: format!("the condensed plant has one ground DoF (vertical), this file has {} ground groups", plant.data.ground.len()) });
     }
-    let defaults = structural::defaults(&data, &variables())?;
-    Ok(Linear::boxed(MvmsCondensedCB { data, ports, force_mode: true, defaults }))
+    Ok(Linear::boxed(MvmsCondensedCB { plant, force_mode: true }))
 }
 
 struct MvmsCondensedCB {
-    data: PlantData,
-    /// Indices of [`PORTS`] in the data.
-    ports: Vec<usize>,
+    /// The plant file, with [`PORTS`] found in it.
+    plant: LoadedPlant,
     force_mode: bool,
-    /// The plant file's parameter defaults.
-    defaults: Vec<(u32, f64)>,
 }
 
 impl MvmsCondensedCB {
     fn damping(&self, values: &Values) -> Result<PlantDamping, ModelError> {
         Ok(match values.get_int(vr::DAMPING) {
-            1 => PlantDamping::Viscous(vec![(self.ports[ACTUATOR1], values.get(vr::C1)), (self.ports[ACTUATOR2], values.get(vr::C2))]),
+            1 => PlantDamping::Viscous(vec![(self.plant.ports[ACTUATOR1], values.get(vr::C1)), (self.plant.ports[ACTUATOR2], values.get(vr::C2))]),
             2 if values.get(vr::RAYLEIGH_FROM_XI) != 0.0 => {
                 let (f_m, f_n) = (crate::model::require_positive("f_m", values.get(vr::F_M))?, crate::model::require_positive("f_n", values.get(vr::F_N))?);
                 match Damping::rayleigh_from_ratio(values.get(vr::XI), f_m, f_n) {
@@ -143,7 +137,7 @@ impl MvmsCondensedCB {
             2 => PlantDamping::Rayleigh { alpha: values.get(vr::RAYLEIGH_ALPHA), beta: values.get(vr::RAYLEIGH_BETA) },
             3 => PlantDamping::Modal { xi: values.get(vr::XI) },
             4 => PlantDamping::FixedInterface { xi: values.get(vr::XI) },
-            _ if self.data.damping.is_some() => PlantDamping::Matrix,
+            _ if self.plant.data.damping.is_some() => PlantDamping::Matrix,
             other => return Err(ModelError::Configuration(format!("damping = {other} (matrix) needs a damping matrix in the plant file, and {RESOURCE} has none"))),
         })
     }
@@ -160,14 +154,11 @@ impl LinearModel for MvmsCondensedCB {
             mass_ratio: values.get(vr::MASS_RATIO),
             ground_spring: values.get(vr::K0),
             actuators: structural::actuators(values, [vr::ACTUATORS, vr::L, vr::R, vr::MU]),
-            actuator_ports: vec![self.ports[ACTUATOR1], self.ports[ACTUATOR2]],
-            load_ports: vec![self.ports[MPLAT]],
-            outputs: OUTPUTS.iter().map(|o| match *o {
-                Observation::Port(k, d) => Observation::Port(self.ports[k], d),
-                other => other,
-            }).collect(),
+            actuator_ports: vec![self.plant.ports[ACTUATOR1], self.plant.ports[ACTUATOR2]],
+            load_ports: vec![self.plant.ports[MPLAT]],
+            outputs: self.plant.observations(&OUTPUTS),
         };
-        structural::build(&self.data, &options)
+        structural::build(&self.plant.data, &options)
     }
 
     fn stepping(&self, values: &Values) -> Stepping {
@@ -175,7 +166,7 @@ impl LinearModel for MvmsCondensedCB {
     }
 
     fn start_values(&self, values: &mut Values) {
-        structural::apply_defaults(&self.defaults, values);
+        self.plant.apply_defaults(values);
     }
 
     fn hold_inputs(&self, values: &Values, u: &mut [f64]) {
@@ -192,9 +183,7 @@ impl LinearModel for MvmsCondensedCB {
     }
 
     fn publish(&self, y: &[f64], _time: f64, values: &mut Values) {
-        for (k, value) in y.iter().enumerate() {
-            values.set(vr::FIRST_OUTPUT + k as u32, *value);
-        }
+        structural::publish(y, vr::FIRST_OUTPUT, values);
     }
 }
 

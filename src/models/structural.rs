@@ -7,7 +7,7 @@ use std::path::PathBuf;
 use crate::io::plant_data::PlantData;
 use crate::lti::{StateSpace, Stepping};
 use crate::model::{Causality, EnumerationType, ModelError, Resources, Values, VariableTable};
-use crate::structure::plant::{PlantOptions, StructuralPlant};
+use crate::structure::plant::{Observation, PlantOptions, StructuralPlant};
 use crate::structure::{Actuators, StructureError};
 
 pub static STEPPING_TYPE: EnumerationType = EnumerationType {
@@ -31,42 +31,63 @@ pub static DAMPING_TYPE: EnumerationType = EnumerationType {
     ],
 };
 
-/// Reads and checks `file` from the FMU's resources when it is instantiated, so that a missing,
-/// truncated or inconsistent plant file is reported at once.
-pub fn load(resources: Resources, file: &str) -> Result<PlantData, ModelError> {
-    let folder = resources.0.ok_or_else(|| ModelError::Resource { path: file.into(), reason: "the importer gave no resource location".into() })?;
-    let path: PathBuf = folder.join(file);
-    PlantData::read(&path).map_err(|e| ModelError::Resource { path: path.display().to_string(), reason: e.to_string() })
+/// A plant file read from an FMU's resources, with the ports the model uses found and the
+/// file's parameter defaults resolved against the model's variables.
+pub struct LoadedPlant {
+    pub data: PlantData,
+    /// The index in `data.ports` of each port name the model asked for, in its order.
+    pub ports: Vec<usize>,
+    /// The plant file's parameter defaults as (value reference, value).
+    defaults: Vec<(u32, f64)>,
 }
 
-/// The indices of the named ports; the error names the first one the plant lacks.
-pub fn ports(data: &PlantData, names: &[&str]) -> Result<Vec<usize>, ModelError> {
-    names
-        .iter()
-        .map(|name| {
-            data.ports.iter().position(|p| p.name == *name).ok_or_else(|| ModelError::Resource {
-                path: "plant data".into(),
-                reason: format!("the plant has no port named \"{name}\""),
+impl LoadedPlant {
+    /// Reads and checks `file` when the FMU is instantiated, so that a missing, truncated or
+    /// inconsistent plant file is reported at once; the errors name the first port the plant
+    /// lacks, or a default for something that is not a parameter of `table`.
+    pub fn load(resources: Resources, file: &str, port_names: &[&str], table: &VariableTable) -> Result<Self, ModelError> {
+        let folder = resources.0.ok_or_else(|| ModelError::Resource { path: file.into(), reason: "the importer gave no resource location".into() })?;
+        let path: PathBuf = folder.join(file);
+        let data = PlantData::read(&path).map_err(|e| ModelError::Resource { path: path.display().to_string(), reason: e.to_string() })?;
+        let refuse = |reason: String| ModelError::Resource { path: path.display().to_string(), reason };
+        let ports = port_names
+            .iter()
+            .map(|name| data.ports.iter().position(|p| p.name == *name).ok_or_else(|| refuse(format!("the plant has no port named \"{name}\""))))
+            .collect::<Result<_, _>>()?;
+        let defaults = data
+            .defaults
+            .iter()
+            .map(|(name, value)| match table.by_name(name) {
+                Some(v) if v.causality == Causality::Parameter => Ok((v.vr, *value)),
+                _ => Err(refuse(format!("it sets a default for \"{name}\", which is not a parameter of this FMU"))),
             })
-        })
-        .collect()
+            .collect::<Result<_, _>>()?;
+        Ok(LoadedPlant { data, ports, defaults })
+    }
+
+    /// The observations with their port indices (into the requested names) mapped to the
+    /// plant's own.
+    pub fn observations(&self, list: &[Observation]) -> Vec<Observation> {
+        list.iter()
+            .map(|o| match *o {
+                Observation::Port(k, d) => Observation::Port(self.ports[k], d),
+                other => other,
+            })
+            .collect()
+    }
+
+    /// Writes the plant file's defaults over the variable table's start values.
+    pub fn apply_defaults(&self, values: &mut Values) {
+        for &(vr, value) in &self.defaults {
+            values.set(vr, value);
+        }
+    }
 }
 
-/// The plant file's parameter defaults as (value reference, value); a name that is not a
-/// parameter of `table` is refused.
-pub fn defaults(data: &PlantData, table: &VariableTable) -> Result<Vec<(u32, f64)>, ModelError> {
-    data.defaults
-        .iter()
-        .map(|(name, value)| match table.by_name(name) {
-            Some(v) if v.causality == Causality::Parameter => Ok((v.vr, *value)),
-            _ => Err(ModelError::Resource { path: "plant data".into(), reason: format!("it sets a default for \"{name}\", which is not a parameter of this FMU") }),
-        })
-        .collect()
-}
-
-pub fn apply_defaults(defaults: &[(u32, f64)], values: &mut Values) {
-    for &(vr, value) in defaults {
-        values.set(vr, value);
+/// Writes the plant's outputs `y` to the value references from `first_output` on.
+pub fn publish(y: &[f64], first_output: u32, values: &mut Values) {
+    for (k, value) in y.iter().enumerate() {
+        values.set(first_output + k as u32, *value);
     }
 }
 

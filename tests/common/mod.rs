@@ -57,32 +57,17 @@ pub fn load(import: &fmi::fmi2::import::Fmi2Import, identifier: &str) -> (libloa
 /// # Safety
 /// `api` must come from [`load`] with its library still loaded.
 pub unsafe fn start(api: &Api, guid: &str, resources: &str, parameters: &[(fmi2ValueReference, f64)]) -> fmi2Component {
-    let callbacks = fmi2CallbackFunctions {
-        logger: None,
-        allocateMemory: None,
-        freeMemory: None,
-        stepFinished: None,
-        componentEnvironment: null_mut(),
-    };
-    let name = CString::new("rust-master").unwrap();
-    let guid = CString::new(guid).unwrap();
-    let resources = CString::new(resources).unwrap();
-    let c = (api.instantiate)(name.as_ptr(), fmi2CoSimulation, guid.as_ptr(), resources.as_ptr(), &callbacks, 0, 0);
-    assert!(!c.is_null(), "fmi2Instantiate failed");
-    assert_eq!((api.setup)(c, 0, 0.0, 0.0, 0, 0.0), fmi2OK);
-    assert_eq!((api.enter)(c), fmi2OK);
-    for (vr, value) in parameters {
-        assert_eq!((api.set_real)(c, vr, 1, value), fmi2OK);
-    }
-    assert_eq!((api.exit)(c), fmi2OK);
-    c
+    start_with(api, guid, resources, |c| {
+        for (vr, value) in parameters {
+            assert_eq!((api.set_real)(c, vr, 1, value), fmi2OK);
+        }
+    })
 }
 
 /// Instantiates and initialises an instance, calling `set` in initialisation mode; no logger.
 ///
 /// # Safety
 /// `api` must come from [`load`] with its library still loaded.
-#[allow(dead_code)]
 pub unsafe fn start_with(api: &Api, guid: &str, resources: &str, set: impl Fn(fmi2Component)) -> fmi2Component {
     let callbacks = fmi2CallbackFunctions { logger: None, allocateMemory: None, freeMemory: None, stepFinished: None, componentEnvironment: null_mut() };
     let name = CString::new("rust-master").unwrap();

@@ -87,16 +87,16 @@ class Plant:
         return T, len(free)
 
 
-def transmissibility(plant, f, outputs, ground="z", xi=0.05, mass_ratio=1e6, k0=1.0, coils=None):
-    """a_out / a0 along the named ports for ground acceleration in group `ground`, with the
-    large masses (mass_ratio times the structure's mass in each direction, on springs k0),
-    damping ratio xi on every undamped mode of the tied model, and optionally shorted voice
-    coils (coils = (L, R, mu, actuator port names)): f = -mu^2 / (R + j w L) v_rel."""
+def assembled(plant, xi=0.05, mass_ratio=1e6, k0=1.0):
+    """The FMUs' model of the plant, in NumPy: the ground rows tied to one DoF per direction,
+    each carrying a large mass (mass_ratio times the structure's mass in that direction, from
+    the static ground-motion shape) on a spring k0, and damping ratio xi on every undamped mode.
+    Returns (T, M, K, C, ground) with ground[name] = (row, m0)."""
     T, free = plant.tied()
     M, K = T.T @ plant.mass @ T, T.T @ plant.stiffness @ T
     size = M.shape[0]
-    groups = [name for name, _ in plant.ground]
-    for g in range(len(groups)):
+    ground = {}
+    for g, (name, _) in enumerate(plant.ground):
         row = free + g
         s = np.zeros(size)
         s[row] = 1.0
@@ -104,14 +104,21 @@ def transmissibility(plant, f, outputs, ground="z", xi=0.05, mass_ratio=1e6, k0=
         m0 = mass_ratio * s @ M @ s
         M[row, row] += m0
         K[row, row] += k0
-        if groups[g] == ground:
-            drive, m_drive = row, m0
+        ground[name] = (row, m0)
     w2, phi = scipy.linalg.eigh(K, M)
-    w = np.sqrt(np.maximum(w2, 0.0))
-    C = M @ phi @ np.diag(2 * xi * w) @ phi.T @ M
+    C = M @ phi @ np.diag(2 * xi * np.sqrt(np.maximum(w2, 0.0))) @ phi.T @ M
+    return T, M, K, C, ground
+
+
+def transmissibility(plant, f, outputs, ground="z", xi=0.05, mass_ratio=1e6, k0=1.0, coils=None):
+    """a_out / a0 along the named ports for ground acceleration in group `ground`, on the
+    `assembled` plant, optionally with shorted voice coils (coils = (L, R, mu, actuator port
+    names)): f = -mu^2 / (R + j w L) v_rel."""
+    T, M, K, C, groups = assembled(plant, xi, mass_ratio, k0)
+    drive, m_drive = groups[ground]
     P = np.array([T.T @ plant.ports[name] for name in outputs])
     coil_ports = [T.T @ plant.ports[name] for name in (coils[3] if coils else [])]
-    F = np.zeros(size)
+    F = np.zeros(M.shape[0])
     F[drive] = m_drive
     result = np.empty((len(outputs), len(f)), dtype=complex)
     for k, fk in enumerate(f):
