@@ -1,0 +1,79 @@
+#!/usr/bin/env bash
+# Installs what the tests need, on a fresh machine or after a change of the pins:
+#   bash tests/setup.sh           everything
+#   bash tests/setup.sh debian    the Debian packages only
+#   bash tests/setup.sh python    the Python venvs only
+# Every step decides by asking exactly for what it installs (the package manager for a Debian
+# package, the installed distributions for a Python pin), never by a file glob: a glob that
+# happened to match another library (libclang-cpp for libclang) is how the test command once
+# skipped an install on a fresh machine. After installing, each step checks again and fails
+# loudly, naming what is still missing.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+# libclang-dev: the `fmi` crate (the independent Rust importer of the tests) generates its
+#   bindings with bindgen, which loads libclang.so at build time.
+# binutils: objdump, which checks the glibc symbol versions of the distribution build.
+# gcc, g++: the C and C++ programs that drive the FMUs through the generated headers.
+DEBIAN_PACKAGES=(libclang-dev binutils gcc g++)
+
+debian_package_installed() {
+    [ "$(dpkg-query -W -f='${db:Status-Status}' "$1" 2>/dev/null)" = "installed" ]
+}
+
+install_debian_packages() {
+    local missing=() package
+    for package in "${DEBIAN_PACKAGES[@]}"; do
+        debian_package_installed "$package" || missing+=("$package")
+    done
+    if [ ${#missing[@]} -gt 0 ]; then
+        echo "== installing Debian packages: ${missing[*]}"
+        local sudo=""
+        [ "$(id -u)" -eq 0 ] || sudo="sudo"
+        $sudo apt-get update -qq
+        DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq "${missing[@]}" >/dev/null
+    fi
+    for package in "${DEBIAN_PACKAGES[@]}"; do
+        if ! debian_package_installed "$package"; then
+            echo "tests/setup.sh: the Debian package $package is still not installed after the install step" >&2
+            exit 1
+        fi
+    done
+    # What bindgen (clang-sys) loads is libclang.so or libclang-<version>.so, never libclang-cpp.
+    if ! compgen -G "/usr/lib/llvm-*/lib/libclang.so" >/dev/null \
+        && ! compgen -G "/usr/lib/*/libclang-[0-9]*.so" >/dev/null; then
+        echo "tests/setup.sh: libclang-dev is installed, but no libclang.so that bindgen can load was found" >&2
+        exit 1
+    fi
+}
+
+# A venv that holds exactly the pins of a requirements file: tests/python/requirements.py says
+# which pins are missing or at another version, and pip installs only then.
+ensure_venv() {
+    local venv=$1 requirements=$2
+    if [ ! -x "$venv/bin/python" ]; then
+        echo "== creating $venv"
+        mkdir -p "$(dirname "$venv")"
+        python3 -m venv "$venv"
+    fi
+    if ! "$venv/bin/python" tests/python/requirements.py "$requirements" >/dev/null; then
+        echo "== installing $requirements into $venv"
+        "$venv/bin/pip" install -q --disable-pip-version-check -r "$requirements"
+    fi
+    # Fails loudly, naming each pin, when the install did not bring what the file asks for.
+    "$venv/bin/python" tests/python/requirements.py "$requirements"
+}
+
+install_python_venvs() {
+    # The independent peers of the tests: FMPy, NumPy, SciPy, python-control, libcosim, pytest.
+    ensure_venv target/venv tests/python/requirements.txt
+    # pyNastran (which needs numpy < 2.4) in a venv of its own.
+    ensure_venv target/venv-nastran tests/python/requirements-nastran.txt
+}
+
+case "${1:-all}" in
+    debian) install_debian_packages ;;
+    python) install_python_venvs ;;
+    all) install_debian_packages; install_python_venvs ;;
+    *) echo "usage: bash tests/setup.sh [debian|python]" >&2; exit 2 ;;
+esac
