@@ -5,8 +5,8 @@
 //! library directly. It therefore builds the library once more in a nested cargo invocation
 //! (into `target/fmu-build`, guarded by MVMS_NESTED_BUILD so the nested build does not recurse;
 //! the same approach as substrate-wasm-builder), loads the resulting cdylib with libloading,
-//! reads each model's modelDescription.xml out of it, and zips the FMUs. It also writes the
-//! C header of the exported symbols with cbindgen.
+//! reads each model's modelDescription.xml and C header of value references out of it, and
+//! zips the FMUs.
 
 use std::collections::BTreeMap;
 use std::env;
@@ -41,7 +41,9 @@ fn run() -> Result<(), Failure> {
     }
     let profile = env::var("PROFILE")?;
     if profile != "release" || env::var_os("MVMS_SKIP_PACKAGING").is_some() {
-        println!("cargo:warning=FMUs are packaged by `cargo build --release`; this {profile} build leaves fmu/ as it is");
+        println!(
+            "cargo:warning=FMUs are packaged by `cargo build --release`; this {profile} build leaves fmu/ as it is"
+        );
         return Ok(());
     }
 
@@ -60,7 +62,13 @@ fn run() -> Result<(), Failure> {
         package(model, &binary, platform, &data_dir, &fmu_dir.join(format!("{}.fmu", model.identifier)))?;
     }
     package_system_structures(&manifest_dir.join("ssp"), &fmu_dir)?;
-    write_header(&manifest_dir, &fmu_dir.join("include").join("mvms_fmi2.h"))?;
+    // One header per FMU; the FMI types and functions are the standard headers' (an earlier
+    // header of our own redeclared them and clashed with fmi2Functions.h).
+    let include_dir = fmu_dir.join("include");
+    for model in &models {
+        write_if_changed(&include_dir.join(format!("{}.h", model.identifier)), model.c_header.as_bytes())?;
+    }
+    let _ = fs::remove_file(include_dir.join("mvms_fmi2.h"));
     Ok(())
 }
 
@@ -75,11 +83,8 @@ fn package_system_structures(ssp_dir: &Path, fmu_dir: &Path) -> Result<(), Failu
     descriptions.sort();
     for ssd in descriptions {
         let text = fs::read_to_string(&ssd)?;
-        let mut sources: Vec<&str> = text
-            .split("source=\"resources/")
-            .skip(1)
-            .filter_map(|rest| rest.split('"').next())
-            .collect();
+        let mut sources: Vec<&str> =
+            text.split("source=\"resources/").skip(1).filter_map(|rest| rest.split('"').next()).collect();
         sources.sort();
         sources.dedup();
         let options = zip::write::SimpleFileOptions::default()
@@ -91,7 +96,8 @@ fn package_system_structures(ssp_dir: &Path, fmu_dir: &Path) -> Result<(), Failu
         archive.start_file("SystemStructure.ssd", options)?;
         archive.write_all(text.as_bytes())?;
         for source in sources {
-            let fmu = fs::read(fmu_dir.join(source)).map_err(|e| format!("{}: component {source}: {e}", ssd.display()))?;
+            let fmu =
+                fs::read(fmu_dir.join(source)).map_err(|e| format!("{}: component {source}: {e}", ssd.display()))?;
             archive.start_file(format!("resources/{source}"), options)?;
             archive.write_all(&fmu)?;
         }
@@ -131,7 +137,9 @@ fn write_data_digests(data_dir: &Path, target: &Path) -> Result<(), Failure> {
             }
         }
     }
-    let mut code = String::from("/// (path under data/, digest) of every data file.\npub static DATA_DIGESTS: &[(&str, &str)] = &[\n");
+    let mut code = String::from(
+        "/// (path under data/, digest) of every data file.\npub static DATA_DIGESTS: &[(&str, &str)] = &[\n",
+    );
     for (path, digest) in digests {
         code.push_str(&format!("    ({path:?}, {digest:?}),\n"));
     }
@@ -143,11 +151,12 @@ fn nested_build(manifest_dir: &Path, target_dir: &Path) -> Result<PathBuf, Failu
     let cargo = env::var("CARGO").unwrap_or_else(|_| "cargo".into());
     let features: Vec<String> = env::vars()
         .filter_map(|(k, _)| k.strip_prefix("CARGO_FEATURE_").map(|f| f.to_lowercase().replace('_', "-")))
-        .filter(|f| f != "default")
+        // The command line's dependencies stay out of the FMU binaries.
+        .filter(|f| f != "default" && f != "cli")
         .collect();
     let mut command = Command::new(cargo);
     command
-        .args(["build", "--release", "--lib", "--manifest-path"])
+        .args(["build", "--release", "--lib", "--no-default-features", "--manifest-path"])
         .arg(manifest_dir.join("Cargo.toml"))
         .arg("--target-dir")
         .arg(target_dir)
@@ -168,6 +177,7 @@ struct ModelInfo {
     identifier: String,
     description: String,
     resource_files: Vec<String>,
+    c_header: String,
 }
 
 fn read_models(library: &Path) -> Result<Vec<ModelInfo>, Failure> {
@@ -194,6 +204,7 @@ fn read_models(library: &Path) -> Result<Vec<ModelInfo>, Failure> {
                     identifier: text(i, 0)?,
                     description: text(i, 1)?,
                     resource_files: text(i, 2)?.lines().map(str::to_owned).collect(),
+                    c_header: text(i, 3)?,
                 })
             })
             .collect()
@@ -245,24 +256,4 @@ fn package(model: &ModelInfo, binary: &[u8], platform: &str, data_dir: &Path, ta
     // Rename last, so an importer never sees a half-written FMU.
     fs::rename(&temporary, target)?;
     Ok(())
-}
-
-fn write_header(manifest_dir: &Path, target: &Path) -> Result<(), Failure> {
-    let config = cbindgen::Config {
-        language: cbindgen::Language::C,
-        include_guard: Some("MVMS_FMI2_H".into()),
-        header: Some("/* The C interface of the MVMS FMUs (FMI 2.0 Co-Simulation). Generated by cbindgen from src/; do not edit. */".into()),
-        sys_includes: vec!["stddef.h".into(), "stdint.h".into()],
-        no_includes: true,
-        // The standard declares sizes as size_t.
-        usize_is_size_t: true,
-        ..Default::default()
-    };
-    let mut header = Vec::new();
-    cbindgen::Builder::new()
-        .with_crate(manifest_dir)
-        .with_config(config)
-        .generate()?
-        .write(&mut header);
-    write_if_changed(target, &header)
 }

@@ -62,22 +62,33 @@ fn measure(stepping: i32, inputs: &[u32], outputs: &[u32], picked: [usize; 2]) -
             (api.free)(c);
         }
     }
-    Measured { ns_per_step: best / STEPS as f64 * 1e9, instantiate_ms: instantiate * 1e3, last: [y[picked[0]], y[picked[1]]] }
+    Measured {
+        ns_per_step: best / STEPS as f64 * 1e9,
+        instantiate_ms: instantiate * 1e3,
+        last: [y[picked[0]], y[picked[1]]],
+    }
 }
 
 fn main() {
-    let spec = mvms::model::find_by_identifier("MvmsCB").expect("MvmsCB");
+    let spec = mvms::models::find_by_identifier("MvmsCB").expect("MvmsCB");
     let table = (spec.variables)();
-    let names = |causality| table.variables().iter().filter(|v| v.causality == causality).map(|v| v.vr).collect::<Vec<u32>>();
+    let names =
+        |causality| table.variables().iter().filter(|v| v.causality == causality).map(|v| v.vr).collect::<Vec<u32>>();
     let inputs = names(mvms::model::Causality::Input);
     // The force demands are inputs too, but voltage mode ignores them: set the 21 the plant uses.
-    let used: Vec<u32> = inputs.iter().copied().filter(|&vr| !table.get(vr).map(|v| v.name.starts_with("f_c_")).unwrap_or(false)).collect();
+    let used: Vec<u32> = inputs
+        .iter()
+        .copied()
+        .filter(|&vr| !table.get(vr).map(|v| v.name.starts_with("f_c_")).unwrap_or(false))
+        .collect();
     let outputs = names(mvms::model::Causality::Output);
     let position = |name: &str| outputs.iter().position(|&vr| table.get(vr).map(|v| v.name) == Some(name)).expect(name);
     let picked = [position("d_interferometer1"), position("a_top_plate_z")];
     let (n, m, p) = (222usize, used.len(), outputs.len());
 
-    println!("MvmsCB (voltage mode), h = 1e-4 s, {STEPS} steps, best of 3; {m} inputs set and {p} outputs read every step");
+    println!(
+        "MvmsCB (voltage mode), h = 1e-4 s, {STEPS} steps, best of 3; {m} inputs set and {p} outputs read every step"
+    );
     let modal = measure(1, &used, &outputs, picked);
     let dense = measure(2, &used, &outputs, picked);
     // Multiply-adds per step: modal G V^-1 B u (n m), the 2x2 blocks (2 n), C V z (p n), D u (p m);
@@ -94,7 +105,10 @@ fn main() {
             r.instantiate_ms
         );
     }
-    println!("  modal vs dense after {STEPS} steps: d_interferometer1 {:.12e} / {:.12e}, a_top_plate_z {:.12e} / {:.12e}", modal.last[0], dense.last[0], modal.last[1], dense.last[1]);
+    println!(
+        "  modal vs dense after {STEPS} steps: d_interferometer1 {:.12e} / {:.12e}, a_top_plate_z {:.12e} / {:.12e}",
+        modal.last[0], dense.last[0], modal.last[1], dense.last[1]
+    );
 
     let python = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("target/venv/bin/python");
     let script = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("benches/cb_dlsim_peer.py");

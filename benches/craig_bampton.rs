@@ -5,7 +5,7 @@
 //! each process. Run with `cargo bench --bench craig_bampton` after the README's test command
 //! has made target/venv. `MVMS_BENCH_CELLS` changes the mesh.
 //!
-//! The interface is the MVMS set of mvms.md 2.2 with each actuator's and interferometer's axis
+//! The interface is the MVMS set of docs/models.md 2.2 with each actuator's and interferometer's axis
 //! replaced by the global axis nearest to it, so that SciPy, which has no local frames, does the
 //! same partition of the same matrices.
 
@@ -29,7 +29,8 @@ fn main() {
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
     let cells: usize = std::env::var("MVMS_BENCH_CELLS").ok().and_then(|v| v.parse().ok()).unwrap_or(74);
     let started = Instant::now();
-    let reference = ReferenceModel::build(&ReferenceOptions { cells, ..ReferenceOptions::default() }).expect("reference model");
+    let reference =
+        ReferenceModel::build(&ReferenceOptions { cells, ..ReferenceOptions::default() }).expect("reference model");
     let assembled = reference.assemble(false).expect("assembly");
     let built = started.elapsed().as_secs_f64();
     let interface: Vec<InterfaceDof> = reference
@@ -44,8 +45,13 @@ fn main() {
             row => row,
         })
         .collect();
-    let rows: Vec<usize> = interface.iter().map(|d| if let InterfaceDof::Row(r) = d { *r } else { unreachable!() }).collect();
-    println!("reference model: {cells} cells, {} DoFs, {} interface DoFs; built and assembled in {built:.2} s", assembled.dofs.len(), rows.len());
+    let rows: Vec<usize> =
+        interface.iter().map(|d| if let InterfaceDof::Row(r) = d { *r } else { unreachable!() }).collect();
+    println!(
+        "reference model: {cells} cells, {} DoFs, {} interface DoFs; built and assembled in {built:.2} s",
+        assembled.dofs.len(),
+        rows.len()
+    );
     let memory_before = peak_memory_mib();
 
     let options = LanczosOptions::default();
@@ -64,19 +70,30 @@ fn main() {
 
     let folder = root.join("target/bench-craig-bampton");
     std::fs::create_dir_all(&folder).expect("bench folder");
-    std::fs::write(folder.join("stiffness.mtx"), mvms::io::matrix_market::to_text(&assembled.stiffness)).expect("write K");
+    std::fs::write(folder.join("stiffness.mtx"), mvms::io::matrix_market::to_text(&assembled.stiffness))
+        .expect("write K");
     std::fs::write(folder.join("mass.mtx"), mvms::io::matrix_market::to_text(&assembled.mass)).expect("write M");
     let list: Vec<String> = rows.iter().map(|r| (r + 1).to_string()).collect();
     std::fs::write(folder.join("interface.txt"), list.join("\n") + "\n").expect("write interface");
-    std::fs::write(folder.join("ours.txt"), cb.frequencies.iter().map(|f| format!("{f:.17e}")).collect::<Vec<_>>().join("\n") + "\n").expect("write ours");
+    std::fs::write(
+        folder.join("ours.txt"),
+        cb.frequencies.iter().map(|f| format!("{f:.17e}")).collect::<Vec<_>>().join("\n") + "\n",
+    )
+    .expect("write ours");
 
     let python = root.join("target/venv/bin/python");
-    let output = Command::new(&python).arg(root.join("benches/craig_bampton_peer.py")).arg(&folder).arg(options.max_frequency.to_string()).output();
+    let output = Command::new(&python)
+        .arg(root.join("benches/craig_bampton_peer.py"))
+        .arg(&folder)
+        .arg(options.max_frequency.to_string())
+        .output();
     match output {
         Ok(out) if out.status.success() => {
             let text = String::from_utf8_lossy(&out.stdout);
             print!("{text}");
-            if let Some(seconds) = text.lines().find_map(|l| l.strip_prefix("scipy_seconds ")).and_then(|v| v.trim().parse::<f64>().ok()) {
+            if let Some(seconds) =
+                text.lines().find_map(|l| l.strip_prefix("scipy_seconds ")).and_then(|v| v.trim().parse::<f64>().ok())
+            {
                 println!("ratio scipy / ours: {:.2}", seconds / ours);
             }
         }

@@ -43,7 +43,9 @@ fn median_seconds(repeats: usize, mut run: impl FnMut()) -> f64 {
 }
 
 fn rows(m: &DMatrix<f64>) -> serde_json::Value {
-    serde_json::Value::from((0..m.nrows()).map(|i| (0..m.ncols()).map(|j| m[(i, j)]).collect::<Vec<f64>>()).collect::<Vec<_>>())
+    serde_json::Value::from(
+        (0..m.nrows()).map(|i| (0..m.ncols()).map(|j| m[(i, j)]).collect::<Vec<f64>>()).collect::<Vec<_>>(),
+    )
 }
 
 fn main() {
@@ -60,8 +62,10 @@ fn main() {
         });
         ours.push((name, seconds, design.gamma_optimal, design.trace.len()));
         let s = plant.system();
-        payload.push(serde_json::json!({"name": name, "A": rows(s.a()), "B": rows(s.b()), "C": rows(s.c()), "D": rows(s.d()),
-            "controls": plant.controls(), "measurements": plant.measurements()}));
+        payload.push(
+            serde_json::json!({"name": name, "A": rows(s.a()), "B": rows(s.b()), "C": rows(s.c()), "D": rows(s.d()),
+            "controls": plant.controls(), "measurements": plant.measurements()}),
+        );
     }
     let dir = std::env::temp_dir().join(format!("mvms-hinf-bench-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();

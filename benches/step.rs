@@ -26,7 +26,8 @@ fn main() {
     let (_library, api) = common::load(&import, "Mvms2Dof");
     let vr = |name| common::vr("Mvms2Dof", name);
     let input_vrs = [vr("a0"), vr("f_c1"), vr("f_c2"), vr("f_iut")];
-    let output_names = ["a1", "a2", "v1", "v2", "u1", "u2", "d_mplat", "f_act1", "f_act2", "i1", "i2", "u0", "v0", "a_base"];
+    let output_names =
+        ["a1", "a2", "v1", "v2", "u1", "u2", "d_mplat", "f_act1", "f_act2", "i1", "i2", "u0", "v0", "a_base"];
     let output_vrs: Vec<u32> = output_names.iter().map(|n| vr(n)).collect();
     let table: Vec<[f64; 4]> = (0..STEPS).map(inputs).collect();
 
@@ -109,8 +110,14 @@ fn loop_share(python: &std::path::Path) {
             let text = String::from_utf8_lossy(&out.stdout);
             let times: Vec<f64> = text.split_whitespace().filter_map(|s| s.parse().ok()).collect();
             if let [libcosim, fmpy] = times[..] {
-                println!("  libcosim (libcosimpy):  {libcosim:6.2} s wall, {:4.1} % of it inside our FMUs", 100.0 * inside / libcosim);
-                println!("  FMPy fixed-step master: {fmpy:6.2} s wall, {:4.1} % of it inside our FMUs", 100.0 * inside / fmpy);
+                println!(
+                    "  libcosim (libcosimpy):  {libcosim:6.2} s wall, {:4.1} % of it inside our FMUs",
+                    100.0 * inside / libcosim
+                );
+                println!(
+                    "  FMPy fixed-step master: {fmpy:6.2} s wall, {:4.1} % of it inside our FMUs",
+                    100.0 * inside / fmpy
+                );
             }
         }
         other => println!("  loop peers not run ({other:?}); run the README's test command once to create target/venv"),

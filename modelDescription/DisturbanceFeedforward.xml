@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="DisturbanceFeedforward" guid="{15501563-1eb2-5fff-be56-2302fd2b14a4}" description="VIBISIO disturbance feedforward FF(s) = -1/(s+alpha) (c1_hat + k1_hat/(s+alpha)) on the measured ground acceleration (mvms.md 3.3); c1_hat = k1_hat = 0 switches it off" generationTool="mvms-fmu 0.1.0" version="0.1.0" license="Apache-2.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="DisturbanceFeedforward" guid="{8eab30ae-8178-53e6-aabc-562a9595c1f5}" description="VIBISIO disturbance feedforward FF(s) = -1/(s+alpha) (c1_hat + k1_hat/(s+alpha)) on the measured ground acceleration [3.54]; c1_hat = k1_hat = 0 switches it off" generationTool="mvms-fmu 0.1.0" version="0.1.0" license="Apache-2.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="DisturbanceFeedforward" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="N">
@@ -27,7 +27,7 @@
   <DefaultExperiment startTime="0" stopTime="10" stepSize="0.0001"/>
   <ModelVariables>
     <ScalarVariable name="alpha" valueReference="0" description="Leak of the two integrators" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad/s" min="0" start="1.3131857292005336"/>
+      <Real unit="rad/s" min="0.000001" start="1.3131857292005336"/>
     </ScalarVariable>
     <ScalarVariable name="c1_hat" valueReference="1" description="Estimate of the VIBISIO damping c1" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N.s/m" min="0" start="92.3824"/>

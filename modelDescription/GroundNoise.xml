@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="GroundNoise" guid="{95f0fa15-cf40-5574-b1c8-0706c109e528}" description="Band-limited white ground acceleration (Simulink Band-Limited White Noise semantics): a seeded Gaussian sample of variance noise_power/sample_time held over each sample_time, scaled by k" generationTool="mvms-fmu 0.1.0" version="0.1.0" license="Apache-2.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="GroundNoise" guid="{15a96815-9f10-5ce0-8e86-10a86266f40c}" description="Band-limited white ground acceleration (Simulink Band-Limited White Noise semantics): a seeded Gaussian sample of variance noise_power/sample_time held over each sample_time, scaled by k" generationTool="mvms-fmu 0.1.0" version="0.1.0" license="Apache-2.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="GroundNoise" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -24,7 +24,7 @@
       <Real unit="1" min="0" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="sample_time" valueReference="1" description="Time each sample is held (1/fs)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" min="0" start="0.01"/>
+      <Real unit="s" min="0.000000001" start="0.01"/>
     </ScalarVariable>
     <ScalarVariable name="k" valueReference="2" description="Scale from the unit noise to the ground acceleration" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m/s2" start="0.00045"/>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="Interferometer" guid="{93a99aee-c9cb-5985-afea-3aaa7978980e}" description="Interferometer: high-pass H_int(s) = s/(s+h), h = 2 pi f_high_pass, plus measurement noise uniform in +-noise, a new seeded sample every sample_time" generationTool="mvms-fmu 0.1.0" version="0.1.0" license="Apache-2.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="Interferometer" guid="{8048342b-ca65-59fd-acca-c9e64486101b}" description="Interferometer: high-pass H_int(s) = s/(s+h), h = 2 pi f_high_pass, plus measurement noise uniform in +-noise, a new seeded sample every sample_time" generationTool="mvms-fmu 0.1.0" version="0.1.0" license="Apache-2.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="Interferometer" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="Hz">
@@ -21,13 +21,13 @@
   <DefaultExperiment startTime="0" stopTime="10" stepSize="0.0001"/>
   <ModelVariables>
     <ScalarVariable name="f_high_pass" valueReference="0" description="Corner frequency of the high-pass" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="Hz" min="0" start="0.001"/>
+      <Real unit="Hz" min="0.000001" start="0.001"/>
     </ScalarVariable>
     <ScalarVariable name="noise" valueReference="1" description="Amplitude of the uniform measurement noise (0 switches it off)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="0" start="0.000000001"/>
     </ScalarVariable>
     <ScalarVariable name="sample_time" valueReference="2" description="Time each noise sample is held" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" min="0" start="0.0001"/>
+      <Real unit="s" min="0.000000001" start="0.0001"/>
     </ScalarVariable>
     <ScalarVariable name="seed" valueReference="3" description="Seed of the noise" causality="parameter" variability="fixed" initial="exact">
       <Integer start="3"/>

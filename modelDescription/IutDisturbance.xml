@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="IutDisturbance" guid="{04a1536e-3d9a-5c45-bdea-2a82cf324acd}" description="IUT force: seeded uniform random samples in [f_min, f_max] held over sample_time, a harmonic unbalance amplitude sin(2 pi frequency t + phase), or both" generationTool="mvms-fmu 0.1.0" version="0.1.0" license="Apache-2.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="IutDisturbance" guid="{8924935d-aebf-5e67-adfe-a9792212d759}" description="IUT force: seeded uniform random samples in [f_min, f_max] held over sample_time, a harmonic unbalance amplitude sin(2 pi frequency t + phase), or both" generationTool="mvms-fmu 0.1.0" version="0.1.0" license="Apache-2.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="IutDisturbance" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="Hz">
@@ -26,14 +26,14 @@
     <ScalarVariable name="random" valueReference="0" description="Include the random part" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="true"/>
     </ScalarVariable>
-    <ScalarVariable name="f_min" valueReference="1" description="Lower bound of the random force (mvms.md [3.75])" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="f_min" valueReference="1" description="Lower bound of the random force [3.75]" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N" start="0.00001"/>
     </ScalarVariable>
     <ScalarVariable name="f_max" valueReference="2" description="Upper bound of the random force" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N" start="0.1"/>
     </ScalarVariable>
     <ScalarVariable name="sample_time" valueReference="3" description="Time each random sample is held" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" min="0" start="0.01"/>
+      <Real unit="s" min="0.000000001" start="0.01"/>
     </ScalarVariable>
     <ScalarVariable name="seed" valueReference="4" description="Seed of the random part" causality="parameter" variability="fixed" initial="exact">
       <Integer start="2"/>
@@ -45,7 +45,7 @@
       <Real unit="N" start="0.01"/>
     </ScalarVariable>
     <ScalarVariable name="frequency" valueReference="7" description="Frequency of the harmonic force" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="Hz" min="0" start="10"/>
+      <Real unit="Hz" min="0" max="1000000" start="10"/>
     </ScalarVariable>
     <ScalarVariable name="phase" valueReference="8" description="Phase of the harmonic force at t = 0" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rad" start="0"/>

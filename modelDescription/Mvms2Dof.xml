@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="Mvms2Dof" guid="{e8367b3b-94b3-5733-b82a-8537f7628a80}" description="MVMS 2DoF equivalent plant of the vertical axis (VIBISIO m1, MPLAT m2), optional large ground mass (3DoF), force or voltage-driven voice-coil actuators; exact zero-order-hold stepping" generationTool="mvms-fmu 0.1.0" version="0.1.0" license="Apache-2.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="Mvms2Dof" guid="{c8ac83e8-4587-57dd-8488-efdc8c47d2aa}" description="MVMS 2DoF equivalent plant of the vertical axis (VIBISIO m1, MPLAT m2), optional large ground mass (3DoF), force or voltage-driven voice-coil actuators; exact zero-order-hold stepping" generationTool="mvms-fmu 0.1.0" version="0.1.0" license="Apache-2.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="Mvms2Dof" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -51,27 +51,6 @@
       <BaseUnit s="1"/>
     </Unit>
   </UnitDefinitions>
-  <TypeDefinitions>
-    <SimpleType name="Damping" description="Damping model of the isolators">
-      <Enumeration>
-        <Item name="viscous" value="1" description="dashpots c1, c2"/>
-        <Item name="rayleigh" value="2" description="C = alpha M + beta K"/>
-        <Item name="modal" value="3" description="ratio xi on every mode"/>
-      </Enumeration>
-    </SimpleType>
-    <SimpleType name="Excitation" description="How the ground acceleration a0 enters the plant">
-      <Enumeration>
-        <Item name="relative" value="1" description="coordinates relative to the ground, exact"/>
-        <Item name="large_mass" value="2" description="large ground mass on a soft spring driven by m0 a0"/>
-      </Enumeration>
-    </SimpleType>
-    <SimpleType name="Actuators" description="What drives the voice-coil actuators">
-      <Enumeration>
-        <Item name="force" value="1" description="inputs f_c1, f_c2 are forces, saturated at f_sat"/>
-        <Item name="voltage" value="2" description="inputs e1, e2 are coil voltages; coil currents are states"/>
-      </Enumeration>
-    </SimpleType>
-  </TypeDefinitions>
   <LogCategories>
     <Category name="logEvents" description="Life-cycle events: instantiation, initialisation, resets, step-size changes"/>
     <Category name="logStatusWarning" description="Calls that returned fmi2Warning"/>
@@ -80,20 +59,20 @@
   </LogCategories>
   <DefaultExperiment startTime="0" stopTime="10" stepSize="0.0001"/>
   <ModelVariables>
-    <ScalarVariable name="m1" valueReference="0" description="VIBISIO mass (mvms.md 2.5)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg" min="0" start="202.5"/>
+    <ScalarVariable name="m1" valueReference="0" description="VIBISIO mass" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg" min="0.001" start="202.5"/>
     </ScalarVariable>
     <ScalarVariable name="m2" valueReference="1" description="MPLAT mass" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg" min="0" start="67.1"/>
+      <Real unit="kg" min="0.001" start="67.1"/>
     </ScalarVariable>
     <ScalarVariable name="k1" valueReference="2" description="VIBISIO Minus-K vertical stiffness" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N/m" min="0" start="2500"/>
+      <Real unit="N/m" min="0.001" start="2500"/>
     </ScalarVariable>
     <ScalarVariable name="k2" valueReference="3" description="MPLAT Minus-K vertical stiffness" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N/m" min="0" start="1499"/>
+      <Real unit="N/m" min="0.001" start="1499"/>
     </ScalarVariable>
-    <ScalarVariable name="damping" valueReference="4" description="Damping model: viscous (c1, c2), rayleigh (alpha, beta or from xi, f_m, f_n) or modal (xi)" causality="parameter" variability="fixed" initial="exact">
-      <Enumeration declaredType="Damping" start="1"/>
+    <ScalarVariable name="damping" valueReference="4" description="Damping model: viscous (c1, c2), rayleigh (alpha, beta or from xi, f_m, f_n) or modal (xi). Damping: 1 = viscous (dashpots c1, c2), 2 = rayleigh (C = alpha M + beta K), 3 = modal (ratio xi on every mode)" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="1" max="3" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="c1" valueReference="5" description="Viscous damping ground-VIBISIO" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N.s/m" min="0" start="92.3824"/>
@@ -114,31 +93,31 @@
       <Boolean start="false"/>
     </ScalarVariable>
     <ScalarVariable name="f_m" valueReference="11" description="First frequency of constant damping ratio for Rayleigh damping" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="Hz" min="0" start="0.4"/>
+      <Real unit="Hz" min="0.000001" start="0.4"/>
     </ScalarVariable>
     <ScalarVariable name="f_n" valueReference="12" description="Second frequency of constant damping ratio for Rayleigh damping" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="Hz" min="0" start="0.9"/>
+      <Real unit="Hz" min="0.000001" start="0.9"/>
     </ScalarVariable>
-    <ScalarVariable name="excitation" valueReference="13" description="Ground excitation: relative coordinates (exact) or large mass (3DoF)" causality="parameter" variability="fixed" initial="exact">
-      <Enumeration declaredType="Excitation" start="1"/>
+    <ScalarVariable name="excitation" valueReference="13" description="Ground excitation: relative coordinates (exact) or large mass (3DoF). Excitation: 1 = relative (coordinates relative to the ground, exact), 2 = large_mass (large ground mass on a soft spring driven by m0 a0)" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="1" max="2" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="mass_ratio" valueReference="14" description="Large mass m0 over the structure mass m1 + m2" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1" min="0" start="1000000"/>
+      <Real unit="1" min="1" max="1000000000" start="1000000"/>
     </ScalarVariable>
     <ScalarVariable name="k0" valueReference="15" description="Soft spring holding the large mass (removes the rigid-body mode)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N/m" min="0" start="1"/>
+      <Real unit="N/m" min="0.000001" start="1"/>
     </ScalarVariable>
-    <ScalarVariable name="actuators" valueReference="16" description="Actuator inputs: forces or coil voltages" causality="parameter" variability="fixed" initial="exact">
-      <Enumeration declaredType="Actuators" start="1"/>
+    <ScalarVariable name="actuators" valueReference="16" description="Actuator inputs: forces or coil voltages. Actuators: 1 = force (inputs f_c1, f_c2 are forces, saturated at f_sat), 2 = voltage (inputs e1, e2 are coil voltages; coil currents are states)" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="1" max="2" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="L" valueReference="17" description="Coil inductance (time constant L/R = 0.1 ms)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="H" min="0" start="0.0006"/>
+      <Real unit="H" min="0.000000001" start="0.0006"/>
     </ScalarVariable>
     <ScalarVariable name="R" valueReference="18" description="Coil resistance" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="Ohm" min="0" start="6"/>
+      <Real unit="Ohm" min="0.000001" start="6"/>
     </ScalarVariable>
     <ScalarVariable name="mu" valueReference="19" description="Force constant, also the back-EMF constant in V s/m" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N/A" min="0" start="2.5"/>
+      <Real unit="N/A" min="0.000001" start="2.5"/>
     </ScalarVariable>
     <ScalarVariable name="f_sat" valueReference="20" description="Saturation of each actuator force in force mode; 0 disables it" causality="parameter" variability="tunable" initial="exact">
       <Real unit="N" min="0" start="3"/>
@@ -206,20 +185,20 @@
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="28" dependencies="22 23 24 25 26 27"/>
-      <Unknown index="29" dependencies="22 23 24 25 26 27"/>
+      <Unknown index="28" dependencies="23 24"/>
+      <Unknown index="29" dependencies="24 25"/>
       <Unknown index="30" dependencies=""/>
       <Unknown index="31" dependencies=""/>
       <Unknown index="32" dependencies=""/>
       <Unknown index="33" dependencies=""/>
       <Unknown index="34" dependencies=""/>
-      <Unknown index="35" dependencies="22 23 24 25 26 27"/>
-      <Unknown index="36" dependencies="22 23 24 25 26 27"/>
+      <Unknown index="35" dependencies="23"/>
+      <Unknown index="36" dependencies="24"/>
       <Unknown index="37" dependencies=""/>
       <Unknown index="38" dependencies=""/>
       <Unknown index="39" dependencies=""/>
       <Unknown index="40" dependencies=""/>
-      <Unknown index="41" dependencies="22 23 24 25 26 27"/>
+      <Unknown index="41" dependencies="22 23"/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="28"/>

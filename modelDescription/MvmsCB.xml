@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="MvmsCB" guid="{d0e8de8c-40fd-570a-8900-330c811274e3}" description="MVMS full Craig-Bampton plant (6 DoF, read from resources/mvms_cb.plant) with 12 voice-coil actuators and their coil dynamics, ground acceleration at the feet through the large-mass method, IUT force and moment at the top-plate centre; exact zero-order-hold stepping in modal form" generationTool="mvms-fmu 0.1.0" version="0.1.0" license="Apache-2.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="MvmsCB" guid="{c7759a9a-501a-5ee1-936b-306943968be3}" description="MVMS full Craig-Bampton plant (6 DoF, read from resources/mvms_cb.plant) with 12 voice-coil actuators and their coil dynamics, ground acceleration at the feet through the large-mass method, IUT force and moment at the top-plate centre; exact zero-order-hold stepping in modal form" generationTool="mvms-fmu 0.1.0" version="0.1.0" license="Apache-2.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="MvmsCB" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -48,29 +48,6 @@
       <BaseUnit s="1"/>
     </Unit>
   </UnitDefinitions>
-  <TypeDefinitions>
-    <SimpleType name="Damping" description="Damping model of the structure">
-      <Enumeration>
-        <Item name="viscous" value="1" description="dashpots c1, c2 along the two actuators (condensed model only)"/>
-        <Item name="rayleigh" value="2" description="C = alpha M + beta K of the structure"/>
-        <Item name="modal" value="3" description="ratio xi on every mode of the plant with its large mass"/>
-        <Item name="fixed_interface" value="4" description="ratio xi on the Craig-Bampton modal DoFs only, Damp_CB of [2.2]"/>
-        <Item name="matrix" value="5" description="the damping matrix of the plant file (user plants)"/>
-      </Enumeration>
-    </SimpleType>
-    <SimpleType name="Actuators" description="What drives the voice-coil actuators">
-      <Enumeration>
-        <Item name="force" value="1" description="inputs f_c1, f_c2 are forces, saturated at f_sat"/>
-        <Item name="voltage" value="2" description="inputs e1, e2 are coil voltages; coil currents are states"/>
-      </Enumeration>
-    </SimpleType>
-    <SimpleType name="Stepping" description="How the exact zero-order hold is evaluated">
-      <Enumeration>
-        <Item name="modal" value="1" description="real block-diagonal modal form, cost n (m + p) per step"/>
-        <Item name="dense" value="2" description="dense Ad, Bd (the reference), cost n (n + m + p) per step"/>
-      </Enumeration>
-    </SimpleType>
-  </TypeDefinitions>
   <LogCategories>
     <Category name="logEvents" description="Life-cycle events: instantiation, initialisation, resets, step-size changes"/>
     <Category name="logStatusWarning" description="Calls that returned fmi2Warning"/>
@@ -79,8 +56,8 @@
   </LogCategories>
   <DefaultExperiment startTime="0" stopTime="10" stepSize="0.0001"/>
   <ModelVariables>
-    <ScalarVariable name="damping" valueReference="0" description="Damping model: rayleigh (alpha, beta), modal (xi on every mode), fixed_interface (xi on the fixed-interface modal DoFs, [2.2]) or matrix (the plant file's)" causality="parameter" variability="fixed" initial="exact">
-      <Enumeration declaredType="Damping" start="3"/>
+    <ScalarVariable name="damping" valueReference="0" description="Damping model: rayleigh (alpha, beta), modal (xi on every mode), fixed_interface (xi on the fixed-interface modal DoFs, [2.2]) or matrix (the plant file's). Damping: 2 = rayleigh (C = alpha M + beta K of the structure), 3 = modal (ratio xi on every mode of the plant with its large mass), 4 = fixed_interface (ratio xi on the Craig-Bampton modal DoFs only, Damp_CB of [2.2]), 5 = matrix (the damping matrix of the plant file (user plants))" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="2" max="5" start="3"/>
     </ScalarVariable>
     <ScalarVariable name="rayleigh_alpha" valueReference="1" description="Rayleigh mass-proportional coefficient alpha [2.26] (model-validation value)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1/s" min="0" start="0.31338"/>
@@ -92,28 +69,28 @@
       <Real unit="1" min="0" start="0.05"/>
     </ScalarVariable>
     <ScalarVariable name="mass_ratio" valueReference="4" description="Large mass at the feet over the structure's mass, in each direction" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1" min="0" start="1000000"/>
+      <Real unit="1" min="1" max="1000000000" start="1000000"/>
     </ScalarVariable>
     <ScalarVariable name="k0" valueReference="5" description="Soft spring holding the large mass in each direction" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N/m" min="0" start="1"/>
+      <Real unit="N/m" min="0.000001" start="1"/>
     </ScalarVariable>
-    <ScalarVariable name="actuators" valueReference="6" description="Actuator inputs: forces (f_c_*) or coil voltages (e_*)" causality="parameter" variability="fixed" initial="exact">
-      <Enumeration declaredType="Actuators" start="2"/>
+    <ScalarVariable name="actuators" valueReference="6" description="Actuator inputs: forces (f_c_*) or coil voltages (e_*). Actuators: 1 = force (inputs f_c1, f_c2 are forces, saturated at f_sat), 2 = voltage (inputs e1, e2 are coil voltages; coil currents are states)" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="1" max="2" start="2"/>
     </ScalarVariable>
     <ScalarVariable name="L" valueReference="7" description="Coil inductance of every actuator" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="H" min="0" start="0.0006"/>
+      <Real unit="H" min="0.000000001" start="0.0006"/>
     </ScalarVariable>
     <ScalarVariable name="R" valueReference="8" description="Coil resistance of every actuator" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="Ohm" min="0" start="6"/>
+      <Real unit="Ohm" min="0.000001" start="6"/>
     </ScalarVariable>
     <ScalarVariable name="mu" valueReference="9" description="Force constant of every actuator, also the back-EMF constant in V s/m" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N/A" min="0" start="2.5"/>
+      <Real unit="N/A" min="0.000001" start="2.5"/>
     </ScalarVariable>
     <ScalarVariable name="f_sat" valueReference="10" description="Saturation of each actuator force in force mode; 0 disables it" causality="parameter" variability="tunable" initial="exact">
       <Real unit="N" min="0" start="3"/>
     </ScalarVariable>
-    <ScalarVariable name="stepping" valueReference="11" description="Evaluation of the zero-order hold: modal form (fast) or dense (reference)" causality="parameter" variability="fixed" initial="exact">
-      <Enumeration declaredType="Stepping" start="1"/>
+    <ScalarVariable name="stepping" valueReference="11" description="Evaluation of the zero-order hold: modal form (fast) or dense (reference). Stepping: 1 = modal (real block-diagonal modal form, cost n (m + p) per step), 2 = dense (dense Ad, Bd (the reference), cost n (n + m + p) per step)" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="1" max="2" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="a0_x" valueReference="12" description="Ground acceleration at the feet along the axis the name ends with (drives the large masses)" causality="input" variability="continuous">
       <Real unit="m/s2" start="0"/>
@@ -406,18 +383,18 @@
       <Unknown index="61" dependencies=""/>
       <Unknown index="62" dependencies=""/>
       <Unknown index="63" dependencies=""/>
-      <Unknown index="64" dependencies="13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45"/>
-      <Unknown index="65" dependencies="13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45"/>
-      <Unknown index="66" dependencies="13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45"/>
-      <Unknown index="67" dependencies="13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45"/>
-      <Unknown index="68" dependencies="13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45"/>
-      <Unknown index="69" dependencies="13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45"/>
-      <Unknown index="70" dependencies="13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45"/>
-      <Unknown index="71" dependencies="13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45"/>
-      <Unknown index="72" dependencies="13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45"/>
-      <Unknown index="73" dependencies="13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45"/>
-      <Unknown index="74" dependencies="13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45"/>
-      <Unknown index="75" dependencies="13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45"/>
+      <Unknown index="64" dependencies="13 14 15 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45"/>
+      <Unknown index="65" dependencies="13 14 15 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45"/>
+      <Unknown index="66" dependencies="13 14 15 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45"/>
+      <Unknown index="67" dependencies="13 14 15 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45"/>
+      <Unknown index="68" dependencies="13 14 15 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45"/>
+      <Unknown index="69" dependencies="13 14 15 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45"/>
+      <Unknown index="70" dependencies="13 14 15 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45"/>
+      <Unknown index="71" dependencies="13 14 15 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45"/>
+      <Unknown index="72" dependencies="13 14 15 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45"/>
+      <Unknown index="73" dependencies="13 14 15 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45"/>
+      <Unknown index="74" dependencies="13 14 15 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45"/>
+      <Unknown index="75" dependencies="13 14 15 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45"/>
       <Unknown index="76" dependencies=""/>
       <Unknown index="77" dependencies=""/>
       <Unknown index="78" dependencies=""/>
@@ -430,21 +407,21 @@
       <Unknown index="85" dependencies=""/>
       <Unknown index="86" dependencies=""/>
       <Unknown index="87" dependencies=""/>
-      <Unknown index="88" dependencies="13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45"/>
-      <Unknown index="89" dependencies="13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45"/>
-      <Unknown index="90" dependencies="13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45"/>
-      <Unknown index="91" dependencies="13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45"/>
-      <Unknown index="92" dependencies="13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45"/>
-      <Unknown index="93" dependencies="13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45"/>
-      <Unknown index="94" dependencies="13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45"/>
-      <Unknown index="95" dependencies="13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45"/>
-      <Unknown index="96" dependencies="13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45"/>
-      <Unknown index="97" dependencies="13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45"/>
-      <Unknown index="98" dependencies="13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45"/>
-      <Unknown index="99" dependencies="13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45"/>
-      <Unknown index="100" dependencies="13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45"/>
-      <Unknown index="101" dependencies="13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45"/>
-      <Unknown index="102" dependencies="13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45"/>
+      <Unknown index="88" dependencies="28"/>
+      <Unknown index="89" dependencies="29"/>
+      <Unknown index="90" dependencies="30"/>
+      <Unknown index="91" dependencies="31"/>
+      <Unknown index="92" dependencies="32"/>
+      <Unknown index="93" dependencies="33"/>
+      <Unknown index="94" dependencies="34"/>
+      <Unknown index="95" dependencies="35"/>
+      <Unknown index="96" dependencies="36"/>
+      <Unknown index="97" dependencies="37"/>
+      <Unknown index="98" dependencies="38"/>
+      <Unknown index="99" dependencies="39"/>
+      <Unknown index="100" dependencies="13 14 15 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45"/>
+      <Unknown index="101" dependencies="13 14 15 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45"/>
+      <Unknown index="102" dependencies="13 14 15 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45"/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="46"/>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="MvmsCondensedCB" guid="{d3b1c9d3-e47b-5323-8f75-8093ca57da48}" description="MVMS condensed Craig-Bampton plant of the vertical axis (mvms.md 2.8: MPLAT, VIBISIO and base plus 11 modal DoFs of the reference model, read from resources/mvms_condensed_cb.plant), large mass on the base, modal, Rayleigh or viscous damping, force or voltage-driven actuators; exact zero-order-hold stepping in modal form" generationTool="mvms-fmu 0.1.0" version="0.1.0" license="Apache-2.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="MvmsCondensedCB" guid="{d17e3638-3913-5bb8-9042-2310507056eb}" description="MVMS condensed Craig-Bampton plant of the vertical axis (MPLAT, VIBISIO and base plus 11 modal DoFs of the reference model, read from resources/mvms_condensed_cb.plant), large mass on the base, modal, Rayleigh or viscous damping, force or voltage-driven actuators; exact zero-order-hold stepping in modal form" generationTool="mvms-fmu 0.1.0" version="0.1.0" license="Apache-2.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="MvmsCondensedCB" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -48,35 +48,6 @@
       <BaseUnit s="1"/>
     </Unit>
   </UnitDefinitions>
-  <TypeDefinitions>
-    <SimpleType name="Damping" description="Damping model of the structure">
-      <Enumeration>
-        <Item name="viscous" value="1" description="dashpots c1, c2 along the two actuators (condensed model only)"/>
-        <Item name="rayleigh" value="2" description="C = alpha M + beta K of the structure"/>
-        <Item name="modal" value="3" description="ratio xi on every mode of the plant with its large mass"/>
-        <Item name="fixed_interface" value="4" description="ratio xi on the Craig-Bampton modal DoFs only, Damp_CB of [2.2]"/>
-        <Item name="matrix" value="5" description="the damping matrix of the plant file (user plants)"/>
-      </Enumeration>
-    </SimpleType>
-    <SimpleType name="Excitation" description="How the ground acceleration a0 enters the plant">
-      <Enumeration>
-        <Item name="relative" value="1" description="coordinates relative to the ground, exact"/>
-        <Item name="large_mass" value="2" description="large ground mass on a soft spring driven by m0 a0"/>
-      </Enumeration>
-    </SimpleType>
-    <SimpleType name="Actuators" description="What drives the voice-coil actuators">
-      <Enumeration>
-        <Item name="force" value="1" description="inputs f_c1, f_c2 are forces, saturated at f_sat"/>
-        <Item name="voltage" value="2" description="inputs e1, e2 are coil voltages; coil currents are states"/>
-      </Enumeration>
-    </SimpleType>
-    <SimpleType name="Stepping" description="How the exact zero-order hold is evaluated">
-      <Enumeration>
-        <Item name="modal" value="1" description="real block-diagonal modal form, cost n (m + p) per step"/>
-        <Item name="dense" value="2" description="dense Ad, Bd (the reference), cost n (n + m + p) per step"/>
-      </Enumeration>
-    </SimpleType>
-  </TypeDefinitions>
   <LogCategories>
     <Category name="logEvents" description="Life-cycle events: instantiation, initialisation, resets, step-size changes"/>
     <Category name="logStatusWarning" description="Calls that returned fmi2Warning"/>
@@ -85,8 +56,8 @@
   </LogCategories>
   <DefaultExperiment startTime="0" stopTime="10" stepSize="0.0001"/>
   <ModelVariables>
-    <ScalarVariable name="damping" valueReference="0" description="Damping model: viscous (c1, c2 along the actuators), rayleigh (alpha, beta or from xi, f_m, f_n), modal (xi on every mode) or fixed_interface (xi on the 11 modal DoFs, [2.2])" causality="parameter" variability="fixed" initial="exact">
-      <Enumeration declaredType="Damping" start="3"/>
+    <ScalarVariable name="damping" valueReference="0" description="Damping model: viscous (c1, c2 along the actuators), rayleigh (alpha, beta or from xi, f_m, f_n), modal (xi on every mode) or fixed_interface (xi on the 11 modal DoFs, [2.2]). Damping: 1 = viscous (dashpots c1, c2 along the two actuators), 2 = rayleigh (C = alpha M + beta K of the structure), 3 = modal (ratio xi on every mode of the plant with its large mass), 4 = fixed_interface (ratio xi on the Craig-Bampton modal DoFs only, Damp_CB of [2.2]), 5 = matrix (the damping matrix of the plant file (user plants))" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="1" max="5" start="3"/>
     </ScalarVariable>
     <ScalarVariable name="c1" valueReference="1" description="Viscous damping ground-VIBISIO (along the VIBISIO actuator)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N.s/m" min="0" start="92.3824"/>
@@ -107,37 +78,37 @@
       <Boolean start="false"/>
     </ScalarVariable>
     <ScalarVariable name="f_m" valueReference="7" description="First frequency of constant damping ratio for Rayleigh damping" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="Hz" min="0" start="0.4"/>
+      <Real unit="Hz" min="0.000001" start="0.4"/>
     </ScalarVariable>
     <ScalarVariable name="f_n" valueReference="8" description="Second frequency of constant damping ratio for Rayleigh damping" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="Hz" min="0" start="0.9"/>
+      <Real unit="Hz" min="0.000001" start="0.9"/>
     </ScalarVariable>
-    <ScalarVariable name="excitation" valueReference="9" description="Ground excitation: the condensed model is driven through the large mass on its base (large_mass)" causality="parameter" variability="fixed" initial="exact">
-      <Enumeration declaredType="Excitation" start="2"/>
+    <ScalarVariable name="excitation" valueReference="9" description="Ground excitation: the condensed model is driven through the large mass on its base (large_mass). Excitation: 1 = relative (coordinates relative to the ground, exact), 2 = large_mass (large ground mass on a soft spring driven by m0 a0)" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="1" max="2" start="2"/>
     </ScalarVariable>
     <ScalarVariable name="mass_ratio" valueReference="10" description="Large mass over the structure's mass" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1" min="0" start="1000000"/>
+      <Real unit="1" min="1" max="1000000000" start="1000000"/>
     </ScalarVariable>
     <ScalarVariable name="k0" valueReference="11" description="Soft spring holding the large mass" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N/m" min="0" start="1"/>
+      <Real unit="N/m" min="0.000001" start="1"/>
     </ScalarVariable>
-    <ScalarVariable name="actuators" valueReference="12" description="Actuator inputs: forces or coil voltages" causality="parameter" variability="fixed" initial="exact">
-      <Enumeration declaredType="Actuators" start="1"/>
+    <ScalarVariable name="actuators" valueReference="12" description="Actuator inputs: forces or coil voltages. Actuators: 1 = force (inputs f_c1, f_c2 are forces, saturated at f_sat), 2 = voltage (inputs e1, e2 are coil voltages; coil currents are states)" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="1" max="2" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="L" valueReference="13" description="Coil inductance" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="H" min="0" start="0.0006"/>
+      <Real unit="H" min="0.000000001" start="0.0006"/>
     </ScalarVariable>
     <ScalarVariable name="R" valueReference="14" description="Coil resistance" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="Ohm" min="0" start="6"/>
+      <Real unit="Ohm" min="0.000001" start="6"/>
     </ScalarVariable>
     <ScalarVariable name="mu" valueReference="15" description="Force constant, also the back-EMF constant in V s/m" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N/A" min="0" start="2.5"/>
+      <Real unit="N/A" min="0.000001" start="2.5"/>
     </ScalarVariable>
     <ScalarVariable name="f_sat" valueReference="16" description="Saturation of each actuator force in force mode; 0 disables it" causality="parameter" variability="tunable" initial="exact">
       <Real unit="N" min="0" start="3"/>
     </ScalarVariable>
-    <ScalarVariable name="stepping" valueReference="17" description="Evaluation of the zero-order hold: modal form (fast) or dense (reference)" causality="parameter" variability="fixed" initial="exact">
-      <Enumeration declaredType="Stepping" start="1"/>
+    <ScalarVariable name="stepping" valueReference="17" description="Evaluation of the zero-order hold: modal form (fast) or dense (reference). Stepping: 1 = modal (real block-diagonal modal form, cost n (m + p) per step), 2 = dense (dense Ad, Bd (the reference), cost n (n + m + p) per step)" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="1" max="2" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="a0" valueReference="18" description="Ground acceleration" causality="input" variability="continuous">
       <Real unit="m/s2" start="0"/>
@@ -202,20 +173,20 @@
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="25" dependencies="19 20 21 22 23 24"/>
-      <Unknown index="26" dependencies="19 20 21 22 23 24"/>
+      <Unknown index="25" dependencies="19 20 21 22"/>
+      <Unknown index="26" dependencies="19 20 21 22"/>
       <Unknown index="27" dependencies=""/>
       <Unknown index="28" dependencies=""/>
       <Unknown index="29" dependencies=""/>
       <Unknown index="30" dependencies=""/>
       <Unknown index="31" dependencies=""/>
-      <Unknown index="32" dependencies="19 20 21 22 23 24"/>
-      <Unknown index="33" dependencies="19 20 21 22 23 24"/>
+      <Unknown index="32" dependencies="20"/>
+      <Unknown index="33" dependencies="21"/>
       <Unknown index="34" dependencies=""/>
       <Unknown index="35" dependencies=""/>
       <Unknown index="36" dependencies=""/>
       <Unknown index="37" dependencies=""/>
-      <Unknown index="38" dependencies="19 20 21 22 23 24"/>
+      <Unknown index="38" dependencies="19 20 21 22"/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="25"/>

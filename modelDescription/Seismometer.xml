@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="Seismometer" guid="{2666c177-d0d5-5594-991a-21621cc61291}" description="Seismometer (Guralp CMG-3T) as the band-pass H(s) = s/(s+a) b/(s+b) on the acceleration, a = 2 pi f_low, b = 2 pi f_high; velocity output in volts" generationTool="mvms-fmu 0.1.0" version="0.1.0" license="Apache-2.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="Seismometer" guid="{855f4399-69c2-5e0b-9e73-4a8869b3926c}" description="Seismometer (Guralp CMG-3T) as the band-pass H(s) = s/(s+a) b/(s+b) on the acceleration, a = 2 pi f_low, b = 2 pi f_high; velocity output in volts" generationTool="mvms-fmu 0.1.0" version="0.1.0" license="Apache-2.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="Seismometer" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="Hz">
@@ -26,11 +26,11 @@
   </LogCategories>
   <DefaultExperiment startTime="0" stopTime="10" stepSize="0.0001"/>
   <ModelVariables>
-    <ScalarVariable name="f_low" valueReference="0" description="Lower corner frequency of the band-pass" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="Hz" min="0" start="0.01"/>
+    <ScalarVariable name="f_low" valueReference="0" description="Lower corner frequency of the band-pass (below f_high)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="Hz" min="0.000001" max="1" start="0.01"/>
     </ScalarVariable>
-    <ScalarVariable name="f_high" valueReference="1" description="Upper corner frequency of the band-pass" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="Hz" min="0" start="100"/>
+    <ScalarVariable name="f_high" valueReference="1" description="Upper corner frequency of the band-pass (above f_low)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="Hz" min="2" max="100000" start="100"/>
     </ScalarVariable>
     <ScalarVariable name="sensitivity" valueReference="2" description="Velocity sensitivity" causality="parameter" variability="tunable" initial="exact">
       <Real unit="V.s/m" start="2000"/>

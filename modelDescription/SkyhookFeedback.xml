@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="SkyhookFeedback" guid="{a81aef48-c7d9-5262-a09c-1d710091c7e3}" description="VIBISIO sky-hook feedback f_c = sat(-g H~(s) a_meas + f_ff) with the pseudo-integrator H~(s) = s/(s^2 + 2 xi w s + w^2), w = 2 pi f_int (mvms.md 3.2)" generationTool="mvms-fmu 0.1.0" version="0.1.0" license="Apache-2.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="SkyhookFeedback" guid="{dec53f04-dc2c-5aba-8c2b-b3b2d29692d2}" description="VIBISIO sky-hook feedback f_c = sat(-g H~(s) a_meas + f_ff) with the pseudo-integrator H~(s) = s/(s^2 + 2 xi w s + w^2), w = 2 pi f_int [3.41]" generationTool="mvms-fmu 0.1.0" version="0.1.0" license="Apache-2.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="SkyhookFeedback" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -30,10 +30,10 @@
       <Real unit="N.s/m" start="824.83"/>
     </ScalarVariable>
     <ScalarVariable name="xi" valueReference="1" description="Damping ratio of the pseudo-integrator" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1" min="0" start="0.707"/>
+      <Real unit="1" min="0.000001" start="0.707"/>
     </ScalarVariable>
     <ScalarVariable name="f_int" valueReference="2" description="Corner frequency of the pseudo-integrator" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="Hz" min="0" start="0.01"/>
+      <Real unit="Hz" min="0.000001" start="0.01"/>
     </ScalarVariable>
     <ScalarVariable name="f_sat" valueReference="3" description="Saturation of the total force; 0 disables it" causality="parameter" variability="tunable" initial="exact">
       <Real unit="N" min="0" start="3"/>
@@ -56,9 +56,9 @@
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="7" dependencies="5 6"/>
-      <Unknown index="8" dependencies="5 6"/>
-      <Unknown index="9" dependencies="5 6"/>
+      <Unknown index="7" dependencies="6"/>
+      <Unknown index="8" dependencies="6"/>
+      <Unknown index="9" dependencies="6"/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="7"/>

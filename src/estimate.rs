@@ -1,5 +1,5 @@
 //! Frequency responses estimated from time histories, as MATLAB's tfestimate does it (the
-//! study's settings, mvms.md 3.4): Welch's averaged modified periodogram with a symmetric Hann
+//! study's settings, docs/models.md 3.4): Welch's averaged modified periodogram with a symmetric Hann
 //! window, 50 % overlap, no detrending, and the H1 estimator H = P_xy / P_xx.
 
 use nalgebra::Complex;
@@ -17,6 +17,11 @@ pub enum EstimateError {
     SamplingFrequency(f64),
     #[error("sample {0} is not finite")]
     NonFinite(usize),
+    /// H1 divides by the input's power: where it has none, the response is undefined.
+    #[error(
+        "the input has no power at {0} Hz (is its column all zeros, or constant?), so the response there is undefined"
+    )]
+    NoInputPower(f64),
 }
 
 /// An estimated frequency response on the one-sided grid k fs / segment.
@@ -36,7 +41,12 @@ pub const STUDY_SEGMENT: usize = 8192;
 pub const STUDY_SAMPLING_FREQUENCY: f64 = 100.0;
 
 /// H1 estimate of the response from `input` to `output` sampled at `fs` Hz.
-pub fn tfestimate(input: &[f64], output: &[f64], fs: f64, segment: usize) -> Result<FrequencyResponseEstimate, EstimateError> {
+pub fn tfestimate(
+    input: &[f64],
+    output: &[f64],
+    fs: f64,
+    segment: usize,
+) -> Result<FrequencyResponseEstimate, EstimateError> {
     if input.len() != output.len() {
         return Err(EstimateError::Lengths(input.len(), output.len()));
     }
@@ -78,11 +88,16 @@ pub fn tfestimate(input: &[f64], output: &[f64], fs: f64, segment: usize) -> Res
             pxy[k] += x_buffer[k].conj() * y_buffer[k];
         }
     }
-    // The common scaling of the densities cancels in both ratios.
+    let frequency: Vec<f64> = (0..bins).map(|k| k as f64 * fs / segment as f64).collect();
+    if let Some(k) = pxx.iter().position(|&p| p == 0.0) {
+        return Err(EstimateError::NoInputPower(frequency[k]));
+    }
+    // The common scaling of the densities cancels in both ratios. Where the output has no
+    // power, nothing of it follows the input: coherence 0.
     Ok(FrequencyResponseEstimate {
-        frequency: (0..bins).map(|k| k as f64 * fs / segment as f64).collect(),
         response: pxy.iter().zip(&pxx).map(|(xy, xx)| xy / *xx).collect(),
-        coherence: (0..bins).map(|k| pxy[k].norm_sqr() / (pxx[k] * pyy[k])).collect(),
+        coherence: (0..bins).map(|k| if pyy[k] == 0.0 { 0.0 } else { pxy[k].norm_sqr() / (pxx[k] * pyy[k]) }).collect(),
+        frequency,
         segments: count,
     })
 }

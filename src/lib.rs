@@ -1,15 +1,17 @@
 //! MVMS FMUs: the dynamic models and controllers of ESA's 6-DoF Micro Vibrations Measurement
 //! System as FMI 2.0 Co-Simulation FMUs.
 //!
-//! Layers, each depending only on those below it:
-//! - [`fmi2`]: the C interface and state machine;
-//! - [`describe`]: modelDescription.xml and the GUID;
-//! - [`model`]: the `Model` trait, variable descriptors and the registry;
-//! - [`models`]: one file per FMU;
-//! - [`structure`], [`lti`]: the physics and the numerics, free of FMI.
+//! Layers, each depending only on those below it (ARCHITECTURE.md draws them and follows one
+//! fmi2DoStep through them; docs/ holds the physics and the catalogue):
+//! - [`fmi2`]: the C interface, the state machine, logging, snapshots, modelDescription.xml
+//!   and the GUID;
+//! - [`models`]: the catalogue, one file per FMU, and the adapters they share;
+//! - [`model`]: the `Model` trait, the values of an instance and the variable declarations;
+//! - [`io`]: file formats;
+//! - [`control`], [`structure`]: the controllers and the plants;
+//! - [`lti`], [`sparse`], [`validate`]: the numerics, free of FMI.
 
 pub mod control;
-pub mod describe;
 pub mod estimate;
 pub mod fmi2;
 pub mod io;
@@ -18,10 +20,12 @@ pub mod model;
 pub mod models;
 pub mod noise;
 pub mod packaging;
+#[cfg(feature = "cli")]
 pub mod plot;
 pub mod sensors;
 pub mod sparse;
 pub mod structure;
+pub mod validate;
 
 // Digests of the files under data/, computed by build.rs, so that the GUID of an FMU changes
 // with the data it embeds.

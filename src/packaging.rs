@@ -4,18 +4,20 @@
 
 use std::os::raw::c_char;
 
-use crate::model::registry;
+use crate::models::catalogue;
 
 /// What [`mvms_model_info`] returns.
 pub const INFO_IDENTIFIER: u32 = 0;
 pub const INFO_MODEL_DESCRIPTION: u32 = 1;
 /// Resource files under data/, one per line.
 pub const INFO_RESOURCE_FILES: u32 = 2;
+/// The C header of the model's value references (`describe::c_header`).
+pub const INFO_C_HEADER: u32 = 3;
 
 /// The number of registered models.
 #[no_mangle]
 pub extern "C" fn mvms_model_count() -> usize {
-    registry().len()
+    catalogue().len()
 }
 
 /// Writes the requested text of model `index` into `buffer` (at most `capacity` bytes, not
@@ -27,11 +29,12 @@ pub extern "C" fn mvms_model_count() -> usize {
 #[no_mangle]
 pub unsafe extern "C" fn mvms_model_info(index: usize, what: u32, buffer: *mut c_char, capacity: usize) -> isize {
     let text = std::panic::catch_unwind(|| {
-        let spec = registry().get(index)?;
+        let spec = catalogue().get(index)?;
         match what {
             INFO_IDENTIFIER => Some(spec.identifier.to_owned()),
-            INFO_MODEL_DESCRIPTION => crate::describe::model_description(spec).ok(),
+            INFO_MODEL_DESCRIPTION => crate::fmi2::describe::model_description(spec).ok(),
             INFO_RESOURCE_FILES => Some(spec.resource_files.join("\n")),
+            INFO_C_HEADER => crate::fmi2::describe::c_header(spec).ok(),
             _ => None,
         }
     });

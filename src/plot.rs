@@ -96,10 +96,23 @@ fn nice_step(span: f64) -> f64 {
     200.0
 }
 
+/// Why a plot was not written.
+#[derive(Debug, thiserror::Error)]
+pub enum PlotError {
+    #[error("{title}: nothing to plot (no finite point at a positive frequency)")]
+    NothingToPlot { title: String },
+    #[error("{}: {reason}", path.display())]
+    Write { path: std::path::PathBuf, reason: String },
+}
+
 impl FrequencyPlot {
     /// Writes the plot as an RGB PNG of 960 x 600 pixels.
-    pub fn write_png(&self, path: &Path) -> Result<(), String> {
-        let finite = self.series.iter().flat_map(|s| s.points.iter()).filter(|(f, v)| *f > 0.0 && f.is_finite() && v.is_finite());
+    pub fn write_png(&self, path: &Path) -> Result<(), PlotError> {
+        let finite = self
+            .series
+            .iter()
+            .flat_map(|s| s.points.iter())
+            .filter(|(f, v)| *f > 0.0 && f.is_finite() && v.is_finite());
         let (mut f_min, mut f_max, mut v_min, mut v_max) = (f64::INFINITY, 0.0f64, f64::INFINITY, f64::NEG_INFINITY);
         for &(f, v) in finite {
             f_min = f_min.min(f);
@@ -108,11 +121,12 @@ impl FrequencyPlot {
             v_max = v_max.max(v);
         }
         if !(f_min < f_max && v_min <= v_max) {
-            return Err(format!("{}: nothing to plot", self.title));
+            return Err(PlotError::NothingToPlot { title: self.title.clone() });
         }
         let (decade_low, decade_high) = (f_min.log10().floor(), f_max.log10().ceil());
         let step = nice_step(v_max - v_min);
-        let (y_low, y_high) = ((v_min / step).floor() * step, ((v_max / step).ceil() * step).max((v_min / step).floor() * step + step));
+        let (y_low, y_high) =
+            ((v_min / step).floor() * step, ((v_max / step).ceil() * step).max((v_min / step).floor() * step + step));
         let (plot_w, plot_h) = ((WIDTH - LEFT - RIGHT) as f64, (HEIGHT - TOP - BOTTOM) as f64);
         let x_of = |f: f64| LEFT as f64 + (f.log10() - decade_low) / (decade_high - decade_low) * plot_w;
         let y_of = |v: f64| TOP as f64 + (y_high - v) / (y_high - y_low) * plot_h;
@@ -131,7 +145,12 @@ impl FrequencyPlot {
                 }
             }
             let label = format!("1e{}", decade as i64);
-            canvas.text(x_of(10f64.powf(decade)) as i64 - 4 * label.len() as i64, (HEIGHT - BOTTOM + 10) as i64, &label, ink);
+            canvas.text(
+                x_of(10f64.powf(decade)) as i64 - 4 * label.len() as i64,
+                (HEIGHT - BOTTOM + 10) as i64,
+                &label,
+                ink,
+            );
             decade += 1.0;
         }
         let mut level = y_low;
@@ -174,11 +193,16 @@ impl FrequencyPlot {
             canvas.line((lx, ly + 3.0), (lx + 30.0, ly + 3.0), series.color, series.dashed, &mut 0.0);
             canvas.text(lx as i64 + 38, ly as i64, &series.label, ink);
         }
-        let file = std::fs::File::create(path).map_err(|e| format!("{}: {e}", path.display()))?;
-        let mut encoder = png::Encoder::new(std::io::BufWriter::new(file), WIDTH as u32, HEIGHT as u32);
-        encoder.set_color(png::ColorType::Rgb);
-        encoder.set_depth(png::BitDepth::Eight);
-        let mut writer = encoder.write_header().map_err(|e| format!("{}: {e}", path.display()))?;
-        writer.write_image_data(&canvas.pixels).map_err(|e| format!("{}: {e}", path.display()))
+        let mut bytes = Vec::new();
+        {
+            let mut encoder = png::Encoder::new(&mut bytes, WIDTH as u32, HEIGHT as u32);
+            encoder.set_color(png::ColorType::Rgb);
+            encoder.set_depth(png::BitDepth::Eight);
+            let encoding = |e: png::EncodingError| PlotError::Write { path: path.into(), reason: e.to_string() };
+            let mut writer = encoder.write_header().map_err(encoding)?;
+            writer.write_image_data(&canvas.pixels).map_err(encoding)?;
+        }
+        crate::io::write_atomically(path, &bytes)
+            .map_err(|e| PlotError::Write { path: path.into(), reason: e.to_string() })
     }
 }

@@ -1,4 +1,4 @@
-//! Sensor models of mvms.md 1 as linear systems.
+//! Sensor models of docs/models.md 1 as linear systems.
 
 use nalgebra::DMatrix;
 
@@ -6,12 +6,9 @@ use crate::lti::{LtiError, StateSpace, TransferFunction};
 
 const TWO_PI: f64 = 2.0 * std::f64::consts::PI;
 
-fn corner(name: &str, f: f64) -> Result<f64, LtiError> {
-    if f > 0.0 && f.is_finite() {
-        Ok(TWO_PI * f)
-    } else {
-        Err(LtiError::TransferFunction(format!("{name} = {f} Hz must be positive and finite")))
-    }
+/// 2 pi f for a corner frequency `f` in Hz, which must be positive.
+fn corner(name: &'static str, f: f64) -> Result<f64, LtiError> {
+    Ok(TWO_PI * crate::validate::positive(name, f)?)
 }
 
 /// The seismometer (Guralp CMG-3T) as the band-pass H(s) = s/(s+a) b/(s+b) on acceleration

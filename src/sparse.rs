@@ -38,20 +38,23 @@ impl Triplets {
     }
 }
 
-
 /// Why a sparse matrix was refused or could not be factorised.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum SparseError {
-    #[error("entry ({row}, {col}) lies outside the {rows} x {cols} matrix")]
+    /// Rows and columns are shown 1-based, as the matrix files count them.
+    #[error("entry ({}, {}) lies outside the {rows} x {cols} matrix (rows and columns from 1)", .row + 1, .col + 1)]
     OutOfBounds { row: usize, col: usize, rows: usize, cols: usize },
-    #[error("entry ({row}, {col}) is {value}, not a finite number")]
+    #[error("entry ({}, {}) is {value}, not a finite number (rows and columns from 1)", .row + 1, .col + 1)]
     NotFinite { row: usize, col: usize, value: f64 },
     #[error("the matrix is {rows} x {cols}; this needs a square matrix")]
     NotSquare { rows: usize, cols: usize },
     #[error("the matrix is not positive definite: the Cholesky factorisation met a pivot that is not positive")]
     NotPositiveDefinite,
-    #[error("not enough memory for the sparse factorisation")]
+    #[error("not enough memory for the sparse matrix")]
     OutOfMemory,
+    /// The factorisation failed for another reason than a pivot (faer's own words).
+    #[error("the sparse Cholesky factorisation failed: {0} (is the matrix singular, or a mechanism?)")]
+    Factorisation(String),
 }
 
 /// A sparse real matrix in compressed columns (faer's `SparseColMat`), for products and
@@ -74,7 +77,8 @@ impl SparseMatrix {
             }
             entries.push(faer::sparse::Triplet::new(row, col, value));
         }
-        let inner = faer::sparse::SparseColMat::try_new_from_triplets(rows, cols, &entries).map_err(|_| SparseError::OutOfMemory)?;
+        let inner = faer::sparse::SparseColMat::try_new_from_triplets(rows, cols, &entries)
+            .map_err(|_| SparseError::OutOfMemory)?;
         Ok(SparseMatrix { inner })
     }
 
@@ -93,13 +97,21 @@ impl SparseMatrix {
 
     /// Columns as (row indices, values), in order.
     fn columns(&self) -> impl Iterator<Item = (&[usize], &[f64])> {
-        let (pointers, rows, values) = (self.inner.symbolic().col_ptr(), self.inner.symbolic().row_idx(), self.inner.val());
+        let (pointers, rows, values) =
+            (self.inner.symbolic().col_ptr(), self.inner.symbolic().row_idx(), self.inner.val());
         pointers.windows(2).map(move |w| (&rows[w[0]..w[1]], &values[w[0]..w[1]]))
     }
 
     /// y = A x for every column of x.
     pub fn mul_dense(&self, x: &DMatrix<f64>) -> DMatrix<f64> {
-        assert_eq!(x.nrows(), self.ncols(), "product of a {} x {} sparse matrix with {} rows", self.nrows(), self.ncols(), x.nrows());
+        assert_eq!(
+            x.nrows(),
+            self.ncols(),
+            "product of a {} x {} sparse matrix with {} rows",
+            self.nrows(),
+            self.ncols(),
+            x.nrows()
+        );
         let mut y = DMatrix::zeros(self.nrows(), x.ncols());
         for k in 0..x.ncols() {
             let (source, target) = (x.column(k), &mut y.column_mut(k));
@@ -122,7 +134,13 @@ impl SparseMatrix {
 
     /// y = A x for one vector, into a buffer (no allocation).
     pub fn mul_vector(&self, x: &[f64], y: &mut [f64]) {
-        assert!(x.len() == self.ncols() && y.len() == self.nrows(), "product of a {} x {} sparse matrix with a vector of {}", self.nrows(), self.ncols(), x.len());
+        assert!(
+            x.len() == self.ncols() && y.len() == self.nrows(),
+            "product of a {} x {} sparse matrix with a vector of {}",
+            self.nrows(),
+            self.ncols(),
+            x.len()
+        );
         y.fill(0.0);
         for ((rows, values), &xj) in self.columns().zip(x) {
             if xj != 0.0 {
@@ -147,7 +165,11 @@ impl SparseMatrix {
             }
         }
         let worst = difference.values().fold(0.0f64, |m, d| m.max(d.abs()));
-        if largest > 0.0 { worst / largest } else { 0.0 }
+        if largest > 0.0 {
+            worst / largest
+        } else {
+            0.0
+        }
     }
 
     /// The sparse Cholesky factorisation A = L L^T of a symmetric positive definite matrix,
@@ -158,7 +180,7 @@ impl SparseMatrix {
         }
         let llt = self.inner.sp_cholesky(faer::Side::Lower).map_err(|e| match e {
             faer::sparse::linalg::LltError::Numeric(_) => SparseError::NotPositiveDefinite,
-            faer::sparse::linalg::LltError::Generic(_) => SparseError::OutOfMemory,
+            faer::sparse::linalg::LltError::Generic(e) => SparseError::Factorisation(e.to_string()),
         })?;
         Ok(SparseCholesky { llt, size: self.nrows() })
     }
@@ -179,7 +201,14 @@ impl SparseCholesky {
     /// Overwrites every column b of `rhs` with A^-1 b.
     pub fn solve_in_place(&self, rhs: &mut DMatrix<f64>) {
         use faer::linalg::solvers::Solve;
-        assert_eq!(rhs.nrows(), self.size, "right-hand side of {} rows for a {} x {} factorisation", rhs.nrows(), self.size, self.size);
+        assert_eq!(
+            rhs.nrows(),
+            self.size,
+            "right-hand side of {} rows for a {} x {} factorisation",
+            rhs.nrows(),
+            self.size,
+            self.size
+        );
         let (rows, cols) = rhs.shape();
         if cols == 0 {
             return;
@@ -223,13 +252,16 @@ mod tests {
 
         let mut indefinite = t.clone();
         indefinite.entries.push((20, 20, -10.0));
-        assert_eq!(SparseMatrix::from_triplets(&indefinite).unwrap().cholesky().unwrap_err(), SparseError::NotPositiveDefinite);
+        assert_eq!(
+            SparseMatrix::from_triplets(&indefinite).unwrap().cholesky().unwrap_err(),
+            SparseError::NotPositiveDefinite
+        );
         let mut outside = t.clone();
         outside.entries.push((n, 0, 1.0));
         assert!(matches!(SparseMatrix::from_triplets(&outside), Err(SparseError::OutOfBounds { row, .. }) if row == n));
         let mut nan = t.clone();
         nan.entries.push((1, 2, f64::NAN));
-        assert!(SparseMatrix::from_triplets(&nan).unwrap_err().to_string().contains("(1, 2)"));
+        assert!(SparseMatrix::from_triplets(&nan).unwrap_err().to_string().contains("(2, 3)"));
         let mut skew = t;
         skew.entries.push((0, 5, 0.5));
         assert!((SparseMatrix::from_triplets(&skew).unwrap().asymmetry() - 0.5 / 2.75).abs() < 1e-15);

@@ -32,7 +32,7 @@ fn fmi_crate_runs_mvms2dof_to_the_static_deflection() {
     Common::set_real(&mut instance, &[f_c1], &[1.0]).expect("set");
     let mut out = [0.0; 3];
     Common::get_real(&mut instance, &[a1, u1, u2], &mut out).expect("get");
-    // At rest, a 1 N force accelerates the VIBISIO by 1/m1 (mvms.md 2.5: m1 = 202.5 kg).
+    // At rest, a 1 N force accelerates the VIBISIO by 1/m1 (docs/models.md 2.5: m1 = 202.5 kg).
     assert!((out[0] - 1.0 / 202.5).abs() < 1e-15, "{out:?}");
 
     // 300 s later the motion has died out: u1 = u2 = f / k1 (k1 = 2500 N/m), the static
@@ -71,7 +71,7 @@ fn fmi_crate_sees_a_refusal_as_an_error() {
 fn fmi_crate_imports_and_steps_every_fmu() {
     let dir = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("fmu");
     let mut seen = 0;
-    for spec in mvms::model::registry() {
+    for spec in mvms::models::catalogue() {
         let import: Fmi2Import = fmi::import::from_path(dir.join(format!("{}.fmu", spec.identifier))).expect("import");
         assert_eq!(import.model_description().model_name, spec.identifier);
         let mut instance = import.instantiate_cs(spec.identifier, false, false).expect("instantiate");

@@ -51,7 +51,9 @@ fn random_problems() -> Vec<(String, GeneralizedPlant)> {
 }
 
 fn rows(m: &DMatrix<f64>) -> serde_json::Value {
-    serde_json::Value::from((0..m.nrows()).map(|i| (0..m.ncols()).map(|j| m[(i, j)]).collect::<Vec<f64>>()).collect::<Vec<_>>())
+    serde_json::Value::from(
+        (0..m.nrows()).map(|i| (0..m.ncols()).map(|j| m[(i, j)]).collect::<Vec<f64>>()).collect::<Vec<_>>(),
+    )
 }
 
 fn system_json(s: &StateSpace) -> serde_json::Map<String, serde_json::Value> {
@@ -66,16 +68,23 @@ fn system_json(s: &StateSpace) -> serde_json::Map<String, serde_json::Value> {
 fn gamma_matches_slycot_and_the_closed_loop_stays_below_it() {
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
     let python = root.join("target/venv/bin/python");
-    assert!(python.exists(), "run the README's test command once: it creates target/venv with python-control and slycot");
+    assert!(
+        python.exists(),
+        "run the README's test command once: it creates target/venv with python-control and slycot"
+    );
     let mut problems = random_problems();
     let mplat = generalized_plant(&SensorModePlant::study(), &MplatWeights::default()).unwrap();
     // SB10AD works on the matrices as given; the balanced realisation is the same plant.
-    problems.push(("MPLAT problem (mvms.md 4) with the default weights".into(), mplat.balanced()));
+    problems.push(("MPLAT problem (docs/models.md 4) with the default weights".into(), mplat.balanced()));
     let mut payload = Vec::new();
     let mut designs = Vec::new();
     for (name, plant) in &problems {
         // The MPLAT problem is designed as the CLI does, 1.5 times above the optimum.
-        let options = if name.starts_with("MPLAT") { HinfOptions { suboptimality: 1.5, ..HinfOptions::default() } } else { HinfOptions::default() };
+        let options = if name.starts_with("MPLAT") {
+            HinfOptions { suboptimality: 1.5, ..HinfOptions::default() }
+        } else {
+            HinfOptions::default()
+        };
         let design = synthesize(plant, &options).unwrap_or_else(|e| panic!("{name}: {e}"));
         let mut entry = system_json(plant.system());
         entry.insert("controls".into(), plant.controls().into());
@@ -90,7 +99,8 @@ fn gamma_matches_slycot_and_the_closed_loop_stays_below_it() {
     if let Ok(keep) = std::env::var("MVMS_KEEP_PROBLEMS") {
         std::fs::copy(&input, keep).unwrap();
     }
-    let status = Command::new(&python).arg(root.join("tests/peers/hinfsyn.py")).arg(&input).arg(&output).status().unwrap();
+    let status =
+        Command::new(&python).arg(root.join("tests/peers/hinfsyn.py")).arg(&input).arg(&output).status().unwrap();
     assert!(status.success());
     let answers: Vec<serde_json::Value> = serde_json::from_str(&std::fs::read_to_string(&output).unwrap()).unwrap();
     let mut failures = Vec::new();
@@ -98,7 +108,8 @@ fn gamma_matches_slycot_and_the_closed_loop_stays_below_it() {
         let peak = answer["closed_loop_peak"].as_f64().unwrap();
         let abscissa = answer["closed_loop_abscissa"].as_f64().unwrap();
         let how = answer["slycot_how"].as_str().unwrap_or("?");
-        let (Some(reported), Some(achieved)) = (answer["slycot_gamma"].as_f64(), answer["slycot_achieved"].as_f64()) else {
+        let (Some(reported), Some(achieved)) = (answer["slycot_gamma"].as_f64(), answer["slycot_achieved"].as_f64())
+        else {
             failures.push(format!("{name}: no answer from slycot ({how})"));
             continue;
         };
@@ -130,7 +141,10 @@ fn gamma_matches_slycot_and_the_closed_loop_stays_below_it() {
         }
         // And the optimum is tight: at the optimum the closed loop does reach gamma.
         if design.gamma == design.gamma_optimal && peak < design.gamma * 0.97 {
-            failures.push(format!("{name}: closed-loop peak {peak:e} well below gamma {:e}: the search stopped early", design.gamma));
+            failures.push(format!(
+                "{name}: closed-loop peak {peak:e} well below gamma {:e}: the search stopped early",
+                design.gamma
+            ));
         }
     }
     assert!(failures.is_empty(), "{failures:#?}");
@@ -163,7 +177,8 @@ fn shipped_condensed_controller_is_todays_design_and_holds_the_whole_plant() {
     use mvms::control::hinf::HinfOptions;
     use mvms::control::mplat::design;
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
-    let shipped = mvms::io::controller::ControllerFile::read(&root.join("data/hinf_controller_condensed_cb.json")).unwrap();
+    let shipped =
+        mvms::io::controller::ControllerFile::read(&root.join("data/hinf_controller_condensed_cb.json")).unwrap();
     let shipped = shipped.state_space_model().unwrap();
     let data = mvms::io::plant_data::PlantData::read(&root.join("data/mvms_condensed_cb.plant")).unwrap();
     let truncated = SensorModePlant::from_structural(&data, "mplat", "actuator2", 0.05, Some(200.0)).unwrap();
@@ -174,7 +189,8 @@ fn shipped_condensed_controller_is_todays_design_and_holds_the_whole_plant() {
     let today = design(&truncated, &weights, &options).unwrap();
     for hz in [0.001, 0.01, 0.1, 0.48, 1.0, 10.0, 100.0, 1000.0] {
         let w = 2.0 * std::f64::consts::PI * hz;
-        let (a, b) = (shipped.frequency_response(w).unwrap()[(0, 0)], today.controller.frequency_response(w).unwrap()[(0, 0)]);
+        let (a, b) =
+            (shipped.frequency_response(w).unwrap()[(0, 0)], today.controller.frequency_response(w).unwrap()[(0, 0)]);
         assert!((a - b).norm() <= 1e-9 * b.norm(), "{hz} Hz: shipped {a} against today's {b}; run `target/release/mvms hinf --plant condensed-cb --design-modes-below 200 --output data/hinf_controller_condensed_cb.json`");
     }
     let closed = today.disturbance_response(&whole, &weights).unwrap();

@@ -7,8 +7,8 @@ use std::path::PathBuf;
 fn committed_model_descriptions_are_current() {
     let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("modelDescription");
     let mut stale = Vec::new();
-    for spec in mvms::model::registry() {
-        let generated = mvms::describe::model_description(spec).expect("description");
+    for spec in mvms::models::catalogue() {
+        let generated = mvms::fmi2::describe::model_description(spec).expect("description");
         let path = dir.join(format!("{}.xml", spec.identifier));
         match std::fs::read_to_string(&path) {
             Ok(committed) if committed == generated => {}
@@ -17,17 +17,20 @@ fn committed_model_descriptions_are_current() {
     }
     assert!(stale.is_empty(), "stale or missing (run `cargo build --release` and commit): {stale:?}");
     let files = std::fs::read_dir(&dir).expect("modelDescription/").count();
-    assert_eq!(files, mvms::model::registry().len(), "modelDescription/ holds files of models that no longer exist");
+    assert_eq!(files, mvms::models::catalogue().len(), "modelDescription/ holds files of models that no longer exist");
 }
 
 #[test]
 fn variable_tables_are_well_formed_and_guids_unique() {
     let mut guids = std::collections::BTreeSet::new();
-    for spec in mvms::model::registry() {
+    for spec in mvms::models::catalogue() {
         let table = (spec.variables)();
         assert!(!table.is_empty(), "{}", spec.identifier);
-        let guid = mvms::describe::guid(spec).expect("guid");
+        let guid = mvms::fmi2::describe::guid(spec).expect("guid");
         assert!(guids.insert(guid), "{} shares a GUID", spec.identifier);
-        assert_eq!(mvms::model::find_by_guid(&mvms::describe::guid(spec).unwrap()).unwrap().identifier, spec.identifier);
+        assert_eq!(
+            mvms::fmi2::describe::find_by_guid(&mvms::fmi2::describe::guid(spec).unwrap()).unwrap().identifier,
+            spec.identifier
+        );
     }
 }

@@ -74,7 +74,9 @@ fn riccati_matches_scipy_and_leaves_a_tiny_residual() {
         let ours = solution.relative_residual;
         let theirs = relative_residual(&p.a, &g, &p.q, &reference);
         let difference = (&solution.x - &reference).norm() / reference.norm();
-        println!("{name}: relative residual {ours:.1e} (SciPy {theirs:.1e}), |X - X_scipy| / |X_scipy| = {difference:.1e}");
+        println!(
+            "{name}: relative residual {ours:.1e} (SciPy {theirs:.1e}), |X - X_scipy| / |X_scipy| = {difference:.1e}"
+        );
         assert!(ours < 1e-10, "{name}: residual {ours:e}");
         assert!(difference < 1e-7, "{name}: differs from SciPy by {difference:e}");
         // Stabilising: A - G X has all eigenvalues in the left half-plane.

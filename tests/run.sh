@@ -7,6 +7,13 @@ cd "$(dirname "$0")/.."
 # --- What the tests need ----------------------------------------------------------------------
 bash tests/setup.sh
 
+# --- Hygiene ---------------------------------------------------------------------------------
+echo "== cargo fmt --check"
+cargo fmt --all -- --check
+echo "== cargo clippy --all-targets -- -D warnings"
+cargo clippy --all-targets --quiet -- -D warnings
+
+# --- Build -----------------------------------------------------------------------------------
 echo "== cargo build --release (every FMU)"
 cargo build --release
 
@@ -18,10 +25,13 @@ if git rev-parse --is-inside-work-tree >/dev/null 2>&1; then
     fi
 fi
 
+echo "== distribution build (glibc 2.17 baseline, into dist/)"
+bash tools/build-dist.sh
+
 echo "== cargo test --release"
 cargo test --release
 
-echo "== Python tests (FMPy, SciPy)"
+echo "== Python tests (FMPy, SciPy, libcosim, gcc)"
 cd tests/python
 # Two workers: the machine has two cores, and the closed-loop runs dominate.
 exec ../../target/venv/bin/python -m pytest -q -p no:cacheprovider -n 2 -rA --no-header

@@ -3,8 +3,8 @@
 
 mod common;
 
-use fmi::traits::FmiImport;
 use common::Api;
+use fmi::traits::FmiImport;
 use mvms::fmi2::types::*;
 
 /// Runs one instance with parameter `m1` and a force `amplitude`; returns the bits of every

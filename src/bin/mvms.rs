@@ -6,7 +6,11 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 #[derive(Parser)]
-#[command(name = "mvms", version, about = "MVMS FMUs: list, describe, estimate transmissibilities, design the MPLAT controller, build and reduce structural models")]
+#[command(
+    name = "mvms",
+    version,
+    about = "MVMS FMUs: list, describe, estimate transmissibilities, design the MPLAT controller, build and reduce structural models"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -35,7 +39,7 @@ enum Command {
         #[arg(long, default_value_t = mvms::estimate::STUDY_SEGMENT)]
         segment: usize,
     },
-    /// Design the MPLAT controller by H-infinity synthesis (mvms.md 4) on the built-in 2DoF
+    /// Design the MPLAT controller by H-infinity synthesis (docs/models.md 4) on the built-in 2DoF
     /// plant or a plant file, print gamma, the closed-loop poles and the margins, and write the
     /// controller in the HinfController format, as an FMU, and as PNG plots.
     Hinf(hinf_command::HinfArgs),
@@ -70,10 +74,10 @@ enum Command {
 
 #[path = "mvms/hinf_command.rs"]
 mod hinf_command;
-#[path = "mvms/repackage.rs"]
-mod repackage;
 #[path = "mvms/plant_command.rs"]
 mod plant_command;
+#[path = "mvms/repackage.rs"]
+mod repackage;
 #[path = "mvms/structure_command.rs"]
 mod structure_command;
 
@@ -93,17 +97,25 @@ fn read_columns(file: &PathBuf, names: [&str; 2]) -> Result<[Vec<f64>; 2], Strin
     for (number, line) in lines {
         let fields: Vec<&str> = line.split(',').map(str::trim).collect();
         for (slot, &column) in data.iter_mut().zip(&wanted) {
-            let field = fields
-                .get(column)
-                .ok_or_else(|| format!("{}: line {}: too few fields", file.display(), number + 1))?;
-            slot.push(field.parse().map_err(|_| format!("{}: line {}: \"{field}\" is not a number", file.display(), number + 1))?);
+            let field =
+                fields.get(column).ok_or_else(|| format!("{}: line {}: too few fields", file.display(), number + 1))?;
+            slot.push(
+                field
+                    .parse()
+                    .map_err(|_| format!("{}: line {}: \"{field}\" is not a number", file.display(), number + 1))?,
+            );
         }
     }
     Ok(data)
 }
 
 /// The matrix called `wanted` among those a file holds, or the only one.
-fn choose(shown: &str, what: &str, named: Vec<(String, Result<mvms::io::matrix::Triplets, String>)>, wanted: Option<&str>) -> Result<mvms::io::matrix::Triplets, String> {
+fn choose(
+    shown: &str,
+    what: &str,
+    named: Vec<(String, Result<mvms::io::matrix::Triplets, String>)>,
+    wanted: Option<&str>,
+) -> Result<mvms::io::matrix::Triplets, String> {
     let names: Vec<&str> = named.iter().map(|(n, _)| n.as_str()).collect();
     let list = names.join(", ");
     match wanted {
@@ -146,13 +158,14 @@ fn read_matrix(path: &std::path::Path, variable: Option<&str>) -> Result<mvms::i
 fn run(cli: Cli) -> Result<(), String> {
     match cli.command {
         Command::List => {
-            for spec in mvms::model::registry() {
+            for spec in mvms::models::catalogue() {
                 println!("{:<24} {}", spec.identifier, spec.description);
             }
         }
         Command::Describe { model } => {
-            let spec = mvms::model::find_by_identifier(&model).ok_or_else(|| format!("no model named {model}; `mvms list` shows them"))?;
-            print!("{}", mvms::describe::model_description(spec).map_err(|e| e.to_string())?);
+            let spec = mvms::models::find_by_identifier(&model)
+                .ok_or_else(|| format!("no model named {model}; `mvms list` shows them"))?;
+            print!("{}", mvms::fmi2::describe::model_description(spec).map_err(|e| e.to_string())?);
         }
         Command::Tfestimate { file, input, output, fs, segment } => {
             let [x, y] = read_columns(&file, [&input, &output])?;
@@ -170,8 +183,15 @@ fn run(cli: Cli) -> Result<(), String> {
         Command::ExportPlant(args) => plant_command::export_plant(&args)?,
         Command::Convert { input, output, variable } => {
             let matrix = read_matrix(&input, variable.as_deref())?;
-            std::fs::write(&output, mvms::io::matrix_market::to_text(&matrix)).map_err(|e| format!("{}: {e}", output.display()))?;
-            println!("{}: {} x {} with {} stored entries", input.display(), matrix.rows, matrix.cols, matrix.entries.len());
+            mvms::io::write_atomically(&output, mvms::io::matrix_market::to_text(&matrix).as_bytes())
+                .map_err(|e| format!("{}: {e}", output.display()))?;
+            println!(
+                "{}: {} x {} with {} stored entries",
+                input.display(),
+                matrix.rows,
+                matrix.cols,
+                matrix.entries.len()
+            );
         }
     }
     Ok(())

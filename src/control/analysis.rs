@@ -4,17 +4,43 @@
 
 use nalgebra::{Complex, DMatrix};
 
-use crate::lti::StateSpace;
+use crate::lti::{LtiError, StateSpace};
 
 /// Schur sweeps allowed per row before an eigenvalue computation gives up.
 const SCHUR_SWEEPS_PER_ROW: usize = 200;
 
+/// Why a closed-loop analysis could not be done.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum AnalysisError {
+    #[error("the matrix has a non-finite entry")]
+    NonFinite,
+    #[error("{0} did not converge")]
+    NotConverged(&'static str),
+    /// Systems whose sizes do not fit together.
+    #[error("{0}")]
+    Dimensions(String),
+    /// A matrix that must be inverted is singular; the text says which.
+    #[error("{0}")]
+    Singular(&'static str),
+    #[error("the system is not stable (a pole at real part {abscissa:e}): its H-infinity norm is infinite")]
+    Unstable { abscissa: f64 },
+    #[error(transparent)]
+    Lti(#[from] LtiError),
+}
+
+/// The command line and the synthesis report errors as text.
+impl From<AnalysisError> for String {
+    fn from(e: AnalysisError) -> Self {
+        e.to_string()
+    }
+}
+
 /// The eigenvalues of a real square matrix, from nalgebra's real Schur form with an iteration
 /// limit: nalgebra's own `complex_eigenvalues` iterates without one and, on some inputs (any
 /// non-finite entry among them), never returns.
-pub fn eigenvalues(m: &DMatrix<f64>) -> Result<Vec<Complex<f64>>, String> {
+pub fn eigenvalues(m: &DMatrix<f64>) -> Result<Vec<Complex<f64>>, AnalysisError> {
     if m.iter().any(|x| !x.is_finite()) {
-        return Err("the matrix has a non-finite entry".into());
+        return Err(AnalysisError::NonFinite);
     }
     // Scaled to unit norm first, so that tiny or huge entries do not stall the convergence test.
     let scale = m.amax();
@@ -23,17 +49,17 @@ pub fn eigenvalues(m: &DMatrix<f64>) -> Result<Vec<Complex<f64>>, String> {
     }
     let limit = SCHUR_SWEEPS_PER_ROW * m.nrows().max(1);
     let schur = nalgebra::linalg::Schur::try_new(m / scale, f64::EPSILON, limit)
-        .ok_or("the Schur iteration for the eigenvalues did not converge")?;
+        .ok_or(AnalysisError::NotConverged("the Schur iteration for the eigenvalues"))?;
     Ok(schur.complex_eigenvalues().iter().map(|l| l * scale).collect())
 }
 
 /// The largest real part of the eigenvalues of `a` (negative: stable).
-pub fn spectral_abscissa(a: &DMatrix<f64>) -> Result<f64, String> {
+pub fn spectral_abscissa(a: &DMatrix<f64>) -> Result<f64, AnalysisError> {
     Ok(eigenvalues(a)?.iter().map(|l| l.re).fold(f64::NEG_INFINITY, f64::max))
 }
 
 /// The poles of a system, sorted by real part and then imaginary part.
-pub fn poles(system: &StateSpace) -> Result<Vec<Complex<f64>>, String> {
+pub fn poles(system: &StateSpace) -> Result<Vec<Complex<f64>>, AnalysisError> {
     let mut poles = eigenvalues(system.a())?;
     poles.sort_by(|a, b| a.re.total_cmp(&b.re).then(a.im.total_cmp(&b.im)));
     Ok(poles)
@@ -42,14 +68,14 @@ pub fn poles(system: &StateSpace) -> Result<Vec<Complex<f64>>, String> {
 /// F_l(P, K) = P11 + P12 K (I - P22 K)^-1 P21 [3.67], as a state space with the plant's states
 /// first. `plant` has inputs [w; u] and outputs [z; v], with u as many as K's outputs and v as
 /// many as K's inputs; the loop is u = K v.
-pub fn lower_lft(plant: &StateSpace, k: &StateSpace) -> Result<StateSpace, String> {
+pub fn lower_lft(plant: &StateSpace, k: &StateSpace) -> Result<StateSpace, AnalysisError> {
     let (m2, p2) = (k.outputs(), k.inputs());
     if m2 >= plant.inputs() || p2 >= plant.outputs() {
-        return Err(format!(
+        return Err(AnalysisError::Dimensions(format!(
             "a controller with {p2} inputs and {m2} outputs does not fit a plant with {} inputs and {} outputs",
             plant.inputs(),
             plant.outputs()
-        ));
+        )));
     }
     let (n, nk) = (plant.states(), k.states());
     let (m1, p1) = (plant.inputs() - m2, plant.outputs() - p2);
@@ -62,7 +88,7 @@ pub fn lower_lft(plant: &StateSpace, k: &StateSpace) -> Result<StateSpace, Strin
     // u = Ck xk + Dk v, v = C2 x + D21 w + D22 u: u = S (Dk C2 x + Ck xk + Dk D21 w), S = (I - Dk D22)^-1.
     let s = (DMatrix::identity(m2, m2) - k.d() * &d22)
         .try_inverse()
-        .ok_or("the loop is ill-posed: I - Dk D22 is singular")?;
+        .ok_or(AnalysisError::Singular("the loop is ill-posed: I - Dk D22 is singular"))?;
     let mut u_of_state = DMatrix::zeros(m2, n + nk);
     u_of_state.view_mut((0, 0), (m2, n)).copy_from(&(&s * k.d() * &c2));
     u_of_state.view_mut((0, n), (m2, nk)).copy_from(&(&s * k.c()));
@@ -87,14 +113,16 @@ pub fn lower_lft(plant: &StateSpace, k: &StateSpace) -> Result<StateSpace, Strin
     let mut ccl = &d12 * &u_of_state;
     ccl.view_mut((0, 0), (p1, n)).add_assign(&c1);
     let dcl = &d11 + &d12 * &u_of_input;
-    StateSpace::new(acl, bcl, ccl, dcl).map_err(|e| e.to_string())
+    Ok(StateSpace::new(acl, bcl, ccl, dcl)?)
 }
 
 trait AddAssign {
     fn add_assign(&mut self, other: &DMatrix<f64>);
 }
 
-impl<S: nalgebra::storage::StorageMut<f64, nalgebra::Dyn, nalgebra::Dyn>> AddAssign for nalgebra::Matrix<f64, nalgebra::Dyn, nalgebra::Dyn, S> {
+impl<S: nalgebra::storage::StorageMut<f64, nalgebra::Dyn, nalgebra::Dyn>> AddAssign
+    for nalgebra::Matrix<f64, nalgebra::Dyn, nalgebra::Dyn, S>
+{
     fn add_assign(&mut self, other: &DMatrix<f64>) {
         for j in 0..self.ncols() {
             for i in 0..self.nrows() {
@@ -113,8 +141,8 @@ pub fn largest_singular_value(m: &DMatrix<f64>) -> f64 {
 }
 
 /// The largest singular value of G(j omega).
-pub fn largest_gain(system: &StateSpace, omega: f64) -> Result<f64, String> {
-    let g = system.frequency_response(omega).map_err(|e| e.to_string())?;
+pub fn largest_gain(system: &StateSpace, omega: f64) -> Result<f64, AnalysisError> {
+    let g = system.frequency_response(omega)?;
     if g.is_empty() {
         return Ok(0.0);
     }
@@ -122,8 +150,8 @@ pub fn largest_gain(system: &StateSpace, omega: f64) -> Result<f64, String> {
 }
 
 /// All singular values of G(j omega), largest first.
-pub fn singular_values(system: &StateSpace, omega: f64) -> Result<Vec<f64>, String> {
-    let g = system.frequency_response(omega).map_err(|e| e.to_string())?;
+pub fn singular_values(system: &StateSpace, omega: f64) -> Result<Vec<f64>, AnalysisError> {
+    let g = system.frequency_response(omega)?;
     let mut sigma: Vec<f64> = g.svd(false, false).singular_values.iter().copied().collect();
     sigma.sort_by(|a, b| b.total_cmp(a));
     Ok(sigma)
@@ -135,10 +163,10 @@ pub fn singular_values(system: &StateSpace, omega: f64) -> Result<Vec<f64>, Stri
 /// level gamma above every gain found so far, the imaginary eigenvalues of the Hamiltonian
 /// H(gamma) are the frequencies where a singular value crosses gamma; the gain at their
 /// midpoints raises the lower bound, and the loop ends when H has none.
-pub fn hinf_norm(system: &StateSpace, tolerance: f64) -> Result<(f64, f64), String> {
+pub fn hinf_norm(system: &StateSpace, tolerance: f64) -> Result<(f64, f64), AnalysisError> {
     let abscissa = spectral_abscissa(system.a())?;
     if system.states() > 0 && abscissa >= 0.0 {
-        return Err(format!("the system is not stable (a pole at real part {abscissa:e}): its H-infinity norm is infinite"));
+        return Err(AnalysisError::Unstable { abscissa });
     }
     let (a, b, c, d) = (system.a(), system.b(), system.c(), system.d());
     let n = a.nrows();
@@ -165,7 +193,7 @@ pub fn hinf_norm(system: &StateSpace, tolerance: f64) -> Result<(f64, f64), Stri
         for i in 0..p {
             r[(i, i)] -= gamma * gamma;
         }
-        let r_inverse = r.try_inverse().ok_or("singular R in the norm Hamiltonian")?;
+        let r_inverse = r.try_inverse().ok_or(AnalysisError::Singular("singular R in the norm Hamiltonian"))?;
         let q = d.nrows();
         let s = DMatrix::identity(q, q) - d * &r_inverse * d.transpose();
         let top_left = a - b * &r_inverse * d.transpose() * c;
@@ -221,31 +249,30 @@ pub struct Margins {
 /// Margins of the SISO return ratio `loop_gain` (one input, one output) from a dense
 /// logarithmic sweep between `omega_min` and `omega_max` rad/s with each crossing refined by
 /// bisection.
-pub fn loop_margins(loop_gain: &StateSpace, omega_min: f64, omega_max: f64) -> Result<Margins, String> {
+pub fn loop_margins(loop_gain: &StateSpace, omega_min: f64, omega_max: f64) -> Result<Margins, AnalysisError> {
     if loop_gain.inputs() != 1 || loop_gain.outputs() != 1 {
-        return Err("margins are defined here for one loop (one input, one output)".into());
+        return Err(AnalysisError::Dimensions("margins are defined here for one loop (one input, one output)".into()));
     }
-    let at = |omega: f64| -> Result<Complex<f64>, String> {
-        Ok(loop_gain.frequency_response(omega).map_err(|e| e.to_string())?[(0, 0)])
-    };
+    let at = |omega: f64| -> Result<Complex<f64>, AnalysisError> { Ok(loop_gain.frequency_response(omega)?[(0, 0)]) };
     let points = 20_000;
     let ratio = (omega_max / omega_min).ln();
     let omega_of = |i: usize| omega_min * (ratio * i as f64 / (points - 1) as f64).exp();
-    let refine = |mut lo: f64, mut hi: f64, f: &dyn Fn(f64) -> Result<f64, String>| -> Result<f64, String> {
-        let flo = f(lo)?;
-        for _ in 0..60 {
-            let mid = (lo * hi).sqrt();
-            if (f(mid)? > 0.0) == (flo > 0.0) {
-                lo = mid;
-            } else {
-                hi = mid;
+    let refine =
+        |mut lo: f64, mut hi: f64, f: &dyn Fn(f64) -> Result<f64, AnalysisError>| -> Result<f64, AnalysisError> {
+            let flo = f(lo)?;
+            for _ in 0..60 {
+                let mid = (lo * hi).sqrt();
+                if (f(mid)? > 0.0) == (flo > 0.0) {
+                    lo = mid;
+                } else {
+                    hi = mid;
+                }
             }
-        }
-        Ok((lo * hi).sqrt())
-    };
-    let magnitude = |omega: f64| -> Result<f64, String> { Ok(at(omega)?.norm() - 1.0) };
+            Ok((lo * hi).sqrt())
+        };
+    let magnitude = |omega: f64| -> Result<f64, AnalysisError> { Ok(at(omega)?.norm() - 1.0) };
     // Phase crossover: L real and negative, i.e. Im L changes sign while Re L < 0.
-    let imaginary = |omega: f64| -> Result<f64, String> { Ok(at(omega)?.im) };
+    let imaginary = |omega: f64| -> Result<f64, AnalysisError> { Ok(at(omega)?.im) };
     let mut margins = Margins { phase_margin: None, gain_margin_up: None, gain_margin_down: None, delay_margin: None };
     let mut previous = (omega_of(0), at(omega_of(0))?);
     for i in 1..points {
@@ -285,9 +312,13 @@ pub fn loop_margins(loop_gain: &StateSpace, omega_min: f64, omega_max: f64) -> R
 }
 
 /// Series connection `second` after `first` (y = second(first(u))).
-pub fn series(first: &StateSpace, second: &StateSpace) -> Result<StateSpace, String> {
+pub fn series(first: &StateSpace, second: &StateSpace) -> Result<StateSpace, AnalysisError> {
     if first.outputs() != second.inputs() {
-        return Err(format!("{} outputs cannot feed {} inputs", first.outputs(), second.inputs()));
+        return Err(AnalysisError::Dimensions(format!(
+            "{} outputs cannot feed {} inputs",
+            first.outputs(),
+            second.inputs()
+        )));
     }
     let (n1, n2) = (first.states(), second.states());
     let mut a = DMatrix::zeros(n1 + n2, n1 + n2);
@@ -300,7 +331,7 @@ pub fn series(first: &StateSpace, second: &StateSpace) -> Result<StateSpace, Str
     let mut c = DMatrix::zeros(second.outputs(), n1 + n2);
     c.view_mut((0, 0), (second.outputs(), n1)).copy_from(&(second.d() * first.c()));
     c.view_mut((0, n1), (second.outputs(), n2)).copy_from(second.c());
-    StateSpace::new(a, b, c, second.d() * first.d()).map_err(|e| e.to_string())
+    Ok(StateSpace::new(a, b, c, second.d() * first.d())?)
 }
 
 #[cfg(test)]
@@ -345,8 +376,13 @@ mod tests {
             DMatrix::from_row_slice(2, 2, &[0.0, 1.0, 1.0, 0.0]),
         )
         .unwrap();
-        let k = StateSpace::new(DMatrix::zeros(0, 0), DMatrix::zeros(0, 1), DMatrix::zeros(1, 0), DMatrix::from_element(1, 1, -2.0))
-            .unwrap();
+        let k = StateSpace::new(
+            DMatrix::zeros(0, 0),
+            DMatrix::zeros(0, 1),
+            DMatrix::zeros(1, 0),
+            DMatrix::from_element(1, 1, -2.0),
+        )
+        .unwrap();
         let closed = lower_lft(&plant, &k).unwrap();
         for omega in [0.0, 0.5, 3.0, 40.0] {
             let s = Complex::new(0.0, omega);

@@ -30,9 +30,13 @@ pub enum HinfError {
     ControlNotPenalised { rank: usize, controls: usize },
     #[error("(A2) D21 has rank {rank} but there are {measurements} measurements: every measurement must carry noise; add a sensor-noise weight (for example v = y + sigma n)")]
     MeasurementNoiseless { rank: usize, measurements: usize },
-    #[error("(A1) (A, B2) is not stabilisable: the mode at {re:e} {im:+e}i is not stable and the controls cannot reach it")]
+    #[error(
+        "(A1) (A, B2) is not stabilisable: the mode at {re:e} {im:+e}i is not stable and the controls cannot reach it"
+    )]
     NotStabilisable { re: f64, im: f64 },
-    #[error("(A1) (C2, A) is not detectable: the mode at {re:e} {im:+e}i is not stable and the measurements do not see it")]
+    #[error(
+        "(A1) (C2, A) is not detectable: the mode at {re:e} {im:+e}i is not stable and the measurements do not see it"
+    )]
     NotDetectable { re: f64, im: f64 },
     #[error("(A3) [A - jwI, B2; C1, D12] loses rank at w = {omega:e} rad/s: the performance outputs miss a mode on the imaginary axis, or the control path has a zero there; add damping to the mode or a performance weight that sees it")]
     ControlAxis { omega: f64 },
@@ -226,7 +230,8 @@ fn svd_full_rank(m: &DMatrix<f64>, wanted: usize) -> Result<Svd, usize> {
 /// [0; I]. D21 = U S V^T: w = [V_perp, V] w~ and v~ = (U S)^-1 v turn D21 into [0 I].
 fn normalize(p: &Blocks) -> Result<Normalized, HinfError> {
     let (m1, m2, p1, p2) = (p.m1(), p.m2(), p.p1(), p.p2());
-    let (u12, s12, v12) = svd_full_rank(&p.d12, m2).map_err(|rank| HinfError::ControlNotPenalised { rank, controls: m2 })?;
+    let (u12, s12, v12) =
+        svd_full_rank(&p.d12, m2).map_err(|rank| HinfError::ControlNotPenalised { rank, controls: m2 })?;
     if p1 < m2 {
         return Err(HinfError::ControlNotPenalised { rank: p1, controls: m2 });
     }
@@ -307,19 +312,39 @@ fn symmetrize(m: DMatrix<f64>) -> DMatrix<f64> {
     (&m + m.transpose()) * 0.5
 }
 
-fn inverse(m: &DMatrix<f64>, what: &str) -> Result<DMatrix<f64>, String> {
+fn inverse(m: &DMatrix<f64>, what: &'static str) -> Result<DMatrix<f64>, Formation> {
     if m.is_empty() {
         return Ok(m.clone());
     }
-    m.clone().try_inverse().ok_or_else(|| format!("{what} is singular"))
+    m.clone().try_inverse().ok_or(Formation::Singular(what))
 }
 
 /// The lower Cholesky factor, for the D-hat blocks (empty stays empty).
-fn cholesky_lower(m: &DMatrix<f64>, what: &str) -> Result<DMatrix<f64>, String> {
+fn cholesky_lower(m: &DMatrix<f64>, what: &'static str) -> Result<DMatrix<f64>, Formation> {
     if m.is_empty() {
         return Ok(m.clone());
     }
-    symmetrize(m.clone()).cholesky().map(|c| c.l()).ok_or_else(|| format!("{what} is not positive definite"))
+    symmetrize(m.clone()).cholesky().map(|c| c.l()).ok_or(Formation::NotPositiveDefinite(what))
+}
+
+/// Why the central controller at a gamma cannot be formed: a block to invert or factor
+/// (named as in the formulas of `central_controller`) that does not allow it, or the
+/// controller and loop built from it are not a valid system.
+#[derive(Debug, Clone)]
+enum Formation {
+    Singular(&'static str),
+    NotPositiveDefinite(&'static str),
+    System(String),
+}
+
+impl std::fmt::Display for Formation {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Formation::Singular(what) => write!(f, "{what} is singular"),
+            Formation::NotPositiveDefinite(what) => write!(f, "{what} is not positive definite"),
+            Formation::System(why) => f.write_str(why),
+        }
+    }
 }
 
 /// The D11 blocks of the normalised problem: rows split into p1 - m2 and m2, columns into
@@ -374,7 +399,7 @@ enum Infeasibility {
     YRiccati(RiccatiError),
     YIndefinite(f64),
     Coupling(f64),
-    Controller(String),
+    Controller(Formation),
     Unstable(f64),
 }
 
@@ -388,7 +413,10 @@ impl std::fmt::Display for Infeasibility {
             Infeasibility::YIndefinite(l) => write!(f, "Y_inf is not positive semidefinite (eigenvalue {l:e})"),
             Infeasibility::Coupling(rho) => write!(f, "the coupling condition fails: rho(X Y) = {rho:e} >= gamma^2"),
             Infeasibility::Controller(why) => write!(f, "the central controller cannot be formed: {why}"),
-            Infeasibility::Unstable(re) => write!(f, "the central controller does not stabilise the plant (a closed-loop pole at real part {re:e})"),
+            Infeasibility::Unstable(re) => write!(
+                f,
+                "the central controller does not stabilise the plant (a closed-loop pole at real part {re:e})"
+            ),
         }
     }
 }
@@ -438,7 +466,8 @@ fn riccati_pair(p: &Blocks, bound: f64, gamma: f64) -> Result<RiccatiPair, Infea
     let r_inverse = inverse(&r, "R").map_err(Infeasibility::Controller)?;
     let ax = &p.a - &b * &r_inverse * d1dot.transpose() * &p.c1;
     let gx = symmetrize(&b * &r_inverse * b.transpose());
-    let qx = symmetrize(p.c1.transpose() * (DMatrix::identity(p1, p1) - &d1dot * &r_inverse * d1dot.transpose()) * &p.c1);
+    let qx =
+        symmetrize(p.c1.transpose() * (DMatrix::identity(p1, p1) - &d1dot * &r_inverse * d1dot.transpose()) * &p.c1);
     let x = solve_care(&ax, &gx, &qx).map_err(Infeasibility::XRiccati)?.x;
     semidefinite(&x).map_err(Infeasibility::XIndefinite)?;
 
@@ -449,7 +478,8 @@ fn riccati_pair(p: &Blocks, bound: f64, gamma: f64) -> Result<RiccatiPair, Infea
     let rt_inverse = inverse(&rt, "R~").map_err(Infeasibility::Controller)?;
     let ay = p.a.transpose() - c.transpose() * &rt_inverse * &ddot1 * p.b1.transpose();
     let gy = symmetrize(c.transpose() * &rt_inverse * &c);
-    let qy = symmetrize(&p.b1 * (DMatrix::identity(m1, m1) - ddot1.transpose() * &rt_inverse * &ddot1) * p.b1.transpose());
+    let qy =
+        symmetrize(&p.b1 * (DMatrix::identity(m1, m1) - ddot1.transpose() * &rt_inverse * &ddot1) * p.b1.transpose());
     let y = solve_care(&ay, &gy, &qy).map_err(Infeasibility::YRiccati)?.x;
     semidefinite(&y).map_err(Infeasibility::YIndefinite)?;
 
@@ -474,7 +504,7 @@ fn riccati_pair(p: &Blocks, bound: f64, gamma: f64) -> Result<RiccatiPair, Infea
 /// D^21^T D^21 = I - D1112^T (g^2 I - D1111 D1111^T)^-1 D1112,
 /// Z = (I - Y X / g^2)^-1, B^2 = Z (B2 + L12) D^12, C^2 = -D^21 (C2 + F12),
 /// B^1 = -Z L2 + B^2 D^12^-1 D^11, C^1 = F2 + D^11 D^21^-1 C^2, A^ = A + B F + B^1 D^21^-1 C^2.
-fn central_controller(p: &Blocks, gamma: f64, pair: &RiccatiPair) -> Result<StateSpace, String> {
+fn central_controller(p: &Blocks, gamma: f64, pair: &RiccatiPair) -> Result<StateSpace, Formation> {
     let (n, m1, m2, p1, p2) = (p.a.nrows(), p.m1(), p.m2(), p.p1(), p.p2());
     let g2 = gamma * gamma;
     let d = split_d11(p);
@@ -486,11 +516,14 @@ fn central_controller(p: &Blocks, gamma: f64, pair: &RiccatiPair) -> Result<Stat
     let l2 = l.view((0, p1), (n, p2)).into_owned();
 
     let row_gram = inverse(&(DMatrix::identity(r, r) * g2 - &d.d1111 * d.d1111.transpose()), "g^2 I - D1111 D1111^T")?;
-    let column_gram = inverse(&(DMatrix::identity(c, c) * g2 - d.d1111.transpose() * &d.d1111), "g^2 I - D1111^T D1111")?;
+    let column_gram =
+        inverse(&(DMatrix::identity(c, c) * g2 - d.d1111.transpose() * &d.d1111), "g^2 I - D1111^T D1111")?;
     let d11_hat = -&d.d1121 * d.d1111.transpose() * &row_gram * &d.d1112 - &d.d1122;
-    let d12_hat = cholesky_lower(&(DMatrix::identity(m2, m2) - &d.d1121 * &column_gram * d.d1121.transpose()), "D^12 D^12^T")?;
-    let d21_hat = cholesky_lower(&(DMatrix::identity(p2, p2) - d.d1112.transpose() * &row_gram * &d.d1112), "D^21^T D^21")?
-        .transpose();
+    let d12_hat =
+        cholesky_lower(&(DMatrix::identity(m2, m2) - &d.d1121 * &column_gram * d.d1121.transpose()), "D^12 D^12^T")?;
+    let d21_hat =
+        cholesky_lower(&(DMatrix::identity(p2, p2) - d.d1112.transpose() * &row_gram * &d.d1112), "D^21^T D^21")?
+            .transpose();
     let z = inverse(&(DMatrix::identity(n, n) - &pair.y * &pair.x / g2), "I - Y X / gamma^2")?;
     let b2_hat = &z * (&p.b2 + &l12) * &d12_hat;
     let c2_hat = -&d21_hat * (&p.c2 + &f12);
@@ -500,7 +533,7 @@ fn central_controller(p: &Blocks, gamma: f64, pair: &RiccatiPair) -> Result<Stat
     let c1_hat = &f2 + &d11_hat * &d21_hat_inverse * &c2_hat;
     let b = concat_columns(&p.b1, &p.b2);
     let a_hat = &p.a + &b * f + &b1_hat * &d21_hat_inverse * &c2_hat;
-    StateSpace::new(a_hat, b1_hat, c1_hat, d11_hat).map_err(|e| e.to_string())
+    StateSpace::new(a_hat, b1_hat, c1_hat, d11_hat).map_err(|e| Formation::System(e.to_string()))
 }
 
 /// Puts back what the normalisation took out: the loop shift for D22 (u = K0 (v - D22 u) gives
@@ -508,7 +541,8 @@ fn central_controller(p: &Blocks, gamma: f64, pair: &RiccatiPair) -> Result<Stat
 fn denormalize(k: &StateSpace, normalized: &Normalized) -> Result<StateSpace, HinfError> {
     let k = denormalize_shift(k, &normalized.blocks.d22)?;
     let (r12, r21) = (&normalized.r12_inverse, &normalized.r21_inverse);
-    StateSpace::new(k.a().clone(), k.b() * r21, r12 * k.c(), r12 * k.d() * r21).map_err(|e| HinfError::Numerical(e.to_string()))
+    StateSpace::new(k.a().clone(), k.b() * r21, r12 * k.c(), r12 * k.d() * r21)
+        .map_err(|e| HinfError::Numerical(e.to_string()))
 }
 
 /// The loop shift alone: K = K0 (I + D22 K0)^-1.
@@ -526,7 +560,7 @@ fn check_stabilisable_detectable(p: &Blocks) -> Result<(), HinfError> {
     use nalgebra::Complex;
     let n = p.a.nrows();
     let scale = p.a.norm().max(1.0);
-    for lambda in eigenvalues(&p.a).map_err(HinfError::Numerical)?.iter() {
+    for lambda in eigenvalues(&p.a).map_err(|e| HinfError::Numerical(e.to_string()))?.iter() {
         if lambda.re < -1e-9 * scale {
             continue;
         }
@@ -563,7 +597,9 @@ fn check_axis_conditions(p: &Blocks) -> Result<(), HinfError> {
     let qx = symmetrize(p.c1.transpose() * (DMatrix::identity(p1, p1) - &p.d12 * p.d12.transpose()) * &p.c1);
     match solve_care(&ax, &gx, &qx) {
         Err(RiccatiError::ImaginaryAxis { im, .. }) => return Err(HinfError::ControlAxis { omega: im.abs() }),
-        Err(e @ RiccatiError::Schur) | Err(e @ RiccatiError::NonFinite(_)) => return Err(HinfError::Numerical(e.to_string())),
+        Err(e @ RiccatiError::Schur) | Err(e @ RiccatiError::NonFinite(_)) => {
+            return Err(HinfError::Numerical(e.to_string()))
+        }
         _ => {}
     }
     let ay = p.a.transpose() - p.c2.transpose() * &p.d21 * p.b1.transpose();
@@ -603,10 +639,13 @@ impl Problem {
         let blocks = &self.normalized.blocks;
         let pair = riccati_pair(blocks, self.floor, gamma)?;
         let k = central_controller(blocks, gamma, &pair).map_err(Infeasibility::Controller)?;
-        let shifted = denormalize_shift(&k, &blocks.d22).map_err(|e| Infeasibility::Controller(e.to_string()))?;
+        let shifted = denormalize_shift(&k, &blocks.d22)
+            .map_err(|e| Infeasibility::Controller(Formation::System(e.to_string())))?;
         let normalized_plant = blocks.system();
-        let closed = lower_lft(&normalized_plant, &shifted).map_err(Infeasibility::Controller)?;
-        let abscissa = spectral_abscissa(closed.a()).map_err(Infeasibility::Controller)?;
+        let closed = lower_lft(&normalized_plant, &shifted)
+            .map_err(|e| Infeasibility::Controller(Formation::System(e.to_string())))?;
+        let abscissa =
+            spectral_abscissa(closed.a()).map_err(|e| Infeasibility::Controller(Formation::System(e.to_string())))?;
         if abscissa >= 0.0 {
             return Err(Infeasibility::Unstable(abscissa));
         }
@@ -625,13 +664,25 @@ impl Problem {
     /// The smallest feasible gamma to `options.tolerance`, and the controller for it.
     pub fn synthesize(&self, options: &HinfOptions) -> Result<HinfDesign, HinfError> {
         if !(options.tolerance > 0.0 && options.tolerance < 1.0) {
-            return Err(HinfError::Option { name: "tolerance", value: options.tolerance, reason: "must lie in (0, 1)" });
+            return Err(HinfError::Option {
+                name: "tolerance",
+                value: options.tolerance,
+                reason: "must lie in (0, 1)",
+            });
         }
         if !(options.suboptimality >= 1.0 && options.suboptimality.is_finite()) {
-            return Err(HinfError::Option { name: "suboptimality", value: options.suboptimality, reason: "must be at least 1" });
+            return Err(HinfError::Option {
+                name: "suboptimality",
+                value: options.suboptimality,
+                reason: "must be at least 1",
+            });
         }
         if !(options.gamma_max > 0.0 && options.gamma_max.is_finite()) {
-            return Err(HinfError::Option { name: "gamma_max", value: options.gamma_max, reason: "must be positive and finite" });
+            return Err(HinfError::Option {
+                name: "gamma_max",
+                value: options.gamma_max,
+                reason: "must be positive and finite",
+            });
         }
         let floor = self.floor;
         let mut trace = Vec::new();
@@ -690,7 +741,8 @@ impl Problem {
                     continue;
                 }
             };
-            let closed_loop = lower_lft(self.plant.system(), &controller).map_err(HinfError::Numerical)?;
+            let closed_loop =
+                lower_lft(self.plant.system(), &controller).map_err(|e| HinfError::Numerical(e.to_string()))?;
             match hinf_norm(&closed_loop, 1e-7) {
                 Ok((norm, _)) if norm <= gamma * (1.0 + VERIFICATION_MARGIN) => {
                     return Ok(HinfDesign { controller, gamma, gamma_optimal: high, closed_loop, trace });
@@ -699,7 +751,9 @@ impl Problem {
                 Err(why) => last_failure = format!("at gamma = {gamma:e}: {why}"),
             }
         }
-        Err(HinfError::Numerical(format!("no controller near the optimum {high:e} passed verification: {last_failure}")))
+        Err(HinfError::Numerical(format!(
+            "no controller near the optimum {high:e} passed verification: {last_failure}"
+        )))
     }
 }
 

@@ -1,32 +1,23 @@
-//! Controllers: the building blocks of the VIBISIO control (mvms.md 3) here, and in the
-//! submodules the numerics of the MPLAT H-infinity design (mvms.md 4): Riccati equations,
+//! Controllers: the building blocks of the VIBISIO control (docs/models.md 3) here, and in the
+//! submodules the numerics of the MPLAT H-infinity design (docs/models.md 4): Riccati equations,
 //! synthesis, closed-loop analysis and the MPLAT problem.
 
 pub mod analysis;
-pub mod mplat;
 pub mod hinf;
+pub mod mplat;
 pub mod riccati;
 
 use crate::lti::{LtiError, TransferFunction};
+use crate::validate::{non_negative, positive};
 
 const TWO_PI: f64 = 2.0 * std::f64::consts::PI;
-
-fn check(name: &str, value: f64, positive: bool) -> Result<f64, LtiError> {
-    let ok = value.is_finite() && if positive { value > 0.0 } else { value >= 0.0 };
-    if ok {
-        Ok(value)
-    } else {
-        let what = if positive { "positive" } else { "zero or positive" };
-        Err(LtiError::TransferFunction(format!("{name} = {value} must be {what} and finite")))
-    }
-}
 
 /// The sky-hook pseudo-integrator H~(s) = s / (s^2 + 2 xi w s + w^2), w = 2 pi f_int [3.41]:
 /// an integrator (acceleration to velocity) above f_int, a band-pass below, so that the
 /// feedback f = -g H~ a acts as a damper to an inertial point.
 pub fn pseudo_integrator(xi: f64, f_int: f64) -> Result<TransferFunction, LtiError> {
-    let xi = check("xi", xi, true)?;
-    let w = TWO_PI * check("f_int", f_int, true)?;
+    let xi = positive("xi", xi)?;
+    let w = TWO_PI * positive("f_int", f_int)?;
     TransferFunction::new(vec![1.0, 0.0], vec![1.0, 2.0 * xi * w, w * w])
 }
 
@@ -34,9 +25,9 @@ pub fn pseudo_integrator(xi: f64, f_int: f64) -> Result<TransferFunction, LtiErr
 ///   = -(c1 s + c1 alpha + k1) / (s + alpha)^2,
 /// the leaky form of the perfect cancellation -(c1 s + k1)/s^2 [3.52].
 pub fn disturbance_feedforward(alpha: f64, c1_hat: f64, k1_hat: f64) -> Result<TransferFunction, LtiError> {
-    let alpha = check("alpha", alpha, true)?;
-    let c1 = check("c1_hat", c1_hat, false)?;
-    let k1 = check("k1_hat", k1_hat, false)?;
+    let alpha = positive("alpha", alpha)?;
+    let c1 = non_negative("c1_hat", c1_hat)?;
+    let k1 = non_negative("k1_hat", k1_hat)?;
     TransferFunction::new(vec![-c1, -(c1 * alpha + k1)], vec![1.0, 2.0 * alpha, alpha * alpha])
 }
 

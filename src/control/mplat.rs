@@ -1,4 +1,4 @@
-//! The MPLAT problem of mvms.md 4 (sensor mode) as a generalised plant for H-infinity
+//! The MPLAT problem of docs/models.md 4 (sensor mode) as a generalised plant for H-infinity
 //! synthesis, and the design of the MPLAT controller from it.
 //!
 //! The plant maps the IUT force f_iut and the MPLAT actuator force f_c to the plate's
@@ -59,7 +59,7 @@ pub struct MplatWeights {
     /// Corner of the interferometer's high-pass H_int [3.74], Hz. Default 1e-3 Hz.
     pub high_pass_hz: f64,
     /// Lower end of the band the performance weight covers, Hz. Default 0.01 Hz, the lowest
-    /// measurement frequency of mvms.md 1.
+    /// measurement frequency of docs/models.md 1.
     pub band_low_hz: f64,
 }
 
@@ -147,10 +147,21 @@ impl SensorModePlant {
     /// d = the actuator's coil-to-body displacement (u2 - u1); modal damping `xi` on every mode.
     /// With `max_frequency`, only the modes below it are kept (modal truncation: the design
     /// model; the controller is then checked on the whole plant).
-    pub fn from_structural(data: &crate::io::plant_data::PlantData, load: &str, actuator: &str, xi: f64, max_frequency: Option<f64>) -> Result<Self, MplatError> {
+    pub fn from_structural(
+        data: &crate::structure::plant_data::PlantData,
+        load: &str,
+        actuator: &str,
+        xi: f64,
+        max_frequency: Option<f64>,
+    ) -> Result<Self, MplatError> {
         use crate::structure::plant::{Derivative, Observation, PlantDamping, PlantOptions, StructuralPlant};
         let held = data.with_ground_held();
-        let index = |name: &str| held.ports.iter().position(|p| p.name == name).ok_or_else(|| MplatError::Plant(format!("the plant has no port {name}")));
+        let index = |name: &str| {
+            held.ports
+                .iter()
+                .position(|p| p.name == name)
+                .ok_or_else(|| MplatError::Plant(format!("the plant has no port {name}")))
+        };
         let (load, actuator) = (index(load)?, index(actuator)?);
         let options = PlantOptions {
             damping: PlantDamping::Modal { xi },
@@ -192,13 +203,18 @@ impl SensorModePlant {
             }
         }
         // Columns f_iut, f_c: the IUT force on m2; the actuator between m1 (body) and m2 (coil).
-        let b = DMatrix::from_row_slice(4, 2, &[0.0, 0.0, 0.0, 0.0, 0.0, -1.0 / m[(0, 0)], 1.0 / m[(1, 1)], 1.0 / m[(1, 1)]]);
+        let b = DMatrix::from_row_slice(
+            4,
+            2,
+            &[0.0, 0.0, 0.0, 0.0, 0.0, -1.0 / m[(0, 0)], 1.0 / m[(1, 1)], 1.0 / m[(1, 1)]],
+        );
         let output = DMatrix::from_row_slice(1, 4, &[-1.0, 1.0, 0.0, 0.0]);
-        let system = StateSpace::new(a, b, output, DMatrix::zeros(1, 2)).map_err(|e| MplatError::Plant(e.to_string()))?;
+        let system =
+            StateSpace::new(a, b, output, DMatrix::zeros(1, 2)).map_err(|e| MplatError::Plant(e.to_string()))?;
         SensorModePlant::new(system)
     }
 
-    /// The plant of the study's design (mvms.md 4): the equivalent model with the
+    /// The plant of the study's design (docs/models.md 4): the equivalent model with the
     /// control-design Rayleigh damping (xi = 0.05 at 0.4 and 0.9 Hz).
     pub fn study() -> Self {
         let model = EquivalentModel {
@@ -215,8 +231,13 @@ impl SensorModePlant {
     /// d / f_iut and d / f_c as single-input systems.
     pub fn channel(&self, input: usize) -> StateSpace {
         let s = &self.system;
-        StateSpace::new(s.a().clone(), s.b().columns(input, 1).into_owned(), s.c().clone(), s.d().columns(input, 1).into_owned())
-            .expect("a column of a valid system is valid")
+        StateSpace::new(
+            s.a().clone(),
+            s.b().columns(input, 1).into_owned(),
+            s.c().clone(),
+            s.d().columns(input, 1).into_owned(),
+        )
+        .expect("a column of a valid system is valid")
     }
 }
 
@@ -284,14 +305,18 @@ impl MplatDesign {
     /// 1 / (1 + L) (the loop is u = K v, positive feedback, so the minus sign goes into L).
     pub fn loop_gain(&self, plant: &SensorModePlant, weights: &MplatWeights) -> Result<StateSpace, MplatError> {
         let interferometer = weights.interferometer().to_state_space().map_err(|e| MplatError::Plant(e.to_string()))?;
-        let path = series(&plant.channel(1), &interferometer).map_err(MplatError::Plant)?;
-        let open = series(&path, &self.controller).map_err(MplatError::Plant)?;
+        let path = series(&plant.channel(1), &interferometer).map_err(|e| MplatError::Plant(e.to_string()))?;
+        let open = series(&path, &self.controller).map_err(|e| MplatError::Plant(e.to_string()))?;
         let (a, b, c, d) = (open.a().clone(), open.b().clone(), -open.c(), -open.d());
         StateSpace::new(a, b, c, d).map_err(|e| MplatError::Plant(e.to_string()))
     }
 
     /// The closed loop from f_iut (N) to [d (m), f_c (N)] with the noiseless interferometer.
-    pub fn disturbance_response(&self, plant: &SensorModePlant, weights: &MplatWeights) -> Result<StateSpace, MplatError> {
+    pub fn disturbance_response(
+        &self,
+        plant: &SensorModePlant,
+        weights: &MplatWeights,
+    ) -> Result<StateSpace, MplatError> {
         let interferometer = weights.interferometer().to_state_space().map_err(|e| MplatError::Plant(e.to_string()))?;
         // P: inputs [f_iut, f_c], outputs [d, f_c, d_meas].
         let s = plant.system();
@@ -312,13 +337,17 @@ impl MplatDesign {
         d[(1, 1)] = 1.0;
         d.view_mut((2, 0), (1, 2)).copy_from(&(interferometer.d() * s.d()));
         let p = StateSpace::new(a, b, c, d).map_err(|e| MplatError::Plant(e.to_string()))?;
-        lower_lft(&p, &self.controller).map_err(MplatError::Plant)
+        lower_lft(&p, &self.controller).map_err(|e| MplatError::Plant(e.to_string()))
     }
 }
 
 /// Designs the MPLAT controller: the optimal gamma to `options.tolerance`, the controller at
 /// gamma_optimal * `options.suboptimality`, converted to metres in and newtons out.
-pub fn design(plant: &SensorModePlant, weights: &MplatWeights, options: &HinfOptions) -> Result<MplatDesign, MplatError> {
+pub fn design(
+    plant: &SensorModePlant,
+    weights: &MplatWeights,
+    options: &HinfOptions,
+) -> Result<MplatDesign, MplatError> {
     let generalized = generalized_plant(plant, weights)?;
     let synthesis = Problem::new(&generalized)?.synthesize(options)?;
     let k = &synthesis.controller;

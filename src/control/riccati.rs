@@ -169,9 +169,13 @@ mod tests {
     #[test]
     fn scalar_equation_has_the_closed_form_root() {
         for (a, g, q) in [(1.0, 2.0, 3.0), (-0.5, 1e-3, 10.0), (3.0, 1e4, 1e-6)] {
-            let x = solve_care(&DMatrix::from_element(1, 1, a), &DMatrix::from_element(1, 1, g), &DMatrix::from_element(1, 1, q))
-                .unwrap()
-                .x[(0, 0)];
+            let x = solve_care(
+                &DMatrix::from_element(1, 1, a),
+                &DMatrix::from_element(1, 1, g),
+                &DMatrix::from_element(1, 1, q),
+            )
+            .unwrap()
+            .x[(0, 0)];
             let expected: f64 = (a + (a * a + g * q).sqrt()) / g;
             assert!((x / expected - 1.0).abs() < 1e-12, "{a} {g} {q}: {x} vs {expected}");
         }

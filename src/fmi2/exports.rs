@@ -7,7 +7,9 @@ use std::ffi::CStr;
 use std::os::raw::c_char;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
-use super::instance::{is_boolean, is_integer, is_real, is_string, CallResult, Instance, Logger, Phase, Refusal};
+use super::instance::{is_boolean, is_integer, is_real, is_string, Instance};
+use super::logging::Logger;
+use super::phase::{Call, CallResult, Phase, Refusal};
 use super::snapshot::{Snapshot, SnapshotBox, SNAPSHOT_MAGIC};
 use super::types::*;
 
@@ -156,7 +158,7 @@ pub extern "C" fn fmi2Instantiate(
         let Some(guid) = (unsafe { string(fmuGUID) }) else {
             return refuse("the GUID is NULL".into());
         };
-        let Some(spec) = crate::model::find_by_guid(&guid) else {
+        let Some(spec) = super::describe::find_by_guid(&guid) else {
             return refuse(format!(
                 "GUID {guid} is not the GUID of any model in this binary: the modelDescription.xml and the binary do not belong together"
             ));
@@ -165,7 +167,11 @@ pub extern "C" fn fmi2Instantiate(
             None => None,
             Some(Ok(folder)) => Some(folder),
             Some(Err(reason)) if spec.resource_files.is_empty() => {
-                logger.log(fmi2Warning, "logStatusWarning", &format!("fmi2Instantiate: resource location ignored: {reason}"));
+                logger.log(
+                    fmi2Warning,
+                    "logStatusWarning",
+                    &format!("fmi2Instantiate: resource location ignored: {reason}"),
+                );
                 None
             }
             Some(Err(reason)) => return refuse(format!("resource location: {reason}")),
@@ -236,7 +242,12 @@ pub extern "C" fn fmi2Reset(c: fmi2Component) -> fmi2Status {
 // ---------------------------------------------------------------------------------------
 
 #[no_mangle]
-pub extern "C" fn fmi2GetReal(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *mut fmi2Real) -> fmi2Status {
+pub extern "C" fn fmi2GetReal(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut fmi2Real,
+) -> fmi2Status {
     const F: &str = "fmi2GetReal";
     call(c, F, |inst| {
         // SAFETY: the importer passes nvr elements behind each pointer.
@@ -246,7 +257,12 @@ pub extern "C" fn fmi2GetReal(c: fmi2Component, vr: *const fmi2ValueReference, n
 }
 
 #[no_mangle]
-pub extern "C" fn fmi2GetInteger(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *mut fmi2Integer) -> fmi2Status {
+pub extern "C" fn fmi2GetInteger(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut fmi2Integer,
+) -> fmi2Status {
     const F: &str = "fmi2GetInteger";
     call(c, F, |inst| {
         // SAFETY: as in fmi2GetReal.
@@ -256,7 +272,12 @@ pub extern "C" fn fmi2GetInteger(c: fmi2Component, vr: *const fmi2ValueReference
 }
 
 #[no_mangle]
-pub extern "C" fn fmi2GetBoolean(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *mut fmi2Boolean) -> fmi2Status {
+pub extern "C" fn fmi2GetBoolean(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut fmi2Boolean,
+) -> fmi2Status {
     const F: &str = "fmi2GetBoolean";
     call(c, F, |inst| {
         // SAFETY: as in fmi2GetReal.
@@ -266,7 +287,12 @@ pub extern "C" fn fmi2GetBoolean(c: fmi2Component, vr: *const fmi2ValueReference
 }
 
 #[no_mangle]
-pub extern "C" fn fmi2GetString(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *mut fmi2String) -> fmi2Status {
+pub extern "C" fn fmi2GetString(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut fmi2String,
+) -> fmi2Status {
     const F: &str = "fmi2GetString";
     call(c, F, |inst| {
         // SAFETY: as in fmi2GetReal. No model has string variables, so any vr is refused.
@@ -276,7 +302,12 @@ pub extern "C" fn fmi2GetString(c: fmi2Component, vr: *const fmi2ValueReference,
 }
 
 #[no_mangle]
-pub extern "C" fn fmi2SetReal(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2Real) -> fmi2Status {
+pub extern "C" fn fmi2SetReal(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const fmi2Real,
+) -> fmi2Status {
     const F: &str = "fmi2SetReal";
     call(c, F, |inst| {
         // SAFETY: as in fmi2GetReal.
@@ -286,7 +317,12 @@ pub extern "C" fn fmi2SetReal(c: fmi2Component, vr: *const fmi2ValueReference, n
 }
 
 #[no_mangle]
-pub extern "C" fn fmi2SetInteger(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2Integer) -> fmi2Status {
+pub extern "C" fn fmi2SetInteger(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const fmi2Integer,
+) -> fmi2Status {
     const F: &str = "fmi2SetInteger";
     call(c, F, |inst| {
         // SAFETY: as in fmi2GetReal.
@@ -297,7 +333,12 @@ pub extern "C" fn fmi2SetInteger(c: fmi2Component, vr: *const fmi2ValueReference
 }
 
 #[no_mangle]
-pub extern "C" fn fmi2SetBoolean(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2Boolean) -> fmi2Status {
+pub extern "C" fn fmi2SetBoolean(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const fmi2Boolean,
+) -> fmi2Status {
     const F: &str = "fmi2SetBoolean";
     call(c, F, |inst| {
         // SAFETY: as in fmi2GetReal.
@@ -308,7 +349,12 @@ pub extern "C" fn fmi2SetBoolean(c: fmi2Component, vr: *const fmi2ValueReference
 }
 
 #[no_mangle]
-pub extern "C" fn fmi2SetString(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2String) -> fmi2Status {
+pub extern "C" fn fmi2SetString(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const fmi2String,
+) -> fmi2Status {
     const F: &str = "fmi2SetString";
     call(c, F, |inst| {
         // SAFETY: as in fmi2GetReal. No model has string variables, so any vr is refused.
@@ -390,7 +436,12 @@ pub extern "C" fn fmi2SerializedFMUstateSize(c: fmi2Component, FMUstate: fmi2FMU
 }
 
 #[no_mangle]
-pub extern "C" fn fmi2SerializeFMUstate(c: fmi2Component, FMUstate: fmi2FMUstate, serializedState: *mut fmi2Byte, size: usize) -> fmi2Status {
+pub extern "C" fn fmi2SerializeFMUstate(
+    c: fmi2Component,
+    FMUstate: fmi2FMUstate,
+    serializedState: *mut fmi2Byte,
+    size: usize,
+) -> fmi2Status {
     const F: &str = "fmi2SerializeFMUstate";
     call(c, F, |_| {
         // SAFETY: see snapshot_box.
@@ -407,7 +458,12 @@ pub extern "C" fn fmi2SerializeFMUstate(c: fmi2Component, FMUstate: fmi2FMUstate
 }
 
 #[no_mangle]
-pub extern "C" fn fmi2DeSerializeFMUstate(c: fmi2Component, serializedState: *const fmi2Byte, size: usize, FMUstate: *mut fmi2FMUstate) -> fmi2Status {
+pub extern "C" fn fmi2DeSerializeFMUstate(
+    c: fmi2Component,
+    serializedState: *const fmi2Byte,
+    size: usize,
+    FMUstate: *mut fmi2FMUstate,
+) -> fmi2Status {
     const F: &str = "fmi2DeSerializeFMUstate";
     call(c, F, |inst| {
         // SAFETY: the importer passes `size` readable bytes.
@@ -453,7 +509,9 @@ pub extern "C" fn fmi2SetRealInputDerivatives(
     _value: *const fmi2Real,
 ) -> fmi2Status {
     call(c, "fmi2SetRealInputDerivatives", |_| {
-        Err(Refusal::error("fmi2SetRealInputDerivatives: inputs are held constant over a step (canInterpolateInputs=false)"))
+        Err(Refusal::error(
+            "fmi2SetRealInputDerivatives: inputs are held constant over a step (canInterpolateInputs=false)",
+        ))
     })
 }
 
@@ -489,9 +547,13 @@ pub extern "C" fn fmi2CancelStep(c: fmi2Component) -> fmi2Status {
 
 /// Status inquiries: steps finish synchronously, so only the last successful time and the
 /// terminated flag carry information; the rest is fmi2Discard as the standard prescribes.
-fn status_inquiry(c: fmi2Component, function: &'static str, answer: impl FnOnce(&Instance) -> Result<(), Refusal>) -> fmi2Status {
+fn status_inquiry(
+    c: fmi2Component,
+    function: &'static str,
+    answer: impl FnOnce(&Instance) -> Result<(), Refusal>,
+) -> fmi2Status {
     call(c, function, |inst| {
-        inst.require(function, &[Phase::StepComplete, Phase::Terminated, Phase::Error])?;
+        inst.require(function, Call::StatusInquiry)?;
         answer(inst).map(|()| fmi2OK)
     })
 }
@@ -624,7 +686,11 @@ pub extern "C" fn fmi2GetContinuousStates(c: fmi2Component, _x: *mut fmi2Real, _
 }
 
 #[no_mangle]
-pub extern "C" fn fmi2GetNominalsOfContinuousStates(c: fmi2Component, _x_nominal: *mut fmi2Real, _nx: usize) -> fmi2Status {
+pub extern "C" fn fmi2GetNominalsOfContinuousStates(
+    c: fmi2Component,
+    _x_nominal: *mut fmi2Real,
+    _nx: usize,
+) -> fmi2Status {
     model_exchange(c, "fmi2GetNominalsOfContinuousStates")
 }
 
@@ -639,14 +705,20 @@ mod tests {
     /// A logger that records messages into the Mutex<Vec<..>> behind the environment pointer.
     /// Rust cannot define a C-variadic function; on the platforms we build for, a function
     /// that ignores the variadic part is called correctly through the variadic pointer.
-    unsafe extern "C" fn record(env: fmi2ComponentEnvironment, _: fmi2String, status: fmi2Status, _: fmi2String, message: fmi2String) {
+    unsafe extern "C" fn record(
+        env: fmi2ComponentEnvironment,
+        _: fmi2String,
+        status: fmi2Status,
+        _: fmi2String,
+        message: fmi2String,
+    ) {
         let log = &*(env as *const Log);
         log.lock().unwrap().push((status, CStr::from_ptr(message).to_string_lossy().into_owned()));
     }
 
     fn instantiate(log: &Log) -> fmi2Component {
-        let spec = crate::model::find_by_identifier("Mvms2Dof").unwrap();
-        let guid = CString::new(crate::describe::guid(spec).unwrap()).unwrap();
+        let spec = crate::models::find_by_identifier("Mvms2Dof").unwrap();
+        let guid = CString::new(crate::fmi2::describe::guid(spec).unwrap()).unwrap();
         let callbacks = fmi2CallbackFunctions {
             // SAFETY: see `record`.
             logger: unsafe { std::mem::transmute::<*const (), fmi2CallbackLogger>(record as *const ()) },
@@ -686,9 +758,18 @@ mod tests {
     #[test]
     fn model_exchange_and_bad_arguments_to_instantiate_give_null() {
         let log: Log = Mutex::new(Vec::new());
-        let spec = crate::model::find_by_identifier("Mvms2Dof").unwrap();
-        let guid = CString::new(crate::describe::guid(spec).unwrap()).unwrap();
-        assert!(fmi2Instantiate(c"x".as_ptr(), fmi2CoSimulation, guid.as_ptr(), std::ptr::null(), std::ptr::null(), 0, 0).is_null());
+        let spec = crate::models::find_by_identifier("Mvms2Dof").unwrap();
+        let guid = CString::new(crate::fmi2::describe::guid(spec).unwrap()).unwrap();
+        assert!(fmi2Instantiate(
+            c"x".as_ptr(),
+            fmi2CoSimulation,
+            guid.as_ptr(),
+            std::ptr::null(),
+            std::ptr::null(),
+            0,
+            0
+        )
+        .is_null());
         let callbacks = fmi2CallbackFunctions {
             // SAFETY: see `record`.
             logger: unsafe { std::mem::transmute::<*const (), fmi2CallbackLogger>(record as *const ()) },
@@ -697,8 +778,10 @@ mod tests {
             stepFinished: None,
             componentEnvironment: &log as *const _ as fmi2ComponentEnvironment,
         };
-        assert!(fmi2Instantiate(c"x".as_ptr(), fmi2ModelExchange, guid.as_ptr(), std::ptr::null(), &callbacks, 0, 0).is_null());
-        assert!(fmi2Instantiate(c"".as_ptr(), fmi2CoSimulation, guid.as_ptr(), std::ptr::null(), &callbacks, 0, 0).is_null());
+        assert!(fmi2Instantiate(c"x".as_ptr(), fmi2ModelExchange, guid.as_ptr(), std::ptr::null(), &callbacks, 0, 0)
+            .is_null());
+        assert!(fmi2Instantiate(c"".as_ptr(), fmi2CoSimulation, guid.as_ptr(), std::ptr::null(), &callbacks, 0, 0)
+            .is_null());
         assert!(fmi2Instantiate(c"x".as_ptr(), 7, guid.as_ptr(), std::ptr::null(), &callbacks, 0, 0).is_null());
         let messages = log.lock().unwrap().clone();
         assert_eq!(messages.len(), 3, "{messages:?}");

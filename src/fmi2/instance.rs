@@ -1,144 +1,17 @@
 //! One FMU instance: the FMI 2.0 Co-Simulation state machine around a [`Model`], the checks
 //! on every get/set, and logging through the importer's callback.
 
-use std::ffi::CString;
 use std::path::PathBuf;
 
+use super::logging::Logger;
+use super::phase::{Call, CallResult, Phase, Refusal};
 use super::snapshot::Snapshot;
 use super::types::*;
-use crate::describe::LOG_CATEGORIES;
 use crate::model::{Causality, Kind, Model, ModelSpec, Resources, ValueReference, Values, Variability, VariableTable};
 
 /// Marks memory that holds a live instance, so that a stale or foreign pointer is refused
 /// instead of being used (a best effort: the standard gives no way to be certain).
 pub const INSTANCE_MAGIC: u64 = 0x4d56_4d53_2d46_4d55;
-
-/// The states of the FMI 2.0 Co-Simulation state machine that this FMU can be in.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Phase {
-    Instantiated,
-    InitializationMode,
-    StepComplete,
-    Terminated,
-    /// A step failed; only getters, fmi2SetFMUstate, fmi2Reset and fmi2FreeInstance help.
-    Error,
-    /// A panic was caught inside the instance: nothing but fmi2FreeInstance is safe.
-    Fatal,
-}
-
-impl Phase {
-    pub fn code(self) -> u8 {
-        match self {
-            Phase::Instantiated => 0,
-            Phase::InitializationMode => 1,
-            Phase::StepComplete => 2,
-            Phase::Terminated => 3,
-            Phase::Error => 4,
-            Phase::Fatal => 5,
-        }
-    }
-
-    pub fn from_code(code: u8) -> Option<Phase> {
-        [Phase::Instantiated, Phase::InitializationMode, Phase::StepComplete, Phase::Terminated]
-            .into_iter()
-            .find(|p| p.code() == code)
-    }
-}
-
-/// A refused call: the status to return and the reason to log.
-#[derive(Debug)]
-pub struct Refusal {
-    pub status: fmi2Status,
-    pub message: String,
-}
-
-impl Refusal {
-    pub fn error(message: impl Into<String>) -> Self {
-        Refusal { status: fmi2Error, message: message.into() }
-    }
-}
-
-pub type CallResult = Result<fmi2Status, Refusal>;
-
-/// The logger callback and the categories the importer asked to see.
-pub struct Logger {
-    callback: fmi2CallbackLogger,
-    environment: fmi2ComponentEnvironment,
-    instance_name: CString,
-    enabled: [bool; LOG_CATEGORIES.len()],
-}
-
-impl Logger {
-    pub fn new(callback: fmi2CallbackLogger, environment: fmi2ComponentEnvironment, instance_name: &str, logging_on: bool) -> Self {
-        Logger {
-            callback,
-            environment,
-            instance_name: to_c_string(instance_name),
-            enabled: [logging_on; LOG_CATEGORIES.len()],
-        }
-    }
-
-    /// Errors and warnings are always reported, so that a refusal never goes unexplained;
-    /// other messages only when the importer switched their category on.
-    pub fn log(&self, status: fmi2Status, category: &str, message: &str) {
-        let Some(callback) = self.callback else { return };
-        let always = matches!(status, fmi2Warning | fmi2Error | fmi2Fatal);
-        let wanted = LOG_CATEGORIES
-            .iter()
-            .position(|(name, _)| *name == category)
-            .map(|i| self.enabled[i])
-            .unwrap_or(false);
-        if !(always || wanted) {
-            return;
-        }
-        // The message is a printf format string for the importer: double every '%'.
-        let message = to_c_string(&message.replace('%', "%%"));
-        let category = to_c_string(category);
-        // SAFETY: the importer gave this callback for exactly this use; the strings outlive
-        // the call, and no variadic argument is passed because the format has none.
-        unsafe {
-            callback(self.environment, self.instance_name.as_ptr(), status, category.as_ptr(), message.as_ptr());
-        }
-    }
-
-    pub fn status_category(status: fmi2Status) -> &'static str {
-        match status {
-            fmi2Warning => "logStatusWarning",
-            fmi2Fatal => "logStatusFatal",
-            _ => "logStatusError",
-        }
-    }
-
-    /// fmi2SetDebugLogging: no categories means all of them. Nothing changes when a name is
-    /// unknown.
-    pub fn configure(&mut self, logging_on: bool, categories: &[String]) -> Result<(), Refusal> {
-        let mut indices = Vec::with_capacity(categories.len());
-        for name in categories {
-            match LOG_CATEGORIES.iter().position(|(known, _)| known == name) {
-                Some(i) => indices.push(i),
-                None => {
-                    let known: Vec<&str> = LOG_CATEGORIES.iter().map(|(n, _)| *n).collect();
-                    return Err(Refusal::error(format!(
-                        "fmi2SetDebugLogging: unknown log category \"{name}\" (known: {})",
-                        known.join(", ")
-                    )));
-                }
-            }
-        }
-        if indices.is_empty() {
-            self.enabled = [logging_on; LOG_CATEGORIES.len()];
-        } else {
-            for i in indices {
-                self.enabled[i] = logging_on;
-            }
-        }
-        Ok(())
-    }
-}
-
-pub fn to_c_string(text: &str) -> CString {
-    CString::new(text.replace('\0', " ")).unwrap_or_default()
-}
 
 /// One instance of one model.
 pub struct Instance {
@@ -159,6 +32,12 @@ pub struct Instance {
     outputs_stale: bool,
     /// The previous communication step, to report changes of step size.
     last_step: f64,
+    /// The values and the model's state before the step under way, to fall back to when the
+    /// step ends in a number that is not finite (kept allocated between steps).
+    values_before_step: Values,
+    state_before_step: Vec<f64>,
+    /// The value references of the outputs, which every step checks.
+    outputs: Vec<ValueReference>,
 }
 
 impl Instance {
@@ -173,7 +52,11 @@ impl Instance {
             .map_err(|e| Refusal::error(format!("fmi2Instantiate: {e}")))?;
         let mut values = Values::from_start(&table);
         model.start_values(&mut values);
+        let outputs = table.variables().iter().filter(|v| v.causality == Causality::Output).map(|v| v.vr).collect();
         Ok(Instance {
+            values_before_step: values.clone(),
+            state_before_step: Vec::new(),
+            outputs,
             magic: INSTANCE_MAGIC,
             logger,
             spec,
@@ -199,19 +82,13 @@ impl Instance {
         self.magic = 0;
     }
 
-    pub fn require(&self, function: &str, allowed: &[Phase]) -> Result<(), Refusal> {
-        if allowed.contains(&self.phase) {
-            Ok(())
-        } else {
-            Err(Refusal::error(format!(
-                "{function} is not allowed in state {:?} (allowed in: {allowed:?})",
-                self.phase
-            )))
-        }
+    /// Refuses `function` unless the call-legality table allows `call` in the current phase.
+    pub fn require(&self, function: &str, call: Call) -> Result<(), Refusal> {
+        call.check(function, self.phase)
     }
 
     pub fn setup_experiment(&mut self, start_time: f64, stop_time: Option<f64>) -> CallResult {
-        self.require("fmi2SetupExperiment", &[Phase::Instantiated])?;
+        self.require("fmi2SetupExperiment", Call::SetupExperiment)?;
         if !start_time.is_finite() {
             return Err(Refusal::error(format!("fmi2SetupExperiment: start time {start_time} is not finite")));
         }
@@ -228,7 +105,7 @@ impl Instance {
     }
 
     pub fn enter_initialization_mode(&mut self) -> CallResult {
-        self.require("fmi2EnterInitializationMode", &[Phase::Instantiated])?;
+        self.require("fmi2EnterInitializationMode", Call::EnterInitializationMode)?;
         self.phase = Phase::InitializationMode;
         self.time = self.start_time;
         self.needs_initialize = true;
@@ -248,7 +125,7 @@ impl Instance {
     }
 
     pub fn exit_initialization_mode(&mut self) -> CallResult {
-        self.require("fmi2ExitInitializationMode", &[Phase::InitializationMode])?;
+        self.require("fmi2ExitInitializationMode", Call::ExitInitializationMode)?;
         // On error the instance stays in initialisation mode, so that the importer can
         // correct the parameter and try again.
         self.ensure_initialized("fmi2ExitInitializationMode")?;
@@ -258,16 +135,13 @@ impl Instance {
     }
 
     pub fn terminate(&mut self) -> CallResult {
-        self.require("fmi2Terminate", &[Phase::StepComplete])?;
+        self.require("fmi2Terminate", Call::Terminate)?;
         self.phase = Phase::Terminated;
         Ok(fmi2OK)
     }
 
     pub fn reset(&mut self) -> CallResult {
-        self.require(
-            "fmi2Reset",
-            &[Phase::Instantiated, Phase::InitializationMode, Phase::StepComplete, Phase::Terminated, Phase::Error],
-        )?;
+        self.require("fmi2Reset", Call::Reset)?;
         let model = (self.spec.create)(Resources(self.resources.as_deref()))
             .map_err(|e| Refusal::error(format!("fmi2Reset: {e}")))?;
         self.model = model;
@@ -283,7 +157,12 @@ impl Instance {
     }
 
     /// The variable behind `vr`, checked to be of one of the `expected` kinds.
-    fn variable(&self, function: &str, vr: ValueReference, expected: fn(&Kind) -> bool) -> Result<&crate::model::Variable, Refusal> {
+    fn variable(
+        &self,
+        function: &str,
+        vr: ValueReference,
+        expected: fn(&Kind) -> bool,
+    ) -> Result<&crate::model::Variable, Refusal> {
         let variable = self.table.get(vr).ok_or_else(|| {
             Refusal::error(format!(
                 "{function}: unknown value reference {vr} (this model has 0 to {})",
@@ -292,8 +171,9 @@ impl Instance {
         })?;
         if !expected(&variable.kind) {
             return Err(Refusal::error(format!(
-                "{function}: value reference {vr} is {}, which is of kind {:?}",
-                variable.name, variable.kind
+                "{function}: value reference {vr} is {}, which is {}",
+                variable.name,
+                variable.kind.describe()
             )));
         }
         Ok(variable)
@@ -321,10 +201,7 @@ impl Instance {
         expected: fn(&Kind) -> bool,
         convert: fn(f64) -> T,
     ) -> CallResult {
-        self.require(
-            function,
-            &[Phase::InitializationMode, Phase::StepComplete, Phase::Terminated, Phase::Error],
-        )?;
+        self.require(function, Call::Get)?;
         for &vr in vrs {
             self.variable(function, vr, expected)?;
         }
@@ -336,8 +213,14 @@ impl Instance {
     }
 
     /// Writes `values` to `vrs`, all or nothing: every value is checked before any is stored.
-    pub fn set(&mut self, function: &str, vrs: &[ValueReference], values: &[f64], expected: fn(&Kind) -> bool) -> CallResult {
-        self.require(function, &[Phase::Instantiated, Phase::InitializationMode, Phase::StepComplete])?;
+    pub fn set(
+        &mut self,
+        function: &str,
+        vrs: &[ValueReference],
+        values: &[f64],
+        expected: fn(&Kind) -> bool,
+    ) -> CallResult {
+        self.require(function, Call::Set)?;
         let stepping = self.phase == Phase::StepComplete;
         for (&vr, &value) in vrs.iter().zip(values) {
             let v = self.variable(function, vr, expected)?;
@@ -353,29 +236,7 @@ impl Instance {
                 }
                 _ => {}
             }
-            if !value.is_finite() {
-                return Err(Refusal::error(format!("{function}: {name} = {value} refused, values must be finite")));
-            }
-            if let Some(min) = v.min {
-                if value < min {
-                    return Err(Refusal::error(format!("{function}: {name} = {value} is below its minimum {min}")));
-                }
-            }
-            if let Some(max) = v.max {
-                if value > max {
-                    return Err(Refusal::error(format!("{function}: {name} = {value} is above its maximum {max}")));
-                }
-            }
-            if let Kind::Enumeration(e) = v.kind {
-                if !e.contains(value as i32) {
-                    let items: Vec<String> = e.items.iter().map(|(n, k, _)| format!("{n} = {k}")).collect();
-                    return Err(Refusal::error(format!(
-                        "{function}: {name} = {value} is not an item of {} ({})",
-                        e.name,
-                        items.join(", ")
-                    )));
-                }
-            }
+            v.check(value).map_err(|reason| Refusal::error(format!("{function}: {reason}")))?;
         }
         for (&vr, &value) in vrs.iter().zip(values) {
             let is_parameter = self.table.get(vr).map(|v| v.causality == Causality::Parameter).unwrap_or(false);
@@ -389,19 +250,25 @@ impl Instance {
     }
 
     pub fn do_step(&mut self, current: f64, step: f64) -> CallResult {
-        self.require("fmi2DoStep", &[Phase::StepComplete])?;
+        self.require("fmi2DoStep", Call::DoStep)?;
         if !(step > 0.0 && step.is_finite()) {
             return Err(Refusal::error(format!(
                 "fmi2DoStep: communication step size {step} refused, it must be positive and finite"
             )));
         }
-        // The master's clock is the reference; allow for its rounding, not for a skipped or
-        // repeated step.
-        let tolerance = 1e-9 * self.time.abs().max(1.0) + 1e-6 * step;
+        // The master's clock is the reference; allow for its rounding (a few units in the last
+        // place of the time, and a millionth of the step for a master that adds up steps),
+        // never for a skipped or repeated part of a step, however late in the run.
+        let tolerance = 1e-6 * step + 16.0 * f64::EPSILON * current.abs().max(self.time.abs());
         if !current.is_finite() || (current - self.time).abs() > tolerance {
             return Err(Refusal::error(format!(
                 "fmi2DoStep: communication point {current} s is out of sequence, the FMU is at {} s",
                 self.time
+            )));
+        }
+        if current + step == current {
+            return Err(Refusal::error(format!(
+                "fmi2DoStep: communication step size {step:e} s is below the resolution of the time {current} s: the step would not advance time"
             )));
         }
         // Report real changes of the step, not the rounding jitter of a master's clock.
@@ -413,8 +280,22 @@ impl Instance {
             );
             self.last_step = step;
         }
+        self.values_before_step.copy_from(&self.values);
+        self.model.save_state_into(&mut self.state_before_step);
         match self.model.do_step(&mut self.values, current, step) {
             Ok(()) => {
+                if let Some(what) = self.not_finite() {
+                    // Fall back to the state at the start of the step, so that the instance
+                    // holds only good numbers (and fmi2SetFMUstate or fmi2Reset can go on).
+                    self.values.copy_from(&self.values_before_step);
+                    let restored = self.model.restore_state(&self.state_before_step);
+                    self.phase = Phase::Error;
+                    return Err(Refusal::error(format!(
+                        "fmi2DoStep from t = {current} s over h = {step:e} s: {what} is not finite at t = {} s; the instance keeps its values of t = {current} s{}",
+                        current + step,
+                        if restored.is_ok() { "" } else { " (its internal state could not be restored)" }
+                    )));
+                }
                 self.time = current + step;
                 self.outputs_stale = false;
                 Ok(fmi2OK)
@@ -430,12 +311,19 @@ impl Instance {
         self.time
     }
 
+    /// The first output that is not finite, or the model's state if it is not, named for the
+    /// message.
+    fn not_finite(&self) -> Option<String> {
+        if let Some(&vr) = self.outputs.iter().find(|&&vr| !self.values.get(vr).is_finite()) {
+            let name = self.table.get(vr).map(|v| v.name).unwrap_or("an output");
+            return Some(format!("output {name} (= {})", self.values.get(vr)));
+        }
+        (!self.model.state_is_finite()).then(|| "the model's internal state".to_owned())
+    }
+
     /// fmi2GetFMUstate.
     pub fn snapshot(&self) -> Result<Snapshot, Refusal> {
-        self.require(
-            "fmi2GetFMUstate",
-            &[Phase::Instantiated, Phase::InitializationMode, Phase::StepComplete, Phase::Terminated],
-        )?;
+        self.require("fmi2GetFMUstate", Call::GetFmuState)?;
         Ok(Snapshot {
             guid: self.guid.clone(),
             phase: self.phase,
@@ -451,10 +339,7 @@ impl Instance {
     /// fmi2SetFMUstate: rebuilds a model from the snapshot's parameters into a fresh object
     /// and swaps it in only when everything fits, so a bad snapshot changes nothing.
     pub fn restore(&mut self, snapshot: &Snapshot) -> CallResult {
-        self.require(
-            "fmi2SetFMUstate",
-            &[Phase::Instantiated, Phase::InitializationMode, Phase::StepComplete, Phase::Terminated, Phase::Error],
-        )?;
+        self.require("fmi2SetFMUstate", Call::SetFmuState)?;
         if snapshot.guid != self.guid {
             return Err(Refusal::error(format!(
                 "fmi2SetFMUstate: the state belongs to a model with GUID {}, not to {} ({})",
@@ -466,6 +351,28 @@ impl Instance {
                 "fmi2SetFMUstate: the state holds {} variables, the model has {}",
                 snapshot.values.len(),
                 self.table.len()
+            )));
+        }
+        // A state blob is input like any other: its values pass the checks of a set call, its
+        // times and the model's state must be finite. (The CRC only tells a damaged blob from
+        // a good one, not a forged one.)
+        for (v, &value) in self.table.variables().iter().zip(&snapshot.values) {
+            let checked = match v.causality {
+                Causality::Output if value.is_finite() => Ok(()),
+                Causality::Output => Err(format!("output {} = {value} is not finite", v.name)),
+                _ => v.check(value).map_err(|refused| refused.to_string()),
+            };
+            checked.map_err(|reason| Refusal::error(format!("fmi2SetFMUstate: the state holds {reason}")))?;
+        }
+        if !(snapshot.start_time.is_finite() && snapshot.time.is_finite() && snapshot.time >= snapshot.start_time) {
+            return Err(Refusal::error(format!(
+                "fmi2SetFMUstate: the state's time {} s (start {} s) is not a finite time at or after its start",
+                snapshot.time, snapshot.start_time
+            )));
+        }
+        if let Some(x) = snapshot.model_state.iter().find(|x| !x.is_finite()) {
+            return Err(Refusal::error(format!(
+                "fmi2SetFMUstate: the state's model state holds {x}, which is not finite"
             )));
         }
         let refuse = |e: crate::model::ModelError| Refusal::error(format!("fmi2SetFMUstate: {e}"));

@@ -12,7 +12,7 @@
 //!
 //! Every f64 is stored by its bits, so a restored state continues bit for bit.
 
-use super::instance::Phase;
+use super::phase::Phase;
 
 const MAGIC: &[u8; 8] = b"MVMSFMU\x02";
 const FORMAT_VERSION: u32 = 1;
@@ -149,10 +149,7 @@ impl<'a> Reader<'a> {
     fn take_f64_list(&mut self) -> Result<Vec<f64>, BlobError> {
         let count = u32::from_le_bytes(self.take::<4>()?) as usize;
         let raw = self.take_slice(count.checked_mul(8).ok_or(BlobError::Malformed("count overflows"))?)?;
-        Ok(raw
-            .chunks_exact(8)
-            .map(|c| f64::from_bits(u64::from_le_bytes(c.try_into().expect("8 bytes"))))
-            .collect())
+        Ok(raw.chunks_exact(8).map(|c| f64::from_bits(u64::from_le_bytes(c.try_into().expect("8 bytes")))).collect())
     }
 }
 

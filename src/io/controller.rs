@@ -29,6 +29,25 @@ pub enum ControllerFileError {
     Syntax { path: String, line: usize, column: usize, reason: String },
     #[error("{path}: {reason}")]
     Content { path: String, reason: String },
+    #[error("{path}: {problem}")]
+    Model { path: String, problem: ControllerModelError },
+}
+
+/// Why a parsed controller file gives no state-space model.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ControllerModelError {
+    #[error("the controller has {0} states, more than the {MAX_STATES} this FMU takes")]
+    TooManyStates(usize),
+    #[error("the transfer function has order {0}, more than the {MAX_STATES} states this FMU takes")]
+    OrderTooHigh(usize),
+    #[error(transparent)]
+    Shape(#[from] ShapeError),
+    #[error("{0}")]
+    System(#[from] LtiError),
+    #[error("give either state_space or transfer_function, not both")]
+    BothForms,
+    #[error("neither state_space nor transfer_function is given")]
+    NeitherForm,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -61,21 +80,54 @@ pub struct TransferFunctionCoefficients {
     pub denominator: Vec<f64>,
 }
 
+/// A JSON matrix (a list of rows) that does not have the size its place asks for.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("matrix {name} must be {rows}x{columns}, it has {} rows of lengths {row_lengths:?}", row_lengths.len())]
+pub struct ShapeError {
+    pub name: &'static str,
+    pub rows: usize,
+    pub columns: usize,
+    pub row_lengths: Vec<usize>,
+}
+
 /// Rows of a JSON matrix as a matrix of `rows` x `cols` (an empty list is a 0-row matrix).
-pub(crate) fn matrix(name: &'static str, rows: &[Vec<f64>], expected_rows: usize, expected_cols: usize) -> Result<DMatrix<f64>, String> {
+pub(crate) fn matrix(
+    name: &'static str,
+    rows: &[Vec<f64>],
+    expected_rows: usize,
+    expected_cols: usize,
+) -> Result<DMatrix<f64>, ShapeError> {
     if rows.len() != expected_rows || rows.iter().any(|r| r.len() != expected_cols) {
-        let shape: Vec<usize> = rows.iter().map(Vec::len).collect();
-        return Err(format!(
-            "matrix {name} must be {expected_rows}x{expected_cols}, it has {} rows of lengths {shape:?}",
-            rows.len()
-        ));
+        return Err(ShapeError {
+            name,
+            rows: expected_rows,
+            columns: expected_cols,
+            row_lengths: rows.iter().map(Vec::len).collect(),
+        });
     }
     Ok(DMatrix::from_fn(expected_rows, expected_cols, |i, j| rows[i][j]))
 }
 
+/// The most states a controller file may have. The FMU discretises its controller with a
+/// dense matrix exponential, whose cost grows as n^3 (a 5,000-state controller blocked the
+/// first step for minutes); the project's designs have 4 to 30 states, and a reduced-order
+/// design of the whole condensed plant stays far below this.
+pub const MAX_STATES: usize = 200;
+/// The largest controller file read: a 200-state controller in JSON is below 2 MB.
+pub const MAX_FILE_BYTES: u64 = 8 << 20;
+
 impl ControllerFile {
     pub fn read(path: &Path) -> Result<Self, ControllerFileError> {
         let shown = path.display().to_string();
+        let size = std::fs::metadata(path)
+            .map_err(|e| ControllerFileError::Read { path: shown.clone(), reason: e.to_string() })?
+            .len();
+        if size > MAX_FILE_BYTES {
+            return Err(ControllerFileError::Content {
+                path: shown,
+                reason: format!("the file has {size} bytes, more than the {MAX_FILE_BYTES} a controller file may have"),
+            });
+        }
         let text = std::fs::read_to_string(path)
             .map_err(|e| ControllerFileError::Read { path: shown.clone(), reason: e.to_string() })?;
         Self::parse(&text, &shown)
@@ -89,33 +141,41 @@ impl ControllerFile {
             column: e.column(),
             reason: e.to_string(),
         })?;
-        let content = |reason: String| ControllerFileError::Content { path: origin.into(), reason };
         if file.format != FORMAT || file.version != VERSION {
-            return Err(content(format!(
-                "format \"{}\" version {} is not \"{FORMAT}\" version {VERSION}",
-                file.format, file.version
-            )));
+            return Err(ControllerFileError::Content {
+                path: origin.into(),
+                reason: format!(
+                    "format \"{}\" version {} is not \"{FORMAT}\" version {VERSION}",
+                    file.format, file.version
+                ),
+            });
         }
-        file.state_space_model().map_err(content)?;
+        file.state_space_model().map_err(|problem| ControllerFileError::Model { path: origin.into(), problem })?;
         Ok(file)
     }
 
     /// The controller as a state space with one input (d_meas) and one output (f_c).
-    pub fn state_space_model(&self) -> Result<StateSpace, String> {
+    pub fn state_space_model(&self) -> Result<StateSpace, ControllerModelError> {
         match (&self.state_space, &self.transfer_function) {
             (Some(ss), None) => {
                 let n = ss.A.len();
+                if n > MAX_STATES {
+                    return Err(ControllerModelError::TooManyStates(n));
+                }
                 let a = matrix("A", &ss.A, n, n)?;
                 let b = matrix("B", &ss.B, n, 1)?;
                 let c = matrix("C", &ss.C, 1, n)?;
                 let d = matrix("D", &ss.D, 1, 1)?;
-                StateSpace::new(a, b, c, d).map_err(|e: LtiError| e.to_string())
+                Ok(StateSpace::new(a, b, c, d)?)
             }
-            (None, Some(tf)) => TransferFunction::new(tf.numerator.clone(), tf.denominator.clone())
-                .and_then(|tf| tf.to_state_space())
-                .map_err(|e| e.to_string()),
-            (Some(_), Some(_)) => Err("give either state_space or transfer_function, not both".into()),
-            (None, None) => Err("neither state_space nor transfer_function is given".into()),
+            (None, Some(tf)) if tf.denominator.len() > MAX_STATES + 1 => {
+                Err(ControllerModelError::OrderTooHigh(tf.denominator.len() - 1))
+            }
+            (None, Some(tf)) => {
+                Ok(TransferFunction::new(tf.numerator.clone(), tf.denominator.clone())?.to_state_space()?)
+            }
+            (Some(_), Some(_)) => Err(ControllerModelError::BothForms),
+            (None, None) => Err(ControllerModelError::NeitherForm),
         }
     }
 

@@ -34,7 +34,9 @@ struct Card {
 }
 
 fn fixed_fields(text: &str, width: usize, count: usize) -> Vec<String> {
-    (0..count).map(|k| text.get(8 + k * width..(8 + (k + 1) * width).min(text.len())).unwrap_or("").trim().to_string()).collect()
+    (0..count)
+        .map(|k| text.get(8 + k * width..(8 + (k + 1) * width).min(text.len())).unwrap_or("").trim().to_string())
+        .collect()
 }
 
 /// Splits the bulk data into cards, joining continuations of all three field formats.
@@ -106,14 +108,22 @@ pub fn parse(text: &str, origin: &str) -> Result<Vec<DmigMatrix>, MatrixFileErro
         let err = |reason: String| MatrixFileError::format(origin, at.clone(), reason);
         let field = |k: usize| card.fields.get(k).map(String::as_str).unwrap_or("");
         let integer = |k: usize, what: &str| -> Result<u64, MatrixFileError> {
-            field(k).parse::<u64>().map_err(|_| err(format!("{what} \"{}\" (field {}) is not a non-negative integer", field(k), k + 1)))
+            field(k)
+                .parse::<u64>()
+                .map_err(|_| err(format!("{what} \"{}\" (field {}) is not a non-negative integer", field(k), k + 1)))
         };
         let name = field(1).to_string();
         if name.is_empty() {
             return Err(err("a DMIG card without a matrix name".into()));
         }
+        // Numbers that name a form or a component are small: one that does not fit is
+        // refused, not cut to its low bits.
+        let small = |k: usize, what: &str| -> Result<u32, MatrixFileError> {
+            let value = integer(k, what)?;
+            u32::try_from(value).map_err(|_| err(format!("{what} = {value} (field {}) is out of range", k + 1)))
+        };
         if field(2) == "0" {
-            let form = integer(3, "IFO")? as u32;
+            let form = small(3, "IFO")?;
             if ![1, 2, 6, 9].contains(&form) {
                 return Err(err(format!("IFO = {form} is not supported (1 square, 2 or 9 rectangular, 6 symmetric)")));
             }
@@ -121,7 +131,14 @@ pub fn parse(text: &str, origin: &str) -> Result<Vec<DmigMatrix>, MatrixFileErro
             if tin != 1 && tin != 2 {
                 return Err(err(format!("TIN = {tin}: complex matrices are not supported (1 or 2, real)")));
             }
-            let ncol = if field(8).is_empty() { 0 } else { integer(8, "NCOL")? as usize };
+            let ncol = if field(8).is_empty() { 0 } else { integer(8, "NCOL")? };
+            if ncol > super::matrix::MAX_DIMENSION as u64 {
+                return Err(err(format!(
+                    "NCOL = {ncol} is more than the {} columns a reader accepts",
+                    super::matrix::MAX_DIMENSION
+                )));
+            }
+            let ncol = ncol as usize;
             if pending.contains_key(&name) {
                 return Err(err(format!("matrix {name} has a second header")));
             }
@@ -129,8 +146,9 @@ pub fn parse(text: &str, origin: &str) -> Result<Vec<DmigMatrix>, MatrixFileErro
             pending.insert(name, Pending { form, ncol, header_line: card.line, entries: BTreeMap::new() });
             continue;
         }
-        let matrix = pending.get_mut(&name).ok_or_else(|| err(format!("a column of matrix {name} before its header card")))?;
-        let column: Dof = (integer(2, "GJ")?, integer(3, "CJ")? as u32);
+        let matrix =
+            pending.get_mut(&name).ok_or_else(|| err(format!("a column of matrix {name} before its header card")))?;
+        let column: Dof = (integer(2, "GJ")?, small(3, "CJ")?);
         // Groups of (G, C, A, B) from field 6 (index 5) on.
         let mut k = 5;
         let mut groups = 0;
@@ -139,11 +157,12 @@ pub fn parse(text: &str, origin: &str) -> Result<Vec<DmigMatrix>, MatrixFileErro
                 k += 4;
                 continue;
             }
-            let row: Dof = (integer(k, "G")?, integer(k + 1, "C")? as u32);
+            let row: Dof = (integer(k, "G")?, small(k + 1, "C")?);
             if row.1 > 6 || column.1 > 6 {
                 return Err(err(format!("component {} is not 0 to 6", row.1.max(column.1))));
             }
-            let value = fortran_real(field(k + 2)).ok_or_else(|| err(format!("A \"{}\" (field {}) is not a number", field(k + 2), k + 3)))?;
+            let value = fortran_real(field(k + 2))
+                .ok_or_else(|| err(format!("A \"{}\" (field {}) is not a number", field(k + 2), k + 3)))?;
             if !value.is_finite() {
                 return Err(err(format!("A = {value} is not finite")));
             }
@@ -181,6 +200,7 @@ pub fn parse(text: &str, origin: &str) -> Result<Vec<DmigMatrix>, MatrixFileErro
             };
             let row_index: BTreeMap<Dof, usize> = rows.iter().enumerate().map(|(i, d)| (*d, i)).collect();
             let col_index: BTreeMap<Dof, usize> = cols.iter().enumerate().map(|(i, d)| (*d, i)).collect();
+            super::matrix::check_dimensions(origin, &at, rows.len(), cols.len())?;
             let mut matrix = Triplets::new(rows.len(), cols.len());
             for ((c, r), (v, line)) in &p.entries {
                 let c9 = if p.form == 9 { (c.0, 0) } else { *c };

@@ -47,7 +47,11 @@ impl<'a> Reader<'a> {
     }
 
     fn u32_at(&self, at: usize) -> Result<u32, MatrixFileError> {
-        let b: [u8; 4] = self.bytes.get(at..at + 4).and_then(|s| s.try_into().ok()).ok_or_else(|| self.error("the file ends inside a tag"))?;
+        let b: [u8; 4] = self
+            .bytes
+            .get(at..at + 4)
+            .and_then(|s| s.try_into().ok())
+            .ok_or_else(|| self.error("the file ends inside a tag"))?;
         Ok(if self.big_endian { u32::from_be_bytes(b) } else { u32::from_le_bytes(b) })
     }
 
@@ -60,13 +64,18 @@ impl<'a> Reader<'a> {
             if size > 4 {
                 return Err(self.error(format!("a small data element claims {size} bytes (at most 4)")));
             }
-            let data = &self.bytes[self.at + 4..self.at + 4 + size];
+            let data = self
+                .bytes
+                .get(self.at + 4..self.at + 4 + size)
+                .ok_or_else(|| self.error("the file ends inside a small data element"))?;
             self.at += 8;
             return Ok((kind, data));
         }
         let size = self.u32_at(self.at + 4)? as usize;
         let start = self.at + 8;
-        let data = self.bytes.get(start..start + size).ok_or_else(|| self.error(format!("an element of {size} bytes runs past the end of the file (truncated?)")))?;
+        let data = self.bytes.get(start..start.saturating_add(size)).ok_or_else(|| {
+            self.error(format!("an element of {size} bytes runs past the end of the file (truncated?)"))
+        })?;
         // Elements are padded to 8 bytes, except compressed ones.
         self.at = if first == MI_COMPRESSED { start + size } else { start + size.div_ceil(8) * 8 };
         Ok((first, data))
@@ -123,7 +132,9 @@ fn matrix(reader: &mut Reader) -> Result<Option<Variable>, MatrixFileError> {
         return Ok(None); // an empty miMATRIX
     }
     let (kind, flags) = reader.element()?;
-    let flags = numbers(kind, flags, reader.big_endian).filter(|f| f.len() == 2).ok_or_else(|| reader.error("the array flags are malformed"))?;
+    let flags = numbers(kind, flags, reader.big_endian)
+        .filter(|f| f.len() == 2)
+        .ok_or_else(|| reader.error("the array flags are malformed"))?;
     let (class, complex) = (flags[0] as u32 & 0xFF, flags[0] as u32 & COMPLEX_FLAG != 0);
     let (kind, dims) = reader.element()?;
     let dims = numbers(kind, dims, reader.big_endian).ok_or_else(|| reader.error("the dimensions are malformed"))?;
@@ -135,13 +146,26 @@ fn matrix(reader: &mut Reader) -> Result<Option<Variable>, MatrixFileError> {
         Some(format!("a {} is not a numeric matrix", class_name(class)))
     } else if complex {
         Some("complex matrices are not supported (mass, stiffness and damping are real)".into())
-    } else if dims.len() != 2 || dims.iter().any(|&d| d < 0.0) {
-        Some(format!("has {} dimensions {dims:?}; only 2-D matrices are supported", dims.len()))
+    } else if dims.len() != 2 {
+        Some(format!("has {} dimensions; only 2-D matrices are supported", dims.len()))
     } else {
         None
     };
     if let Some(reason) = unsupported {
         return Ok(Some(Variable { matrix: Err(here(reason)), name }));
+    }
+    // Dimensions are whole, non-negative and within the readers' limit before anything is
+    // sized by them (stored as doubles, they can be anything).
+    if let Some(d) = dims.iter().find(|d| !(d.is_finite() && **d >= 0.0 && d.fract() == 0.0)) {
+        return Err(here(format!("dimension {d} is not a non-negative whole number")));
+    }
+    if dims.iter().any(|&d| d > super::matrix::MAX_DIMENSION as f64) {
+        return Err(here(format!(
+            "a {} x {} matrix is larger than the {} rows and columns a reader accepts",
+            dims[0],
+            dims[1],
+            super::matrix::MAX_DIMENSION
+        )));
     }
     let (rows, cols) = (dims[0] as usize, dims[1] as usize);
     let mut out = Triplets::new(rows, cols);
@@ -154,23 +178,38 @@ fn matrix(reader: &mut Reader) -> Result<Option<Variable>, MatrixFileError> {
         if jc.len() != cols + 1 {
             return Err(here(format!("{} column pointers for {cols} columns", jc.len())));
         }
+        // Indices are whole and non-negative (a -1 must not pass for row 1).
+        if let Some(x) = ir.iter().chain(&jc).find(|x| !(x.is_finite() && **x >= 0.0 && x.fract() == 0.0)) {
+            return Err(here(format!("the index {x} is not a non-negative whole number")));
+        }
         for j in 0..cols {
             let (from, to) = (jc[j] as usize, jc[j + 1] as usize);
             if from > to || to > ir.len() || to > pr.len() {
-                return Err(here(format!("column {} points at entries {from}..{to} of {}", j + 1, ir.len().min(pr.len()))));
+                return Err(here(format!(
+                    "column {} points at entries {from}..{to} of {}",
+                    j + 1,
+                    ir.len().min(pr.len())
+                )));
             }
             for k in from..to {
                 let i = ir[k] as usize;
                 if i >= rows || !pr[k].is_finite() {
-                    return Err(here(format!("entry {} of column {} (row {}, value {}) is out of range or not finite", k + 1, j + 1, i + 1, pr[k])));
+                    return Err(here(format!(
+                        "entry {} of column {} (row {}, value {}) is out of range or not finite",
+                        k + 1,
+                        j + 1,
+                        i + 1,
+                        pr[k]
+                    )));
                 }
                 out.entries.push((i, j, pr[k]));
             }
         }
     } else {
         let (kind, data) = reader.element()?;
-        let values = numbers(kind, data, reader.big_endian).ok_or_else(|| here(format!("the real part has data type {kind}")))?;
-        if values.len() != rows * cols {
+        let values = numbers(kind, data, reader.big_endian)
+            .ok_or_else(|| here(format!("the real part has data type {kind}")))?;
+        if Some(values.len()) != rows.checked_mul(cols) {
             return Err(here(format!("{} values for a {rows}x{cols} matrix", values.len())));
         }
         for j in 0..cols {
@@ -194,10 +233,24 @@ fn elements(reader: &mut Reader, variables: &mut Vec<Variable>) -> Result<(), Ma
         let (kind, data) = reader.element()?;
         match kind {
             MI_COMPRESSED => {
+                // Inflate at most one byte more than the limit, to tell a bomb from a file
+                // that fits.
+                let limit = super::matrix::MAX_INFLATED_BYTES;
                 let mut inflated = Vec::new();
-                flate2::read::ZlibDecoder::new(data)
-                    .read_to_end(&mut inflated)
-                    .map_err(|e| MatrixFileError::format(reader.origin, format!("byte {start}"), format!("the compressed element does not inflate: {e}")))?;
+                flate2::read::ZlibDecoder::new(data).take(limit + 1).read_to_end(&mut inflated).map_err(|e| {
+                    MatrixFileError::format(
+                        reader.origin,
+                        format!("byte {start}"),
+                        format!("the compressed element does not inflate: {e}"),
+                    )
+                })?;
+                if inflated.len() as u64 > limit {
+                    return Err(MatrixFileError::format(
+                        reader.origin,
+                        format!("byte {start}"),
+                        format!("the compressed element inflates to more than {limit} bytes, the limit of a MAT-file element"),
+                    ));
+                }
                 let mut inner = Reader {
                     bytes: &inflated,
                     at: 0,
@@ -208,12 +261,24 @@ fn elements(reader: &mut Reader, variables: &mut Vec<Variable>) -> Result<(), Ma
                 elements(&mut inner, variables)?;
             }
             MI_MATRIX => {
-                let mut inner = Reader { bytes: data, at: 0, big_endian: reader.big_endian, origin: reader.origin, context: reader.context.clone() };
+                let mut inner = Reader {
+                    bytes: data,
+                    at: 0,
+                    big_endian: reader.big_endian,
+                    origin: reader.origin,
+                    context: reader.context.clone(),
+                };
                 if let Some(v) = matrix(&mut inner)? {
                     variables.push(v);
                 }
             }
-            other => return Err(MatrixFileError::format(reader.origin, format!("byte {start}"), format!("data type {other} at the top level (expected a matrix)"))),
+            other => {
+                return Err(MatrixFileError::format(
+                    reader.origin,
+                    format!("byte {start}"),
+                    format!("data type {other} at the top level (expected a matrix)"),
+                ))
+            }
         }
     }
     Ok(())
@@ -227,15 +292,29 @@ pub fn read(path: &Path) -> Result<Vec<Variable>, MatrixFileError> {
 
 pub fn parse(bytes: &[u8], origin: &str) -> Result<Vec<Variable>, MatrixFileError> {
     if bytes.len() < 128 {
-        return Err(MatrixFileError::format(origin, "header", format!("{} bytes, shorter than the 128-byte header", bytes.len())));
+        return Err(MatrixFileError::format(
+            origin,
+            "header",
+            format!("{} bytes, shorter than the 128-byte header", bytes.len()),
+        ));
     }
     if bytes.starts_with(b"\x89HDF") || bytes[..128].windows(8).any(|w| w == b"\x89HDF\r\n\x1a\n") {
-        return Err(MatrixFileError::format(origin, "header", "a -v7.3 (HDF5) MAT-file; save with -v7 or scipy.io.savemat"));
+        return Err(MatrixFileError::format(
+            origin,
+            "header",
+            "a -v7.3 (HDF5) MAT-file; save with -v7 or scipy.io.savemat",
+        ));
     }
     let big_endian = match &bytes[126..128] {
         b"IM" => false,
         b"MI" => true,
-        other => return Err(MatrixFileError::format(origin, "header", format!("endian indicator {other:?} is neither IM nor MI: not a Level 5 MAT-file"))),
+        other => {
+            return Err(MatrixFileError::format(
+                origin,
+                "header",
+                format!("endian indicator {other:?} is neither IM nor MI: not a Level 5 MAT-file"),
+            ))
+        }
     };
     let mut reader = Reader { bytes: &bytes[128..], at: 0, big_endian, origin, context: String::new() };
     let mut variables = Vec::new();
@@ -247,7 +326,11 @@ pub fn parse(bytes: &[u8], origin: &str) -> Result<Vec<Variable>, MatrixFileErro
 pub fn variable<'a>(variables: &'a [Variable], name: &str, origin: &str) -> Result<&'a Triplets, MatrixFileError> {
     let found = variables.iter().find(|v| v.name == name).ok_or_else(|| {
         let names: Vec<&str> = variables.iter().map(|v| v.name.as_str()).collect();
-        MatrixFileError::format(origin, "variables", format!("no variable \"{name}\" (there are: {})", names.join(", ")))
+        MatrixFileError::format(
+            origin,
+            "variables",
+            format!("no variable \"{name}\" (there are: {})", names.join(", ")),
+        )
     })?;
     found.matrix.as_ref().map_err(Clone::clone)
 }

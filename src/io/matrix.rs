@@ -22,3 +22,24 @@ impl MatrixFileError {
 pub(crate) fn read_bytes(path: &std::path::Path) -> Result<Vec<u8>, MatrixFileError> {
     std::fs::read(path).map_err(|e| MatrixFileError::Read { path: path.display().to_string(), reason: e.to_string() })
 }
+
+/// The largest row or column count any reader accepts: well above a full finite-element model
+/// of the facility (113,000 DoFs at the finest mesh the project builds), and small enough that
+/// nothing sized by a dimension can exhaust memory. A file that announces more is refused.
+pub const MAX_DIMENSION: usize = 1_000_000;
+
+/// The largest number of bytes a compressed element of a MAT-file may inflate to (a dense
+/// 5,000 x 5,000 matrix is 200 MB).
+pub const MAX_INFLATED_BYTES: u64 = 256 << 20;
+
+/// Refuses a matrix size above [`MAX_DIMENSION`], naming the file and the place.
+pub(crate) fn check_dimensions(path: &str, location: &str, rows: usize, cols: usize) -> Result<(), MatrixFileError> {
+    if rows > MAX_DIMENSION || cols > MAX_DIMENSION {
+        return Err(MatrixFileError::format(
+            path,
+            location,
+            format!("a {rows} x {cols} matrix is larger than the {MAX_DIMENSION} rows and columns a reader accepts"),
+        ));
+    }
+    Ok(())
+}

@@ -23,7 +23,8 @@ enum Symmetry {
 pub fn read(path: &Path) -> Result<Triplets, MatrixFileError> {
     let bytes = read_bytes(path)?;
     let shown = path.display().to_string();
-    let text = std::str::from_utf8(&bytes).map_err(|e| MatrixFileError::format(&shown, "byte", format!("not text: {e}")))?;
+    let text =
+        std::str::from_utf8(&bytes).map_err(|e| MatrixFileError::format(&shown, "byte", format!("not text: {e}")))?;
     parse(text, &shown)
 }
 
@@ -34,7 +35,10 @@ pub fn parse(text: &str, origin: &str) -> Result<Triplets, MatrixFileError> {
     let (_, banner) = lines.next().ok_or_else(|| err(1, "empty file".into()))?;
     let words: Vec<String> = banner.split_whitespace().map(|w| w.to_ascii_lowercase()).collect();
     if words.len() != 5 || words[0] != "%%matrixmarket" || words[1] != "matrix" {
-        return Err(err(1, format!("the banner \"{banner}\" is not \"%%MatrixMarket matrix <format> <field> <symmetry>\"")));
+        return Err(err(
+            1,
+            format!("the banner \"{banner}\" is not \"%%MatrixMarket matrix <format> <field> <symmetry>\""),
+        ));
     }
     let coordinate = match words[2].as_str() {
         "coordinate" => true,
@@ -51,7 +55,9 @@ pub fn parse(text: &str, origin: &str) -> Result<Triplets, MatrixFileError> {
         "general" => Symmetry::General,
         "symmetric" => Symmetry::Symmetric,
         "skew-symmetric" => Symmetry::SkewSymmetric,
-        other => return Err(err(1, format!("symmetry \"{other}\" is not supported (general, symmetric, skew-symmetric)"))),
+        other => {
+            return Err(err(1, format!("symmetry \"{other}\" is not supported (general, symmetric, skew-symmetric)")))
+        }
     };
     let mut data = lines.filter(|(_, l)| !l.trim_start().starts_with('%') && !l.trim().is_empty());
     let (size_line, size) = data.next().ok_or_else(|| err(2, "the size line is missing".into()))?;
@@ -65,6 +71,7 @@ pub fn parse(text: &str, origin: &str) -> Result<Triplets, MatrixFileError> {
     if symmetry != Symmetry::General && rows != cols {
         return Err(err(size_line, format!("a symmetric matrix must be square, this one is {rows}x{cols}")));
     }
+    super::matrix::check_dimensions(origin, &format!("line {size_line}"), rows, cols)?;
     let mut matrix = Triplets::new(rows, cols);
     let value_of = |line: usize, s: &str| -> Result<f64, MatrixFileError> {
         let v: f64 = s.parse().map_err(|_| err(line, format!("\"{s}\" is not a number")))?;
@@ -89,7 +96,8 @@ pub fn parse(text: &str, origin: &str) -> Result<Triplets, MatrixFileError> {
     if coordinate {
         let count = parse_count(numbers[2])?;
         for k in 0..count {
-            let (line, text) = data.next().ok_or_else(|| err(size_line, format!("the file ends after {k} of {count} entries")))?;
+            let (line, text) =
+                data.next().ok_or_else(|| err(size_line, format!("the file ends after {k} of {count} entries")))?;
             let fields: Vec<&str> = text.split_whitespace().collect();
             let wanted = if field == Field::Pattern { 2 } else { 3 };
             if fields.len() != wanted {
@@ -104,7 +112,14 @@ pub fn parse(text: &str, origin: &str) -> Result<Triplets, MatrixFileError> {
             };
             let (i, j) = (index(fields[0], rows, "row")?, index(fields[1], cols, "column")?);
             if symmetry != Symmetry::General && i < j {
-                return Err(err(line, format!("entry ({}, {}) lies above the diagonal of a matrix stored as its lower triangle", i + 1, j + 1)));
+                return Err(err(
+                    line,
+                    format!(
+                        "entry ({}, {}) lies above the diagonal of a matrix stored as its lower triangle",
+                        i + 1,
+                        j + 1
+                    ),
+                ));
             }
             let v = if field == Field::Pattern { 1.0 } else { value_of(line, fields[2])? };
             push(i, j, v);
@@ -118,7 +133,9 @@ pub fn parse(text: &str, origin: &str) -> Result<Triplets, MatrixFileError> {
                 Symmetry::SkewSymmetric => j + 1,
             };
             for i in first..rows {
-                let (line, text) = data.next().ok_or_else(|| err(size_line, format!("the file ends before entry ({}, {})", i + 1, j + 1)))?;
+                let (line, text) = data
+                    .next()
+                    .ok_or_else(|| err(size_line, format!("the file ends before entry ({}, {})", i + 1, j + 1)))?;
                 let v = value_of(line, text.trim())?;
                 if v != 0.0 {
                     push(i, j, v);
@@ -144,13 +161,13 @@ pub fn to_text(matrix: &Triplets) -> String {
             _ => merged.push((i, j, v)),
         }
     }
-    let mut text = format!("%%MatrixMarket matrix coordinate real general\n{} {} {}\n", matrix.rows, matrix.cols, merged.len());
+    let mut text =
+        format!("%%MatrixMarket matrix coordinate real general\n{} {} {}\n", matrix.rows, matrix.cols, merged.len());
     for (i, j, v) in merged {
         text.push_str(&format!("{} {} {:.16e}\n", i + 1, j + 1, v));
     }
     text
 }
-
 
 #[cfg(test)]
 mod tests {

@@ -9,3 +9,6 @@ pub mod matrix_market;
 pub mod op4;
 pub mod plant;
 pub mod plant_data;
+
+pub mod atomic;
+pub use atomic::write_atomically;

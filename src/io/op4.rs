@@ -39,22 +39,42 @@ pub fn parse(bytes: &[u8], origin: &str) -> Result<Vec<Op4Matrix>, MatrixFileErr
             return parse_binary(bytes, origin, true);
         }
     }
-    let text = std::str::from_utf8(bytes)
-        .map_err(|_| MatrixFileError::format(origin, "byte 0", "neither an ASCII OP4 file nor a binary one (the first record is not the 24-byte header)"))?;
+    let text = std::str::from_utf8(bytes).map_err(|_| {
+        MatrixFileError::format(
+            origin,
+            "byte 0",
+            "neither an ASCII OP4 file nor a binary one (the first record is not the 24-byte header)",
+        )
+    })?;
     parse_ascii(text, origin)
 }
 
 fn check_type(kind: i32, origin: &str, location: &str) -> Result<(), MatrixFileError> {
     match kind {
         1 | 2 => Ok(()),
-        3 | 4 => Err(MatrixFileError::format(origin, location, "complex matrices are not supported (mass, stiffness and damping are real)")),
+        3 | 4 => Err(MatrixFileError::format(
+            origin,
+            location,
+            "complex matrices are not supported (mass, stiffness and damping are real)",
+        )),
         other => Err(MatrixFileError::format(origin, location, format!("matrix type {other} is not 1 to 4"))),
     }
 }
 
-fn push(matrix: &mut Triplets, row: usize, col: usize, value: f64, origin: &str, location: &str) -> Result<(), MatrixFileError> {
+fn push(
+    matrix: &mut Triplets,
+    row: usize,
+    col: usize,
+    value: f64,
+    origin: &str,
+    location: &str,
+) -> Result<(), MatrixFileError> {
     if row >= matrix.rows || col >= matrix.cols {
-        return Err(MatrixFileError::format(origin, location, format!("entry ({}, {}) lies outside the {}x{} matrix", row + 1, col + 1, matrix.rows, matrix.cols)));
+        return Err(MatrixFileError::format(
+            origin,
+            location,
+            format!("entry ({}, {}) lies outside the {}x{} matrix", row + 1, col + 1, matrix.rows, matrix.cols),
+        ));
     }
     if !value.is_finite() {
         return Err(MatrixFileError::format(origin, location, format!("entry ({}, {}) is {value}", row + 1, col + 1)));
@@ -72,7 +92,8 @@ fn field_width(format: &str) -> Option<usize> {
     let spec = format.rsplit(',').next()?.trim();
     let after = spec.trim_start_matches(|c: char| c.is_ascii_digit());
     let after = after.strip_prefix(['E', 'D', 'e', 'd'])?;
-    after.split('.').next()?.parse().ok()
+    // A field holds at least one character: a width of 0 is no format (found by fuzzing).
+    after.split('.').next()?.parse().ok().filter(|&width| width > 0)
 }
 
 fn integers(line: &str) -> Option<Vec<i64>> {
@@ -102,7 +123,9 @@ pub(crate) fn fortran_real(field: &str) -> Option<f64> {
 fn is_value_line(line: &str, width: usize) -> bool {
     let trimmed = line.trim_end();
     !trimmed.trim().is_empty()
-        && (0..trimmed.len()).step_by(width).all(|o| trimmed.get(o..(o + width).min(trimmed.len())).and_then(fortran_real).is_some())
+        && (0..trimmed.len())
+            .step_by(width)
+            .all(|o| trimmed.get(o..(o + width).min(trimmed.len())).and_then(fortran_real).is_some())
 }
 
 fn parse_ascii(text: &str, origin: &str) -> Result<Vec<Op4Matrix>, MatrixFileError> {
@@ -117,7 +140,11 @@ fn parse_ascii(text: &str, origin: &str) -> Result<Vec<Op4Matrix>, MatrixFileErr
         }
         let header = lines[k];
         let numbers = header.get(..32).and_then(integers).filter(|n| n.len() == 4).ok_or_else(|| {
-            MatrixFileError::format(origin, at(k), format!("\"{header}\" is not an OP4 header (NCOL, NROW, FORM, TYPE in 4 fields of 8, then the name)"))
+            MatrixFileError::format(
+                origin,
+                at(k),
+                format!("\"{header}\" is not an OP4 header (NCOL, NROW, FORM, TYPE in 4 fields of 8, then the name)"),
+            )
         })?;
         let (ncol, nrow, form, kind) = (numbers[0], numbers[1], numbers[2] as i32, numbers[3] as i32);
         check_type(kind, origin, &at(k))?;
@@ -126,14 +153,27 @@ fn parse_ascii(text: &str, origin: &str) -> Result<Vec<Op4Matrix>, MatrixFileErr
         }
         let name = header.get(32..40).unwrap_or("").trim().to_string();
         let format = header.get(40..).unwrap_or("").trim();
-        let width = field_width(format).ok_or_else(|| MatrixFileError::format(origin, at(k), format!("cannot read the value format \"{format}\"")))?;
+        let width = field_width(format).ok_or_else(|| {
+            MatrixFileError::format(origin, at(k), format!("cannot read the value format \"{format}\""))
+        })?;
         let bigmat = nrow < 0;
+        super::matrix::check_dimensions(origin, &at(k), nrow.unsigned_abs() as usize, ncol as usize)?;
         let mut matrix = Triplets::new(nrow.unsigned_abs() as usize, ncol as usize);
         k += 1;
         loop {
-            let line = *lines.get(k).ok_or_else(|| MatrixFileError::format(origin, at(k), format!("the file ends inside matrix {name} (no closing column {})", ncol + 1)))?;
+            let line = *lines.get(k).ok_or_else(|| {
+                MatrixFileError::format(
+                    origin,
+                    at(k),
+                    format!("the file ends inside matrix {name} (no closing column {})", ncol + 1),
+                )
+            })?;
             let column = integers(line).filter(|n| n.len() == 3).ok_or_else(|| {
-                MatrixFileError::format(origin, at(k), format!("expected a column header ICOL IROW NW, found \"{line}\""))
+                MatrixFileError::format(
+                    origin,
+                    at(k),
+                    format!("expected a column header ICOL IROW NW, found \"{line}\""),
+                )
             })?;
             let (icol, irow) = (column[0], column[1]);
             k += 1;
@@ -161,13 +201,17 @@ fn parse_ascii(text: &str, origin: &str) -> Result<Vec<Op4Matrix>, MatrixFileErr
                     k += 1;
                     continue;
                 }
-                let start_row = row.ok_or_else(|| MatrixFileError::format(origin, at(k), "values before the first string header of a sparse column"))?;
+                let start_row = row.ok_or_else(|| {
+                    MatrixFileError::format(origin, at(k), "values before the first string header of a sparse column")
+                })?;
                 let mut r = start_row;
                 let mut offset = 0;
                 let trimmed = line.trim_end();
                 while offset < trimmed.len() {
                     let field = trimmed.get(offset..(offset + width).min(trimmed.len())).unwrap_or("");
-                    let value = fortran_real(field).ok_or_else(|| MatrixFileError::format(origin, at(k), format!("\"{}\" is not a number", field.trim())))?;
+                    let value = fortran_real(field).ok_or_else(|| {
+                        MatrixFileError::format(origin, at(k), format!("\"{}\" is not a number", field.trim()))
+                    })?;
                     if r < 0 {
                         return Err(MatrixFileError::format(origin, at(k), format!("row {} is not positive", r + 1)));
                     }
@@ -200,7 +244,11 @@ impl<'a> Records<'a> {
     }
     fn int(&self, bytes: &[u8], k: usize) -> i32 {
         let w = self.word(bytes, k);
-        if self.big_endian { i32::from_be_bytes(w) } else { i32::from_le_bytes(w) }
+        if self.big_endian {
+            i32::from_be_bytes(w)
+        } else {
+            i32::from_le_bytes(w)
+        }
     }
     fn error(&self, reason: impl Into<String>) -> MatrixFileError {
         MatrixFileError::format(self.origin, format!("record {} (byte {})", self.record, self.at), reason)
@@ -212,16 +260,24 @@ impl<'a> Records<'a> {
             return Ok(None);
         }
         self.record += 1;
-        let head = self.bytes.get(self.at..self.at + 4).ok_or_else(|| self.error("the file ends inside a record marker"))?;
+        let head =
+            self.bytes.get(self.at..self.at + 4).ok_or_else(|| self.error("the file ends inside a record marker"))?;
         let length = self.int(head, 0);
         if length < 0 {
             return Err(self.error(format!("record length {length}")));
         }
         let length = length as usize;
-        let data = self.bytes.get(self.at + 4..self.at + 4 + length).ok_or_else(|| self.error(format!("a record of {length} bytes runs past the end of the file (truncated?)")))?;
-        let tail = self.bytes.get(self.at + 4 + length..self.at + 8 + length).ok_or_else(|| self.error("the file ends before the record's closing marker"))?;
+        let data = self.bytes.get(self.at + 4..self.at + 4 + length).ok_or_else(|| {
+            self.error(format!("a record of {length} bytes runs past the end of the file (truncated?)"))
+        })?;
+        let tail = self
+            .bytes
+            .get(self.at + 4 + length..self.at + 8 + length)
+            .ok_or_else(|| self.error("the file ends before the record's closing marker"))?;
         if self.int(tail, 0) as usize != length {
-            return Err(self.error(format!("the closing marker {} does not match the length {length}", self.int(tail, 0))));
+            return Err(
+                self.error(format!("the closing marker {} does not match the length {length}", self.int(tail, 0)))
+            );
         }
         self.at += 8 + length;
         Ok(Some(data))
@@ -235,7 +291,8 @@ fn parse_binary(bytes: &[u8], origin: &str, big_endian: bool) -> Result<Vec<Op4M
         if header.len() != 24 {
             return Err(records.error(format!("a matrix header is 24 bytes, this record has {}", header.len())));
         }
-        let (ncol, nrow, form, kind) = (records.int(header, 0), records.int(header, 1), records.int(header, 2), records.int(header, 3));
+        let (ncol, nrow, form, kind) =
+            (records.int(header, 0), records.int(header, 1), records.int(header, 2), records.int(header, 3));
         let name = String::from_utf8_lossy(&header[16..24]).trim().to_string();
         check_type(kind, origin, &format!("record {}", records.record))?;
         if ncol < 0 || nrow == 0 {
@@ -243,9 +300,17 @@ fn parse_binary(bytes: &[u8], origin: &str, big_endian: bool) -> Result<Vec<Op4M
         }
         let bigmat = nrow < 0;
         let words_per_value = if kind == 2 { 2 } else { 1 };
+        super::matrix::check_dimensions(
+            origin,
+            &format!("record {}", records.record),
+            nrow.unsigned_abs() as usize,
+            ncol as usize,
+        )?;
         let mut matrix = Triplets::new(nrow.unsigned_abs() as usize, ncol as usize);
         loop {
-            let record = records.next()?.ok_or_else(|| records.error(format!("the file ends inside matrix {name} (no closing column {})", ncol + 1)))?;
+            let record = records.next()?.ok_or_else(|| {
+                records.error(format!("the file ends inside matrix {name} (no closing column {})", ncol + 1))
+            })?;
             if record.len() < 12 || record.len() % 4 != 0 {
                 return Err(records.error(format!("a column record of {} bytes", record.len())));
             }
@@ -266,13 +331,20 @@ fn parse_binary(bytes: &[u8], origin: &str, big_endian: bool) -> Result<Vec<Op4M
                 if kind == 2 {
                     let mut b = [0u8; 8];
                     b.copy_from_slice(&data[4 * k..4 * k + 8]);
-                    if big_endian { f64::from_be_bytes(b) } else { f64::from_le_bytes(b) }
+                    if big_endian {
+                        f64::from_be_bytes(b)
+                    } else {
+                        f64::from_le_bytes(b)
+                    }
                 } else {
                     let w = [data[4 * k], data[4 * k + 1], data[4 * k + 2], data[4 * k + 3]];
                     (if big_endian { f32::from_be_bytes(w) } else { f32::from_le_bytes(w) }) as f64
                 }
             };
             let location = format!("record {}", records.record);
+            if irow < 0 {
+                return Err(records.error(format!("the column's first row {irow} is not positive")));
+            }
             if irow != 0 {
                 if !words.is_multiple_of(words_per_value) {
                     return Err(records.error(format!("{words} words do not hold whole values")));
@@ -299,10 +371,19 @@ fn parse_binary(bytes: &[u8], origin: &str, big_endian: bool) -> Result<Vec<Op4M
                 };
                 let string_words = (count_plus_one - 1).max(0) as usize;
                 if row < 1 || k + string_words > words || !string_words.is_multiple_of(words_per_value) {
-                    return Err(records.error(format!("a string at row {row} of {string_words} words does not fit the column's {words} words")));
+                    return Err(records.error(format!(
+                        "a string at row {row} of {string_words} words does not fit the column's {words} words"
+                    )));
                 }
                 for v in 0..string_words / words_per_value {
-                    push(&mut matrix, (row - 1) as usize + v, col, value_at(k + v * words_per_value), origin, &location)?;
+                    push(
+                        &mut matrix,
+                        (row - 1) as usize + v,
+                        col,
+                        value_at(k + v * words_per_value),
+                        origin,
+                        &location,
+                    )?;
                 }
                 k += string_words;
             }
@@ -325,5 +406,6 @@ mod tests {
         assert_eq!(fortran_real("abc"), None);
         assert_eq!(field_width("1P,3E23.16"), Some(23));
         assert_eq!(field_width("5E16.9"), Some(16));
+        assert_eq!(field_width("1P,3E0.16"), None);
     }
 }

@@ -11,13 +11,7 @@ use nalgebra::{Complex, DMatrix, DVector};
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum LtiError {
     #[error("matrix {name} is {rows}x{cols}, expected {expected_rows}x{expected_cols}")]
-    Dimension {
-        name: &'static str,
-        rows: usize,
-        cols: usize,
-        expected_rows: usize,
-        expected_cols: usize,
-    },
+    Dimension { name: &'static str, rows: usize, cols: usize, expected_rows: usize, expected_cols: usize },
     #[error("matrix {name} has a non-finite entry at ({row}, {col})")]
     NonFinite { name: &'static str, row: usize, col: usize },
     #[error("communication step {0} s must be positive and finite")]
@@ -28,6 +22,9 @@ pub enum LtiError {
     TransferFunction(String),
     #[error("the system is singular at {0} rad/s (a pole on the imaginary axis)")]
     SingularAt(f64),
+    /// A parameter of a transfer function refused by validate.rs.
+    #[error(transparent)]
+    Invalid(#[from] crate::validate::InvalidValue),
 }
 
 fn check_finite(name: &'static str, m: &DMatrix<f64>) -> Result<(), LtiError> {
@@ -42,13 +39,7 @@ fn check_shape(name: &'static str, m: &DMatrix<f64>, rows: usize, cols: usize) -
     if m.nrows() == rows && m.ncols() == cols {
         Ok(())
     } else {
-        Err(LtiError::Dimension {
-            name,
-            rows: m.nrows(),
-            cols: m.ncols(),
-            expected_rows: rows,
-            expected_cols: cols,
-        })
+        Err(LtiError::Dimension { name, rows: m.nrows(), cols: m.ncols(), expected_rows: rows, expected_cols: cols })
     }
 }
 
@@ -127,10 +118,7 @@ impl StateSpace {
         for i in 0..n {
             resolvent[(i, i)] += Complex::new(0.0, omega);
         }
-        let solution = resolvent
-            .lu()
-            .solve(&to_complex(&self.b))
-            .ok_or(LtiError::SingularAt(omega))?;
+        let solution = resolvent.lu().solve(&to_complex(&self.b)).ok_or(LtiError::SingularAt(omega))?;
         Ok(to_complex(&self.c) * solution + to_complex(&self.d))
     }
 }

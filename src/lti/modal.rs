@@ -111,7 +111,8 @@ fn refine(a: &faer::Mat<faer::c64>, lambda: &mut Complex<f64>, v: &mut [Complex<
     }
     let c = |z: Complex<f64>| faer::c64::new(z.re, z.im);
     for _ in 0..3 {
-        let shifted = faer::Mat::<faer::c64>::from_fn(n, n, |i, j| if i == j { a[(i, j)] - c(*lambda) } else { a[(i, j)] });
+        let shifted =
+            faer::Mat::<faer::c64>::from_fn(n, n, |i, j| if i == j { a[(i, j)] - c(*lambda) } else { a[(i, j)] });
         // r = A v - lambda v, row by row.
         let mut rhs = faer::Mat::<faer::c64>::zeros(n, 2);
         for i in 0..n {
@@ -155,9 +156,24 @@ fn decompose(a: &DMatrix<f64>, refined: bool) -> Result<(DMatrix<f64>, Vec<Block
     let mut s_im = faer::diag::Diag::<f64>::zeros(n);
     let mut vectors = faer::Mat::<f64>::zeros(n, n);
     let par = faer::Par::Seq;
-    let scratch = evd::evd_scratch::<f64>(n, evd::ComputeEigenvectors::No, evd::ComputeEigenvectors::Yes, par, Default::default());
-    evd::evd_real(matrix.as_ref(), s_re.as_mut(), s_im.as_mut(), None, Some(vectors.as_mut()), par, MemStack::new(&mut MemBuffer::new(scratch)), Default::default())
-        .map_err(|_| ModalError::NotConverged(n))?;
+    let scratch = evd::evd_scratch::<f64>(
+        n,
+        evd::ComputeEigenvectors::No,
+        evd::ComputeEigenvectors::Yes,
+        par,
+        Default::default(),
+    );
+    evd::evd_real(
+        matrix.as_ref(),
+        s_re.as_mut(),
+        s_im.as_mut(),
+        None,
+        Some(vectors.as_mut()),
+        par,
+        MemStack::new(&mut MemBuffer::new(scratch)),
+        Default::default(),
+    )
+    .map_err(|_| ModalError::NotConverged(n))?;
     let complex_a = faer::Mat::<faer::c64>::from_fn(n, n, |i, j| faer::c64::new(a[(i, j)], 0.0));
     let mut v = DMatrix::<f64>::zeros(n, n);
     let mut blocks = Vec::new();
@@ -168,11 +184,16 @@ fn decompose(a: &DMatrix<f64>, refined: bool) -> Result<(DMatrix<f64>, Vec<Block
         // LAPACK's convention: for a pair, columns k and k+1 hold Re v and Im v of re + j im.
         let sign = if im < 0.0 { -1.0 } else { 1.0 };
         let mut lambda = Complex::new(re, im.abs());
-        let mut vector: Vec<Complex<f64>> = (0..n).map(|i| Complex::new(vectors[(i, k)], if pair { sign * vectors[(i, k + 1)] } else { 0.0 })).collect();
+        let mut vector: Vec<Complex<f64>> = (0..n)
+            .map(|i| Complex::new(vectors[(i, k)], if pair { sign * vectors[(i, k + 1)] } else { 0.0 }))
+            .collect();
         if refined {
             // Newton may only polish a pair, never carry it to a neighbouring eigenvalue (two
             // nearly equal poles would otherwise both end on one).
-            let separation = (0..n).filter(|&j| j != k && !(pair && j == k + 1)).map(|j| (Complex::new(s_re[j], s_im[j]) - lambda).norm()).fold(f64::INFINITY, f64::min);
+            let separation = (0..n)
+                .filter(|&j| j != k && !(pair && j == k + 1))
+                .map(|j| (Complex::new(s_re[j], s_im[j]) - lambda).norm())
+                .fold(f64::INFINITY, f64::min);
             let (start_lambda, start_vector) = (lambda, vector.clone());
             refine(&complex_a, &mut lambda, &mut vector);
             if (lambda - start_lambda).norm() >= 0.1 * separation || !lambda.re.is_finite() {
@@ -252,7 +273,11 @@ impl ModalForm {
             let local = DMatrix::from_fn(size, size, |i, j| a[(states[i], states[j])]);
             let (v, w, local_blocks) = if size <= 2 {
                 // The component is its own block: [[a, b], [c, d]] is stepped as it stands.
-                let entries = if size == 1 { [local[(0, 0)], 0.0, 0.0, 0.0] } else { [local[(0, 0)], local[(0, 1)], local[(1, 0)], local[(1, 1)]] };
+                let entries = if size == 1 {
+                    [local[(0, 0)], 0.0, 0.0, 0.0]
+                } else {
+                    [local[(0, 0)], local[(0, 1)], local[(1, 0)], local[(1, 1)]]
+                };
                 (DMatrix::identity(size, size), DMatrix::identity(size, size), vec![(0, size, entries)])
             } else {
                 // V Lambda V^-1 must give A back to working accuracy; the refined pairs are
@@ -264,7 +289,8 @@ impl ModalForm {
                         best = Err(ModalError::IllConditioned { states: size, error: f64::INFINITY });
                         continue;
                     };
-                    let error = (&v * block_matrix(size, &local_blocks) * &w - &local).norm() / local.norm().max(f64::MIN_POSITIVE);
+                    let error = (&v * block_matrix(size, &local_blocks) * &w - &local).norm()
+                        / local.norm().max(f64::MIN_POSITIVE);
                     if error < 1e-10 {
                         best = Ok((v, w, local_blocks));
                         break;
@@ -443,7 +469,14 @@ pub struct ModalBlock {
 impl ModalBlock {
     pub fn new(form: ModalForm) -> Self {
         let (n, m, p) = (form.states(), form.input.ncols(), form.output.nrows());
-        ModalBlock { form, cache: Vec::new(), state: DVector::zeros(n), scratch: DVector::zeros(n), input: DVector::zeros(m), output: DVector::zeros(p) }
+        ModalBlock {
+            form,
+            cache: Vec::new(),
+            state: DVector::zeros(n),
+            scratch: DVector::zeros(n),
+            input: DVector::zeros(m),
+            output: DVector::zeros(p),
+        }
     }
 
     pub fn form(&self) -> &ModalForm {
@@ -517,7 +550,13 @@ impl ModalBlock {
 
     pub fn set_state(&mut self, state: &[f64]) -> Result<(), LtiError> {
         if state.len() != self.state.len() {
-            return Err(LtiError::Dimension { name: "state", rows: state.len(), cols: 1, expected_rows: self.state.len(), expected_cols: 1 });
+            return Err(LtiError::Dimension {
+                name: "state",
+                rows: state.len(),
+                cols: 1,
+                expected_rows: self.state.len(),
+                expected_cols: 1,
+            });
         }
         self.state.copy_from_slice(state);
         Ok(())
@@ -585,7 +624,11 @@ mod tests {
     fn uncoupled_modes_need_no_eigenvectors_even_when_critically_damped() {
         // [[0, w], [-w, -2 w]]: critically damped, a defective 2x2 block, exact in modal form.
         let w = 30.0;
-        let a = DMatrix::from_row_slice(4, 4, &[0.0, w, 0.0, 0.0, -w, -2.0 * w, 0.0, 0.0, 0.0, 0.0, -1.0, 0.0, 0.0, 0.0, 0.0, 0.0]);
+        let a = DMatrix::from_row_slice(
+            4,
+            4,
+            &[0.0, w, 0.0, 0.0, -w, -2.0 * w, 0.0, 0.0, 0.0, 0.0, -1.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+        );
         let b = DMatrix::from_row_slice(4, 1, &[0.0, 1.0, 1.0, 1.0]);
         let system = StateSpace::new(a, b, DMatrix::identity(4, 4), DMatrix::zeros(4, 1)).unwrap();
         let form = ModalForm::new(&system).unwrap();

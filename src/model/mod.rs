@@ -1,19 +1,35 @@
 //! The contract between the FMI plumbing and the physics.
 //!
-//! A model declares its variables once (a [`Variable`] table), and everything else is derived
-//! from that table: the value store the plumbing keeps, the checks on every get/set, and the
-//! modelDescription.xml. Models never see an FMI C type; the plumbing never names a physical
-//! quantity.
+//! A model declares its variables once (with [`variables!`](crate::variables), see declare.rs),
+//! and everything else is derived from that table: the value store the plumbing keeps, the
+//! checks on every get/set, and the modelDescription.xml. Models never see an FMI C type; the
+//! plumbing never names a physical quantity.
 
-mod registry;
+mod declare;
 mod variable;
 
-pub use registry::{find_by_guid, find_by_identifier, registry, ModelSpec};
 pub use variable::{
-    Causality, EnumerationType, Kind, Unit, Variability, Variable, VariableTable,
+    Causality, DeclarationError, DeclarationProblem, EnumerationType, Kind, Unit, ValueProblem, ValueRefused,
+    Variability, Variable, VariableTable,
 };
 
 use std::path::Path;
+
+/// Everything the plumbing, the XML writer and the packager need to know about one FMU.
+pub struct ModelSpec {
+    /// The FMI model identifier: the FMU's file name and its binary's name.
+    pub identifier: &'static str,
+    pub description: &'static str,
+    /// The variable table; a function so that each instance owns its copy.
+    pub variables: fn() -> VariableTable,
+    /// Creates a model instance; called by fmi2Instantiate with the FMU's resources folder.
+    pub create: fn(Resources) -> Result<Box<dyn Model>, ModelError>,
+    /// Stop time of the DefaultExperiment, s (the step is always 1e-4 s).
+    pub default_stop_time: f64,
+    /// Files under `data/` that the packager copies into the FMU's resources/ folder and that
+    /// take part in the GUID.
+    pub resource_files: &'static [&'static str],
+}
 
 /// A value reference: the index of a variable in its model's table (dense, from 0).
 pub type ValueReference = u32;
@@ -23,12 +39,8 @@ pub type ValueReference = u32;
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ModelError {
     /// A parameter value that the physics cannot accept (negative mass, zero stiffness, ...).
-    #[error("invalid parameter {name} = {value}: {reason}")]
-    InvalidParameter {
-        name: &'static str,
-        value: f64,
-        reason: &'static str,
-    },
+    #[error("invalid parameter {name} = {value:?}: {reason}")]
+    InvalidParameter { name: &'static str, value: f64, reason: &'static str },
     /// Parameter values that do not fit together, or a model built from them that cannot be
     /// used; the message names the parameters.
     #[error("invalid configuration: {0}")]
@@ -81,12 +93,40 @@ impl Values {
         &self.0
     }
 
+    /// Copies `other` into these values without allocating (both hold the same table).
+    pub fn copy_from(&mut self, other: &Values) {
+        self.0.clone_from(&other.0);
+    }
+
     pub fn len(&self) -> usize {
         self.0.len()
     }
 
     pub fn is_empty(&self) -> bool {
         self.0.is_empty()
+    }
+}
+
+/// A choice among numbered items (declared with [`choice!`](crate::choice)), read from an
+/// Integer variable by [`Values::choice`].
+pub trait Choice: Sized + Copy {
+    /// The variant numbered `number`, if there is one.
+    fn from_number(number: i32) -> Option<Self>;
+}
+
+impl Values {
+    /// The choice held by the variable `vr`. Every value that enters an instance is checked
+    /// against the variable's items first ([`Variable::check`]), so a number that is no
+    /// variant means a table that declares other items than the enum: a configuration error
+    /// that names the number.
+    pub fn choice<C: Choice>(&self, vr: ValueReference) -> Result<C, ModelError> {
+        let number = self.get_int(vr);
+        C::from_number(number).ok_or_else(|| {
+            ModelError::Configuration(format!(
+                "value reference {vr} holds {number}, which is not an item of {}",
+                std::any::type_name::<C>().rsplit("::").next().unwrap_or("the choice")
+            ))
+        })
     }
 }
 
@@ -123,34 +163,37 @@ pub trait Model: Send {
     /// same parameter values.
     fn restore_state(&mut self, state: &[f64]) -> Result<(), ModelError>;
 
+    /// [`Model::save_state`] into `target`, reusing its allocation: the plumbing keeps the
+    /// state before every step, to fall back to when the step ends in a value that is not
+    /// finite.
+    fn save_state_into(&self, target: &mut Vec<f64>) {
+        *target = self.save_state();
+    }
+
+    /// Whether every number of the internal state is finite.
+    fn state_is_finite(&self) -> bool {
+        self.save_state().iter().all(|x| x.is_finite())
+    }
+
     /// Start values that the model's data bring (a plant file's defaults), applied over the
     /// variable table's when the instance is created or reset.
     fn start_values(&self, _values: &mut Values) {}
 }
 
-/// Checks shared by the models: a parameter that must be strictly positive.
+/// A parameter that must be positive and finite (validate.rs), as a model error.
 pub fn require_positive(name: &'static str, value: f64) -> Result<f64, ModelError> {
-    if value > 0.0 && value.is_finite() {
-        Ok(value)
-    } else {
-        Err(ModelError::InvalidParameter {
-            name,
-            value,
-            reason: "must be positive and finite",
-        })
-    }
+    Ok(crate::validate::positive(name, value)?)
 }
 
-/// Checks shared by the models: a parameter that must be zero or positive.
+/// A parameter that must be zero or positive and finite (validate.rs), as a model error.
 pub fn require_non_negative(name: &'static str, value: f64) -> Result<f64, ModelError> {
-    if value >= 0.0 && value.is_finite() {
-        Ok(value)
-    } else {
-        Err(ModelError::InvalidParameter {
-            name,
-            value,
-            reason: "must be zero or positive and finite",
-        })
+    Ok(crate::validate::non_negative(name, value)?)
+}
+
+/// A number refused by validate.rs is an invalid parameter that names it.
+impl From<crate::validate::InvalidValue> for ModelError {
+    fn from(e: crate::validate::InvalidValue) -> Self {
+        ModelError::InvalidParameter { name: e.name, value: e.value, reason: e.requirement.text() }
     }
 }
 

@@ -95,16 +95,19 @@ pub struct Variable {
     pub start: Option<f64>,
     pub min: Option<f64>,
     pub max: Option<f64>,
-    /// For outputs: whether the output depends directly on the inputs (feedthrough), which
-    /// the ModelStructure declares so that masters can detect algebraic loops.
-    pub feedthrough: bool,
+    /// For outputs: the inputs the output depends on at the same instant (direct
+    /// feedthrough), in value-reference order; the ModelStructure declares them so that
+    /// masters can find algebraic loops. The test suite checks them against what the model
+    /// does, in every configuration (tests/python/test_declarations.py).
+    pub depends_on: Vec<ValueReference>,
 }
 
 impl Variable {
-    /// An output by default; the constructors below set what differs.
-    fn new(vr: ValueReference, name: &'static str, kind: Kind, description: &'static str) -> Self {
+    /// An output by default; the constructors below set what differs. The value reference is
+    /// the variable's position, which [`VariableTable::new`] gives it.
+    fn new(name: &'static str, kind: Kind, description: &'static str) -> Self {
         Variable {
-            vr,
+            vr: 0,
             name,
             kind,
             causality: Causality::Output,
@@ -113,7 +116,7 @@ impl Variable {
             start: None,
             min: None,
             max: None,
-            feedthrough: false,
+            depends_on: Vec::new(),
         }
     }
 
@@ -125,19 +128,16 @@ impl Variable {
     }
 
     /// A parameter, fixed after initialisation unless `.tunable()` follows.
-    pub fn parameter(vr: ValueReference, name: &'static str, kind: Kind, start: f64, description: &'static str) -> Self {
+    pub fn parameter(name: &'static str, kind: Kind, start: f64, description: &'static str) -> Self {
         Variable {
             causality: Causality::Parameter,
             variability: Variability::Fixed,
-            ..Variable::new(vr, name, kind, description).with_start(start)
+            ..Variable::new(name, kind, description).with_start(start)
         }
     }
 
-    pub fn input(vr: ValueReference, name: &'static str, kind: Kind, start: f64, description: &'static str) -> Self {
-        Variable {
-            causality: Causality::Input,
-            ..Variable::new(vr, name, kind, description).with_start(start)
-        }
+    pub fn input(name: &'static str, kind: Kind, start: f64, description: &'static str) -> Self {
+        Variable { causality: Causality::Input, ..Variable::new(name, kind, description).with_start(start) }
     }
 
     fn with_start(mut self, start: f64) -> Self {
@@ -145,9 +145,9 @@ impl Variable {
         self
     }
 
-    /// An output that depends only on the internal state (see `.feedthrough()`).
-    pub fn output(vr: ValueReference, name: &'static str, kind: Kind, description: &'static str) -> Self {
-        Variable::new(vr, name, kind, description)
+    /// An output that depends only on the internal state (see `.depends_on()`).
+    pub fn output(name: &'static str, kind: Kind, description: &'static str) -> Self {
+        Variable::new(name, kind, description)
     }
 
     pub fn tunable(mut self) -> Self {
@@ -165,12 +165,102 @@ impl Variable {
         self
     }
 
-    /// The output depends directly on the current inputs.
-    pub fn feedthrough(mut self) -> Self {
-        self.feedthrough = true;
+    /// The output depends directly on these inputs (in any configuration of the model).
+    pub fn depends_on(mut self, inputs: &[ValueReference]) -> Self {
+        self.depends_on = inputs.to_vec();
+        self.depends_on.sort_unstable();
+        self.depends_on.dedup();
+        self
+    }
+
+    /// The variable of a shared group placed at `first`: its dependencies, which count from the
+    /// group's start, move with it (see `variable_group!`).
+    pub fn shifted(mut self, first: ValueReference) -> Self {
+        for input in &mut self.depends_on {
+            *input += first;
+        }
         self
     }
 }
+
+impl Kind {
+    /// The kind as a user reads it in a message.
+    pub fn describe(&self) -> String {
+        match self {
+            Kind::Real(unit) => format!("Real [{}]", unit.name),
+            Kind::Integer => "Integer".into(),
+            Kind::Boolean => "Boolean".into(),
+            Kind::Enumeration(e) => format!("Integer ({})", e.name),
+        }
+    }
+}
+
+impl Variable {
+    /// Whether `value` may be stored in this variable: finite, within the declared min and
+    /// max, a whole number for an Integer, an item for a choice, 0 or 1 for a Boolean. The one
+    /// check behind every way a value enters an instance (a set call, a restored FMU state, a
+    /// plant file's defaults); the message names the variable and the value.
+    pub fn check(&self, value: f64) -> Result<(), ValueRefused> {
+        let refused = |problem| ValueRefused { name: self.name, value, problem };
+        if !value.is_finite() {
+            return Err(refused(ValueProblem::NotFinite));
+        }
+        if let Some(min) = self.min.filter(|&min| value < min) {
+            return Err(refused(ValueProblem::BelowMinimum(min)));
+        }
+        if let Some(max) = self.max.filter(|&max| value > max) {
+            return Err(refused(ValueProblem::AboveMaximum(max)));
+        }
+        match self.kind {
+            Kind::Real(_) => {}
+            Kind::Integer | Kind::Enumeration(_) if value.fract() != 0.0 || value.abs() > f64::from(i32::MAX) => {
+                return Err(refused(ValueProblem::NotWhole));
+            }
+            Kind::Boolean if value != 0.0 && value != 1.0 => return Err(refused(ValueProblem::NotBoolean)),
+            Kind::Enumeration(e) if !e.contains(value as i32) => return Err(refused(ValueProblem::NotAnItem(e))),
+            _ => {}
+        }
+        Ok(())
+    }
+}
+
+/// A value that a variable does not take, and why: what [`Variable::check`] returns.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ValueRefused {
+    pub name: &'static str,
+    pub value: f64,
+    pub problem: ValueProblem,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ValueProblem {
+    NotFinite,
+    BelowMinimum(f64),
+    AboveMaximum(f64),
+    /// An Integer or Enumeration value that is not a 32-bit whole number.
+    NotWhole,
+    NotBoolean,
+    NotAnItem(&'static EnumerationType),
+}
+
+impl std::fmt::Display for ValueRefused {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let (name, value) = (self.name, self.value);
+        match self.problem {
+            ValueProblem::NotFinite => write!(f, "{name} = {value:?} refused, values must be finite"),
+            ValueProblem::BelowMinimum(min) => write!(f, "{name} = {value:?} is below its minimum {min:?}"),
+            ValueProblem::AboveMaximum(max) => write!(f, "{name} = {value:?} is above its maximum {max:?}"),
+            ValueProblem::NotWhole => write!(f, "{name} = {value:?} is not a 32-bit whole number"),
+            ValueProblem::NotBoolean => write!(f, "{name} = {value:?} is not a Boolean (0 or 1)"),
+            ValueProblem::NotAnItem(e) => {
+                let items: Vec<String> = e.items.iter().map(|(n, k, _)| format!("{n} = {k}")).collect();
+                write!(f, "{name} = {value:?} is not an item of {} ({})", e.name, items.join(", "))
+            }
+        }
+    }
+}
+
+impl std::error::Error for ValueRefused {}
 
 /// A model's variables, checked once so that every value reference indexes its variable.
 #[derive(Debug, Clone)]
@@ -179,29 +269,34 @@ pub struct VariableTable {
 }
 
 impl VariableTable {
-    /// Checks the invariants the plumbing and the XML writer rely on.
-    pub fn new(variables: Vec<Variable>) -> Result<Self, String> {
+    /// Gives each variable its position as value reference, and checks the invariants the
+    /// plumbing and the XML writer rely on.
+    pub fn new(mut variables: Vec<Variable>) -> Result<Self, DeclarationError> {
+        for (index, v) in variables.iter_mut().enumerate() {
+            v.vr = index as ValueReference;
+        }
         for (index, v) in variables.iter().enumerate() {
-            if v.vr as usize != index {
-                return Err(format!(
-                    "variable {} has value reference {} at position {index}: value references must be dense and in order",
-                    v.name, v.vr
-                ));
-            }
+            let wrong = |problem| DeclarationError { variable: v.name, problem };
             if variables[..index].iter().any(|w| w.name == v.name) {
-                return Err(format!("variable name {} is declared twice", v.name));
+                return Err(wrong(DeclarationProblem::DeclaredTwice));
             }
             let needs_start = v.causality != Causality::Output;
             if needs_start != v.start.is_some() {
-                return Err(format!("variable {}: start value given where it must not be, or missing", v.name));
+                return Err(wrong(DeclarationProblem::Start));
             }
             if let (Kind::Enumeration(e), Some(start)) = (v.kind, v.start) {
                 if !e.contains(start as i32) {
-                    return Err(format!("variable {}: start {start} is not an item of {}", v.name, e.name));
+                    return Err(wrong(DeclarationProblem::StartNotAnItem { start, enumeration: e.name }));
+                }
+            }
+            for &input in &v.depends_on {
+                let declared = variables.get(input as usize);
+                if v.causality != Causality::Output || declared.map(|d| d.causality) != Some(Causality::Input) {
+                    return Err(wrong(DeclarationProblem::Dependency(input)));
                 }
             }
             if v.description.is_empty() {
-                return Err(format!("variable {} has no description", v.name));
+                return Err(wrong(DeclarationProblem::NoDescription));
             }
         }
         Ok(VariableTable { variables })
@@ -226,4 +321,27 @@ impl VariableTable {
     pub fn is_empty(&self) -> bool {
         self.variables.is_empty()
     }
+}
+
+/// A variable table that breaks an invariant of the plumbing: what [`VariableTable::new`]
+/// returns, naming the variable.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("variable {variable}: {problem}")]
+pub struct DeclarationError {
+    pub variable: &'static str,
+    pub problem: DeclarationProblem,
+}
+
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum DeclarationProblem {
+    #[error("its name is declared twice")]
+    DeclaredTwice,
+    #[error("a start value is given where it must not be (an output), or missing")]
+    Start,
+    #[error("its start {start} is not an item of {enumeration}")]
+    StartNotAnItem { start: f64, enumeration: &'static str },
+    #[error("it depends on value reference {0}, which is not an input (or it is not an output)")]
+    Dependency(ValueReference),
+    #[error("it has no description")]
+    NoDescription,
 }

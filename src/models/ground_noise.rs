@@ -1,9 +1,9 @@
 //! `GroundNoise`: band-limited white ground acceleration with the semantics of Simulink's
-//! Band-Limited White Noise block (mvms.md 3.4): a Gaussian value held over each sample time,
+//! Band-Limited White Noise block (docs/models.md 3.4): a Gaussian value held over each sample time,
 //! of variance noise_power / sample_time, scaled by k.
 
 use super::source::{Source, SourceModel};
-use crate::model::{require_positive, Kind, Model, ModelError, ModelSpec, Resources, Unit, Values, Variable, VariableTable};
+use crate::model::{require_positive, Kind, Model, ModelError, ModelSpec, Resources, Unit, Values, Variable};
 use crate::noise::{sample_index, SampleStream};
 
 pub const SPEC: ModelSpec = ModelSpec {
@@ -15,25 +15,22 @@ pub const SPEC: ModelSpec = ModelSpec {
     resource_files: &[],
 };
 
-pub mod vr {
-    use crate::model::ValueReference;
-    pub const NOISE_POWER: ValueReference = 0;
-    pub const SAMPLE_TIME: ValueReference = 1;
-    pub const K: ValueReference = 2;
-    pub const SEED: ValueReference = 3;
-    pub const A0: ValueReference = 4;
-}
-
-fn variables() -> VariableTable {
-    use Variable as V;
-    VariableTable::new(vec![
-        V::parameter(vr::NOISE_POWER, "noise_power", Kind::Real(Unit::ONE), 1.0, "Height of the power spectral density of the unscaled noise, per Hz").min(0.0),
-        V::parameter(vr::SAMPLE_TIME, "sample_time", Kind::Real(Unit::SECOND), 0.01, "Time each sample is held (1/fs)").min(0.0),
-        V::parameter(vr::K, "k", Kind::Real(Unit::METRE_PER_SECOND2), 0.00045, "Scale from the unit noise to the ground acceleration"),
-        V::parameter(vr::SEED, "seed", Kind::Integer, 1.0, "Seed of the noise"),
-        V::output(vr::A0, "a0", Kind::Real(Unit::METRE_PER_SECOND2), "Ground acceleration"),
-    ])
-    .expect("GroundNoise variable table")
+crate::variables! {
+    NOISE_POWER = Variable::parameter("noise_power",
+        Kind::Real(Unit::ONE),
+        1.0,
+        "Height of the power spectral density of the unscaled noise, per Hz",
+        )
+        .min(0.0),
+    SAMPLE_TIME = Variable::parameter("sample_time", Kind::Real(Unit::SECOND), 0.01, "Time each sample is held (1/fs)")
+        .min(1e-9),
+    K = Variable::parameter("k",
+        Kind::Real(Unit::METRE_PER_SECOND2),
+        0.00045,
+        "Scale from the unit noise to the ground acceleration",
+        ),
+    SEED = Variable::parameter("seed", Kind::Integer, 1.0, "Seed of the noise"),
+    A0 = Variable::output("a0", Kind::Real(Unit::METRE_PER_SECOND2), "Ground acceleration"),
 }
 
 fn create(_: Resources) -> Result<Box<dyn Model>, ModelError> {

@@ -8,7 +8,7 @@ use super::linear::{Linear, LinearModel};
 use super::skyhook_feedback::publish_saturated;
 use crate::io::controller::ControllerFile;
 use crate::lti::StateSpace;
-use crate::model::{Kind, Model, ModelError, ModelSpec, Resources, Unit, Values, Variable, VariableTable};
+use crate::model::{Kind, Model, ModelError, ModelSpec, Resources, Unit, Values, Variable};
 
 pub const RESOURCE: &str = "hinf_controller.json";
 /// The project's design for `MvmsCondensedCB` (`mvms hinf --plant condensed-cb
@@ -24,28 +24,15 @@ pub const SPEC: ModelSpec = ModelSpec {
     resource_files: &[RESOURCE, CONDENSED_RESOURCE],
 };
 
-pub mod vr {
-    use crate::model::ValueReference;
-    pub const F_SAT: ValueReference = 0;
-    pub const D_MEAS: ValueReference = 1;
-    pub const F_C: ValueReference = 2;
-    pub const F_DEMAND: ValueReference = 3;
-    pub const SATURATED: ValueReference = 4;
-    pub const DESIGN: ValueReference = 5;
-}
+const NEWTON: Kind = Kind::Real(Unit::NEWTON);
 
-fn variables() -> VariableTable {
-    use Variable as V;
-    let newton = Kind::Real(Unit::NEWTON);
-    VariableTable::new(vec![
-        V::parameter(vr::F_SAT, "f_sat", newton, 3.0, "Saturation of the force command; 0 disables it").min(0.0).tunable(),
-        V::input(vr::D_MEAS, "d_meas", Kind::Real(Unit::METRE), 0.0, "Measured MPLAT displacement"),
-        V::output(vr::F_C, "f_c", newton, "MPLAT actuator force command, saturated").feedthrough(),
-        V::output(vr::F_DEMAND, "f_demand", newton, "Force demanded before the saturation").feedthrough(),
-        V::output(vr::SATURATED, "saturated", Kind::Boolean, "Whether the demand exceeds the saturation").feedthrough(),
-        V::parameter(vr::DESIGN, "design", Kind::Integer, 1.0, "Which controller file: 1 resources/hinf_controller.json (the design for Mvms2Dof, or what `mvms hinf --fmu` put there), 2 resources/hinf_controller_condensed_cb.json (the project's design for MvmsCondensedCB)").min(1.0).max(2.0),
-    ])
-    .expect("HinfController variable table")
+crate::variables! {
+    F_SAT = Variable::parameter("f_sat", NEWTON, 3.0, "Saturation of the force command; 0 disables it").min(0.0).tunable(),
+    D_MEAS = Variable::input("d_meas", Kind::Real(Unit::METRE), 0.0, "Measured MPLAT displacement"),
+    F_C = Variable::output("f_c", NEWTON, "MPLAT actuator force command, saturated"),
+    F_DEMAND = Variable::output("f_demand", NEWTON, "Force demanded before the saturation"),
+    SATURATED = Variable::output("saturated", Kind::Boolean, "Whether the demand exceeds the saturation"),
+    DESIGN = Variable::parameter("design", Kind::Integer, 1.0, "Which controller file: 1 resources/hinf_controller.json (the design for Mvms2Dof, or what `mvms hinf --fmu` put there), 2 resources/hinf_controller_condensed_cb.json (the project's design for MvmsCondensedCB)").min(1.0).max(2.0),
 }
 
 /// Reads and checks the controller file when the FMU is instantiated, so that a missing or
@@ -57,8 +44,18 @@ fn create(resources: Resources) -> Result<Box<dyn Model>, ModelError> {
     })?;
     let read = |name: &str| -> Result<StateSpace, ModelError> {
         let path: PathBuf = folder.join(name);
-        let file = ControllerFile::read(&path).map_err(|e| ModelError::Resource { path: path.display().to_string(), reason: e.to_string() })?;
-        file.state_space_model().map_err(ModelError::Configuration)
+        let file = ControllerFile::read(&path)
+            .map_err(|e| ModelError::Resource { path: path.display().to_string(), reason: e.to_string() })?;
+        let controller = file.state_space_model().map_err(|e| ModelError::Configuration(e.to_string()))?;
+        // The FMU declares f_c independent of d_meas at the same instant (no algebraic loop
+        // through the controller), so a controller with direct feedthrough cannot be honoured.
+        if let Some(d) = controller.d().iter().find(|d| **d != 0.0) {
+            return Err(ModelError::Resource {
+                path: path.display().to_string(),
+                reason: format!("the controller has direct feedthrough (D = {d:e}); HinfController declares its force independent of d_meas at the same instant, so it takes strictly proper controllers only (add a pole well above the loop's bandwidth)"),
+            });
+        }
+        Ok(controller)
     };
     Ok(Linear::boxed(HinfController { designs: [read(RESOURCE)?, read(CONDENSED_RESOURCE)?] }))
 }
@@ -73,7 +70,11 @@ impl LinearModel for HinfController {
         match values.get_int(vr::DESIGN) {
             1 => Ok(self.designs[0].clone()),
             2 => Ok(self.designs[1].clone()),
-            other => Err(ModelError::InvalidParameter { name: "design", value: f64::from(other), reason: "must be 1 (hinf_controller.json) or 2 (hinf_controller_condensed_cb.json)" }),
+            other => Err(ModelError::InvalidParameter {
+                name: "design",
+                value: f64::from(other),
+                reason: "must be 1 (hinf_controller.json) or 2 (hinf_controller_condensed_cb.json)",
+            }),
         }
     }
 

@@ -1,9 +1,9 @@
-//! `Interferometer`: the high-pass H_int(s) of mvms.md [3.74] plus uniform measurement noise
+//! `Interferometer`: the high-pass H_int(s) of docs/models.md [3.74] plus uniform measurement noise
 //! [3.76], held over its own sample time and reproducible from a seed.
 
 use super::linear::{configuration, Linear, LinearModel};
 use crate::lti::StateSpace;
-use crate::model::{require_positive, Kind, Model, ModelError, ModelSpec, Resources, Unit, Values, Variable, VariableTable};
+use crate::model::{require_positive, Kind, Model, ModelError, ModelSpec, Resources, Unit, Values, Variable};
 use crate::noise::{sample_index, SampleStream};
 
 pub const SPEC: ModelSpec = ModelSpec {
@@ -15,28 +15,22 @@ pub const SPEC: ModelSpec = ModelSpec {
     resource_files: &[],
 };
 
-pub mod vr {
-    use crate::model::ValueReference;
-    pub const F_HIGH_PASS: ValueReference = 0;
-    pub const NOISE: ValueReference = 1;
-    pub const SAMPLE_TIME: ValueReference = 2;
-    pub const SEED: ValueReference = 3;
-    pub const D: ValueReference = 4;
-    pub const D_MEAS: ValueReference = 5;
-}
+const METRE: Kind = Kind::Real(Unit::METRE);
 
-fn variables() -> VariableTable {
-    use Variable as V;
-    let metre = Kind::Real(Unit::METRE);
-    VariableTable::new(vec![
-        V::parameter(vr::F_HIGH_PASS, "f_high_pass", Kind::Real(Unit::HERTZ), 1e-3, "Corner frequency of the high-pass").min(0.0),
-        V::parameter(vr::NOISE, "noise", metre, 1e-9, "Amplitude of the uniform measurement noise (0 switches it off)").min(0.0),
-        V::parameter(vr::SAMPLE_TIME, "sample_time", Kind::Real(Unit::SECOND), 1e-4, "Time each noise sample is held").min(0.0),
-        V::parameter(vr::SEED, "seed", Kind::Integer, 3.0, "Seed of the noise"),
-        V::input(vr::D, "d", metre, 0.0, "Displacement seen by the interferometer"),
-        V::output(vr::D_MEAS, "d_meas", metre, "Measured displacement").feedthrough(),
-    ])
-    .expect("Interferometer variable table")
+crate::variables! {
+    F_HIGH_PASS = Variable::parameter("f_high_pass",
+        Kind::Real(Unit::HERTZ),
+        1e-3,
+        "Corner frequency of the high-pass",
+        )
+        .min(1e-6),
+    NOISE = Variable::parameter("noise", METRE, 1e-9, "Amplitude of the uniform measurement noise (0 switches it off)")
+        .min(0.0),
+    SAMPLE_TIME = Variable::parameter("sample_time", Kind::Real(Unit::SECOND), 1e-4, "Time each noise sample is held")
+        .min(1e-9),
+    SEED = Variable::parameter("seed", Kind::Integer, 3.0, "Seed of the noise"),
+    D = Variable::input("d", METRE, 0.0, "Displacement seen by the interferometer"),
+    D_MEAS = Variable::output("d_meas", METRE, "Measured displacement").depends_on(&[D]),
 }
 
 fn create(_: Resources) -> Result<Box<dyn Model>, ModelError> {

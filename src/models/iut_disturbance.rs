@@ -3,7 +3,9 @@
 //! their sum.
 
 use super::source::{Source, SourceModel};
-use crate::model::{require_non_negative, require_positive, Kind, Model, ModelError, ModelSpec, Resources, Unit, Values, Variable, VariableTable};
+use crate::model::{
+    require_non_negative, require_positive, Kind, Model, ModelError, ModelSpec, Resources, Unit, Values, Variable,
+};
 use crate::noise::{sample_index, SampleStream};
 
 pub const SPEC: ModelSpec = ModelSpec {
@@ -15,43 +17,28 @@ pub const SPEC: ModelSpec = ModelSpec {
     resource_files: &[],
 };
 
-pub mod vr {
-    use crate::model::ValueReference;
-    pub const RANDOM: ValueReference = 0;
-    pub const F_MIN: ValueReference = 1;
-    pub const F_MAX: ValueReference = 2;
-    pub const SAMPLE_TIME: ValueReference = 3;
-    pub const SEED: ValueReference = 4;
-    pub const HARMONIC: ValueReference = 5;
-    pub const AMPLITUDE: ValueReference = 6;
-    pub const FREQUENCY: ValueReference = 7;
-    pub const PHASE: ValueReference = 8;
-    pub const F_IUT: ValueReference = 9;
-}
+const NEWTON: Kind = Kind::Real(Unit::NEWTON);
 
-fn variables() -> VariableTable {
-    use Variable as V;
-    let newton = Kind::Real(Unit::NEWTON);
-    VariableTable::new(vec![
-        V::parameter(vr::RANDOM, "random", Kind::Boolean, 1.0, "Include the random part"),
-        V::parameter(vr::F_MIN, "f_min", newton, 1e-5, "Lower bound of the random force (mvms.md [3.75])"),
-        V::parameter(vr::F_MAX, "f_max", newton, 0.1, "Upper bound of the random force"),
-        V::parameter(vr::SAMPLE_TIME, "sample_time", Kind::Real(Unit::SECOND), 0.01, "Time each random sample is held").min(0.0),
-        V::parameter(vr::SEED, "seed", Kind::Integer, 2.0, "Seed of the random part"),
-        V::parameter(vr::HARMONIC, "harmonic", Kind::Boolean, 0.0, "Include the harmonic (unbalance) part"),
-        V::parameter(vr::AMPLITUDE, "amplitude", newton, 0.01, "Amplitude of the harmonic force").tunable(),
-        V::parameter(vr::FREQUENCY, "frequency", Kind::Real(Unit::HERTZ), 10.0, "Frequency of the harmonic force").min(0.0),
-        V::parameter(vr::PHASE, "phase", Kind::Real(Unit::RADIAN), 0.0, "Phase of the harmonic force at t = 0"),
-        V::output(vr::F_IUT, "f_iut", newton, "Force of the item under test"),
-    ])
-    .expect("IutDisturbance variable table")
+crate::variables! {
+    RANDOM = Variable::parameter("random", Kind::Boolean, 1.0, "Include the random part"),
+    F_MIN = Variable::parameter("f_min", NEWTON, 1e-5, "Lower bound of the random force [3.75]"),
+    F_MAX = Variable::parameter("f_max", NEWTON, 0.1, "Upper bound of the random force"),
+    SAMPLE_TIME = Variable::parameter("sample_time", Kind::Real(Unit::SECOND), 0.01, "Time each random sample is held")
+        .min(1e-9),
+    SEED = Variable::parameter("seed", Kind::Integer, 2.0, "Seed of the random part"),
+    HARMONIC = Variable::parameter("harmonic", Kind::Boolean, 0.0, "Include the harmonic (unbalance) part"),
+    AMPLITUDE = Variable::parameter("amplitude", NEWTON, 0.01, "Amplitude of the harmonic force").tunable(),
+    // Up to 1 MHz: far above any step a master takes, and 2 pi f t stays exact enough
+    // for sin() over runs of days.
+    FREQUENCY = Variable::parameter("frequency", Kind::Real(Unit::HERTZ), 10.0, "Frequency of the harmonic force")
+        .min(0.0)
+        .max(1e6),
+    PHASE = Variable::parameter("phase", Kind::Real(Unit::RADIAN), 0.0, "Phase of the harmonic force at t = 0"),
+    F_IUT = Variable::output("f_iut", NEWTON, "Force of the item under test"),
 }
 
 fn create(_: Resources) -> Result<Box<dyn Model>, ModelError> {
-    Ok(Source::boxed(IutDisturbance {
-        random: None,
-        harmonic: None,
-    }))
+    Ok(Source::boxed(IutDisturbance { random: None, harmonic: None }))
 }
 
 struct RandomPart {
@@ -89,7 +76,9 @@ impl SourceModel for IutDisturbance {
         };
         self.harmonic = if values.get(vr::HARMONIC) != 0.0 {
             Some(HarmonicPart {
-                angular_frequency: 2.0 * std::f64::consts::PI * require_non_negative("frequency", values.get(vr::FREQUENCY))?,
+                angular_frequency: 2.0
+                    * std::f64::consts::PI
+                    * require_non_negative("frequency", values.get(vr::FREQUENCY))?,
                 phase: values.get(vr::PHASE),
             })
         } else {

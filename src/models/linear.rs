@@ -51,7 +51,10 @@ impl<M: LinearModel> Model for Linear<M> {
     fn initialize(&mut self, values: &mut Values, start_time: f64) -> Result<(), ModelError> {
         let system = self.model.build(values)?;
         let stepping = self.model.stepping(values);
-        self.block = Some(Stepper::new(system, stepping).map_err(|e| ModelError::Configuration(format!("{e} (the dense stepping works for any system)")))?);
+        self.block = Some(
+            Stepper::new(system, stepping)
+                .map_err(|e| ModelError::Configuration(format!("{e} (the dense stepping works for any system)")))?,
+        );
         self.update_outputs(values, start_time)
     }
 
@@ -76,6 +79,17 @@ impl<M: LinearModel> Model for Linear<M> {
 
     fn start_values(&self, values: &mut Values) {
         self.model.start_values(values)
+    }
+
+    fn save_state_into(&self, target: &mut Vec<f64>) {
+        target.clear();
+        if let Some(block) = &self.block {
+            target.extend_from_slice(block.state());
+        }
+    }
+
+    fn state_is_finite(&self) -> bool {
+        self.block.as_ref().is_none_or(|b| b.state().iter().all(|x| x.is_finite()))
     }
 
     fn restore_state(&mut self, state: &[f64]) -> Result<(), ModelError> {

@@ -1,16 +1,43 @@
-//! One file per FMU of the catalogue (shared/spec/fmus.md). Each declares its variables and
-//! wires the physics and numerics layers; none of them sees an FMI type.
+//! The catalogue: one file per FMU (docs/fmus.md), each declaring its variables and wiring the
+//! physics and numerics layers, and the adapters they share. None of them sees an FMI type.
+//!
+//! Adding an FMU is one file here and its name in the `catalogue!` list below, which both
+//! declares the module and lists its `SPEC`.
 
-pub mod disturbance_feedforward;
-pub mod ground_noise;
-pub mod hinf_controller;
-pub mod interferometer;
-pub mod iut_disturbance;
+use crate::model::ModelSpec;
+
 mod linear;
+mod plant_family;
 mod source;
-mod structural;
-pub mod mvms_2dof;
-pub mod mvms_cb;
-pub mod mvms_condensed_cb;
-pub mod seismometer;
-pub mod skyhook_feedback;
+
+/// Declares each model's module and the catalogue of their specs, in this order.
+macro_rules! catalogue {
+    ($($model:ident),+ $(,)?) => {
+        $(pub mod $model;)+
+
+        static CATALOGUE: &[ModelSpec] = &[$($model::SPEC),+];
+    };
+}
+
+catalogue![
+    mvms_2dof,
+    mvms_condensed_cb,
+    mvms_cb,
+    seismometer,
+    interferometer,
+    ground_noise,
+    iut_disturbance,
+    skyhook_feedback,
+    disturbance_feedforward,
+    hinf_controller,
+];
+
+/// Every FMU of this binary, in a fixed order.
+pub fn catalogue() -> &'static [ModelSpec] {
+    CATALOGUE
+}
+
+/// The FMU named `identifier`.
+pub fn find_by_identifier(identifier: &str) -> Option<&'static ModelSpec> {
+    CATALOGUE.iter().find(|m| m.identifier == identifier)
+}

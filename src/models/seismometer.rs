@@ -1,8 +1,8 @@
-//! `Seismometer`: the band-pass sensor model H(s) of mvms.md [3.38] on an acceleration.
+//! `Seismometer`: the band-pass sensor model H(s) of docs/models.md [3.38] on an acceleration.
 
 use super::linear::{configuration, Linear, LinearModel};
 use crate::lti::StateSpace;
-use crate::model::{Kind, Model, ModelError, ModelSpec, Resources, Unit, Values, Variable, VariableTable};
+use crate::model::{Kind, Model, ModelError, ModelSpec, Resources, Unit, Values, Variable};
 
 pub const SPEC: ModelSpec = ModelSpec {
     identifier: "Seismometer",
@@ -13,30 +13,25 @@ pub const SPEC: ModelSpec = ModelSpec {
     resource_files: &[],
 };
 
-pub mod vr {
-    use crate::model::ValueReference;
-    pub const F_LOW: ValueReference = 0;
-    pub const F_HIGH: ValueReference = 1;
-    pub const SENSITIVITY: ValueReference = 2;
-    pub const A: ValueReference = 3;
-    pub const A_MEAS: ValueReference = 4;
-    pub const V_MEAS: ValueReference = 5;
-    pub const VOLT: ValueReference = 6;
-}
+const HZ: Kind = Kind::Real(Unit::HERTZ);
 
-fn variables() -> VariableTable {
-    use Variable as V;
-    let hz = Kind::Real(Unit::HERTZ);
-    VariableTable::new(vec![
-        V::parameter(vr::F_LOW, "f_low", hz, 0.01, "Lower corner frequency of the band-pass").min(0.0),
-        V::parameter(vr::F_HIGH, "f_high", hz, 100.0, "Upper corner frequency of the band-pass").min(0.0),
-        V::parameter(vr::SENSITIVITY, "sensitivity", Kind::Real(Unit::VOLT_SECOND_PER_METRE), 2000.0, "Velocity sensitivity").tunable(),
-        V::input(vr::A, "a", Kind::Real(Unit::METRE_PER_SECOND2), 0.0, "Acceleration at the sensor"),
-        V::output(vr::A_MEAS, "a_meas", Kind::Real(Unit::METRE_PER_SECOND2), "Measured (band-passed) acceleration"),
-        V::output(vr::V_MEAS, "v_meas", Kind::Real(Unit::METRE_PER_SECOND), "Measured (band-passed) velocity"),
-        V::output(vr::VOLT, "volt", Kind::Real(Unit::VOLT), "Velocity output voltage: sensitivity times v_meas"),
-    ])
-    .expect("Seismometer variable table")
+crate::variables! {
+    F_LOW = Variable::parameter("f_low", HZ, 0.01, "Lower corner frequency of the band-pass (below f_high)")
+        .min(1e-6)
+        .max(1.0),
+    F_HIGH = Variable::parameter("f_high", HZ, 100.0, "Upper corner frequency of the band-pass (above f_low)")
+        .min(2.0)
+        .max(1e5),
+    SENSITIVITY = Variable::parameter("sensitivity",
+        Kind::Real(Unit::VOLT_SECOND_PER_METRE),
+        2000.0,
+        "Velocity sensitivity",
+        )
+        .tunable(),
+    A = Variable::input("a", Kind::Real(Unit::METRE_PER_SECOND2), 0.0, "Acceleration at the sensor"),
+    A_MEAS = Variable::output("a_meas", Kind::Real(Unit::METRE_PER_SECOND2), "Measured (band-passed) acceleration"),
+    V_MEAS = Variable::output("v_meas", Kind::Real(Unit::METRE_PER_SECOND), "Measured (band-passed) velocity"),
+    VOLT = Variable::output("volt", Kind::Real(Unit::VOLT), "Velocity output voltage: sensitivity times v_meas"),
 }
 
 fn create(_: Resources) -> Result<Box<dyn Model>, ModelError> {

@@ -1,48 +1,43 @@
-//! `SkyhookFeedback`: the VIBISIO feedback f = sat(-g H~(s) a_meas + f_ff) of mvms.md 3.2, with
+//! `SkyhookFeedback`: the VIBISIO feedback f = sat(-g H~(s) a_meas + f_ff) of docs/models.md 3.2, with
 //! the feedforward force added before the common saturation.
 
 use super::linear::{configuration, Linear, LinearModel};
 use crate::control::saturate;
 use crate::lti::StateSpace;
-use crate::model::{Kind, Model, ModelError, ModelSpec, Resources, Unit, Values, Variable, VariableTable};
+use crate::model::{Kind, Model, ModelError, ModelSpec, Resources, Unit, Values, Variable};
 
 pub const SPEC: ModelSpec = ModelSpec {
     identifier: "SkyhookFeedback",
-    description: "VIBISIO sky-hook feedback f_c = sat(-g H~(s) a_meas + f_ff) with the pseudo-integrator H~(s) = s/(s^2 + 2 xi w s + w^2), w = 2 pi f_int (mvms.md 3.2)",
+    description: "VIBISIO sky-hook feedback f_c = sat(-g H~(s) a_meas + f_ff) with the pseudo-integrator H~(s) = s/(s^2 + 2 xi w s + w^2), w = 2 pi f_int [3.41]",
     variables,
     create,
     default_stop_time: 10.0,
     resource_files: &[],
 };
 
-pub mod vr {
-    use crate::model::ValueReference;
-    pub const G: ValueReference = 0;
-    pub const XI: ValueReference = 1;
-    pub const F_INT: ValueReference = 2;
-    pub const F_SAT: ValueReference = 3;
-    pub const A_MEAS: ValueReference = 4;
-    pub const F_FF: ValueReference = 5;
-    pub const F_C: ValueReference = 6;
-    pub const F_DEMAND: ValueReference = 7;
-    pub const SATURATED: ValueReference = 8;
-}
+/// The force variables' kind.
+const NEWTON: Kind = Kind::Real(Unit::NEWTON);
 
-fn variables() -> VariableTable {
-    use Variable as V;
-    let newton = Kind::Real(Unit::NEWTON);
-    VariableTable::new(vec![
-        V::parameter(vr::G, "g", Kind::Real(Unit::NEWTON_SECOND_PER_METRE), 824.83, "Sky-hook gain: force per measured absolute velocity").tunable(),
-        V::parameter(vr::XI, "xi", Kind::Real(Unit::ONE), 0.707, "Damping ratio of the pseudo-integrator").min(0.0),
-        V::parameter(vr::F_INT, "f_int", Kind::Real(Unit::HERTZ), 0.01, "Corner frequency of the pseudo-integrator").min(0.0),
-        V::parameter(vr::F_SAT, "f_sat", newton, 3.0, "Saturation of the total force; 0 disables it").min(0.0).tunable(),
-        V::input(vr::A_MEAS, "a_meas", Kind::Real(Unit::METRE_PER_SECOND2), 0.0, "Measured VIBISIO acceleration"),
-        V::input(vr::F_FF, "f_ff", newton, 0.0, "Feedforward force added before the saturation"),
-        V::output(vr::F_C, "f_c", newton, "Actuator force command, saturated").feedthrough(),
-        V::output(vr::F_DEMAND, "f_demand", newton, "Force demanded before the saturation").feedthrough(),
-        V::output(vr::SATURATED, "saturated", Kind::Boolean, "Whether the demand exceeds the saturation").feedthrough(),
-    ])
-    .expect("SkyhookFeedback variable table")
+// The pseudo-integrator is strictly proper, so a_meas reaches the force only through its state;
+// the feedforward force is added at once [3.41].
+crate::variables! {
+    G = Variable::parameter(
+        "g",
+        Kind::Real(Unit::NEWTON_SECOND_PER_METRE),
+        824.83,
+        "Sky-hook gain: force per measured absolute velocity",
+    )
+    .tunable(),
+    XI = Variable::parameter("xi", Kind::Real(Unit::ONE), 0.707, "Damping ratio of the pseudo-integrator").min(1e-6),
+    F_INT = Variable::parameter("f_int", Kind::Real(Unit::HERTZ), 0.01, "Corner frequency of the pseudo-integrator")
+        .min(1e-6),
+    F_SAT = Variable::parameter("f_sat", NEWTON, 3.0, "Saturation of the total force; 0 disables it").min(0.0).tunable(),
+    A_MEAS = Variable::input("a_meas", Kind::Real(Unit::METRE_PER_SECOND2), 0.0, "Measured VIBISIO acceleration"),
+    F_FF = Variable::input("f_ff", NEWTON, 0.0, "Feedforward force added before the saturation"),
+    F_C = Variable::output("f_c", NEWTON, "Actuator force command, saturated").depends_on(&[F_FF]),
+    F_DEMAND = Variable::output("f_demand", NEWTON, "Force demanded before the saturation").depends_on(&[F_FF]),
+    SATURATED = Variable::output("saturated", Kind::Boolean, "Whether the demand exceeds the saturation")
+        .depends_on(&[F_FF]),
 }
 
 fn create(_: Resources) -> Result<Box<dyn Model>, ModelError> {

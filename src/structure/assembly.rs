@@ -64,7 +64,14 @@ impl FeModel {
     }
 
     /// A beam from node `a` to node `b`; `up` fixes its local z axis (see `beam_axes`).
-    pub fn add_beam(&mut self, a: usize, b: usize, up: Vector3<f64>, material: Material, section: Section) -> Result<(), StructureError> {
+    pub fn add_beam(
+        &mut self,
+        a: usize,
+        b: usize,
+        up: Vector3<f64>,
+        material: Material,
+        section: Section,
+    ) -> Result<(), StructureError> {
         self.check_node(a)?;
         self.check_node(b)?;
         beam(self.nodes[a], self.nodes[b], up, &material, &section)?; // validates
@@ -73,7 +80,13 @@ impl FeModel {
     }
 
     /// A 6-DoF spring between nodes `a` and `b`, stiffnesses along the rows of `axes`.
-    pub fn add_spring(&mut self, a: usize, b: usize, stiffness: [f64; 6], axes: Matrix3<f64>) -> Result<(), StructureError> {
+    pub fn add_spring(
+        &mut self,
+        a: usize,
+        b: usize,
+        stiffness: [f64; 6],
+        axes: Matrix3<f64>,
+    ) -> Result<(), StructureError> {
         self.check_node(a)?;
         self.check_node(b)?;
         spring(stiffness, &axes)?;
@@ -85,7 +98,11 @@ impl FeModel {
     pub fn add_point_mass(&mut self, node: usize, mass: f64, inertia: Vector3<f64>) -> Result<(), StructureError> {
         self.check_node(node)?;
         if !(mass >= 0.0 && mass.is_finite()) || inertia.iter().any(|i| !(*i >= 0.0 && i.is_finite())) {
-            return Err(StructureError::Parameter { name: "point mass", value: mass, reason: "mass and inertia must be zero or positive and finite" });
+            return Err(StructureError::Parameter {
+                name: "point mass",
+                value: mass,
+                reason: "mass and inertia must be zero or positive and finite",
+            });
         }
         self.elements.push(Element::PointMass { node, mass, inertia });
         Ok(())
@@ -162,13 +179,18 @@ mod tests {
         let l = m.clone().cholesky().expect("positive definite mass").l();
         let li = l.try_inverse().unwrap();
         let a = &li * k * li.transpose();
-        let mut w: Vec<f64> = ((&a + a.transpose()) * 0.5).symmetric_eigen().eigenvalues.iter().map(|x| x.max(0.0).sqrt() / (2.0 * std::f64::consts::PI)).collect();
+        let mut w: Vec<f64> = ((&a + a.transpose()) * 0.5)
+            .symmetric_eigen()
+            .eigenvalues
+            .iter()
+            .map(|x| x.max(0.0).sqrt() / (2.0 * std::f64::consts::PI))
+            .collect();
         w.sort_by(f64::total_cmp);
         w
     }
 
     /// Ground -(k1)- m1 -(k2)- m2 along z, as springs and point masses with every other DoF
-    /// fixed: the resonances of the 2DoF equivalent model of mvms.md 2.5 (0.4535 and 0.9276 Hz).
+    /// fixed: the resonances of the 2DoF equivalent model of docs/models.md 2.5 (0.4535 and 0.9276 Hz).
     #[test]
     fn spring_mass_chain_has_the_equivalent_models_resonances() {
         let (m1, m2, k1, k2) = (202.5, 67.1, 2500.0, 1499.0);
@@ -205,7 +227,8 @@ mod tests {
         let section = Section::tube(0.02, 0.002);
         let (length, n) = (0.8, 12);
         let mut model = FeModel::new();
-        let nodes: Vec<usize> = (0..=n).map(|k| model.add_node(Vector3::new(0.0, 0.0, length * k as f64 / n as f64))).collect();
+        let nodes: Vec<usize> =
+            (0..=n).map(|k| model.add_node(Vector3::new(0.0, 0.0, length * k as f64 / n as f64))).collect();
         for w in nodes.windows(2) {
             model.add_beam(w[0], w[1], Vector3::x(), material, section).unwrap();
         }
@@ -216,9 +239,15 @@ mod tests {
         assert_eq!(assembled.stiffness.rows, 6 * n);
         let f = frequencies(&assembled.stiffness.to_dense(), &assembled.mass.to_dense());
         let ei = material.young * section.iy;
-        let expected = (3.0 * ei / length.powi(3) / (100.0 * beam_mass + 0.2357 * beam_mass)).sqrt() / (2.0 * std::f64::consts::PI);
+        let expected = (3.0 * ei / length.powi(3) / (100.0 * beam_mass + 0.2357 * beam_mass)).sqrt()
+            / (2.0 * std::f64::consts::PI);
         // The tube is round: two equal bending modes first.
-        assert!((f[0] / expected - 1.0).abs() < 1e-3 && (f[1] / expected - 1.0).abs() < 1e-3, "{} {} vs {expected}", f[0], f[1]);
+        assert!(
+            (f[0] / expected - 1.0).abs() < 1e-3 && (f[1] / expected - 1.0).abs() < 1e-3,
+            "{} {} vs {expected}",
+            f[0],
+            f[1]
+        );
         assert!(model.add_beam(0, 99, Vector3::x(), material, section).is_err());
     }
 }

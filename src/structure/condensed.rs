@@ -1,6 +1,6 @@
 //! Ground excitation, condensation and frequency responses of structural models: the feet tied
-//! to one vertical ground DoF, the large-mass method on it (mvms.md 2.7), the 14-DoF condensed
-//! model of mvms.md 2.8, and transmissibilities by a sparse direct solve per frequency [2.23],
+//! to one vertical ground DoF, the large-mass method on it (docs/models.md 2.7), the 14-DoF condensed
+//! model of docs/models.md 2.8, and transmissibilities by a sparse direct solve per frequency [2.23],
 //! with or without the large mass.
 
 use nalgebra::{Complex, DMatrix};
@@ -58,19 +58,29 @@ pub fn tie(stiffness: &Triplets, mass: &Triplets, tie: &[usize], hold: &[usize])
 pub enum GroundMotion {
     /// Enforced motion: the ground row is prescribed and moved to the right-hand side (exact).
     Enforced,
-    /// The large-mass method (mvms.md 2.7): `mass` added on the ground DoF, tied to a fixed
+    /// The large-mass method (docs/models.md 2.7): `mass` added on the ground DoF, tied to a fixed
     /// point by the soft spring `spring`, driven by the force mass x acceleration.
     LargeMass { mass: f64, spring: f64 },
 }
 
 /// Transmissibilities u_out / u_ground (= a_out / a_ground) of (K (1 + j eta) - w^2 M) u = F at
-/// each frequency [2.23], with structural damping eta (mvms.md 2.5, frequency domain only),
+/// each frequency [2.23], with structural damping eta (docs/models.md 2.5, frequency domain only),
 /// by faer's sparse LU of the complex dynamic stiffness. Rows are outputs, columns frequencies.
-pub fn transmissibility(stiffness: &Triplets, mass: &Triplets, eta: f64, ground: usize, outputs: &[usize], frequencies: &[f64], motion: GroundMotion) -> Result<DMatrix<Complex<f64>>, StructureError> {
+pub fn transmissibility(
+    stiffness: &Triplets,
+    mass: &Triplets,
+    eta: f64,
+    ground: usize,
+    outputs: &[usize],
+    frequencies: &[f64],
+    motion: GroundMotion,
+) -> Result<DMatrix<Complex<f64>>, StructureError> {
     use faer::linalg::solvers::Solve;
     let n = stiffness.rows;
     if ground >= n || outputs.iter().any(|&o| o >= n || o == ground) {
-        return Err(StructureError::Interface(format!("ground row {ground} or an output row {outputs:?} is outside the model's {n} DoFs (or is the ground)")));
+        return Err(StructureError::Interface(format!(
+            "ground row {ground} or an output row {outputs:?} is outside the model's {n} DoFs (or is the ground)"
+        )));
     }
     let mut response = DMatrix::from_element(outputs.len(), frequencies.len(), Complex::new(0.0, 0.0));
     let mut symbolic: Option<faer::sparse::linalg::solvers::SymbolicLu<usize>> = None;
@@ -78,7 +88,10 @@ pub fn transmissibility(stiffness: &Triplets, mass: &Triplets, eta: f64, ground:
         let w2 = (2.0 * std::f64::consts::PI * f).powi(2);
         let mut entries = Vec::with_capacity(stiffness.entries.len() + mass.entries.len() + 1);
         let (keep, rhs_row): (Box<dyn Fn(usize) -> Option<usize>>, usize) = match motion {
-            GroundMotion::Enforced => (Box::new(move |i: usize| if i == ground { None } else { Some(if i > ground { i - 1 } else { i }) }), usize::MAX),
+            GroundMotion::Enforced => (
+                Box::new(move |i: usize| if i == ground { None } else { Some(if i > ground { i - 1 } else { i }) }),
+                usize::MAX,
+            ),
             GroundMotion::LargeMass { .. } => (Box::new(Some), ground),
         };
         let size = if rhs_row == usize::MAX { n - 1 } else { n };
@@ -102,14 +115,23 @@ pub fn transmissibility(stiffness: &Triplets, mass: &Triplets, eta: f64, ground:
         if let GroundMotion::LargeMass { mass: m0, .. } = motion {
             rhs[ground] = Complex::new(m0, 0.0);
         }
-        let a = faer::sparse::SparseColMat::<usize, Complex<f64>>::try_new_from_triplets(size, size, &entries).map_err(|_| StructureError::Matrix { matrix: "dynamic stiffness", source: SparseError::OutOfMemory })?;
+        let a = faer::sparse::SparseColMat::<usize, Complex<f64>>::try_new_from_triplets(size, size, &entries)
+            .map_err(|_| StructureError::Matrix { matrix: "dynamic stiffness", source: SparseError::OutOfMemory })?;
         // The pattern is the same at every frequency: one symbolic factorisation serves all.
         if symbolic.is_none() {
-            symbolic = Some(faer::sparse::linalg::solvers::SymbolicLu::try_new(a.symbolic()).map_err(|_| StructureError::Matrix { matrix: "dynamic stiffness", source: SparseError::OutOfMemory })?);
+            symbolic = Some(faer::sparse::linalg::solvers::SymbolicLu::try_new(a.symbolic()).map_err(|_| {
+                StructureError::Matrix { matrix: "dynamic stiffness", source: SparseError::OutOfMemory }
+            })?);
         }
-        let pattern = symbolic.clone().ok_or(StructureError::Matrix { matrix: "dynamic stiffness", source: SparseError::OutOfMemory })?;
-        let lu = faer::sparse::linalg::solvers::Lu::try_new_with_symbolic(pattern, a.as_ref())
-            .map_err(|_| StructureError::Matrix { matrix: "dynamic stiffness (singular at this frequency)", source: SparseError::NotPositiveDefinite })?;
+        let pattern = symbolic
+            .clone()
+            .ok_or(StructureError::Matrix { matrix: "dynamic stiffness", source: SparseError::OutOfMemory })?;
+        let lu = faer::sparse::linalg::solvers::Lu::try_new_with_symbolic(pattern, a.as_ref()).map_err(|_| {
+            StructureError::Matrix {
+                matrix: "dynamic stiffness (singular at this frequency)",
+                source: SparseError::NotPositiveDefinite,
+            }
+        })?;
         let mut x = faer::Mat::<Complex<f64>>::from_fn(size, 1, |i, _| rhs[i]);
         lu.solve_in_place(x.as_mut());
         let u_ground = if rhs_row == usize::MAX { Complex::new(1.0, 0.0) } else { x[(ground, 0)] };
@@ -121,7 +143,7 @@ pub fn transmissibility(stiffness: &Triplets, mass: &Triplets, eta: f64, ground:
     Ok(response)
 }
 
-/// The condensed model of mvms.md 2.8: a Craig-Bampton model whose interface is the listed
+/// The condensed model of docs/models.md 2.8: a Craig-Bampton model whose interface is the listed
 /// physical DoFs (MPLAT, VIBISIO and ground vertical) and whose modal part is the
 /// fixed-interface modes that take the largest share of the interface's rigid vertical motion.
 #[derive(Debug, Clone)]
@@ -134,12 +156,27 @@ pub struct Condensed {
 
 /// Condenses (K, M) onto `physical` rows and `modes` fixed-interface modes, chosen by the
 /// effective mass L_k^2 of their coupling to a rigid motion of the interface (L = M_kb 1).
-pub fn condense(stiffness: &Triplets, mass: &Triplets, physical: &[usize], modes: usize, max_frequency: f64) -> Result<Condensed, StructureError> {
+pub fn condense(
+    stiffness: &Triplets,
+    mass: &Triplets,
+    physical: &[usize],
+    modes: usize,
+    max_frequency: f64,
+) -> Result<Condensed, StructureError> {
     let interface: Vec<InterfaceDof> = physical.iter().map(|&r| InterfaceDof::Row(r)).collect();
-    let cb = CraigBampton::reduce(stiffness, mass, &interface, &LanczosOptions { max_frequency, ..LanczosOptions::default() })?;
+    let cb = CraigBampton::reduce(
+        stiffness,
+        mass,
+        &interface,
+        &LanczosOptions { max_frequency, ..LanczosOptions::default() },
+    )?;
     let (nb, nk) = (cb.boundary_len(), cb.modal_len());
     if nk < modes {
-        return Err(StructureError::Parameter { name: "modal DoFs", value: modes as f64, reason: "exceed the fixed-interface modes below max_frequency" });
+        return Err(StructureError::Parameter {
+            name: "modal DoFs",
+            value: modes as f64,
+            reason: "exceed the fixed-interface modes below max_frequency",
+        });
     }
     let coupling: Vec<f64> = (0..nk).map(|k| (0..nb).map(|b| cb.mass[(nb + k, b)]).sum::<f64>().powi(2)).collect();
     let mut order: Vec<usize> = (0..nk).collect();
@@ -148,5 +185,9 @@ pub fn condense(stiffness: &Triplets, mass: &Triplets, physical: &[usize], modes
     chosen.sort_unstable();
     let keep: Vec<usize> = (0..nb).chain(chosen.iter().map(|k| nb + k)).collect();
     let pick = |a: &DMatrix<f64>| DMatrix::from_fn(keep.len(), keep.len(), |i, j| a[(keep[i], keep[j])]);
-    Ok(Condensed { stiffness: pick(&cb.stiffness), mass: pick(&cb.mass), frequencies: chosen.iter().map(|&k| cb.frequencies[k]).collect() })
+    Ok(Condensed {
+        stiffness: pick(&cb.stiffness),
+        mass: pick(&cb.mass),
+        frequencies: chosen.iter().map(|&k| cb.frequencies[k]).collect(),
+    })
 }

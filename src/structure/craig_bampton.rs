@@ -1,5 +1,5 @@
 //! Craig-Bampton reduction [2.1-2.12] of a sparse model M u'' + K u = F onto a set of interface
-//! (boundary) DoFs and the fixed-interface modes up to a cut-off frequency (mvms.md 2.2).
+//! (boundary) DoFs and the fixed-interface modes up to a cut-off frequency (docs/models.md 2.2).
 //!
 //! With u = [u_b; u_i] and u = T [u_b; q], T = [[I, 0], [Psi, Phi]]:
 //! - constraint modes Psi = -K_ii^-1 K_ib, by one sparse Cholesky factorisation of K_ii;
@@ -63,7 +63,13 @@ impl Frames {
     /// and, for every interface DoF, its row in the rotated model.
     fn new(interface: &[InterfaceDof], size: usize) -> Result<(Frames, Vec<usize>), StructureError> {
         let mut axes: BTreeMap<[usize; 3], Vec<Vector3<f64>>> = BTreeMap::new();
-        let in_range = |row: usize| if row < size { Ok(row) } else { Err(StructureError::Interface(format!("row {row} does not exist: the model has {size} DoFs"))) };
+        let in_range = |row: usize| {
+            if row < size {
+                Ok(row)
+            } else {
+                Err(StructureError::Interface(format!("row {row} does not exist: the model has {size} DoFs")))
+            }
+        };
         for dof in interface {
             if let InterfaceDof::Along { translations, axis } = dof {
                 for &row in translations {
@@ -71,7 +77,9 @@ impl Frames {
                 }
                 let norm = axis.norm();
                 if !(norm > 0.0 && norm.is_finite()) {
-                    return Err(StructureError::Interface(format!("the axis {axis:?} at rows {translations:?} has no direction")));
+                    return Err(StructureError::Interface(format!(
+                        "the axis {axis:?} at rows {translations:?} has no direction"
+                    )));
                 }
                 axes.entry(*translations).or_default().push(axis / norm);
             }
@@ -84,7 +92,9 @@ impl Frames {
             for (a, first) in given.iter().enumerate() {
                 for second in &given[a + 1..] {
                     if first.dot(second).abs() > 1e-9 {
-                        return Err(StructureError::Interface(format!("the axes {first:?} and {second:?} at rows {translations:?} are not orthogonal")));
+                        return Err(StructureError::Interface(format!(
+                            "the axes {first:?} and {second:?} at rows {translations:?} are not orthogonal"
+                        )));
                     }
                 }
             }
@@ -205,12 +215,19 @@ fn sparse(matrix: &'static str, t: &Triplets) -> Result<SparseMatrix, StructureE
 /// Refuses a stiffness or mass matrix that is not square, not finite or not symmetric.
 pub fn check_symmetric(matrix: &'static str, a: &Triplets) -> Result<SparseMatrix, StructureError> {
     if a.rows != a.cols {
-        return Err(StructureError::Matrix { matrix, source: crate::sparse::SparseError::NotSquare { rows: a.rows, cols: a.cols } });
+        return Err(StructureError::Matrix {
+            matrix,
+            source: crate::sparse::SparseError::NotSquare { rows: a.rows, cols: a.cols },
+        });
     }
     let s = sparse(matrix, a)?;
     let asymmetry = s.asymmetry();
     if asymmetry > 1e-9 {
-        return Err(StructureError::Parameter { name: matrix, value: asymmetry, reason: "is not symmetric (the value is the largest |A - A^T| relative to the largest |A|)" });
+        return Err(StructureError::Parameter {
+            name: matrix,
+            value: asymmetry,
+            reason: "is not symmetric (the value is the largest |A - A^T| relative to the largest |A|)",
+        });
     }
     Ok(s)
 }
@@ -219,22 +236,37 @@ pub fn check_symmetric(matrix: &'static str, a: &Triplets) -> Result<SparseMatri
 /// negative mass, a sign error), naming which.
 pub fn check_mass(a: &Triplets) -> Result<SparseMatrix, StructureError> {
     let s = check_symmetric("mass matrix", a)?;
-    s.cholesky().map_err(|source| StructureError::Matrix { matrix: "mass matrix (a DoF without mass, or a negative mass?)", source })?;
+    s.cholesky().map_err(|source| StructureError::Matrix {
+        matrix: "mass matrix (a DoF without mass, or a negative mass?)",
+        source,
+    })?;
     Ok(s)
 }
 
 impl CraigBampton {
     /// Reduces (K, M) onto `interface` and the fixed-interface modes below
     /// `options.max_frequency`.
-    pub fn reduce(stiffness: &Triplets, mass: &Triplets, interface: &[InterfaceDof], options: &LanczosOptions) -> Result<Self, StructureError> {
+    pub fn reduce(
+        stiffness: &Triplets,
+        mass: &Triplets,
+        interface: &[InterfaceDof],
+        options: &LanczosOptions,
+    ) -> Result<Self, StructureError> {
         check_symmetric("stiffness matrix", stiffness)?;
         check_mass(mass)?;
         let n = stiffness.rows;
         if mass.rows != n {
-            return Err(StructureError::Parameter { name: "mass matrix size", value: mass.rows as f64, reason: "differs from the stiffness matrix's" });
+            return Err(StructureError::Parameter {
+                name: "mass matrix size",
+                value: mass.rows as f64,
+                reason: "differs from the stiffness matrix's",
+            });
         }
         if interface.is_empty() || interface.len() >= n {
-            return Err(StructureError::Interface(format!("{} interface DoFs for a model of {n}: at least one, and fewer than the model has", interface.len())));
+            return Err(StructureError::Interface(format!(
+                "{} interface DoFs for a model of {n}: at least one, and fewer than the model has",
+                interface.len()
+            )));
         }
         let (frame, boundary) = Frames::new(interface, n)?;
         let (k, m) = (frame.rotate_matrix(stiffness), frame.rotate_matrix(mass));
@@ -308,7 +340,7 @@ impl CraigBampton {
         self.frequencies.len()
     }
 
-    /// Modal damping [[0, 0], [0, diag(2 xi w_k)]] (mvms.md 2.2).
+    /// Modal damping [[0, 0], [0, diag(2 xi w_k)]] (docs/models.md 2.2).
     pub fn modal_damping(&self, xi: f64) -> DMatrix<f64> {
         let (nb, size) = (self.boundary_len(), self.mass.nrows());
         let mut damping = DMatrix::zeros(size, size);
@@ -384,7 +416,8 @@ impl CraigBampton {
         let (nb, nk, cols) = (self.boundary_len(), self.modal_len(), physical.ncols());
         let u_b = DMatrix::from_fn(nb, cols, |b, c| local[(self.boundary[b], c)]);
         let u_i = DMatrix::from_fn(self.interior.len(), cols, |i, c| local[(self.interior[i], c)]);
-        let q = self.fixed_interface_modes.transpose() * self.interior_mass.mul_dense(&(u_i - &self.constraint_modes * &u_b));
+        let q = self.fixed_interface_modes.transpose()
+            * self.interior_mass.mul_dense(&(u_i - &self.constraint_modes * &u_b));
         let mut out = DMatrix::zeros(nb + nk, cols);
         out.rows_mut(0, nb).copy_from(&u_b);
         out.rows_mut(nb, nk).copy_from(&q);
@@ -404,7 +437,10 @@ mod tests {
     fn frame_model() -> (Triplets, Triplets, Vec<[usize; 3]>) {
         let material = Material::aisi_316();
         let mut model = FeModel::new();
-        let corners: Vec<Vector3<f64>> = [(-0.5, -0.4), (0.5, -0.4), (0.5, 0.4), (-0.5, 0.4)].iter().map(|&(x, y)| Vector3::new(x, y, 0.5)).collect();
+        let corners: Vec<Vector3<f64>> = [(-0.5, -0.4), (0.5, -0.4), (0.5, 0.4), (-0.5, 0.4)]
+            .iter()
+            .map(|&(x, y)| Vector3::new(x, y, 0.5))
+            .collect();
         let corner_nodes: Vec<usize> = corners.iter().map(|&p| model.add_node(p)).collect();
         for k in 0..4 {
             let (a, b) = (corner_nodes[k], corner_nodes[(k + 1) % 4]);
@@ -473,14 +509,16 @@ mod tests {
     #[test]
     fn without_modes_it_is_the_guyan_reduction() {
         let (k, m, corners) = frame_model();
-        let interface: Vec<InterfaceDof> = corners.iter().flat_map(|t| t.iter().map(|&r| InterfaceDof::Row(r))).collect();
+        let interface: Vec<InterfaceDof> =
+            corners.iter().flat_map(|t| t.iter().map(|&r| InterfaceDof::Row(r))).collect();
         let options = LanczosOptions { max_frequency: 1e-6, ..LanczosOptions::default() };
         let cb = CraigBampton::reduce(&k, &m, &interface, &options).unwrap();
         assert_eq!(cb.modal_len(), 0);
         let kd = k.to_dense();
         let b: Vec<usize> = corners.iter().flatten().copied().collect();
         let i: Vec<usize> = (0..k.rows).filter(|r| !b.contains(r)).collect();
-        let pick = |rows: &[usize], cols: &[usize]| DMatrix::from_fn(rows.len(), cols.len(), |r, c| kd[(rows[r], cols[c])]);
+        let pick =
+            |rows: &[usize], cols: &[usize]| DMatrix::from_fn(rows.len(), cols.len(), |r, c| kd[(rows[r], cols[c])]);
         let guyan = pick(&b, &b) - pick(&b, &i) * pick(&i, &i).try_inverse().unwrap() * pick(&i, &b);
         assert!((&cb.stiffness - &guyan).amax() < 1e-9 * guyan.amax());
     }
@@ -493,7 +531,13 @@ mod tests {
         let interface: Vec<InterfaceDof> = corners.iter().map(|t| InterfaceDof::Row(t[2])).collect();
         let mut previous_error = f64::INFINITY;
         for cut_off in [50.0, 200.0, 1000.0] {
-            let cb = CraigBampton::reduce(&k, &m, &interface, &LanczosOptions { max_frequency: cut_off, ..LanczosOptions::default() }).unwrap();
+            let cb = CraigBampton::reduce(
+                &k,
+                &m,
+                &interface,
+                &LanczosOptions { max_frequency: cut_off, ..LanczosOptions::default() },
+            )
+            .unwrap();
             let reduced = dense_modes(&cb.stiffness, &cb.mass).unwrap();
             let mut worst = 0.0f64;
             for (ours, reference) in reduced.frequencies.iter().zip(&full.frequencies).take(8) {
@@ -510,10 +554,15 @@ mod tests {
     fn bad_interfaces_and_matrices_are_refused_with_reasons() {
         let (k, m, corners) = frame_model();
         let options = LanczosOptions::default();
-        let message = |interface: &[InterfaceDof], k: &Triplets| CraigBampton::reduce(k, &m, interface, &options).unwrap_err().to_string();
+        let message = |interface: &[InterfaceDof], k: &Triplets| {
+            CraigBampton::reduce(k, &m, interface, &options).unwrap_err().to_string()
+        };
         assert!(message(&[InterfaceDof::Row(k.rows)], &k).contains("does not exist"));
         assert!(message(&[InterfaceDof::Row(3), InterfaceDof::Row(3)], &k).contains("second time"));
-        let oblique = [InterfaceDof::Along { translations: corners[0], axis: Vector3::x() }, InterfaceDof::Along { translations: corners[0], axis: Vector3::new(1.0, 1.0, 0.0) }];
+        let oblique = [
+            InterfaceDof::Along { translations: corners[0], axis: Vector3::x() },
+            InterfaceDof::Along { translations: corners[0], axis: Vector3::new(1.0, 1.0, 0.0) },
+        ];
         assert!(message(&oblique, &k).contains("not orthogonal"));
         let mut skew = k.clone();
         skew.entries.push((0, 1, 1e3));

@@ -1,6 +1,6 @@
 //! The lowest natural frequencies and mass-normalised modes of a large sparse model,
 //! K phi = w^2 M phi, up to a cut-off frequency: the fixed-interface modes of a Craig-Bampton
-//! reduction (mvms.md 2.2) and the reference modes of a full model.
+//! reduction (docs/models.md 2.2) and the reference modes of a full model.
 //!
 //! Method: block Lanczos on the shift-inverted operator K^-1 M (shift 0), which is symmetric in
 //! the M inner product and whose largest eigenvalues theta = 1/w^2 are the lowest modes
@@ -139,7 +139,13 @@ fn m_norms(w: &DMatrix<f64>, mass: &SparseMatrix) -> Vec<f64> {
 /// caller has removed the basis): w = V R with R upper triangular. A column whose M-norm falls
 /// below 1e-10 of `scales` (its norm before any orthogonalisation: the Krylov space has become
 /// invariant) is replaced by a fresh start vector, with R's diagonal 0.
-fn m_orthonormalise(mut w: DMatrix<f64>, scales: &[f64], mass: &SparseMatrix, basis: &Basis, start: &mut StartVectors) -> Result<Block, StructureError> {
+fn m_orthonormalise(
+    mut w: DMatrix<f64>,
+    scales: &[f64],
+    mass: &SparseMatrix,
+    basis: &Basis,
+    start: &mut StartVectors,
+) -> Result<Block, StructureError> {
     let (n, p) = w.shape();
     let mut r = DMatrix::zeros(p, p);
     let mut mw = DMatrix::zeros(n, p);
@@ -170,7 +176,9 @@ fn m_orthonormalise(mut w: DMatrix<f64>, scales: &[f64], mass: &SparseMatrix, ba
             }
             // Deflation: a new direction, orthogonal to the basis, stands in for this column.
             if attempt == 3 {
-                return Err(StructureError::NotConverged("no new M-orthogonal direction after three fresh start vectors (is M zero on most DoFs?)".into()));
+                return Err(StructureError::NotConverged(
+                    "no new M-orthogonal direction after three fresh start vectors (is M zero on most DoFs?)".into(),
+                ));
             }
             fresh = true;
             let mut candidate = DMatrix::from_fn(n, 1, |_, _| start.next());
@@ -186,10 +194,18 @@ fn check(stiffness: &SparseMatrix, mass: &SparseMatrix, options: &LanczosOptions
     let n = stiffness.nrows();
     let sizes_agree = stiffness.ncols() == n && mass.nrows() == n && mass.ncols() == n;
     if !sizes_agree || n == 0 {
-        return Err(StructureError::Parameter { name: "matrix size", value: n as f64, reason: "K and M must be square, non-empty and of one size" });
+        return Err(StructureError::Parameter {
+            name: "matrix size",
+            value: n as f64,
+            reason: "K and M must be square, non-empty and of one size",
+        });
     }
     if !(options.max_frequency > 0.0 && options.max_frequency.is_finite()) {
-        return Err(StructureError::Parameter { name: "max_frequency", value: options.max_frequency, reason: "must be positive and finite" });
+        return Err(StructureError::Parameter {
+            name: "max_frequency",
+            value: options.max_frequency,
+            reason: "must be positive and finite",
+        });
     }
     if options.block_size == 0 {
         return Err(StructureError::Parameter { name: "block_size", value: 0.0, reason: "must be at least 1" });
@@ -198,14 +214,26 @@ fn check(stiffness: &SparseMatrix, mass: &SparseMatrix, options: &LanczosOptions
 }
 
 /// Every mode with a frequency up to `options.max_frequency`, lowest first, mass-normalised.
-pub fn lowest_modes(stiffness: &SparseMatrix, mass: &SparseMatrix, options: &LanczosOptions) -> Result<Modes, StructureError> {
+pub fn lowest_modes(
+    stiffness: &SparseMatrix,
+    mass: &SparseMatrix,
+    options: &LanczosOptions,
+) -> Result<Modes, StructureError> {
     check(stiffness, mass, options)?;
-    let factor = stiffness.cholesky().map_err(|source| StructureError::Matrix { matrix: "stiffness (is every rigid-body motion restrained?)", source })?;
+    let factor = stiffness.cholesky().map_err(|source| StructureError::Matrix {
+        matrix: "stiffness (is every rigid-body motion restrained?)",
+        source,
+    })?;
     lowest_modes_factored(stiffness, mass, &factor, options)
 }
 
 /// `lowest_modes` with the Cholesky factor of K given (a Craig-Bampton reduction has it already).
-pub fn lowest_modes_factored(stiffness: &SparseMatrix, mass: &SparseMatrix, factor: &SparseCholesky, options: &LanczosOptions) -> Result<Modes, StructureError> {
+pub fn lowest_modes_factored(
+    stiffness: &SparseMatrix,
+    mass: &SparseMatrix,
+    factor: &SparseCholesky,
+    options: &LanczosOptions,
+) -> Result<Modes, StructureError> {
     check(stiffness, mass, options)?;
     let n = stiffness.nrows();
     let p = options.block_size.min(n);
@@ -222,7 +250,8 @@ pub fn lowest_modes_factored(stiffness: &SparseMatrix, mass: &SparseMatrix, fact
 
     let first = DMatrix::from_fn(n, p, |_, _| start.next());
     let scales = m_norms(&first, mass);
-    let Block { vectors: mut block, m_vectors: mut m_block, .. } = m_orthonormalise(first, &scales, mass, &basis, &mut start)?;
+    let Block { vectors: mut block, m_vectors: mut m_block, .. } =
+        m_orthonormalise(first, &scales, mass, &basis, &mut start)?;
     loop {
         let j0 = basis.len;
         if j0 + 2 * p > n {
@@ -230,7 +259,9 @@ pub fn lowest_modes_factored(stiffness: &SparseMatrix, mass: &SparseMatrix, fact
             if n <= DENSE_FALLBACK_LIMIT {
                 return dense_lowest_modes(stiffness, mass, options.max_frequency);
             }
-            return Err(StructureError::NotConverged(format!("the Krylov basis would exceed the model's {n} DoFs: lower max_frequency")));
+            return Err(StructureError::NotConverged(format!(
+                "the Krylov basis would exceed the model's {n} DoFs: lower max_frequency"
+            )));
         }
         basis.push(&block, &m_block);
         let m = basis.len;
@@ -252,8 +283,11 @@ pub fn lowest_modes_factored(stiffness: &SparseMatrix, mass: &SparseMatrix, fact
             let eigen = symmetric.symmetric_eigen();
             let mut order: Vec<usize> = (0..m).collect();
             order.sort_by(|&a, &b| eigen.eigenvalues[b].total_cmp(&eigen.eigenvalues[a]));
-            let unconverged = |i: usize| (&r * eigen.eigenvectors.view((j0, i), (p, 1))).norm() > options.tolerance * eigen.eigenvalues[i];
-            let wanted: Vec<usize> = order.iter().copied().filter(|&i| eigen.eigenvalues[i] >= SAFETY * theta_cut).collect();
+            let unconverged = |i: usize| {
+                (&r * eigen.eigenvectors.view((j0, i), (p, 1))).norm() > options.tolerance * eigen.eigenvalues[i]
+            };
+            let wanted: Vec<usize> =
+                order.iter().copied().filter(|&i| eigen.eigenvalues[i] >= SAFETY * theta_cut).collect();
             let open = wanted.iter().filter(|&&i| unconverged(i)).count();
             // Ritz values converge from the ends of the spectrum inwards, so a converged one
             // beyond the cut-off (below SAFETY theta_cut) shows that the wanted end is complete.
@@ -263,7 +297,8 @@ pub fn lowest_modes_factored(stiffness: &SparseMatrix, mass: &SparseMatrix, fact
             if open == 0 && seen_beyond {
                 let modes: Vec<usize> = order.into_iter().filter(|&i| eigen.eigenvalues[i] >= theta_cut).collect();
                 let s = DMatrix::from_fn(m, modes.len(), |row, k| eigen.eigenvectors[(row, modes[k])]);
-                let frequencies = modes.iter().map(|&i| 1.0 / (2.0 * std::f64::consts::PI * eigen.eigenvalues[i].sqrt())).collect();
+                let frequencies =
+                    modes.iter().map(|&i| 1.0 / (2.0 * std::f64::consts::PI * eigen.eigenvalues[i].sqrt())).collect();
                 let modes = Modes { frequencies, shapes: basis.q.columns(0, m) * s };
                 verify(stiffness, mass, &modes)?;
                 return Ok(modes);
@@ -290,17 +325,29 @@ const DENSE_FALLBACK_LIMIT: usize = 2000;
 /// The same problem by a dense solve for small models: with K = L L^T, the symmetric
 /// L^-1 M L^-T y = theta y, phi = L^-T y / sqrt(theta) (mass-normalised), w^2 = 1/theta. Works
 /// with a singular M, as the Lanczos iteration does.
-fn dense_lowest_modes(stiffness: &SparseMatrix, mass: &SparseMatrix, max_frequency: f64) -> Result<Modes, StructureError> {
+fn dense_lowest_modes(
+    stiffness: &SparseMatrix,
+    mass: &SparseMatrix,
+    max_frequency: f64,
+) -> Result<Modes, StructureError> {
     let n = stiffness.nrows();
     let k_dense = stiffness.mul_dense(&DMatrix::identity(n, n));
-    let l = k_dense.cholesky().ok_or(StructureError::Matrix { matrix: "stiffness", source: crate::sparse::SparseError::NotPositiveDefinite })?.l();
-    let l_inverse = l.try_inverse().ok_or(StructureError::Matrix { matrix: "stiffness", source: crate::sparse::SparseError::NotPositiveDefinite })?;
+    let l = k_dense
+        .cholesky()
+        .ok_or(StructureError::Matrix { matrix: "stiffness", source: crate::sparse::SparseError::NotPositiveDefinite })?
+        .l();
+    let l_inverse = l.try_inverse().ok_or(StructureError::Matrix {
+        matrix: "stiffness",
+        source: crate::sparse::SparseError::NotPositiveDefinite,
+    })?;
     let a = &l_inverse * mass.mul_dense(&l_inverse.transpose());
     let eigen = ((&a + a.transpose()) * 0.5).symmetric_eigen();
     let theta_cut = (2.0 * std::f64::consts::PI * max_frequency).powi(-2);
     let mut order: Vec<usize> = (0..n).filter(|&i| eigen.eigenvalues[i] >= theta_cut).collect();
     order.sort_by(|&a, &b| eigen.eigenvalues[b].total_cmp(&eigen.eigenvalues[a]));
-    let y = DMatrix::from_fn(n, order.len(), |row, k| eigen.eigenvectors[(row, order[k])] / eigen.eigenvalues[order[k]].sqrt());
+    let y = DMatrix::from_fn(n, order.len(), |row, k| {
+        eigen.eigenvectors[(row, order[k])] / eigen.eigenvalues[order[k]].sqrt()
+    });
     let frequencies = order.iter().map(|&i| 1.0 / (2.0 * std::f64::consts::PI * eigen.eigenvalues[i].sqrt())).collect();
     let modes = Modes { frequencies, shapes: l_inverse.transpose() * y };
     verify(stiffness, mass, &modes)?;
@@ -316,7 +363,10 @@ fn verify(stiffness: &SparseMatrix, mass: &SparseMatrix, modes: &Modes) -> Resul
         let scale = (stiffness.frobenius_norm() + w2 * mass.frobenius_norm()) * modes.shapes.column(k).norm();
         let residual = (k_phi.column(k) - m_phi.column(k) * w2).norm() / scale;
         if residual.is_nan() || residual > ACCEPTED_RESIDUAL {
-            return Err(StructureError::NotConverged(format!("mode {} at {f} Hz has a relative residual of {residual:.3e}", k + 1)));
+            return Err(StructureError::NotConverged(format!(
+                "mode {} at {f} Hz has a relative residual of {residual:.3e}",
+                k + 1
+            )));
         }
     }
     Ok(())
@@ -350,7 +400,10 @@ mod tests {
         let options = LanczosOptions { max_frequency: 100.0, block_size: 3, ..LanczosOptions::default() };
         let modes = lowest_modes(&stiffness, &mass, &options).unwrap();
         let exact: Vec<f64> = (1..=n)
-            .map(|j| 2.0 * (k / m).sqrt() * ((2 * j - 1) as f64 * std::f64::consts::PI / (4 * n + 2) as f64).sin() / (2.0 * std::f64::consts::PI))
+            .map(|j| {
+                2.0 * (k / m).sqrt() * ((2 * j - 1) as f64 * std::f64::consts::PI / (4 * n + 2) as f64).sin()
+                    / (2.0 * std::f64::consts::PI)
+            })
             .take_while(|f| *f <= options.max_frequency)
             .collect();
         assert!(exact.len() > 20, "{}", exact.len());
@@ -393,7 +446,12 @@ mod tests {
         let (small_k, small_m) = chain(40, 1.0e4, 1.0);
         let small_dense = dense_modes(&small_k.to_dense(), &small_m.to_dense()).unwrap();
         let everything = LanczosOptions { max_frequency: 1e6, ..LanczosOptions::default() };
-        let all = lowest_modes(&SparseMatrix::from_triplets(&small_k).unwrap(), &SparseMatrix::from_triplets(&small_m).unwrap(), &everything).unwrap();
+        let all = lowest_modes(
+            &SparseMatrix::from_triplets(&small_k).unwrap(),
+            &SparseMatrix::from_triplets(&small_m).unwrap(),
+            &everything,
+        )
+        .unwrap();
         assert_eq!(all.frequencies.len(), 40);
         for (ours, reference) in all.frequencies.iter().zip(&small_dense.frequencies) {
             assert!((ours / reference - 1.0).abs() < 1e-9, "{ours} vs {reference}");
@@ -406,9 +464,15 @@ mod tests {
     fn a_cut_off_above_the_spectrum_falls_back_to_the_dense_solver() {
         let (n, k, m) = (600, 1.0e4, 1.0);
         let (kt, mt) = chain(n, k, m);
-        let modes = lowest_modes(&SparseMatrix::from_triplets(&kt).unwrap(), &SparseMatrix::from_triplets(&mt).unwrap(), &LanczosOptions { max_frequency: 1e9, ..LanczosOptions::default() }).unwrap();
+        let modes = lowest_modes(
+            &SparseMatrix::from_triplets(&kt).unwrap(),
+            &SparseMatrix::from_triplets(&mt).unwrap(),
+            &LanczosOptions { max_frequency: 1e9, ..LanczosOptions::default() },
+        )
+        .unwrap();
         assert_eq!(modes.frequencies.len(), n);
-        let highest = 2.0 * (k / m).sqrt() * ((2 * n - 1) as f64 * std::f64::consts::PI / (4 * n + 2) as f64).sin() / (2.0 * std::f64::consts::PI);
+        let highest = 2.0 * (k / m).sqrt() * ((2 * n - 1) as f64 * std::f64::consts::PI / (4 * n + 2) as f64).sin()
+            / (2.0 * std::f64::consts::PI);
         assert!((modes.frequencies[n - 1] / highest - 1.0).abs() < 1e-9);
     }
 
@@ -418,7 +482,12 @@ mod tests {
         kt.entries.extend([(0, 0, 1.0), (0, 1, -1.0), (1, 0, -1.0), (1, 1, 1.0)]);
         let mut mt = Triplets::new(2, 2);
         mt.entries.extend([(0, 0, 1.0), (1, 1, 1.0)]);
-        let error = lowest_modes(&SparseMatrix::from_triplets(&kt).unwrap(), &SparseMatrix::from_triplets(&mt).unwrap(), &LanczosOptions::default()).unwrap_err();
+        let error = lowest_modes(
+            &SparseMatrix::from_triplets(&kt).unwrap(),
+            &SparseMatrix::from_triplets(&mt).unwrap(),
+            &LanczosOptions::default(),
+        )
+        .unwrap_err();
         assert!(error.to_string().contains("rigid-body motion"), "{error}");
     }
 }

@@ -1,9 +1,9 @@
 //! Electromechanical augmentation of a second-order structural model (a Craig-Bampton model of
-//! the MVMS) with voice-coil actuators (mvms.md 2.3), and its state space [2.13-2.20].
+//! the MVMS) with voice-coil actuators (docs/models.md 2.3), and its state space [2.13-2.20].
 //!
 //! Each actuator pushes with f = mu i on its coil coordinate and -f on its body coordinate; in
 //! voltage mode its current obeys L di/dt = e - R i - mu (u_coil' - u_body'). The currents are
-//! first-order states, as mvms.md 2.4 asks: x = [u; u'; i], so the study's "1 on the mass
+//! first-order states, as docs/models.md 2.4 asks: x = [u; u'; i], so the study's "1 on the mass
 //! diagonal of the current row" is not needed. In force mode the inputs are the forces and
 //! there are no current states.
 //!
@@ -34,24 +34,41 @@ pub struct SecondOrder {
 }
 
 impl SecondOrder {
-    /// The state space [2.13-2.20] with the actuators of mvms.md 2.3.
-    pub fn state_space(&self, actuators: &[ActuatorCoordinates], kind: Actuators, loads: &DMatrix<f64>, observed: &[usize]) -> Result<StateSpace, StructureError> {
+    /// The state space [2.13-2.20] with the actuators of docs/models.md 2.3.
+    pub fn state_space(
+        &self,
+        actuators: &[ActuatorCoordinates],
+        kind: Actuators,
+        loads: &DMatrix<f64>,
+        observed: &[usize],
+    ) -> Result<StateSpace, StructureError> {
         let n = self.mass.nrows();
         let square = |m: &DMatrix<f64>| m.nrows() == n && m.ncols() == n;
         if !(square(&self.mass) && square(&self.damping) && square(&self.stiffness)) || loads.nrows() != n {
-            return Err(StructureError::Parameter { name: "matrix size", value: n as f64, reason: "M, D, K must be square of one size and the load pattern have as many rows" });
+            return Err(StructureError::Parameter {
+                name: "matrix size",
+                value: n as f64,
+                reason: "M, D, K must be square of one size and the load pattern have as many rows",
+            });
         }
         for a in actuators {
             if a.coil >= n || a.body >= n || a.coil == a.body {
-                return Err(StructureError::Interface(format!("actuator between coordinates {} and {} of a model of {n}", a.coil, a.body)));
+                return Err(StructureError::Interface(format!(
+                    "actuator between coordinates {} and {} of a model of {n}",
+                    a.coil, a.body
+                )));
             }
         }
         if let Some(&bad) = observed.iter().find(|&&o| o >= n) {
             return Err(StructureError::Interface(format!("observed coordinate {bad} of a model of {n}")));
         }
-        let cholesky = self.mass.clone().cholesky().ok_or(StructureError::Parameter { name: "mass matrix", value: n as f64, reason: "is not positive definite" })?;
+        let cholesky = self.mass.clone().cholesky().ok_or(StructureError::Parameter {
+            name: "mass matrix",
+            value: n as f64,
+            reason: "is not positive definite",
+        })?;
         let na = actuators.len();
-        // Force pattern: +1 on the coil, -1 on the body [mvms.md 2.3].
+        // Force pattern: +1 on the coil, -1 on the body [docs/models.md 2.3].
         let mut pattern = DMatrix::zeros(n, na);
         for (j, a) in actuators.iter().enumerate() {
             pattern[(a.coil, j)] = 1.0;
@@ -125,7 +142,7 @@ mod tests {
     const VOICE_COIL: Actuators = Actuators::Voltage { inductance: 0.6e-3, resistance: 6.0, force_constant: 2.5 };
 
     /// Two masses on springs to the ground with one voice coil between them: the response to
-    /// the coil voltage against the closed form of mvms.md 2.3,
+    /// the coil voltage against the closed form of docs/models.md 2.3,
     /// i = e / (L s + R + mu^2 s b^T Z^-1 b), u = Z^-1 b mu i, Z = diag(m s^2 + c s + k).
     #[test]
     fn a_voice_coil_between_two_masses_matches_the_closed_form() {
@@ -133,7 +150,8 @@ mod tests {
         let diagonal = |v: [f64; 2]| DMatrix::from_diagonal(&nalgebra::DVector::from_row_slice(&v));
         let model = SecondOrder { mass: diagonal(m), damping: diagonal(c), stiffness: diagonal(k) };
         let loads = DMatrix::from_column_slice(2, 1, &[1.0, 0.0]);
-        let system = model.state_space(&[ActuatorCoordinates { coil: 0, body: 1 }], VOICE_COIL, &loads, &[0, 1]).unwrap();
+        let system =
+            model.state_space(&[ActuatorCoordinates { coil: 0, body: 1 }], VOICE_COIL, &loads, &[0, 1]).unwrap();
         assert_eq!((system.states(), system.inputs(), system.outputs()), (5, 2, 8));
         let Actuators::Voltage { inductance, resistance, force_constant: mu } = VOICE_COIL else { unreachable!() };
         for f in [0.3, 5.0, 13.0, 80.0, 2000.0] {
@@ -168,7 +186,16 @@ mod tests {
         let voltage = model.state_space(&actuator, VOICE_COIL, &DMatrix::zeros(2, 0), &[0]).unwrap();
         let abscissa = crate::control::analysis::spectral_abscissa(voltage.a()).unwrap();
         assert!(abscissa < 0.0, "{abscissa}");
-        assert!(model.state_space(&[ActuatorCoordinates { coil: 0, body: 0 }], Actuators::Force, &DMatrix::zeros(2, 0), &[]).is_err());
-        assert!(model.state_space(&actuator, Actuators::Voltage { inductance: 0.0, resistance: 6.0, force_constant: 2.5 }, &DMatrix::zeros(2, 0), &[]).is_err());
+        assert!(model
+            .state_space(&[ActuatorCoordinates { coil: 0, body: 0 }], Actuators::Force, &DMatrix::zeros(2, 0), &[])
+            .is_err());
+        assert!(model
+            .state_space(
+                &actuator,
+                Actuators::Voltage { inductance: 0.0, resistance: 6.0, force_constant: 2.5 },
+                &DMatrix::zeros(2, 0),
+                &[]
+            )
+            .is_err());
     }
 }

@@ -1,10 +1,11 @@
-//! Finite elements of the MVMS model (mvms.md 2.1): 3D Euler-Bernoulli beams with consistent
+//! Finite elements of the MVMS model (docs/models.md 2.1): 3D Euler-Bernoulli beams with consistent
 //! mass, 6-DoF springs (the Minus-K isolators), point masses with rotary inertia. Each node has
 //! six DoFs in the order ux, uy, uz, rx, ry, rz.
 
 use nalgebra::{Matrix3, SMatrix, Vector3};
 
 use super::StructureError;
+use crate::validate::positive;
 
 pub type Matrix12 = SMatrix<f64, 12, 12>;
 
@@ -20,7 +21,7 @@ pub struct Material {
 }
 
 impl Material {
-    /// AISI 316 stainless steel (mvms.md 2.1): E = 193 GPa, 8000 kg/m^3, Poisson's ratio 0.3.
+    /// AISI 316 stainless steel (docs/models.md 2.1): E = 193 GPa, 8000 kg/m^3, Poisson's ratio 0.3.
     pub fn aisi_316() -> Self {
         let young = 193e9;
         Material { young, shear: young / (2.0 * 1.3), density: 8000.0 }
@@ -53,14 +54,6 @@ impl Section {
     }
 }
 
-fn positive(name: &'static str, value: f64) -> Result<(), StructureError> {
-    if value > 0.0 && value.is_finite() {
-        Ok(())
-    } else {
-        Err(StructureError::Parameter { name, value, reason: "must be positive and finite" })
-    }
-}
-
 /// The rotation from global to element axes: local x along the beam from `a` to `b`, local z
 /// in the plane of x and `up` (any vector not parallel to the beam).
 pub fn beam_axes(a: Vector3<f64>, b: Vector3<f64>, up: Vector3<f64>) -> Result<Matrix3<f64>, StructureError> {
@@ -70,7 +63,11 @@ pub fn beam_axes(a: Vector3<f64>, b: Vector3<f64>, up: Vector3<f64>) -> Result<M
     let x = axis / length;
     let y = up.cross(&x);
     if y.norm() <= 1e-9 * up.norm().max(f64::MIN_POSITIVE) {
-        return Err(StructureError::Parameter { name: "beam orientation vector", value: up.norm(), reason: "is parallel to the beam" });
+        return Err(StructureError::Parameter {
+            name: "beam orientation vector",
+            value: up.norm(),
+            reason: "is parallel to the beam",
+        });
     }
     let y = y.normalize();
     let z = x.cross(&y);
@@ -93,7 +90,8 @@ pub fn beam_stiffness_local(length: f64, material: &Material, section: &Section)
     let mut k = Matrix12::zeros();
     let axial = material.young * section.area / l;
     let torsion = material.shear * section.torsion / l;
-    for (i, j, v) in [(0, 0, axial), (6, 6, axial), (0, 6, -axial), (3, 3, torsion), (9, 9, torsion), (3, 9, -torsion)] {
+    for (i, j, v) in [(0, 0, axial), (6, 6, axial), (0, 6, -axial), (3, 3, torsion), (9, 9, torsion), (3, 9, -torsion)]
+    {
         k[(i, j)] = v;
         k[(j, i)] = v;
     }
@@ -124,7 +122,14 @@ pub fn beam_mass_local(length: f64, material: &Material, section: &Section) -> M
     let mut m = Matrix12::zeros();
     let axial = material.density * section.area * l / 6.0;
     let torsion = material.density * (section.iy + section.iz) * l / 6.0;
-    for (i, j, v) in [(0, 0, 2.0 * axial), (6, 6, 2.0 * axial), (0, 6, axial), (3, 3, 2.0 * torsion), (9, 9, 2.0 * torsion), (3, 9, torsion)] {
+    for (i, j, v) in [
+        (0, 0, 2.0 * axial),
+        (6, 6, 2.0 * axial),
+        (0, 6, axial),
+        (3, 3, 2.0 * torsion),
+        (9, 9, 2.0 * torsion),
+        (3, 9, torsion),
+    ] {
         m[(i, j)] = v;
         m[(j, i)] = v;
     }
@@ -148,7 +153,13 @@ pub fn beam_mass_local(length: f64, material: &Material, section: &Section) -> M
 }
 
 /// A beam between two nodes in global axes: (stiffness, mass), each T^T K_local T.
-pub fn beam(a: Vector3<f64>, b: Vector3<f64>, up: Vector3<f64>, material: &Material, section: &Section) -> Result<(Matrix12, Matrix12), StructureError> {
+pub fn beam(
+    a: Vector3<f64>,
+    b: Vector3<f64>,
+    up: Vector3<f64>,
+    material: &Material,
+    section: &Section,
+) -> Result<(Matrix12, Matrix12), StructureError> {
     positive("Young's modulus", material.young)?;
     positive("shear modulus", material.shear)?;
     positive("density", material.density)?;
@@ -190,7 +201,14 @@ mod tests {
 
     /// A straight cantilever of `n` beams along `direction`, clamped at node 0: (K, M) of the
     /// free DoFs (6 n of them), assembled densely for the test.
-    fn cantilever(n: usize, length: f64, direction: Vector3<f64>, up: Vector3<f64>, material: &Material, section: &Section) -> (DMatrix<f64>, DMatrix<f64>) {
+    fn cantilever(
+        n: usize,
+        length: f64,
+        direction: Vector3<f64>,
+        up: Vector3<f64>,
+        material: &Material,
+        section: &Section,
+    ) -> (DMatrix<f64>, DMatrix<f64>) {
         let size = 6 * (n + 1);
         let (mut k, mut m) = (DMatrix::zeros(size, size), DMatrix::zeros(size, size));
         let step = direction.normalize() * (length / n as f64);
@@ -256,14 +274,22 @@ mod tests {
         let expected = beta * beta * (weak / (material.density * section.area)).sqrt();
         let first = omega2[0].sqrt();
         assert!((first / expected - 1.0).abs() < 0.005, "{first} vs {expected}");
-        let strong = beta * beta * (material.young * section.iy.max(section.iz) / (material.density * section.area)).sqrt();
+        let strong =
+            beta * beta * (material.young * section.iy.max(section.iz) / (material.density * section.area)).sqrt();
         assert!((omega2[1].sqrt() / strong - 1.0).abs() < 0.005);
     }
 
     #[test]
     fn element_matrices_are_symmetric_and_a_free_beam_has_six_rigid_modes() {
         let (material, section) = steel_bar();
-        let (k, m) = beam(Vector3::new(0.1, 0.2, 0.3), Vector3::new(0.4, -0.2, 0.9), Vector3::new(0.0, 1.0, 0.0), &material, &section).unwrap();
+        let (k, m) = beam(
+            Vector3::new(0.1, 0.2, 0.3),
+            Vector3::new(0.4, -0.2, 0.9),
+            Vector3::new(0.0, 1.0, 0.0),
+            &material,
+            &section,
+        )
+        .unwrap();
         assert!((k - k.transpose()).norm() <= 1e-12 * k.norm());
         assert!((m - m.transpose()).norm() <= 1e-12 * m.norm());
         let eigen = DMatrix::from_fn(12, 12, |i, j| k[(i, j)]).symmetric_eigen();

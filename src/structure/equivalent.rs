@@ -1,42 +1,11 @@
 //! The 2DoF equivalent model of the MVMS vertical axis and its 3DoF large-mass variant
-//! (mvms.md 2.5-2.7), with force or voltage-driven voice-coil actuators (mvms.md 1, 2.3).
+//! (docs/models.md 2.5-2.7), with force or voltage-driven voice-coil actuators (docs/models.md 1, 2.3).
 
 use nalgebra::{DMatrix, Matrix2};
 
-use crate::lti::{LtiError, StateSpace};
-
-/// Why a structural model could not be built.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum StructureError {
-    #[error("parameter {name} = {value} {reason}")]
-    Parameter { name: &'static str, value: f64, reason: &'static str },
-    #[error(transparent)]
-    Lti(#[from] LtiError),
-    /// A structural matrix was refused or could not be factorised.
-    #[error("{matrix}: {source}")]
-    Matrix { matrix: &'static str, source: crate::sparse::SparseError },
-    #[error("the eigensolver did not converge: {0}")]
-    NotConverged(String),
-    /// An interface (boundary) DoF set that a reduction cannot use.
-    #[error("interface DoFs: {0}")]
-    Interface(String),
-}
-
-fn positive(name: &'static str, value: f64) -> Result<(), StructureError> {
-    if value > 0.0 && value.is_finite() {
-        Ok(())
-    } else {
-        Err(StructureError::Parameter { name, value, reason: "must be positive and finite" })
-    }
-}
-
-fn non_negative(name: &'static str, value: f64) -> Result<(), StructureError> {
-    if value >= 0.0 && value.is_finite() {
-        Ok(())
-    } else {
-        Err(StructureError::Parameter { name, value, reason: "must be zero or positive and finite" })
-    }
-}
+use super::StructureError;
+use crate::lti::StateSpace;
+use crate::validate::{non_negative, positive};
 
 /// Damping of the two isolators.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -47,7 +16,7 @@ pub enum Damping {
     /// whole facility is not damped.
     Rayleigh { alpha: f64, beta: f64 },
     /// The same ratio `xi` on both modes: C = M Phi diag(2 xi omega_k) Phi^T M with the
-    /// mass-normalised mode shapes Phi (mvms.md 2.5, "modal").
+    /// mass-normalised mode shapes Phi (docs/models.md 2.5, "modal").
     Modal { xi: f64 },
 }
 
@@ -55,12 +24,16 @@ impl Damping {
     /// Rayleigh coefficients for a constant ratio `xi` at `f_m` and `f_n` Hz [2.26-2.36]:
     /// alpha = 2 xi wm wn / (wm + wn), beta = 2 xi / (wm + wn).
     pub fn rayleigh_from_ratio(xi: f64, f_m: f64, f_n: f64) -> Damping {
-        let (wm, wn) = (2.0 * std::f64::consts::PI * f_m, 2.0 * std::f64::consts::PI * f_n);
-        Damping::Rayleigh {
-            alpha: 2.0 * xi * wm * wn / (wm + wn),
-            beta: 2.0 * xi / (wm + wn),
-        }
+        let (alpha, beta) = rayleigh_coefficients(xi, f_m, f_n);
+        Damping::Rayleigh { alpha, beta }
     }
+}
+
+/// The Rayleigh coefficients (alpha, beta) that give the damping ratio `xi` at the frequencies
+/// `f_m` and `f_n` (Hz) [2.26].
+pub fn rayleigh_coefficients(xi: f64, f_m: f64, f_n: f64) -> (f64, f64) {
+    let (wm, wn) = (2.0 * std::f64::consts::PI * f_m, 2.0 * std::f64::consts::PI * f_n);
+    (2.0 * xi * wm * wn / (wm + wn), 2.0 * xi / (wm + wn))
 }
 
 /// How the ground acceleration enters.
@@ -80,7 +53,7 @@ pub enum Actuators {
     /// The inputs are the forces.
     Force,
     /// The inputs are coil voltages; each coil adds a current state with
-    /// L di/dt = e - R i - mu (v_coil - v_body), and pushes with mu i (mvms.md 2.3).
+    /// L di/dt = e - R i - mu (v_coil - v_body), and pushes with mu i (docs/models.md 2.3).
     Voltage { inductance: f64, resistance: f64, force_constant: f64 },
 }
 
@@ -129,7 +102,7 @@ pub mod output {
 }
 
 impl EquivalentModel {
-    /// The study's values (mvms.md 2.5): viscous damping, relative excitation, force actuators.
+    /// The study's values (docs/models.md 2.5): viscous damping, relative excitation, force actuators.
     pub fn study() -> Self {
         EquivalentModel {
             m1: 202.5,
@@ -158,7 +131,9 @@ impl EquivalentModel {
                 non_negative("rayleigh_alpha", alpha)?;
                 non_negative("rayleigh_beta", beta)?;
             }
-            Damping::Modal { xi } => non_negative("xi", xi)?,
+            Damping::Modal { xi } => {
+                non_negative("xi", xi)?;
+            }
         }
         if let Excitation::LargeMass { mass_ratio, ground_spring } = self.excitation {
             positive("mass_ratio", mass_ratio)?;
@@ -331,7 +306,7 @@ mod tests {
     use super::*;
 
     /// Undamped natural frequencies of the study's model: the eigenvalues of M^-1 K, which
-    /// mvms.md 2.5 says were derived to give 0.4535 and 0.9276 Hz.
+    /// docs/models.md 2.5 says were derived to give 0.4535 and 0.9276 Hz.
     #[test]
     fn study_model_has_the_two_vertical_resonances() {
         let model = EquivalentModel::study();
@@ -345,7 +320,7 @@ mod tests {
 
     #[test]
     fn rayleigh_from_ratio_matches_the_study_values() {
-        // mvms.md 2.5: xi = 0.05 at 0.4 and 0.9 Hz gives alpha = 0.17400, beta = 0.012243.
+        // docs/models.md 2.5: xi = 0.05 at 0.4 and 0.9 Hz gives alpha = 0.17400, beta = 0.012243.
         match Damping::rayleigh_from_ratio(0.05, 0.4, 0.9) {
             Damping::Rayleigh { alpha, beta } => {
                 assert!((alpha - 0.17400).abs() < 5e-6);

@@ -4,13 +4,17 @@
 pub mod assembly;
 pub mod condensed;
 pub mod craig_bampton;
-pub mod elements;
 pub mod eigen;
 pub mod electromechanical;
+pub mod elements;
 pub mod equivalent;
+mod error;
 pub mod modal;
 pub mod plant;
+pub mod plant_data;
+pub mod ports;
 pub mod reference;
 pub mod reference_plant;
 
-pub use equivalent::{Actuators, Damping, EquivalentModel, Excitation, StructureError};
+pub use equivalent::{Actuators, Damping, EquivalentModel, Excitation};
+pub use error::StructureError;

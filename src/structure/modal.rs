@@ -34,7 +34,11 @@ pub fn rigid_body_vectors(assembled: &Assembled, nodes: &[Vector3<f64>], referen
         let arm = nodes[node] - reference;
         for direction in 0..6 {
             r[(row, direction)] = if direction < 3 {
-                if dof == direction { 1.0 } else { 0.0 }
+                if dof == direction {
+                    1.0
+                } else {
+                    0.0
+                }
             } else {
                 let axis = Vector3::ith(direction - 3, 1.0);
                 if dof < 3 {
@@ -53,7 +57,8 @@ pub fn rigid_body_vectors(assembled: &Assembled, nodes: &[Vector3<f64>], referen
 /// All modes of a small model from dense K and M (M positive definite): the symmetric problem
 /// L^-1 K L^-T y = w^2 y with M = L L^T, Phi = L^-T Y.
 pub fn dense_modes(stiffness: &DMatrix<f64>, mass: &DMatrix<f64>) -> Result<Modes, StructureError> {
-    let invalid = |reason: &'static str| StructureError::Parameter { name: "mass matrix", value: mass.nrows() as f64, reason };
+    let invalid =
+        |reason: &'static str| StructureError::Parameter { name: "mass matrix", value: mass.nrows() as f64, reason };
     if (mass - mass.transpose()).norm() > 1e-10 * mass.norm() {
         return Err(invalid("is not symmetric"));
     }
@@ -63,7 +68,8 @@ pub fn dense_modes(stiffness: &DMatrix<f64>, mass: &DMatrix<f64>) -> Result<Mode
     let eigen = ((&a + a.transpose()) * 0.5).symmetric_eigen();
     let mut order: Vec<usize> = (0..eigen.eigenvalues.len()).collect();
     order.sort_by(|&i, &j| eigen.eigenvalues[i].total_cmp(&eigen.eigenvalues[j]));
-    let frequencies = order.iter().map(|&i| eigen.eigenvalues[i].max(0.0).sqrt() / (2.0 * std::f64::consts::PI)).collect();
+    let frequencies =
+        order.iter().map(|&i| eigen.eigenvalues[i].max(0.0).sqrt() / (2.0 * std::f64::consts::PI)).collect();
     let y = DMatrix::from_fn(a.nrows(), order.len(), |r, c| eigen.eigenvectors[(r, order[c])]);
     Ok(Modes { frequencies, shapes: l_inverse.transpose() * y })
 }
@@ -93,7 +99,10 @@ mod tests {
         let material = Material::aisi_316();
         let mut model = FeModel::new();
         // A square frame of stiff beams at z = 0.5 carrying four corner masses, on four springs.
-        let corners: Vec<Vector3<f64>> = [(-0.5, -0.4), (0.5, -0.4), (0.5, 0.4), (-0.5, 0.4)].iter().map(|&(x, y)| Vector3::new(x, y, 0.5)).collect();
+        let corners: Vec<Vector3<f64>> = [(-0.5, -0.4), (0.5, -0.4), (0.5, 0.4), (-0.5, 0.4)]
+            .iter()
+            .map(|&(x, y)| Vector3::new(x, y, 0.5))
+            .collect();
         let top: Vec<usize> = corners.iter().map(|&p| model.add_node(p)).collect();
         let feet: Vec<usize> = corners.iter().map(|&p| model.add_node(p - Vector3::new(0.0, 0.0, 0.5))).collect();
         for k in 0..4 {
@@ -121,7 +130,11 @@ mod tests {
         let bounce = (0..effective.nrows()).max_by(|&a, &b| effective[(a, 2)].total_cmp(&effective[(b, 2)])).unwrap();
         assert!((effective[(bounce, 2)] / total_mass - 1.0).abs() < 1e-6);
         let expected = (4.0 * 1e4 / total_mass).sqrt() / (2.0 * std::f64::consts::PI);
-        assert!((modes.frequencies[bounce] / expected - 1.0).abs() < 1e-4, "{} vs {expected}", modes.frequencies[bounce]);
+        assert!(
+            (modes.frequencies[bounce] / expected - 1.0).abs() < 1e-4,
+            "{} vs {expected}",
+            modes.frequencies[bounce]
+        );
         // Mass-normalised shapes.
         let identity = modes.shapes.transpose() * &m * &modes.shapes;
         assert!((identity - DMatrix::identity(m.nrows(), m.nrows())).amax() < 1e-9);

@@ -1,6 +1,6 @@
 //! A structural plant as the plant FMUs step it: plant data (mass, stiffness, ports; see
 //! `io::plant_data`) with its ground rows tied to one DoF per direction and driven by the
-//! large-mass method (mvms.md 2.7), damping, voice-coil actuators (mvms.md 2.3), written as a
+//! large-mass method (docs/models.md 2.7), damping, voice-coil actuators (docs/models.md 2.3), written as a
 //! state space in scaled modal coordinates.
 //!
 //! The coordinates are the undamped modes of the tied model with its large masses (mass
@@ -16,8 +16,9 @@ use nalgebra::{DMatrix, DVector};
 
 use super::equivalent::Actuators;
 use super::StructureError;
-use crate::io::plant_data::PlantData;
 use crate::lti::StateSpace;
+use crate::structure::plant_data::PlantData;
+use crate::validate::{non_negative, positive};
 
 /// How the plant is damped.
 #[derive(Debug, Clone, PartialEq)]
@@ -134,100 +135,29 @@ fn symmetric(a: DMatrix<f64>) -> DMatrix<f64> {
     (&a + a.transpose()) * 0.5
 }
 
-impl StructuralPlant {
-    pub fn build(data: &PlantData, options: &PlantOptions) -> Result<Self, StructureError> {
-        data.check().map_err(|e| StructureError::Interface(e.to_string()))?;
-        let ports = data.ports.len();
-        for &p in options.actuator_ports.iter().chain(&options.load_ports) {
-            if p >= ports {
-                return Err(StructureError::Interface(format!("port index {p}, the plant has {ports} ports")));
-            }
-        }
-        if !(options.mass_ratio > 0.0 && options.mass_ratio.is_finite()) {
-            return Err(parameter("mass_ratio", options.mass_ratio, "must be positive and finite"));
-        }
-        if !(options.ground_spring > 0.0 && options.ground_spring.is_finite()) {
-            return Err(parameter("k0", options.ground_spring, "must be positive and finite (it holds the large mass)"));
-        }
-        let tied = tie_ground(data);
-        let size = tied.mass.nrows();
-        let groups = data.ground.len();
-        let ground_row = |g: usize| tied.free + g;
-        let port = |p: usize| tied.tie.transpose() * &data.ports[p].vector;
+/// The undamped modes of the tied plant with its large masses: M = L L^T,
+/// L^-1 K L^-T = Psi W Psi^T, Phi = L^-T Psi, in ascending frequency.
+struct UndampedModes {
+    /// Mass-normalised mode shapes, one per column.
+    phi: DMatrix<f64>,
+    omega2: Vec<f64>,
+    omega: Vec<f64>,
+    /// Displacement scale of each mode: omega, or 1 for a mode without stiffness.
+    scale: Vec<f64>,
+}
 
-        // The structure's mass along each ground direction: the ground DoF moved by one with
-        // the rest statically following, s^T M s (a rigid translation for a model held only at
-        // its ground rows).
-        let mut structure_mass = Vec::with_capacity(groups);
-        if groups > 0 {
-            let free_stiffness = tied.stiffness.view((0, 0), (tied.free, tied.free)).into_owned();
-            let factor = free_stiffness.cholesky().ok_or_else(|| {
-                StructureError::Interface("the stiffness of the DoFs off the ground is not positive definite: the plant is not held by its ground rows alone (or has a mechanism)".into())
-            })?;
-            for g in 0..groups {
-                let coupling = tied.stiffness.view((0, ground_row(g)), (tied.free, 1)).into_owned();
-                let mut shape = DVector::zeros(size);
-                shape.rows_mut(0, tied.free).copy_from(&(-factor.solve(&coupling)));
-                shape[ground_row(g)] = 1.0;
-                structure_mass.push(shape.dot(&(&tied.mass * &shape)));
-            }
-        }
-        let large_mass: Vec<f64> = structure_mass.iter().map(|m| m * options.mass_ratio).collect();
-
-        // Physical damping, before the large masses (a Rayleigh alpha on them would brake the
-        // ground itself).
-        let physical_damping = match &options.damping {
-            PlantDamping::Viscous(dashpots) => {
-                let mut c = DMatrix::zeros(size, size);
-                for &(p, coefficient) in dashpots {
-                    if p >= ports || !(coefficient >= 0.0 && coefficient.is_finite()) {
-                        return Err(parameter("dashpot", coefficient, "must be zero or positive and finite, along an existing port"));
-                    }
-                    let v = port(p);
-                    c += &v * v.transpose() * coefficient;
-                }
-                Some(c)
-            }
-            PlantDamping::Rayleigh { alpha, beta } => {
-                for (name, value) in [("rayleigh_alpha", *alpha), ("rayleigh_beta", *beta)] {
-                    if !(value >= 0.0 && value.is_finite()) {
-                        return Err(parameter(name, value, "must be zero or positive and finite"));
-                    }
-                }
-                Some(&tied.mass * *alpha + &tied.stiffness * *beta)
-            }
-            PlantDamping::FixedInterface { xi } => {
-                if !(*xi >= 0.0 && xi.is_finite()) {
-                    return Err(parameter("xi", *xi, "must be zero or positive and finite"));
-                }
-                if data.modal.is_empty() {
-                    return Err(StructureError::Interface("fixed-interface modal damping needs the plant's modal rows, and it names none".into()));
-                }
-                let mut c = DMatrix::zeros(size, size);
-                for &r in &data.modal {
-                    let row = tied.row_of[r];
-                    c[(row, row)] += 2.0 * xi * (tied.stiffness[(row, row)] * tied.mass[(row, row)]).max(0.0).sqrt();
-                }
-                Some(c)
-            }
-            PlantDamping::Matrix => Some(tied.damping.clone().ok_or_else(|| StructureError::Interface("damping from the plant's matrix, but the plant file has no damping matrix".into()))?),
-            PlantDamping::Modal { xi } => {
-                if !(*xi >= 0.0 && xi.is_finite()) {
-                    return Err(parameter("xi", *xi, "must be zero or positive and finite"));
-                }
-                None
-            }
-        };
-        let (mut mass, mut stiffness) = (tied.mass.clone(), tied.stiffness.clone());
-        for g in 0..groups {
-            mass[(ground_row(g), ground_row(g))] += large_mass[g];
-            stiffness[(ground_row(g), ground_row(g))] += options.ground_spring;
-        }
-
-        // Undamped modes: M = L L^T, L^-1 K L^-T = Psi W Psi^T, Phi = L^-T Psi.
-        let l = mass.clone().cholesky().ok_or_else(|| parameter("mass matrix", size as f64, "is not positive definite after tying the ground rows"))?.unpack();
+impl UndampedModes {
+    fn of(mass: &DMatrix<f64>, stiffness: &DMatrix<f64>) -> Result<Self, StructureError> {
+        let size = mass.nrows();
+        let l = mass
+            .clone()
+            .cholesky()
+            .ok_or_else(|| {
+                parameter("mass matrix", size as f64, "is not positive definite after tying the ground rows")
+            })?
+            .unpack();
         let l_inv = l.clone().try_inverse().ok_or_else(|| parameter("mass matrix", size as f64, "is singular"))?;
-        let eigen = symmetric(&l_inv * &stiffness * l_inv.transpose()).symmetric_eigen();
+        let eigen = symmetric(&l_inv * stiffness * l_inv.transpose()).symmetric_eigen();
         let mut order: Vec<usize> = (0..size).collect();
         order.sort_by(|&a, &b| eigen.eigenvalues[a].total_cmp(&eigen.eigenvalues[b]));
         let largest = eigen.eigenvalues.amax();
@@ -235,33 +165,160 @@ impl StructuralPlant {
         for &k in &order {
             let w2 = eigen.eigenvalues[k];
             if w2 < -1e-12 * largest {
-                return Err(StructureError::Interface(format!("the stiffness has a negative eigenvalue ({w2:.3e} rad^2/s^2): the tied plant is unstable")));
+                return Err(StructureError::Interface(format!(
+                    "the stiffness has a negative eigenvalue ({w2:.3e} rad^2/s^2): the tied plant is unstable"
+                )));
             }
             omega2.push(w2.max(0.0));
         }
         let psi = DMatrix::from_fn(size, size, |i, j| eigen.eigenvectors[(i, order[j])]);
         let phi = l_inv.transpose() * psi;
         let omega: Vec<f64> = omega2.iter().map(|w| w.sqrt()).collect();
-        // Displacement scale of each mode: omega, or 1 for a mode without stiffness.
         let scale: Vec<f64> = omega.iter().map(|&w| if w > 0.0 { w } else { 1.0 }).collect();
+        Ok(UndampedModes { phi, omega2, omega, scale })
+    }
+}
+
+/// The parameters of `options` that the physics needs in range, and the ports they name.
+fn check_options(data: &PlantData, options: &PlantOptions) -> Result<(), StructureError> {
+    data.check().map_err(|e| StructureError::Interface(e.to_string()))?;
+    let ports = data.ports.len();
+    for &p in options.actuator_ports.iter().chain(&options.load_ports) {
+        if p >= ports {
+            return Err(StructureError::Interface(format!("port index {p}, the plant has {ports} ports")));
+        }
+    }
+    positive("mass_ratio", options.mass_ratio)?;
+    // k0 holds the large mass.
+    positive("k0", options.ground_spring)?;
+    match &options.damping {
+        PlantDamping::Viscous(dashpots) => {
+            for &(p, coefficient) in dashpots {
+                if p >= ports {
+                    return Err(StructureError::Interface(format!(
+                        "a dashpot along port index {p}, the plant has {ports} ports"
+                    )));
+                }
+                non_negative("dashpot", coefficient)?;
+            }
+        }
+        PlantDamping::Rayleigh { alpha, beta } => {
+            non_negative("rayleigh_alpha", *alpha)?;
+            non_negative("rayleigh_beta", *beta)?;
+        }
+        PlantDamping::FixedInterface { xi } | PlantDamping::Modal { xi } => {
+            non_negative("xi", *xi)?;
+        }
+        PlantDamping::Matrix => {}
+    }
+    if let Actuators::Voltage { inductance, resistance, force_constant } = options.actuators {
+        positive("L", inductance)?;
+        positive("R", resistance)?;
+        positive("mu", force_constant)?;
+    }
+    Ok(())
+}
+
+/// The structure's mass along each ground direction: the ground DoF moved by one with the rest
+/// statically following, s^T M s (a rigid translation for a model held only at its ground rows).
+fn structure_masses(tied: &TiedPlant, groups: usize) -> Result<Vec<f64>, StructureError> {
+    let mut structure_mass = Vec::with_capacity(groups);
+    if groups == 0 {
+        return Ok(structure_mass);
+    }
+    let size = tied.mass.nrows();
+    let free_stiffness = tied.stiffness.view((0, 0), (tied.free, tied.free)).into_owned();
+    let factor = free_stiffness.cholesky().ok_or_else(|| {
+        StructureError::Interface("the stiffness of the DoFs off the ground is not positive definite: the plant is not held by its ground rows alone (or has a mechanism)".into())
+    })?;
+    for g in 0..groups {
+        let ground_row = tied.free + g;
+        let coupling = tied.stiffness.view((0, ground_row), (tied.free, 1)).into_owned();
+        let mut shape = DVector::zeros(size);
+        shape.rows_mut(0, tied.free).copy_from(&(-factor.solve(&coupling)));
+        shape[ground_row] = 1.0;
+        structure_mass.push(shape.dot(&(&tied.mass * &shape)));
+    }
+    Ok(structure_mass)
+}
+
+/// The physical damping matrix in tied coordinates, before the large masses are added (a
+/// Rayleigh alpha on them would brake the ground itself); `None` for modal damping, which is
+/// set on the modes.
+fn physical_damping(
+    data: &PlantData,
+    tied: &TiedPlant,
+    damping: &PlantDamping,
+) -> Result<Option<DMatrix<f64>>, StructureError> {
+    let size = tied.mass.nrows();
+    Ok(match damping {
+        PlantDamping::Viscous(dashpots) => {
+            let mut c = DMatrix::zeros(size, size);
+            for &(p, coefficient) in dashpots {
+                let v = tied.tie.transpose() * &data.ports[p].vector;
+                c += &v * v.transpose() * coefficient;
+            }
+            Some(c)
+        }
+        PlantDamping::Rayleigh { alpha, beta } => Some(&tied.mass * *alpha + &tied.stiffness * *beta),
+        PlantDamping::FixedInterface { xi } => {
+            if data.modal.is_empty() {
+                return Err(StructureError::Interface(
+                    "fixed-interface modal damping needs the plant's modal rows, and it names none".into(),
+                ));
+            }
+            let mut c = DMatrix::zeros(size, size);
+            for &r in &data.modal {
+                let row = tied.row_of[r];
+                c[(row, row)] += 2.0 * xi * (tied.stiffness[(row, row)] * tied.mass[(row, row)]).max(0.0).sqrt();
+            }
+            Some(c)
+        }
+        PlantDamping::Matrix => Some(tied.damping.clone().ok_or_else(|| {
+            StructureError::Interface(
+                "damping from the plant's matrix, but the plant file has no damping matrix".into(),
+            )
+        })?),
+        PlantDamping::Modal { .. } => None,
+    })
+}
+
+impl StructuralPlant {
+    /// The plant of `data` with the options' damping, large masses, actuators and outputs, in
+    /// modal coordinates (docs/models.md 2.3, 2.4, 2.7): checks, ties the ground, finds the
+    /// undamped modes, then writes the state equations and the observations.
+    pub fn build(data: &PlantData, options: &PlantOptions) -> Result<Self, StructureError> {
+        check_options(data, options)?;
+        let ports = data.ports.len();
+        let tied = tie_ground(data);
+        let size = tied.mass.nrows();
+        let groups = data.ground.len();
+        let ground_row = |g: usize| tied.free + g;
+        let port = |p: usize| tied.tie.transpose() * &data.ports[p].vector;
+
+        let structure_mass = structure_masses(&tied, groups)?;
+        let large_mass: Vec<f64> = structure_mass.iter().map(|m| m * options.mass_ratio).collect();
+        let physical_damping = physical_damping(data, &tied, &options.damping)?;
+        let (mut mass, mut stiffness) = (tied.mass.clone(), tied.stiffness.clone());
+        for g in 0..groups {
+            mass[(ground_row(g), ground_row(g))] += large_mass[g];
+            stiffness[(ground_row(g), ground_row(g))] += options.ground_spring;
+        }
+        let UndampedModes { phi, omega2, omega, scale } = UndampedModes::of(&mass, &stiffness)?;
         let modal_damping = match (&options.damping, physical_damping) {
-            (PlantDamping::Modal { xi }, _) => DMatrix::from_diagonal(&DVector::from_iterator(size, omega.iter().map(|w| 2.0 * xi * w))),
+            (PlantDamping::Modal { xi }, _) => {
+                DMatrix::from_diagonal(&DVector::from_iterator(size, omega.iter().map(|w| 2.0 * xi * w)))
+            }
             (_, Some(c)) => phi.transpose() * c * &phi,
             (_, None) => DMatrix::zeros(size, size),
         };
 
+        // The state equations: x = [q; q'; currents] with q the modal displacements scaled by omega.
         let na = options.actuator_ports.len();
         let nl = options.load_ports.len();
         let (currents, force_constant) = match options.actuators {
             Actuators::Force => (0, 0.0),
-            Actuators::Voltage { inductance, resistance, force_constant } => {
-                for (name, value) in [("L", inductance), ("R", resistance), ("mu", force_constant)] {
-                    if !(value > 0.0 && value.is_finite()) {
-                        return Err(parameter(name, value, "must be positive and finite"));
-                    }
-                }
-                (na, force_constant)
-            }
+            Actuators::Voltage { force_constant, .. } => (na, force_constant),
         };
         let n = 2 * size + currents;
         let inputs = groups + na + nl;
@@ -289,9 +346,10 @@ impl StructuralPlant {
             match options.actuators {
                 Actuators::Force => b.view_mut((velocity, groups + j), (size, 1)).copy_from(pattern),
                 Actuators::Voltage { inductance, resistance, .. } => {
-                    // mvms.md 2.3: the coil pushes with mu i; L di/dt = e - R i - mu v_rel.
+                    // docs/models.md 2.3: the coil pushes with mu i; L di/dt = e - R i - mu v_rel.
                     a.view_mut((velocity, current + j), (size, 1)).copy_from(&(pattern * force_constant));
-                    a.view_mut((current + j, velocity), (1, size)).copy_from(&(pattern.transpose() * (-force_constant / inductance)));
+                    a.view_mut((current + j, velocity), (1, size))
+                        .copy_from(&(pattern.transpose() * (-force_constant / inductance)));
                     a[(current + j, current + j)] = -resistance / inductance;
                     b[(current + j, groups + j)] = 1.0 / inductance;
                 }
@@ -308,13 +366,17 @@ impl StructuralPlant {
             let (shape, derivative) = match *observation {
                 Observation::Port(k, derivative) => {
                     if k >= ports {
-                        return Err(StructureError::Interface(format!("output along port {k}, the plant has {ports} ports")));
+                        return Err(StructureError::Interface(format!(
+                            "output along port {k}, the plant has {ports} ports"
+                        )));
                     }
                     (modal(&port(k)), derivative)
                 }
                 Observation::Ground(g, derivative) => {
                     if g >= groups {
-                        return Err(StructureError::Interface(format!("output of ground group {g}, the plant has {groups}")));
+                        return Err(StructureError::Interface(format!(
+                            "output of ground group {g}, the plant has {groups}"
+                        )));
                     }
                     (modal(&unit(ground_row(g))), derivative)
                 }
@@ -360,7 +422,7 @@ impl StructuralPlant {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::io::plant_data::{GroundGroup, Port};
+    use crate::structure::plant_data::{GroundGroup, Port};
     use nalgebra::Complex;
 
     /// ground - k1 - m1 - k2 - m2, as plant data with the ground as its third row.
@@ -407,8 +469,16 @@ mod tests {
 
     /// The closed-form response of the same chain: (K + j w C - w^2 M) u = F with the large
     /// mass on the ground row, solved directly in physical coordinates.
-    fn direct_response(data: &PlantData, c: &DMatrix<f64>, large: f64, omega: f64, force: &DVector<f64>) -> DVector<Complex<f64>> {
-        let mut dynamic = DMatrix::from_fn(3, 3, |i, j| Complex::new(data.stiffness[(i, j)] - omega * omega * data.mass[(i, j)], omega * c[(i, j)]));
+    fn direct_response(
+        data: &PlantData,
+        c: &DMatrix<f64>,
+        large: f64,
+        omega: f64,
+        force: &DVector<f64>,
+    ) -> DVector<Complex<f64>> {
+        let mut dynamic = DMatrix::from_fn(3, 3, |i, j| {
+            Complex::new(data.stiffness[(i, j)] - omega * omega * data.mass[(i, j)], omega * c[(i, j)])
+        });
         dynamic[(2, 2)] += Complex::new(1.0 - omega * omega * large, 0.0);
         dynamic.lu().solve(&force.map(|x| Complex::new(x, 0.0))).unwrap()
     }
@@ -433,7 +503,10 @@ mod tests {
             let ground = direct_response(&data, &c, large, omega, &DVector::from_vec(vec![0.0, 0.0, large]));
             let jw = Complex::new(0.0, omega);
             let expected_acceleration = ground[0] * jw * jw;
-            assert!((h[(0, 0)] - expected_acceleration).norm() < 1e-7 * expected_acceleration.norm(), "a1/a0 at {f} Hz");
+            assert!(
+                (h[(0, 0)] - expected_acceleration).norm() < 1e-7 * expected_acceleration.norm(),
+                "a1/a0 at {f} Hz"
+            );
             assert!((h[(3, 0)] - ground[2] * jw * jw).norm() < 1e-7 * (ground[2] * jw * jw).norm());
             // Input 2 (actuator 2, between VIBISIO and MPLAT): the MPLAT displacement and the
             // actuator's own relative velocity.
@@ -451,14 +524,19 @@ mod tests {
 
     #[test]
     fn modal_damping_gives_every_mode_its_ratio() {
-        let plant = StructuralPlant::build(&chain(), &options(PlantDamping::Modal { xi: 0.05 }, Actuators::Force)).unwrap();
+        let plant =
+            StructuralPlant::build(&chain(), &options(PlantDamping::Modal { xi: 0.05 }, Actuators::Force)).unwrap();
         let poles = crate::control::analysis::eigenvalues(plant.system.a()).unwrap();
         assert_eq!(poles.len(), 6);
         for pole in poles {
             assert!((-pole.re / pole.norm() - 0.05).abs() < 1e-9, "{pole}");
         }
-        // The isolator modes of the 2DoF equivalent with its large mass (mvms.md 2.5).
-        assert!((plant.frequencies[1] - 0.4535).abs() < 1e-3 && (plant.frequencies[2] - 0.9276).abs() < 1e-3, "{:?}", plant.frequencies);
+        // The isolator modes of the 2DoF equivalent with its large mass (docs/models.md 2.5).
+        assert!(
+            (plant.frequencies[1] - 0.4535).abs() < 1e-3 && (plant.frequencies[2] - 0.9276).abs() < 1e-3,
+            "{:?}",
+            plant.frequencies
+        );
     }
 
     #[test]
@@ -477,9 +555,13 @@ mod tests {
         let data = chain();
         let mut bad = options(PlantDamping::Modal { xi: 0.05 }, Actuators::Force);
         bad.actuator_ports = vec![9];
-        assert!(matches!(StructuralPlant::build(&data, &bad), Err(StructureError::Interface(m)) if m.contains("port index 9")));
+        assert!(
+            matches!(StructuralPlant::build(&data, &bad), Err(StructureError::Interface(m)) if m.contains("port index 9"))
+        );
         let fixed = options(PlantDamping::FixedInterface { xi: 0.05 }, Actuators::Force);
-        assert!(matches!(StructuralPlant::build(&data, &fixed), Err(StructureError::Interface(m)) if m.contains("modal rows")));
+        assert!(
+            matches!(StructuralPlant::build(&data, &fixed), Err(StructureError::Interface(m)) if m.contains("modal rows"))
+        );
         let mut loose = data.clone();
         loose.ground.clear();
         loose.stiffness = DMatrix::zeros(3, 3);
@@ -490,6 +572,8 @@ mod tests {
         held_nowhere.stiffness[(2, 2)] = 0.0;
         held_nowhere.stiffness[(0, 2)] = 0.0;
         held_nowhere.stiffness[(2, 0)] = 0.0;
-        assert!(matches!(StructuralPlant::build(&held_nowhere, &options(PlantDamping::Modal { xi: 0.05 }, Actuators::Force)), Err(StructureError::Interface(m)) if m.contains("not held")));
+        assert!(
+            matches!(StructuralPlant::build(&held_nowhere, &options(PlantDamping::Modal { xi: 0.05 }, Actuators::Force)), Err(StructureError::Interface(m)) if m.contains("not held"))
+        );
     }
 }

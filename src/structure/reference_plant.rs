@@ -1,6 +1,6 @@
 //! The plant data of the reference model that the `MvmsCB` and `MvmsCondensedCB` FMUs carry
 //! (data/mvms_cb.plant, data/mvms_condensed_cb.plant, written by `mvms reference-plants`): the
-//! Craig-Bampton model with its ports, and the 14-DoF condensed model of mvms.md 2.8.
+//! Craig-Bampton model with its ports, and the 14-DoF condensed model of docs/models.md 2.8.
 
 use nalgebra::{DMatrix, DVector};
 
@@ -9,8 +9,11 @@ use super::craig_bampton::{CraigBampton, InterfaceDof};
 use super::eigen::LanczosOptions;
 use super::reference::ReferenceModel;
 use super::StructureError;
-use crate::io::plant_data::{GroundGroup, PlantData, Port};
 use crate::sparse::Triplets;
+use crate::structure::plant_data::{GroundGroup, PlantData, Port};
+use crate::structure::ports::{
+    condensed as condensed_ports, INTERFEROMETER_PORTS, SEISMOMETER_PORTS, TOP_PLATE_PORTS, VIBISIO_PORTS,
+};
 
 /// The names of the six DoFs of a point, in the order of the FE node's DoFs.
 pub const DOF_NAMES: [&str; 6] = ["x", "y", "z", "rx", "ry", "rz"];
@@ -27,7 +30,7 @@ fn symmetric(a: &DMatrix<f64>) -> DMatrix<f64> {
 
 /// The Craig-Bampton plant of the reference model (feet free, fixed-interface modes up to
 /// `cut_off` Hz). Ports:
-/// - each actuator by its label (mvms.md 1): +1 on its coil, -1 on its body, along its axis;
+/// - each actuator by its label (docs/models.md 1): +1 on its coil, -1 on its body, along its axis;
 /// - `top_plate.x` ... `top_plate.rz`: the MPLAT plate centre, where the IUT acts;
 /// - `vibisio.x` ... `vibisio.rz`: the VIBISIO top plate centre (recovered through T_CB);
 /// - `seismometer1.x` ... `seismometer4.z`: the three hung seismometers, then the ground one;
@@ -37,7 +40,12 @@ fn symmetric(a: &DMatrix<f64>) -> DMatrix<f64> {
 pub fn craig_bampton_plant(reference: &ReferenceModel, cut_off: f64) -> Result<PlantData, StructureError> {
     let free = reference.assemble(false)?;
     let interface = reference.interface(&free)?;
-    let cb = CraigBampton::reduce(&free.stiffness, &free.mass, &interface, &LanczosOptions { max_frequency: cut_off, ..LanczosOptions::default() })?;
+    let cb = CraigBampton::reduce(
+        &free.stiffness,
+        &free.mass,
+        &interface,
+        &LanczosOptions { max_frequency: cut_off, ..LanczosOptions::default() },
+    )?;
     let n = cb.mass.nrows();
     let missing = |what: String| StructureError::Interface(format!("{what} is not in the reference model's interface"));
     let position = |row: usize| interface.iter().position(|d| *d == InterfaceDof::Row(row));
@@ -45,7 +53,11 @@ pub fn craig_bampton_plant(reference: &ReferenceModel, cut_off: f64) -> Result<P
 
     let mut ground = Vec::new();
     for (d, name) in DOF_NAMES[..3].iter().enumerate() {
-        let rows = reference.feet.iter().map(|&f| position(row(f, d)?).ok_or_else(|| missing(format!("foot {f} {name}")))).collect::<Result<Vec<_>, _>>()?;
+        let rows = reference
+            .feet
+            .iter()
+            .map(|&f| position(row(f, d)?).ok_or_else(|| missing(format!("foot {f} {name}"))))
+            .collect::<Result<Vec<_>, _>>()?;
         ground.push(GroundGroup { name: (*name).into(), rows });
     }
 
@@ -56,19 +68,22 @@ pub fn craig_bampton_plant(reference: &ReferenceModel, cut_off: f64) -> Result<P
     }
     for (d, name) in DOF_NAMES.iter().enumerate() {
         let at = position(row(reference.mplat_centre, d)?).ok_or_else(|| missing(format!("top plate {name}")))?;
-        ports.push(Port { name: format!("top_plate.{name}"), vector: unit(n, at) });
+        ports.push(Port { name: TOP_PLATE_PORTS[d].into(), vector: unit(n, at) });
     }
     let recovered = |rows: &[usize]| cb.recovery(rows);
     let vibisio_rows = (0..6).map(|d| row(reference.vibisio_centre, d)).collect::<Result<Vec<_>, _>>()?;
     let vibisio = recovered(&vibisio_rows)?;
-    for (d, name) in DOF_NAMES.iter().enumerate() {
-        ports.push(Port { name: format!("vibisio.{name}"), vector: vibisio.row(d).transpose() });
+    for (d, name) in VIBISIO_PORTS.iter().enumerate() {
+        ports.push(Port { name: (*name).into(), vector: vibisio.row(d).transpose() });
     }
     for (k, &node) in reference.seismometers.iter().enumerate() {
         let rows = (0..3).map(|d| row(node, d)).collect::<Result<Vec<_>, _>>()?;
         let t = recovered(&rows)?;
-        for (d, name) in DOF_NAMES[..3].iter().enumerate() {
-            ports.push(Port { name: format!("seismometer{}.{name}", k + 1), vector: t.row(d).transpose() });
+        let names = SEISMOMETER_PORTS
+            .get(3 * k..3 * k + 3)
+            .ok_or_else(|| missing(format!("a port name for seismometer {}", k + 1)))?;
+        for (d, name) in names.iter().enumerate() {
+            ports.push(Port { name: (*name).into(), vector: t.row(d).transpose() });
         }
     }
     let first = 2 * reference.actuators.len() + 3 * reference.feet.len() + 6 + 1;
@@ -77,7 +92,9 @@ pub fn craig_bampton_plant(reference: &ReferenceModel, cut_off: f64) -> Result<P
         if !matches!(interface.get(mirror), Some(InterfaceDof::Along { .. })) {
             return Err(missing(format!("interferometer {}", k + 1)));
         }
-        ports.push(Port { name: format!("interferometer{}", k + 1), vector: unit(n, mirror) - unit(n, head) });
+        let name =
+            INTERFEROMETER_PORTS.get(k).ok_or_else(|| missing(format!("a port name for interferometer {}", k + 1)))?;
+        ports.push(Port { name: (*name).into(), vector: unit(n, mirror) - unit(n, head) });
     }
     let data = PlantData {
         mass: symmetric(&cb.mass),
@@ -98,7 +115,7 @@ pub fn craig_bampton_plant(reference: &ReferenceModel, cut_off: f64) -> Result<P
     Ok(data)
 }
 
-/// The condensed model of mvms.md 2.8: rows MPLAT z, VIBISIO z, ground z, then 11 modes,
+/// The condensed model of docs/models.md 2.8: rows MPLAT z, VIBISIO z, ground z, then 11 modes,
 /// from the Craig-Bampton model with its feet tied vertically to the ground DoF and held
 /// horizontally. Ports `mplat`, `vibisio`, `actuator1` (VIBISIO: coil on the VIBISIO, body on
 /// the ground; [3.60]) and `actuator2` (MPLAT: coil on the MPLAT, body on the VIBISIO; [3.79]);
@@ -108,9 +125,14 @@ pub fn condensed_plant(reference: &ReferenceModel) -> Result<PlantData, Structur
     let interface = reference.interface(&free)?;
     let cb = CraigBampton::reduce(&free.stiffness, &free.mass, &interface, &LanczosOptions::default())?;
     let position = |row: usize| {
-        interface.iter().position(|d| *d == InterfaceDof::Row(row)).ok_or_else(|| StructureError::Interface(format!("row {row} is not in the interface")))
+        interface
+            .iter()
+            .position(|d| *d == InterfaceDof::Row(row))
+            .ok_or_else(|| StructureError::Interface(format!("row {row} is not in the interface")))
     };
-    let foot_positions = |d: usize| reference.feet.iter().map(|&f| position(free.row(f, d).unwrap_or(usize::MAX))).collect::<Result<Vec<_>, _>>();
+    let foot_positions = |d: usize| {
+        reference.feet.iter().map(|&f| position(free.row(f, d).unwrap_or(usize::MAX))).collect::<Result<Vec<_>, _>>()
+    };
     let (vertical, horizontal) = (foot_positions(2)?, [foot_positions(0)?, foot_positions(1)?].concat());
     let tied = tie(&Triplets::from_dense(&cb.stiffness), &Triplets::from_dense(&cb.mass), &vertical, &horizontal)?;
     let node_row = |node: usize| -> Result<usize, StructureError> {
@@ -121,10 +143,10 @@ pub fn condensed_plant(reference: &ReferenceModel) -> Result<PlantData, Structur
     let condensed = condense(&tied.stiffness, &tied.mass, &physical, 11, 1e6)?;
     let n = condensed.mass.nrows();
     let ports = vec![
-        Port { name: "mplat".into(), vector: unit(n, 0) },
-        Port { name: "vibisio".into(), vector: unit(n, 1) },
-        Port { name: "actuator1".into(), vector: unit(n, 1) - unit(n, 2) },
-        Port { name: "actuator2".into(), vector: unit(n, 0) - unit(n, 1) },
+        Port { name: condensed_ports::MPLAT.into(), vector: unit(n, 0) },
+        Port { name: condensed_ports::VIBISIO.into(), vector: unit(n, 1) },
+        Port { name: condensed_ports::ACTUATOR1.into(), vector: unit(n, 1) - unit(n, 2) },
+        Port { name: condensed_ports::ACTUATOR2.into(), vector: unit(n, 0) - unit(n, 1) },
     ];
     let data = PlantData {
         mass: symmetric(&condensed.mass),

@@ -18,17 +18,26 @@ pub fn fmu(identifier: &str) -> PathBuf {
 /// The entry points a minimal Co-Simulation master needs.
 #[derive(Clone, Copy)]
 pub struct Api {
-    pub instantiate: unsafe extern "C" fn(fmi2String, fmi2Type, fmi2String, fmi2String, *const fmi2CallbackFunctions, fmi2Boolean, fmi2Boolean) -> fmi2Component,
+    pub instantiate: unsafe extern "C" fn(
+        fmi2String,
+        fmi2Type,
+        fmi2String,
+        fmi2String,
+        *const fmi2CallbackFunctions,
+        fmi2Boolean,
+        fmi2Boolean,
+    ) -> fmi2Component,
     pub free: unsafe extern "C" fn(fmi2Component),
-    pub setup: unsafe extern "C" fn(fmi2Component, fmi2Boolean, fmi2Real, fmi2Real, fmi2Boolean, fmi2Real) -> fmi2Status,
+    pub setup:
+        unsafe extern "C" fn(fmi2Component, fmi2Boolean, fmi2Real, fmi2Real, fmi2Boolean, fmi2Real) -> fmi2Status,
     pub enter: unsafe extern "C" fn(fmi2Component) -> fmi2Status,
     pub exit: unsafe extern "C" fn(fmi2Component) -> fmi2Status,
     pub set_real: unsafe extern "C" fn(fmi2Component, *const fmi2ValueReference, usize, *const fmi2Real) -> fmi2Status,
     pub get_real: unsafe extern "C" fn(fmi2Component, *const fmi2ValueReference, usize, *mut fmi2Real) -> fmi2Status,
-    pub set_integer: unsafe extern "C" fn(fmi2Component, *const fmi2ValueReference, usize, *const fmi2Integer) -> fmi2Status,
+    pub set_integer:
+        unsafe extern "C" fn(fmi2Component, *const fmi2ValueReference, usize, *const fmi2Integer) -> fmi2Status,
     pub do_step: unsafe extern "C" fn(fmi2Component, fmi2Real, fmi2Real, fmi2Boolean) -> fmi2Status,
 }
-
 
 /// Loads the binary of an unpacked FMU; keep the library alive while the Api is used.
 pub fn load(import: &fmi::fmi2::import::Fmi2Import, identifier: &str) -> (libloading::Library, Api) {
@@ -69,7 +78,13 @@ pub unsafe fn start(api: &Api, guid: &str, resources: &str, parameters: &[(fmi2V
 /// # Safety
 /// `api` must come from [`load`] with its library still loaded.
 pub unsafe fn start_with(api: &Api, guid: &str, resources: &str, set: impl Fn(fmi2Component)) -> fmi2Component {
-    let callbacks = fmi2CallbackFunctions { logger: None, allocateMemory: None, freeMemory: None, stepFinished: None, componentEnvironment: null_mut() };
+    let callbacks = fmi2CallbackFunctions {
+        logger: None,
+        allocateMemory: None,
+        freeMemory: None,
+        stepFinished: None,
+        componentEnvironment: null_mut(),
+    };
     let name = CString::new("rust-master").unwrap();
     let guid = CString::new(guid).unwrap();
     let resources = CString::new(resources).unwrap();
@@ -84,7 +99,7 @@ pub unsafe fn start_with(api: &Api, guid: &str, resources: &str, set: impl Fn(fm
 
 /// The value reference of a variable of a registered model.
 pub fn vr(identifier: &str, name: &str) -> fmi2ValueReference {
-    let spec = mvms::model::find_by_identifier(identifier).expect("model");
+    let spec = mvms::models::find_by_identifier(identifier).expect("model");
     (spec.variables)().by_name(name).unwrap_or_else(|| panic!("no variable {name}")).vr
 }
 

@@ -1,4 +1,4 @@
-"""Independent reference models, written in NumPy straight from shared/spec/mvms.md.
+"""Independent reference models, written in NumPy straight from docs/models.md.
 
 Nothing here is computed by the project's code: the tests compare the FMUs against these.
 """
@@ -6,7 +6,7 @@ Nothing here is computed by the project's code: the tests compare the FMUs again
 import numpy as np
 from scipy import signal
 
-# mvms.md 2.5 and 1 (actuators).
+# docs/models.md 2.5 and 1 (actuators).
 STUDY = dict(
     m1=202.5, m2=67.1, k1=2500.0, k2=1499.0, c1=92.3824, c2=41.2,
     rayleigh_alpha=0.17400, rayleigh_beta=0.012243, xi=0.05,
@@ -38,7 +38,7 @@ def relative_mck(p, damping="viscous"):
 
 
 def closed_form_paths(f, p, damping="viscous"):
-    """P1, P2, S1, S2 of mvms.md 3.1 at frequencies f (Hz)."""
+    """P1, P2, S1, S2 of docs/models.md 3.1 at frequencies f (Hz)."""
     M, C, K = relative_mck(p, damping)
     P = np.empty((len(f), 2), complex)
     S = np.empty((len(f), 2), complex)
@@ -53,9 +53,9 @@ def closed_form_paths(f, p, damping="viscous"):
 def plant(p, damping="viscous", excitation="relative", actuators="force"):
     """Continuous state space (A, B, C, D) with inputs INPUTS and outputs OUTPUTS.
 
-    Actuator 1 pushes m1 against the ground, actuator 2 pushes m2 against m1 (mvms.md 2.5,
+    Actuator 1 pushes m1 against the ground, actuator 2 pushes m2 against m1 (docs/models.md 2.5,
     [2.25]); in voltage mode each coil obeys L di/dt = e - R i - mu (v_coil - v_body) and
-    pushes with mu i (mvms.md 2.3). With the large mass, damping acts on the relative motion
+    pushes with mu i (docs/models.md 2.3). With the large mass, damping acts on the relative motion
     (rows of C sum to zero, as [2.25] shows for the viscous case).
     """
     M2, C2, K2 = relative_mck(p, damping)

@@ -1,5 +1,5 @@
 """Sensors, sources and controllers through FMPy, against python-control / SciPy on the
-transfer functions of mvms.md."""
+transfer functions of docs/models.md."""
 
 import json
 import pathlib
@@ -125,11 +125,19 @@ def state_space_file(system, description="written by python-control"):
     })
 
 
+def test_controller_with_direct_feedthrough_is_refused_by_name(tmp_path):
+    """HinfController declares f_c independent of d_meas at the same instant, so a controller
+    whose D is not zero would make that declaration false: it is refused at instantiation."""
+    directory = controller_fmu(tmp_path, state_space_file(ct.ss([[-1.0]], [[1.0]], [[1.0]], [[0.5]])))
+    errors = refused_instantiation(directory)
+    assert any("direct feedthrough (D = 5e-1)" in m for m in errors), errors
+
+
 def test_controller_fmu_runs_a_controller_written_by_python_control(tmp_path):
     rng = np.random.default_rng(11)
-    controller = ct.rss(5, 1, 1, strictly_proper=False)
+    controller = ct.rss(5, 1, 1, strictly_proper=True)
     while np.max(np.real(ct.poles(controller))) > -0.1:   # a clearly stable random controller
-        controller = ct.rss(5, 1, 1, strictly_proper=False)
+        controller = ct.rss(5, 1, 1, strictly_proper=True)
     directory = controller_fmu(tmp_path, state_space_file(controller))
     s = Slave("HinfController", {"f_sat": 0.0}, unzip_dir=directory)
     step, n = 1e-3, 20_000

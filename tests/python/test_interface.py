@@ -110,9 +110,7 @@ def test_non_finite_and_non_physical_values_are_refused_without_corrupting_the_i
     refused(s, f.setReal, [s.vr("k2")], [float("inf")], mentions="finite")
     refused(s, f.setReal, [s.vr("c1")], [float("nan")], mentions="finite")
     refused(s, f.setInteger, [s.vr("damping")], [7], mentions="not an item")
-    f.setReal([s.vr("m1")], [0.0])   # within the declared range, but not physical
-    refused(s, f.exitInitializationMode, mentions="m1")
-    f.setReal([s.vr("m1")], [STUDY["m1"]])
+    refused(s, f.setReal, [s.vr("m1")], [0.0], mentions="minimum")    # the declared min is 1 g
     f.exitInitializationMode()       # the instance stayed usable
     refused(s, f.setReal, [s.vr("a0")], [float("nan")], mentions="finite")
     refused(s, f.setReal, [s.vr("f_iut")], [float("-inf")], mentions="finite")

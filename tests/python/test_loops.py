@@ -1,5 +1,5 @@
 """The two closed loops of the study (ssp/ActuatorMode.ssd, ssp/SensorMode.ssd) run by two real
-masters, libcosim and an FMPy master, against the closed forms of mvms.md 3.1."""
+masters, libcosim and an FMPy master, against the closed forms of docs/models.md 3.1."""
 
 import subprocess
 
@@ -18,7 +18,7 @@ RECORD = [("ground", "a0"), ("plant", "a1"), ("plant", "a2"), ("skyhook", "f_dem
 
 
 def tfestimate(x, y):
-    """MATLAB tfestimate's H1 with the study's settings (mvms.md 3.4), by SciPy."""
+    """MATLAB tfestimate's H1 with the study's settings (docs/models.md 3.4), by SciPy."""
     window = signal.windows.hann(SEGMENT, sym=True)
     f, pxy = signal.csd(x, y, fs=FS, window=window, noverlap=SEGMENT // 2, detrend=False)
     _, pxx = signal.welch(x, fs=FS, window=window, noverlap=SEGMENT // 2, detrend=False)
@@ -26,7 +26,7 @@ def tfestimate(x, y):
 
 
 def closed_loop(f, g, feedforward):
-    """T1 = a1/a0 and T2 = a2/a0 of mvms.md 3.1 with the seismometer H(s) on both
+    """T1 = a1/a0 and T2 = a2/a0 of docs/models.md 3.1 with the seismometer H(s) on both
     measurements: f_c = FF H a0 - g H~ H a1."""
     P1, P2, S1, S2 = closed_form_paths(f, STUDY)
     s = 2j * np.pi * f
@@ -135,7 +135,7 @@ def test_our_tfestimate_agrees_with_scipy(tmp_path):
 
 
 def test_sensor_mode_loop_holds_the_mplat_and_measures_the_iut_force():
-    """mvms.md 4 through libcosim and the FMPy master: IutDisturbance, Mvms2Dof, Interferometer
+    """docs/models.md 4 through libcosim and the FMPy master: IutDisturbance, Mvms2Dof, Interferometer
     and the shipped H-infinity HinfController at 1e-4 s for 100 s."""
     step, stop = 1e-4, 100.0
     structure = SystemStructure("SensorMode")

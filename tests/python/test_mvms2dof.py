@@ -1,4 +1,4 @@
-"""Mvms2Dof through FMPy against SciPy and the closed forms of mvms.md."""
+"""Mvms2Dof through FMPy against SciPy and the closed forms of docs/models.md."""
 
 import itertools
 
@@ -92,7 +92,7 @@ def split_bins(window, f_low, f_high, count):
 
 
 def test_frequency_response_matches_closed_forms():
-    """a1/a0, a2/a0 (P1, P2) and a1/f_c, a2/f_c (S1, S2) of mvms.md 3.1 within 0.1 dB from
+    """a1/a0, a2/a0 (P1, P2) and a1/f_c, a2/f_c (S1, S2) of docs/models.md 3.1 within 0.1 dB from
     0.01 to 100 Hz. The FMU sees the sines sampled and held at h = 5e-4 s, which bends the
     magnitude by sinc(f h): at most 0.036 dB at 100 Hz, inside the tolerance."""
     window, settle, step = 100.0, 150.0, 5e-4

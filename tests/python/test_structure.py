@@ -68,7 +68,7 @@ def test_modal_table_agrees_with_scipy(pipeline):
             shares[first, d] += shares[second, d]
             shares[second, d] = 0.0
         np.testing.assert_allclose(ours[:, 2 + 2 * d], shares[:, d], atol=2e-3)
-    # The study's first ten modes (mvms.md 2.1) and its vertical shares.
+    # The study's first ten modes (docs/models.md 2.1) and its vertical shares.
     study = [0.396, 0.397, 0.454, 0.601, 0.637, 0.640, 0.928, 1.139, 1.141, 1.347]
     np.testing.assert_allclose(frequencies[:10], study, rtol=0.05)
     assert abs(shares[2, 2] - 62.5) < 1.5 and abs(shares[6, 2] - 2.9) < 0.3

@@ -1,4 +1,4 @@
-//! `mvms hinf`: the MPLAT controller design of mvms.md 4 from the command line.
+//! `mvms hinf`: the MPLAT controller design of docs/models.md 4 from the command line.
 
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -16,8 +16,8 @@ const TWO_PI: f64 = 2.0 * std::f64::consts::PI;
 
 #[derive(clap::Args)]
 pub struct HinfArgs {
-    /// The built-in plant to design for: the 2DoF equivalent (`2dof`, mvms.md 2.5) or the
-    /// condensed Craig-Bampton model that MvmsCondensedCB carries (`condensed-cb`, mvms.md 2.8,
+    /// The built-in plant to design for: the 2DoF equivalent (`2dof`, docs/models.md 2.5) or the
+    /// condensed Craig-Bampton model that MvmsCondensedCB carries (`condensed-cb`, docs/models.md 2.8,
     /// ground held, modal damping --xi on every mode).
     #[arg(long, default_value = "2dof", value_parser = ["2dof", "condensed-cb"])]
     plant: String,
@@ -26,7 +26,7 @@ pub struct HinfArgs {
     #[arg(long)]
     design_modes_below: Option<f64>,
     /// A plant file (format mvms-lti-plant, see the README) with inputs f_iut and f_c2 and
-    /// output d_mplat; without it, the built-in 2DoF equivalent model (mvms.md 2.5).
+    /// output d_mplat; without it, the built-in 2DoF equivalent model (docs/models.md 2.5).
     #[arg(long)]
     plant_file: Option<PathBuf>,
     /// Built-in plant: VIBISIO mass, kg.
@@ -103,7 +103,8 @@ fn plant(args: &HinfArgs) -> Result<(SensorModePlant, String), String> {
     match &args.plant_file {
         Some(path) => {
             let file = PlantFile::read(path)?;
-            let system = file.select(&["f_iut", "f_c2"], &["d_mplat"]).map_err(|e| format!("{}: {e}", path.display()))?;
+            let system =
+                file.select(&["f_iut", "f_c2"], &["d_mplat"]).map_err(|e| format!("{}: {e}", path.display()))?;
             let plant = SensorModePlant::new(system).map_err(|e| e.to_string())?;
             Ok((plant, format!("plant file {}", path.display())))
         }
@@ -111,9 +112,13 @@ fn plant(args: &HinfArgs) -> Result<(SensorModePlant, String), String> {
             // The plant file MvmsCondensedCB carries, as this build has it.
             let bytes = include_bytes!("../../../data/mvms_condensed_cb.plant");
             let data = mvms::io::plant_data::PlantData::from_bytes(bytes).map_err(|e| e.to_string())?;
-            let plant = SensorModePlant::from_structural(&data, "mplat", "actuator2", args.xi, args.design_modes_below).map_err(|e| e.to_string())?;
+            let plant = SensorModePlant::from_structural(&data, "mplat", "actuator2", args.xi, args.design_modes_below)
+                .map_err(|e| e.to_string())?;
             let kept = args.design_modes_below.map(|f| format!(", the modes below {f} Hz")).unwrap_or_default();
-            Ok((plant, format!("MvmsCondensedCB in sensor mode ({}), modal damping xi {}{kept}", data.description, args.xi)))
+            Ok((
+                plant,
+                format!("MvmsCondensedCB in sensor mode ({}), modal damping xi {}{kept}", data.description, args.xi),
+            ))
         }
         None => {
             let model = EquivalentModel {
@@ -198,10 +203,21 @@ fn force_band(response: &StateSpace, tolerance_db: f64) -> Result<Option<(f64, f
 
 fn report(plant: &SensorModePlant, weights: &MplatWeights, result: &MplatDesign) -> Result<(), String> {
     let synthesis = &result.synthesis;
-    println!("gamma: optimum {:.6e}, controller built for {:.6e} ({} values of gamma tried)", synthesis.gamma_optimal, synthesis.gamma, synthesis.trace.len());
+    println!(
+        "gamma: optimum {:.6e}, controller built for {:.6e} ({} values of gamma tried)",
+        synthesis.gamma_optimal,
+        synthesis.gamma,
+        synthesis.trace.len()
+    );
     let (norm, peak) = mvms::control::analysis::hinf_norm(&synthesis.closed_loop, 1e-9)?;
-    println!("closed-loop H-infinity norm {norm:.6e} at {:.4} Hz (below gamma: {})", peak / TWO_PI, norm <= synthesis.gamma);
-    let show = |list: Vec<nalgebra::Complex<f64>>| list.iter().map(|p| format!("{:.4e}{:+.4e}i", p.re, p.im)).collect::<Vec<_>>().join(", ");
+    println!(
+        "closed-loop H-infinity norm {norm:.6e} at {:.4} Hz (below gamma: {})",
+        peak / TWO_PI,
+        norm <= synthesis.gamma
+    );
+    let show = |list: Vec<nalgebra::Complex<f64>>| {
+        list.iter().map(|p| format!("{:.4e}{:+.4e}i", p.re, p.im)).collect::<Vec<_>>().join(", ")
+    };
     println!("closed-loop poles (rad/s): {}", show(poles(&synthesis.closed_loop)?));
     println!("controller: {} states; poles (rad/s): {}", result.controller.states(), show(poles(&result.controller)?));
     performance(plant, weights, result)
@@ -228,10 +244,17 @@ fn performance(plant: &SensorModePlant, weights: &MplatWeights, result: &MplatDe
     println!("frequency [Hz]  |d/f_iut| open [m/N]  closed [m/N]  reduction  f_c/f_iut [dB]  phase [deg]");
     for f in [0.01, 0.03, 0.1, 0.3, 0.45, 0.93, 3.0, 10.0, 30.0, 100.0] {
         let (o, c, r) = (gain(&open, 0, 0, f)?.norm(), gain(&closed, 0, 0, f)?.norm(), gain(&closed, 1, 0, f)?);
-        println!("{f:>14}  {o:>20.3e}  {c:>12.3e}  {:>9.1}  {:>14.2}  {:>11.1}", o / c, db(r.norm()), r.arg().to_degrees());
+        println!(
+            "{f:>14}  {o:>20.3e}  {c:>12.3e}  {:>9.1}  {:>14.2}  {:>11.1}",
+            o / c,
+            db(r.norm()),
+            r.arg().to_degrees()
+        );
     }
     match force_band(&closed, 1.0)? {
-        Some((low, high)) => println!("measured-force principle |f_c/f_iut| within 1 dB of -1: {low:.4} to {high:.4} Hz"),
+        Some((low, high)) => {
+            println!("measured-force principle |f_c/f_iut| within 1 dB of -1: {low:.4} to {high:.4} Hz")
+        }
         None => println!("measured-force principle: |f_c/f_iut| is not within 1 dB of -1 at 0.03 Hz"),
     }
     Ok(())
@@ -252,7 +275,12 @@ fn plots(folder: &Path, plant: &SensorModePlant, weights: &MplatWeights, result:
     let mut series: Vec<Series> = sigma
         .into_iter()
         .enumerate()
-        .map(|(k, points)| Series { label: format!("singular value {}", k + 1), points, color: colors[k % 3], dashed: false })
+        .map(|(k, points)| Series {
+            label: format!("singular value {}", k + 1),
+            points,
+            color: colors[k % 3],
+            dashed: false,
+        })
         .collect();
     let gamma = result.synthesis.gamma;
     series.push(Series {
@@ -261,8 +289,13 @@ fn plots(folder: &Path, plant: &SensorModePlant, weights: &MplatWeights, result:
         color: [200, 0, 0],
         dashed: true,
     });
-    FrequencyPlot { title: "Closed loop w -> z (weighted): singular values against gamma".into(), y_label: "dB".into(), series }
-        .write_png(&folder.join("closed_loop_singular_values.png"))?;
+    FrequencyPlot {
+        title: "Closed loop w -> z (weighted): singular values against gamma".into(),
+        y_label: "dB".into(),
+        series,
+    }
+    .write_png(&folder.join("closed_loop_singular_values.png"))
+    .map_err(|e| e.to_string())?;
 
     let closed = result.disturbance_response(plant, weights).map_err(|e| e.to_string())?;
     let open = plant.channel(0);
@@ -282,16 +315,27 @@ fn plots(folder: &Path, plant: &SensorModePlant, weights: &MplatWeights, result:
         Series { label: "W_d d/f_iut, closed loop".into(), points: weighted, color: [0, 90, 180], dashed: false },
         Series { label: "d/f_iut closed loop [m/N]".into(), points: compliance, color: [0, 150, 70], dashed: false },
         Series { label: "d/f_iut open loop [m/N]".into(), points: open_loop, color: [120, 120, 120], dashed: false },
-        Series { label: "gamma / W_d (what the design allows)".into(), points: bound, color: [200, 0, 0], dashed: true },
+        Series {
+            label: "gamma / W_d (what the design allows)".into(),
+            points: bound,
+            color: [200, 0, 0],
+            dashed: true,
+        },
     ];
-    FrequencyPlot { title: "Weighted sensitivity of the MPLAT displacement to the IUT force".into(), y_label: "dB".into(), series }
-        .write_png(&folder.join("weighted_sensitivity.png"))
+    FrequencyPlot {
+        title: "Weighted sensitivity of the MPLAT displacement to the IUT force".into(),
+        y_label: "dB".into(),
+        series,
+    }
+    .write_png(&folder.join("weighted_sensitivity.png"))
+    .map_err(|e| e.to_string())
 }
 
 pub fn run(args: HinfArgs) -> Result<(), String> {
     let (plant, plant_text) = plant(&args)?;
     let weights = weights(&args);
-    let options = HinfOptions { tolerance: args.tolerance, suboptimality: args.suboptimality, ..HinfOptions::default() };
+    let options =
+        HinfOptions { tolerance: args.tolerance, suboptimality: args.suboptimality, ..HinfOptions::default() };
     println!("plant: {plant_text}");
     println!(
         "weights: Target gain {:e} m/N, c {} Hz, d {} Hz, e {} Hz, band from {} Hz; control effort {:e} N/N; sensor noise {:e} m; IUT force {} N; interferometer high-pass {} Hz",
@@ -306,7 +350,8 @@ pub fn run(args: HinfArgs) -> Result<(), String> {
         // The design saw the modes below f only: check the controller on the whole plant.
         let bytes = include_bytes!("../../../data/mvms_condensed_cb.plant");
         let data = mvms::io::plant_data::PlantData::from_bytes(bytes).map_err(|e| e.to_string())?;
-        let whole = SensorModePlant::from_structural(&data, "mplat", "actuator2", args.xi, None).map_err(|e| e.to_string())?;
+        let whole =
+            SensorModePlant::from_structural(&data, "mplat", "actuator2", args.xi, None).map_err(|e| e.to_string())?;
         let closed = result.disturbance_response(&whole, &weights).map_err(|e| e.to_string())?;
         let abscissa = poles(&closed)?.iter().map(|p| p.re).fold(f64::NEG_INFINITY, f64::max);
         println!("on the whole condensed plant (all {} states, the design kept the modes below {f} Hz): closed loop {} (largest pole real part {abscissa:.3e} rad/s)", whole.system().states(), if abscissa < 0.0 { "stable" } else { "UNSTABLE" });
@@ -323,11 +368,12 @@ pub fn run(args: HinfArgs) -> Result<(), String> {
     );
     let json = controller_file(&result.controller, description).to_json() + "\n";
     if let Some(path) = &args.output {
-        std::fs::write(path, &json).map_err(|e| format!("{}: {e}", path.display()))?;
+        mvms::io::write_atomically(path, json.as_bytes()).map_err(|e| format!("{}: {e}", path.display()))?;
         println!("controller written to {}", path.display());
     }
     if let Some(path) = &args.fmu {
-        let template = args.template.clone().unwrap_or_else(|| super::repackage::default_template("HinfController.fmu"));
+        let template =
+            args.template.clone().unwrap_or_else(|| super::repackage::default_template("HinfController.fmu"));
         let resource = format!("resources/{}", mvms::models::hinf_controller::RESOURCE);
         super::repackage::repackage(&template, path, &[(resource.as_str(), json.as_bytes())])?;
         println!("FMU written to {} (from {})", path.display(), template.display());

@@ -29,7 +29,8 @@ pub struct ReferencePlantsArgs {
 
 pub fn reference_plants(args: &ReferencePlantsArgs) -> Result<(), String> {
     let begin = Instant::now();
-    let reference = ReferenceModel::build(&ReferenceOptions { cells: args.cells, ..ReferenceOptions::default() }).map_err(|e| e.to_string())?;
+    let reference = ReferenceModel::build(&ReferenceOptions { cells: args.cells, ..ReferenceOptions::default() })
+        .map_err(|e| e.to_string())?;
     std::fs::create_dir_all(&args.output).map_err(|e| format!("{}: {e}", args.output.display()))?;
     for (file, data) in [
         ("mvms_cb.plant", craig_bampton_plant(&reference, args.cut_off)),
@@ -49,33 +50,66 @@ pub fn reference_plants(args: &ReferencePlantsArgs) -> Result<(), String> {
 
 /// Writes K, M as Matrix Market and the DOF map of the ports that are single rows.
 fn write_matrices(data: &mvms::io::plant_data::PlantData, folder: &std::path::Path) -> Result<(), String> {
+    use mvms::structure::ports::{ACTUATOR_LABELS, INTERFEROMETER_PORTS, TOP_PLATE_PORTS};
     use std::fmt::Write as _;
-    use mvms::models::mvms_cb::{ACTUATOR_LABELS, INTERFEROMETER_PORTS, TOP_PLATE_PORTS};
     std::fs::create_dir_all(folder).map_err(|e| format!("{}: {e}", folder.display()))?;
     for (name, matrix) in [("stiffness.mtx", &data.stiffness), ("mass.mtx", &data.mass)] {
         let path = folder.join(name);
         let text = mvms::io::matrix_market::to_text(&mvms::sparse::Triplets::from_dense(matrix));
-        std::fs::write(&path, text).map_err(|e| format!("{}: {e}", path.display()))?;
+        mvms::io::write_atomically(&path, text.as_bytes()).map_err(|e| format!("{}: {e}", path.display()))?;
     }
     let port = |name: &str| data.port(name).map(|p| &p.vector).ok_or(format!("the plant has no port {name}"));
     // The 1-based row where a port holds `sign`.
-    let row = |name: &str, sign: f64| -> Result<usize, String> { port(name)?.iter().position(|&x| x == sign).map(|r| r + 1).ok_or(format!("port {name} is not a row")) };
-    let mut map = String::from("# DOF map of the reference Craig-Bampton plant (1-based rows of stiffness.mtx and mass.mtx)\n");
+    let row = |name: &str, sign: f64| -> Result<usize, String> {
+        port(name)?.iter().position(|&x| x == sign).map(|r| r + 1).ok_or(format!("port {name} is not a row"))
+    };
+    let mut map =
+        String::from("# DOF map of the reference Craig-Bampton plant (1-based rows of stiffness.mtx and mass.mtx)\n");
     map.push_str("description = \"MVMS reference model, Craig-Bampton plant\"\n");
-    let feet: Vec<String> = (0..data.ground[0].rows.len()).map(|k| format!("[{}]", data.ground.iter().map(|g| (g.rows[k] + 1).to_string()).collect::<Vec<_>>().join(", "))).collect();
-    let _ = writeln!(map, "# each foot's x, y, z rows: tied to the ground, driven by the large masses\nfeet = [{}]", feet.join(", "));
-    let top: Vec<String> = TOP_PLATE_PORTS.iter().map(|p| row(p, 1.0).map(|r| r.to_string())).collect::<Result<_, _>>()?;
-    let _ = writeln!(map, "# x, y, z, rx, ry, rz of the top-plate centre, where the IUT acts\ntop_plate = [{}]", top.join(", "));
-    let beams: Vec<String> = INTERFEROMETER_PORTS.iter().map(|p| Ok(format!("[{}, {}]", row(p, -1.0)?, row(p, 1.0)?))).collect::<Result<_, String>>()?;
-    let _ = writeln!(map, "# each interferometer's head (VIBISIO) and mirror (MPLAT) rows along its beam\ninterferometer = [{}]", beams.join(", "));
+    let feet: Vec<String> = (0..data.ground[0].rows.len())
+        .map(|k| {
+            format!("[{}]", data.ground.iter().map(|g| (g.rows[k] + 1).to_string()).collect::<Vec<_>>().join(", "))
+        })
+        .collect();
+    let _ = writeln!(
+        map,
+        "# each foot's x, y, z rows: tied to the ground, driven by the large masses\nfeet = [{}]",
+        feet.join(", ")
+    );
+    let top: Vec<String> =
+        TOP_PLATE_PORTS.iter().map(|p| row(p, 1.0).map(|r| r.to_string())).collect::<Result<_, _>>()?;
+    let _ = writeln!(
+        map,
+        "# x, y, z, rx, ry, rz of the top-plate centre, where the IUT acts\ntop_plate = [{}]",
+        top.join(", ")
+    );
+    let beams: Vec<String> = INTERFEROMETER_PORTS
+        .iter()
+        .map(|p| Ok(format!("[{}, {}]", row(p, -1.0)?, row(p, 1.0)?)))
+        .collect::<Result<_, String>>()?;
+    let _ = writeln!(
+        map,
+        "# each interferometer's head (VIBISIO) and mirror (MPLAT) rows along its beam\ninterferometer = [{}]",
+        beams.join(", ")
+    );
     if let (Some(first), Some(last)) = (data.modal.first(), data.modal.last()) {
-        let _ = writeln!(map, "# the fixed-interface modal coordinates, first and last row\nmodal = [[{}, {}]]", first + 1, last + 1);
+        let _ = writeln!(
+            map,
+            "# the fixed-interface modal coordinates, first and last row\nmodal = [[{}, {}]]",
+            first + 1,
+            last + 1
+        );
     }
     for label in ACTUATOR_LABELS {
-        let _ = writeln!(map, "\n[[actuator]]\nlabel = \"{label}\"\ncoil = {}\nbody = {}", row(label, 1.0)?, row(label, -1.0)?);
+        let _ = writeln!(
+            map,
+            "\n[[actuator]]\nlabel = \"{label}\"\ncoil = {}\nbody = {}",
+            row(label, 1.0)?,
+            row(label, -1.0)?
+        );
     }
     let path = folder.join("dof_map.toml");
-    std::fs::write(&path, map).map_err(|e| format!("{}: {e}", path.display()))?;
+    mvms::io::write_atomically(&path, map.as_bytes()).map_err(|e| format!("{}: {e}", path.display()))?;
     println!("{}: stiffness.mtx, mass.mtx and dof_map.toml of the Craig-Bampton plant", folder.display());
     Ok(())
 }
@@ -171,24 +205,70 @@ impl DofMap {
     }
 }
 
+impl DofMap {
+    /// The map's rows play one part each where it matters: an actuator pushes between two
+    /// different rows, a foot (tied to the ground) is nothing else, a modal row is no physical
+    /// point, and a modal range runs forwards.
+    fn check_roles(&self) -> Result<(), String> {
+        for a in &self.actuator {
+            if a.coil == a.body {
+                return Err(format!(
+                    "actuator {}: coil and body are both row {}; an actuator pushes between two rows",
+                    a.label, a.coil
+                ));
+            }
+        }
+        for range in &self.modal {
+            if range[0] > range[1] {
+                return Err(format!("modal range [{}, {}] runs backwards: give [first, last]", range[0], range[1]));
+            }
+        }
+        let named = self.rows();
+        let physical = || named.iter().filter(|(what, _)| !what.starts_with("modal"));
+        for (k, foot) in self.feet.iter().enumerate() {
+            for &row in foot {
+                if let Some((what, _)) = physical().find(|(what, r)| *r == row && !what.starts_with("foot")) {
+                    return Err(format!("row {row} is foot {} (tied to the ground) and also {what}", k + 1));
+                }
+            }
+        }
+        for range in &self.modal {
+            if let Some((what, row)) = physical().find(|(_, r)| (range[0]..=range[1]).contains(r)) {
+                return Err(format!("row {row} is {what} and also in the modal range [{}, {}]", range[0], range[1]));
+            }
+        }
+        Ok(())
+    }
+}
+
 fn read_dof_map(path: &std::path::Path) -> Result<DofMap, String> {
     let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
     let map: DofMap = toml::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))?;
-    use mvms::models::mvms_cb::ACTUATOR_LABELS;
+    use mvms::structure::ports::ACTUATOR_LABELS;
     for a in &map.actuator {
         if !ACTUATOR_LABELS.contains(&a.label.as_str()) {
-            return Err(format!("{}: actuator label \"{}\" is not one of the MVMS actuators ({})", path.display(), a.label, ACTUATOR_LABELS.join(", ")));
+            return Err(format!(
+                "{}: actuator label \"{}\" is not one of the MVMS actuators ({})",
+                path.display(),
+                a.label,
+                ACTUATOR_LABELS.join(", ")
+            ));
         }
     }
     if map.feet.is_empty() || map.seismometer.len() > 4 || map.interferometer.len() > 6 {
-        return Err(format!("{}: a plant needs at least one foot, at most 4 seismometers and 6 interferometers", path.display()));
+        return Err(format!(
+            "{}: a plant needs at least one foot, at most 4 seismometers and 6 interferometers",
+            path.display()
+        ));
     }
     Ok(map)
 }
 
 pub fn export_plant(args: &ExportPlantArgs) -> Result<(), String> {
-    use mvms::io::plant_data::{GroundGroup, PlantData, Port};
-    use mvms::models::mvms_cb::{ACTUATOR_LABELS, INTERFEROMETER_PORTS, SEISMOMETER_PORTS, TOP_PLATE_PORTS, VIBISIO_PORTS};
+    use mvms::structure::plant_data::{GroundGroup, PlantData, Port};
+    use mvms::structure::ports::{
+        ACTUATOR_LABELS, INTERFEROMETER_PORTS, SEISMOMETER_PORTS, TOP_PLATE_PORTS, VIBISIO_PORTS,
+    };
     use nalgebra::{DMatrix, DVector};
     let begin = Instant::now();
     let (k, m) = super::structure_command::read_pair(&args.matrices)?;
@@ -199,17 +279,29 @@ pub fn export_plant(args: &ExportPlantArgs) -> Result<(), String> {
     let n = k.rows;
     for (what, row) in map.rows() {
         if row == 0 || row > n {
-            return Err(format!("{}: {what} names row {row}, but the matrices have rows 1 to {n}", args.dof_map.display()));
+            return Err(format!(
+                "{}: {what} names row {row}, but the matrices have rows 1 to {n}",
+                args.dof_map.display()
+            ));
         }
     }
+    map.check_roles().map_err(|e| format!("{}: {e}", args.dof_map.display()))?;
     let damping = match &args.damping {
         Some(path) => {
             let c = super::read_matrix(path, args.damping_variable.as_deref())?;
-            mvms::structure::craig_bampton::check_symmetric("damping matrix", &c).map_err(|e| format!("{}: {e}", path.display()))?;
+            mvms::structure::craig_bampton::check_symmetric("damping matrix", &c)
+                .map_err(|e| format!("{}: {e}", path.display()))?;
             if (c.rows, c.cols) != (n, n) {
-                return Err(format!("{}: the damping is {} x {}, the stiffness {n} x {n}", path.display(), c.rows, c.cols));
+                return Err(format!(
+                    "{}: the damping is {} x {}, the stiffness {n} x {n}",
+                    path.display(),
+                    c.rows,
+                    c.cols
+                ));
             }
-            Some(c.to_dense())
+            let dense = c.to_dense();
+            check_positive_semi_definite(&dense).map_err(|e| format!("{}: {e}", path.display()))?;
+            Some(dense)
         }
         None => None,
     };
@@ -222,20 +314,41 @@ pub fn export_plant(args: &ExportPlantArgs) -> Result<(), String> {
         Some(cut_off) => {
             use mvms::structure::craig_bampton::{CraigBampton, InterfaceDof};
             if damping.is_some() {
-                return Err("--damping with --cut-off: a damping matrix is not reduced; damp the reduced plant modally (--xi)".into());
+                return Err(
+                    "--damping with --cut-off: a damping matrix is not reduced; damp the reduced plant modally (--xi)"
+                        .into(),
+                );
             }
-            let mut named: Vec<usize> = map.rows().into_iter().filter(|(what, _)| !what.starts_with("modal")).map(|(_, r)| r - 1).collect();
+            let mut named: Vec<usize> =
+                map.rows().into_iter().filter(|(what, _)| !what.starts_with("modal")).map(|(_, r)| r - 1).collect();
             named.sort_unstable();
             named.dedup();
             let interface: Vec<InterfaceDof> = named.iter().map(|&r| InterfaceDof::Row(r)).collect();
-            let cb = CraigBampton::reduce(&k, &m, &interface, &mvms::structure::eigen::LanczosOptions { max_frequency: cut_off, ..Default::default() }).map_err(|e| e.to_string())?;
+            let cb = CraigBampton::reduce(
+                &k,
+                &m,
+                &interface,
+                &mvms::structure::eigen::LanczosOptions { max_frequency: cut_off, ..Default::default() },
+            )
+            .map_err(|e| e.to_string())?;
             let mut coordinate = vec![usize::MAX; n];
             for (b, &r) in named.iter().enumerate() {
                 coordinate[r] = b;
             }
-            let note = format!("reduced from {n} DoFs: {} interface DoFs and {} fixed-interface modes up to {cut_off} Hz", cb.boundary_len(), cb.modal_len());
+            let note = format!(
+                "reduced from {n} DoFs: {} interface DoFs and {} fixed-interface modes up to {cut_off} Hz",
+                cb.boundary_len(),
+                cb.modal_len()
+            );
             let modal = (cb.boundary_len()..cb.mass.nrows()).collect();
-            ((&cb.mass + cb.mass.transpose()) * 0.5, (&cb.stiffness + cb.stiffness.transpose()) * 0.5, None, coordinate, modal, note)
+            (
+                (&cb.mass + cb.mass.transpose()) * 0.5,
+                (&cb.stiffness + cb.stiffness.transpose()) * 0.5,
+                None,
+                coordinate,
+                modal,
+                note,
+            )
         }
     };
     let size = mass.nrows();
@@ -268,28 +381,59 @@ pub fn export_plant(args: &ExportPlantArgs) -> Result<(), String> {
     for (k, name) in INTERFEROMETER_PORTS.iter().enumerate() {
         port(name, map.interferometer.get(k).map(|[head, mirror]| unit(*mirror) - unit(*head)), &mut absent);
     }
-    let ground = ["x", "y", "z"].iter().enumerate().map(|(d, name)| GroundGroup { name: (*name).into(), rows: map.feet.iter().map(|f| coordinate[f[d] - 1]).collect() }).collect();
+    let ground = ["x", "y", "z"]
+        .iter()
+        .enumerate()
+        .map(|(d, name)| GroundGroup {
+            name: (*name).into(),
+            rows: map.feet.iter().map(|f| coordinate[f[d] - 1]).collect(),
+        })
+        .collect();
     let mut defaults = vec![("xi".to_string(), args.xi)];
     if damping.is_some() {
         defaults.push(("damping".to_string(), 5.0));
     }
-    let description = if map.description.is_empty() { format!("user plant ({note})") } else { format!("{} ({note})", map.description) };
-    let data = PlantData { mass, stiffness, damping: damping.map(|c: DMatrix<f64>| (&c + c.transpose()) * 0.5), ground, modal, ports, description, defaults };
+    let description = if map.description.is_empty() {
+        format!("user plant ({note})")
+    } else {
+        format!("{} ({note})", map.description)
+    };
+    let data = PlantData {
+        mass,
+        stiffness,
+        damping: damping.map(|c: DMatrix<f64>| (&c + c.transpose()) * 0.5),
+        ground,
+        modal,
+        ports,
+        description,
+        defaults,
+    };
     data.check().map_err(|e| format!("{}: {e}", args.dof_map.display()))?;
 
     // The FMU's own checks, on its own code path (instantiate the model and initialise it),
     // before anything is written: a refused plant leaves the output folder as it was.
     check_as_the_fmu_would(&data)?;
+    // The template must be an MvmsCB FMU: another one would be packaged with this plant and
+    // fail only when someone instantiates it.
+    let template = args.template.clone().unwrap_or_else(|| super::repackage::default_template("MvmsCB.fmu"));
+    let xml = super::repackage::read_entry(&template, "modelDescription.xml")?;
+    if !xml.contains("modelIdentifier=\"MvmsCB\"") {
+        return Err(format!(
+            "{}: the template is not an MvmsCB FMU (its modelDescription.xml names another model)",
+            template.display()
+        ));
+    }
+    let xml = with_start_values(&xml, &data.defaults)?;
     std::fs::create_dir_all(&args.output).map_err(|e| format!("{}: {e}", args.output.display()))?;
     let plant_path = args.output.join("plant.mvmsplant");
     data.write(&plant_path).map_err(|e| format!("{}: {e}", plant_path.display()))?;
-
-    let template = args.template.clone().unwrap_or_else(|| super::repackage::default_template("MvmsCB.fmu"));
-    let xml = super::repackage::read_entry(&template, "modelDescription.xml")?;
-    let xml = with_start_values(&xml, &data.defaults)?;
     let resource = format!("resources/{}", mvms::models::mvms_cb::RESOURCE);
     let fmu = args.output.join("MvmsCB.fmu");
-    super::repackage::repackage(&template, &fmu, &[(resource.as_str(), &data.to_bytes()), ("modelDescription.xml", xml.as_bytes())])?;
+    super::repackage::repackage(
+        &template,
+        &fmu,
+        &[(resource.as_str(), &data.to_bytes()), ("modelDescription.xml", xml.as_bytes())],
+    )?;
     println!("{}: {}; {} ports", fmu.display(), data.description, data.ports.len());
     if !absent.is_empty() {
         println!("not in the DOF map, so these read 0 (or do nothing): {}", absent.join(", "));
@@ -298,10 +442,26 @@ pub fn export_plant(args: &ExportPlantArgs) -> Result<(), String> {
     Ok(())
 }
 
+/// A damping matrix dissipates: no eigenvalue below zero (beyond rounding), else the plant
+/// feeds energy in and the exported FMU blows up.
+fn check_positive_semi_definite(c: &nalgebra::DMatrix<f64>) -> Result<(), String> {
+    let symmetric = (c + c.transpose()) * 0.5;
+    let eigenvalues = symmetric.symmetric_eigenvalues();
+    let largest = eigenvalues.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    let lowest = eigenvalues.iter().copied().fold(f64::INFINITY, f64::min);
+    if lowest < -1e-9 * largest {
+        return Err(format!(
+            "the damping matrix is not positive semi-definite: its lowest eigenvalue is {lowest:.6e} (largest magnitude {largest:.6e}), so it would feed energy into the structure"
+        ));
+    }
+    Ok(())
+}
+
 /// Creates and initialises the MvmsCB model on `data` with its defaults, as fmi2Instantiate and
 /// fmi2ExitInitializationMode would, so that a plant the FMU would refuse is refused here.
 fn check_as_the_fmu_would(data: &mvms::io::plant_data::PlantData) -> Result<(), String> {
-    use mvms::model::{find_by_identifier, Resources, Values};
+    use mvms::model::{Resources, Values};
+    use mvms::models::find_by_identifier;
     let folder = tempfile_folder()?;
     let path = folder.join(mvms::models::mvms_cb::RESOURCE);
     data.write(&path).map_err(|e| e.to_string())?;
@@ -328,11 +488,19 @@ fn with_start_values(xml: &str, defaults: &[(String, f64)]) -> Result<String, St
     let mut text = xml.to_string();
     for (name, value) in defaults {
         let key = format!("name=\"{name}\"");
-        let at = text.find(&key).ok_or_else(|| format!("the template's modelDescription.xml has no variable {name}"))?;
+        let at =
+            text.find(&key).ok_or_else(|| format!("the template's modelDescription.xml has no variable {name}"))?;
         let end = text[at..].find("</ScalarVariable>").map(|e| at + e).ok_or("malformed modelDescription.xml")?;
-        let start = text[at..end].find("start=\"").map(|s| at + s + 7).ok_or_else(|| format!("variable {name} has no start value"))?;
+        let start = text[at..end]
+            .find("start=\"")
+            .map(|s| at + s + 7)
+            .ok_or_else(|| format!("variable {name} has no start value"))?;
         let close = text[start..].find('"').map(|c| start + c).ok_or("malformed modelDescription.xml")?;
-        let formatted = if value.fract() == 0.0 && value.abs() < 1e15 { format!("{}", *value as i64) } else { format!("{value:?}") };
+        let formatted = if value.fract() == 0.0 && value.abs() < 1e15 {
+            format!("{}", *value as i64)
+        } else {
+            format!("{value:?}")
+        };
         text.replace_range(start..close, &formatted);
     }
     Ok(text)

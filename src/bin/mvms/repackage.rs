@@ -7,7 +7,8 @@ use std::path::{Path, PathBuf};
 /// fmu/<name> beside this executable's build (target/release/mvms -> ./fmu), or in the
 /// working folder.
 pub fn default_template(name: &str) -> PathBuf {
-    let beside = std::env::current_exe().ok().and_then(|exe| Some(exe.parent()?.parent()?.parent()?.join("fmu").join(name)));
+    let beside =
+        std::env::current_exe().ok().and_then(|exe| Some(exe.parent()?.parent()?.parent()?.join("fmu").join(name)));
     match beside {
         Some(path) if path.exists() => path,
         _ => Path::new("fmu").join(name),
@@ -17,10 +18,13 @@ pub fn default_template(name: &str) -> PathBuf {
 /// Copies `template` to `output`, each entry named in `replacements` with new contents; every
 /// replaced entry must exist in the template (else it is not the FMU the caller thinks).
 pub fn repackage(template: &Path, output: &Path, replacements: &[(&str, &[u8])]) -> Result<(), String> {
-    let source = std::fs::File::open(template).map_err(|e| format!("{}: {e} (build the FMUs with `cargo build --release`, or give --template)", template.display()))?;
+    let source = std::fs::File::open(template).map_err(|e| {
+        format!("{}: {e} (build the FMUs with `cargo build --release`, or give --template)", template.display())
+    })?;
     let mut archive = zip::ZipArchive::new(source).map_err(|e| format!("{}: {e}", template.display()))?;
-    let target = std::fs::File::create(output).map_err(|e| format!("{}: {e}", output.display()))?;
-    let mut writer = zip::ZipWriter::new(target);
+    // The new archive is built in memory and written atomically at the end, so that a refused
+    // template or a failure half-way leaves whatever FMU was at `output`.
+    let mut writer = zip::ZipWriter::new(std::io::Cursor::new(Vec::new()));
     let options = zip::write::SimpleFileOptions::default().compression_method(zip::CompressionMethod::Deflated);
     let mut replaced = vec![false; replacements.len()];
     for i in 0..archive.len() {
@@ -43,13 +47,15 @@ pub fn repackage(template: &Path, output: &Path, replacements: &[(&str, &[u8])])
     if let Some(k) = replaced.iter().position(|r| !r) {
         return Err(format!("{} has no {}: is it the right FMU?", template.display(), replacements[k].0));
     }
-    writer.finish().map_err(|e| e.to_string())?;
-    Ok(())
+    let bytes = writer.finish().map_err(|e| e.to_string())?.into_inner();
+    mvms::io::write_atomically(output, &bytes).map_err(|e| format!("{}: {e}", output.display()))
 }
 
 /// The entry of an FMU as text.
 pub fn read_entry(fmu: &Path, name: &str) -> Result<String, String> {
-    let source = std::fs::File::open(fmu).map_err(|e| format!("{}: {e} (build the FMUs with `cargo build --release`, or give --template)", fmu.display()))?;
+    let source = std::fs::File::open(fmu).map_err(|e| {
+        format!("{}: {e} (build the FMUs with `cargo build --release`, or give --template)", fmu.display())
+    })?;
     let mut archive = zip::ZipArchive::new(source).map_err(|e| format!("{}: {e}", fmu.display()))?;
     let mut entry = archive.by_name(name).map_err(|e| format!("{}: {name}: {e}", fmu.display()))?;
     let mut text = String::new();

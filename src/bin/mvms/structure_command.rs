@@ -17,9 +17,10 @@ use mvms::structure::reference::{ReferenceModel, ReferenceOptions};
 
 #[derive(Args)]
 pub struct ReferenceArgs {
-    /// Cells per plate side: 8 gives about 2,700 DoFs, 74 about 113,000.
-    #[arg(long, default_value_t = 8)]
-    cells: usize,
+    /// Cells per plate side, at least 3: 8 gives about 2,700 DoFs, 74 about 113,000 (with 2,
+    /// the plates alone would outweigh the study's masses).
+    #[arg(long, default_value_t = 8, value_parser = clap::value_parser!(u16).range(3..))]
+    cells: u16,
     /// Hold the feet (the study's full model); without it their translations stay free and
     /// appear in the interface file (for a reduction and the large-mass method).
     #[arg(long)]
@@ -77,7 +78,7 @@ pub struct ModesArgs {
 }
 
 fn write(path: &Path, text: &str) -> Result<(), String> {
-    std::fs::write(path, text).map_err(|e| format!("{}: {e}", path.display()))
+    mvms::io::write_atomically(path, text.as_bytes()).map_err(|e| format!("{}: {e}", path.display()))
 }
 
 fn create(directory: &Path) -> Result<(), String> {
@@ -86,7 +87,9 @@ fn create(directory: &Path) -> Result<(), String> {
 
 pub fn reference(args: ReferenceArgs) -> Result<(), String> {
     let started = Instant::now();
-    let reference = ReferenceModel::build(&ReferenceOptions { cells: args.cells, ..ReferenceOptions::default() }).map_err(|e| e.to_string())?;
+    let reference =
+        ReferenceModel::build(&ReferenceOptions { cells: usize::from(args.cells), ..ReferenceOptions::default() })
+            .map_err(|e| e.to_string())?;
     let assembled = reference.assemble(args.fixed_feet).map_err(|e| e.to_string())?;
     create(&args.output)?;
     write(&args.output.join("stiffness.mtx"), &mvms::io::matrix_market::to_text(&assembled.stiffness))?;
@@ -107,19 +110,37 @@ pub fn reference(args: ReferenceArgs) -> Result<(), String> {
     let mut dofs = String::from("row,node,dof,x,y,z,component\n");
     for (row, &(node, dof)) in assembled.dofs.iter().enumerate() {
         let p = reference.model.nodes()[node];
-        let _ = writeln!(dofs, "{},{node},{},{},{},{},{:?}", row + 1, ["ux", "uy", "uz", "rx", "ry", "rz"][dof], p.x, p.y, p.z, reference.component[node]);
+        let _ = writeln!(
+            dofs,
+            "{},{node},{},{},{},{},{:?}",
+            row + 1,
+            ["ux", "uy", "uz", "rx", "ry", "rz"][dof],
+            p.x,
+            p.y,
+            p.z,
+            reference.component[node]
+        );
     }
     write(&args.output.join("dofs.csv"), &dofs)?;
     if !args.fixed_feet {
         let interface = reference.interface(&assembled).map_err(|e| e.to_string())?;
-        let mut text = String::from("# MVMS interface (mvms.md 2.2): actuator coil/body DoFs along their axes, feet, MPLAT centre, interferometers\n");
+        let mut text = String::from("# MVMS interface (docs/models.md 2.2): actuator coil/body DoFs along their axes, feet, MPLAT centre, interferometers\n");
         for dof in &interface {
             match dof {
                 InterfaceDof::Row(row) => {
                     let _ = writeln!(text, "{}", row + 1);
                 }
                 InterfaceDof::Along { translations, axis } => {
-                    let _ = writeln!(text, "{} {} {} {} {} {}", translations[0] + 1, translations[1] + 1, translations[2] + 1, axis.x, axis.y, axis.z);
+                    let _ = writeln!(
+                        text,
+                        "{} {} {} {} {} {}",
+                        translations[0] + 1,
+                        translations[1] + 1,
+                        translations[2] + 1,
+                        axis.x,
+                        axis.y,
+                        axis.z
+                    );
                 }
             }
         }
@@ -155,10 +176,19 @@ pub fn parse_interface(text: &str, origin: &str, size: usize) -> Result<Vec<Inte
             }
             Ok(value - 1)
         };
-        let real = |field: &str| -> Result<f64, String> { field.parse::<f64>().ok().filter(|v| v.is_finite()).ok_or_else(|| at(format!("\"{field}\" is not a number"))) };
+        let real = |field: &str| -> Result<f64, String> {
+            field
+                .parse::<f64>()
+                .ok()
+                .filter(|v| v.is_finite())
+                .ok_or_else(|| at(format!("\"{field}\" is not a number")))
+        };
         interface.push(match fields.len() {
             1 => InterfaceDof::Row(row(fields[0])?),
-            6 => InterfaceDof::Along { translations: [row(fields[0])?, row(fields[1])?, row(fields[2])?], axis: Vector3::new(real(fields[3])?, real(fields[4])?, real(fields[5])?) },
+            6 => InterfaceDof::Along {
+                translations: [row(fields[0])?, row(fields[1])?, row(fields[2])?],
+                axis: Vector3::new(real(fields[3])?, real(fields[4])?, real(fields[5])?),
+            },
             n => return Err(at(format!("{n} fields; a line holds one row, or three rows and an axis"))),
         });
     }
@@ -184,11 +214,20 @@ pub fn reduce(args: ReduceArgs) -> Result<(), String> {
     let text = std::fs::read_to_string(&args.interface).map_err(|e| format!("{}: {e}", args.interface.display()))?;
     let interface = parse_interface(&text, &args.interface.display().to_string(), k.rows)?;
     let started = Instant::now();
-    let cb = CraigBampton::reduce(&k, &m, &interface, &LanczosOptions { max_frequency: args.cut_off, ..LanczosOptions::default() }).map_err(|e| e.to_string())?;
+    let cb = CraigBampton::reduce(
+        &k,
+        &m,
+        &interface,
+        &LanczosOptions { max_frequency: args.cut_off, ..LanczosOptions::default() },
+    )
+    .map_err(|e| e.to_string())?;
     let seconds = started.elapsed().as_secs_f64();
     create(&args.output)?;
     write(&args.output.join("mass_cb.mtx"), &mvms::io::matrix_market::to_text(&Triplets::from_dense(&cb.mass)))?;
-    write(&args.output.join("stiffness_cb.mtx"), &mvms::io::matrix_market::to_text(&Triplets::from_dense(&cb.stiffness)))?;
+    write(
+        &args.output.join("stiffness_cb.mtx"),
+        &mvms::io::matrix_market::to_text(&Triplets::from_dense(&cb.stiffness)),
+    )?;
     let mut modes = String::from("mode,frequency_hz\n");
     for (j, f) in cb.frequencies.iter().enumerate() {
         let _ = writeln!(modes, "{},{f}", j + 1);
@@ -220,8 +259,13 @@ pub fn modes(args: ModesArgs) -> Result<(), String> {
         }
         None => None,
     };
-    let (ks, ms) = (SparseMatrix::from_triplets(&k).map_err(|e| e.to_string())?, SparseMatrix::from_triplets(&m).map_err(|e| e.to_string())?);
-    let modes = lowest_modes(&ks, &ms, &LanczosOptions { max_frequency: args.max_frequency, ..LanczosOptions::default() }).map_err(|e| e.to_string())?;
+    let (ks, ms) = (
+        SparseMatrix::from_triplets(&k).map_err(|e| e.to_string())?,
+        SparseMatrix::from_triplets(&m).map_err(|e| e.to_string())?,
+    );
+    let modes =
+        lowest_modes(&ks, &ms, &LanczosOptions { max_frequency: args.max_frequency, ..LanczosOptions::default() })
+            .map_err(|e| e.to_string())?;
     let labels = ["T1", "T2", "T3", "R1", "R2", "R3"];
     match influence {
         None => {

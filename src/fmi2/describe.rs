@@ -3,15 +3,8 @@
 
 use serde::Serialize;
 
+use super::logging::LOG_CATEGORIES;
 use crate::model::{Causality, Kind, ModelSpec, Unit, Variability, VariableTable};
-
-/// The log categories every FMU declares; `fmi2SetDebugLogging` accepts exactly these.
-pub const LOG_CATEGORIES: &[(&str, &str)] = &[
-    ("logEvents", "Life-cycle events: instantiation, initialisation, resets, step-size changes"),
-    ("logStatusWarning", "Calls that returned fmi2Warning"),
-    ("logStatusError", "Calls that returned fmi2Error, with the reason"),
-    ("logStatusFatal", "Calls that returned fmi2Fatal, with the reason"),
-];
 
 /// The communication step of every DefaultExperiment, s: the actuator time constant L/R.
 pub const DEFAULT_STEP: f64 = 1e-4;
@@ -49,8 +42,6 @@ struct ModelDescriptionXml<'a> {
     co_simulation: CoSimulationXml<'a>,
     #[serde(rename = "UnitDefinitions")]
     unit_definitions: UnitDefinitionsXml,
-    #[serde(rename = "TypeDefinitions", skip_serializing_if = "Option::is_none")]
-    type_definitions: Option<TypeDefinitionsXml>,
     #[serde(rename = "LogCategories")]
     log_categories: LogCategoriesXml,
     #[serde(rename = "DefaultExperiment")]
@@ -120,38 +111,6 @@ fn is_zero(x: &i8) -> bool {
 }
 
 #[derive(Serialize)]
-struct TypeDefinitionsXml {
-    #[serde(rename = "SimpleType")]
-    simple_types: Vec<SimpleTypeXml>,
-}
-
-#[derive(Serialize)]
-struct SimpleTypeXml {
-    #[serde(rename = "@name")]
-    name: &'static str,
-    #[serde(rename = "@description")]
-    description: &'static str,
-    #[serde(rename = "Enumeration")]
-    enumeration: EnumerationXml,
-}
-
-#[derive(Serialize)]
-struct EnumerationXml {
-    #[serde(rename = "Item")]
-    items: Vec<ItemXml>,
-}
-
-#[derive(Serialize)]
-struct ItemXml {
-    #[serde(rename = "@name")]
-    name: &'static str,
-    #[serde(rename = "@value")]
-    value: i32,
-    #[serde(rename = "@description")]
-    description: &'static str,
-}
-
-#[derive(Serialize)]
 struct LogCategoriesXml {
     #[serde(rename = "Category")]
     categories: Vec<CategoryXml>,
@@ -188,7 +147,7 @@ struct ScalarVariableXml {
     #[serde(rename = "@valueReference")]
     value_reference: u32,
     #[serde(rename = "@description")]
-    description: &'static str,
+    description: String,
     #[serde(rename = "@causality")]
     causality: &'static str,
     #[serde(rename = "@variability")]
@@ -222,12 +181,6 @@ enum KindXml {
     Boolean {
         #[serde(rename = "@start", skip_serializing_if = "Option::is_none")]
         start: Option<bool>,
-    },
-    Enumeration {
-        #[serde(rename = "@declaredType")]
-        declared_type: &'static str,
-        #[serde(rename = "@start", skip_serializing_if = "Option::is_none")]
-        start: Option<i32>,
     },
 }
 
@@ -272,24 +225,34 @@ fn variability_name(v: Variability) -> &'static str {
 
 fn kind_xml(var: &crate::model::Variable) -> KindXml {
     match var.kind {
-        Kind::Real(unit) => KindXml::Real {
-            unit: unit.name,
-            min: var.min,
-            max: var.max,
-            start: var.start,
-        },
+        Kind::Real(unit) => KindXml::Real { unit: unit.name, min: var.min, max: var.max, start: var.start },
         Kind::Integer => KindXml::Integer {
             min: var.min.map(|x| x as i32),
             max: var.max.map(|x| x as i32),
             start: var.start.map(|x| x as i32),
         },
-        Kind::Boolean => KindXml::Boolean {
-            start: var.start.map(|x| x != 0.0),
-        },
-        Kind::Enumeration(e) => KindXml::Enumeration {
-            declared_type: e.name,
+        Kind::Boolean => KindXml::Boolean { start: var.start.map(|x| x != 0.0) },
+        // Declared as Integer, not as an FMI Enumeration: libcosim (and so OSP) skips
+        // Enumeration variables, which would leave them unsettable there. The items and their
+        // numbers are in the description (see `variable_description`).
+        Kind::Enumeration(e) => KindXml::Integer {
+            min: e.items.iter().map(|(_, value, _)| *value).min(),
+            max: e.items.iter().map(|(_, value, _)| *value).max(),
             start: var.start.map(|x| x as i32),
         },
+    }
+}
+
+/// The description of a variable as modelDescription.xml shows it: for a choice among items,
+/// the items with their numbers follow the text.
+fn variable_description(var: &crate::model::Variable) -> String {
+    match var.kind {
+        Kind::Enumeration(e) => {
+            let items: Vec<String> =
+                e.items.iter().map(|(name, value, meaning)| format!("{value} = {name} ({meaning})")).collect();
+            format!("{}. {}: {}", var.description, e.name, items.join(", "))
+        }
+        _ => var.description.to_owned(),
     }
 }
 
@@ -305,35 +268,19 @@ fn document<'a>(spec: &'a ModelSpec, table: &VariableTable, guid: &'a str) -> Mo
     units.sort_by_key(|u| u.name);
     units.dedup();
 
-    let mut enums: Vec<&'static crate::model::EnumerationType> = Vec::new();
-    for v in vars {
-        if let Kind::Enumeration(e) = v.kind {
-            if !enums.iter().any(|known| std::ptr::eq(*known, e)) {
-                enums.push(e);
-            }
-        }
-    }
-
-    // 1-based indices into ModelVariables, as ModelStructure wants them.
-    let input_indices: Vec<String> = vars
-        .iter()
-        .enumerate()
-        .filter(|(_, v)| v.causality == Causality::Input)
-        .map(|(i, _)| (i + 1).to_string())
-        .collect();
+    // ModelStructure: each output with the inputs it depends on at the same instant, as
+    // 1-based indices into ModelVariables (value reference k is variable k + 1).
     let outputs: Vec<UnknownXml> = vars
         .iter()
         .enumerate()
         .filter(|(_, v)| v.causality == Causality::Output)
         .map(|(i, v)| UnknownXml {
             index: i + 1,
-            dependencies: Some(if v.feedthrough { input_indices.join(" ") } else { String::new() }),
+            dependencies: Some(v.depends_on.iter().map(|vr| (vr + 1).to_string()).collect::<Vec<_>>().join(" ")),
         })
         .collect();
-    let initial_unknowns: Vec<UnknownXml> = outputs
-        .iter()
-        .map(|o| UnknownXml { index: o.index, dependencies: None })
-        .collect();
+    let initial_unknowns: Vec<UnknownXml> =
+        outputs.iter().map(|o| UnknownXml { index: o.index, dependencies: None }).collect();
 
     ModelDescriptionXml {
         fmi_version: "2.0",
@@ -368,27 +315,8 @@ fn document<'a>(spec: &'a ModelSpec, table: &VariableTable, guid: &'a str) -> Mo
                 })
                 .collect(),
         },
-        type_definitions: (!enums.is_empty()).then(|| TypeDefinitionsXml {
-            simple_types: enums
-                .iter()
-                .map(|e| SimpleTypeXml {
-                    name: e.name,
-                    description: e.description,
-                    enumeration: EnumerationXml {
-                        items: e
-                            .items
-                            .iter()
-                            .map(|(name, value, description)| ItemXml { name, value: *value, description })
-                            .collect(),
-                    },
-                })
-                .collect(),
-        }),
         log_categories: LogCategoriesXml {
-            categories: LOG_CATEGORIES
-                .iter()
-                .map(|(name, description)| CategoryXml { name, description })
-                .collect(),
+            categories: LOG_CATEGORIES.iter().map(|(name, description)| CategoryXml { name, description }).collect(),
         },
         default_experiment: DefaultExperimentXml {
             start_time: 0.0,
@@ -401,7 +329,7 @@ fn document<'a>(spec: &'a ModelSpec, table: &VariableTable, guid: &'a str) -> Mo
                 .map(|v| ScalarVariableXml {
                     name: v.name,
                     value_reference: v.vr,
-                    description: v.description,
+                    description: variable_description(v),
                     causality: causality_name(v.causality),
                     variability: variability_name(v.variability),
                     initial: match v.causality {
@@ -415,8 +343,7 @@ fn document<'a>(spec: &'a ModelSpec, table: &VariableTable, guid: &'a str) -> Mo
         },
         model_structure: ModelStructureXml {
             outputs: (!outputs.is_empty()).then_some(UnknownsXml { unknowns: outputs }),
-            initial_unknowns: (!initial_unknowns.is_empty())
-                .then_some(UnknownsXml { unknowns: initial_unknowns }),
+            initial_unknowns: (!initial_unknowns.is_empty()).then_some(UnknownsXml { unknowns: initial_unknowns }),
         },
     }
 }
@@ -427,10 +354,7 @@ fn serialise(spec: &ModelSpec, guid: &str) -> Result<String, DescribeError> {
     let mut body = String::new();
     let mut serializer = quick_xml::se::Serializer::new(&mut body);
     serializer.indent(' ', 2);
-    doc.serialize(serializer).map_err(|e| DescribeError::Xml {
-        model: spec.identifier,
-        reason: e.to_string(),
-    })?;
+    doc.serialize(serializer).map_err(|e| DescribeError::Xml { model: spec.identifier, reason: e.to_string() })?;
     Ok(format!("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n{body}\n"))
 }
 
@@ -447,7 +371,74 @@ pub fn guid(spec: &ModelSpec) -> Result<String, DescribeError> {
     Ok(format!("{{{}}}", uuid::Uuid::new_v5(&namespace, &material)))
 }
 
+/// The model of this binary whose GUID is `guid`: how one shared library serves every FMU.
+/// The GUIDs are computed once per process (each is a digest of the model's description, whose
+/// serialisation is too slow to repeat at every fmi2Instantiate); the index is written once and
+/// read only afterwards.
+pub fn find_by_guid(guid: &str) -> Option<&'static ModelSpec> {
+    static GUIDS: std::sync::OnceLock<Vec<Option<String>>> = std::sync::OnceLock::new();
+    let catalogue = crate::models::catalogue();
+    let guids = GUIDS.get_or_init(|| catalogue.iter().map(|spec| self::guid(spec).ok()).collect());
+    catalogue.iter().zip(guids).find(|(_, known)| known.as_deref() == Some(guid)).map(|(spec, _)| spec)
+}
+
 /// The complete modelDescription.xml of a model.
 pub fn model_description(spec: &ModelSpec) -> Result<String, DescribeError> {
     serialise(spec, &guid(spec)?)
+}
+
+/// A name as C spells it in the generated headers: upper case, the `+` and `-` of the actuator
+/// labels as `P` and `M`, any other character that C does not allow in a name as `_`.
+pub fn c_name(text: &str) -> String {
+    text.chars()
+        .map(|c| match c {
+            '+' => 'P',
+            '-' => 'M',
+            c if c.is_ascii_alphanumeric() || c == '_' => c.to_ascii_uppercase(),
+            _ => '_',
+        })
+        .collect()
+}
+
+/// The C header of one FMU: its identifier, its GUID and the value reference of every variable
+/// as `<IDENTIFIER>_VR_<NAME>`, from the same variable table as modelDescription.xml. It
+/// declares no types and no functions: those come from the standard FMI 2.0 headers
+/// (fmi2Functions.h), which the header is meant to be included beside.
+pub fn c_header(spec: &ModelSpec) -> Result<String, DescribeError> {
+    let table = (spec.variables)();
+    let prefix = c_name(spec.identifier);
+    let guid = guid(spec)?;
+    let mut text = format!(
+        "/* Value references of the MVMS FMU {id} (FMI 2.0 Co-Simulation), generated from its\n   variable table; do not edit. Include it after the standard fmi2Functions.h, which\n   declares the FMI types and functions. Names: {prefix}_VR_ and the variable's name in upper\n   case, with + and - spelt P and M. */\n#ifndef {prefix}_H\n#define {prefix}_H\n\n#define {prefix}_MODEL_IDENTIFIER \"{id}\"\n#define {prefix}_GUID \"{guid}\"\n",
+        id = spec.identifier
+    );
+    let mut seen = std::collections::BTreeMap::new();
+    for (heading, causality) in
+        [("Parameters", Causality::Parameter), ("Inputs", Causality::Input), ("Outputs", Causality::Output)]
+    {
+        text.push_str(&format!("\n/* {heading} */\n"));
+        for v in table.variables().iter().filter(|v| v.causality == causality) {
+            let name = format!("{prefix}_VR_{}", c_name(v.name));
+            if let Some(other) = seen.insert(name.clone(), v.name) {
+                return Err(DescribeError::Table {
+                    model: spec.identifier,
+                    reason: format!("variables {other} and {} have the same C name {name}", v.name),
+                });
+            }
+            let kind = match v.kind {
+                Kind::Real(unit) => format!("Real, {}", unit.name),
+                Kind::Integer => "Integer".into(),
+                Kind::Boolean => "Boolean".into(),
+                Kind::Enumeration(e) => format!(
+                    "Integer, {}",
+                    e.items.iter().map(|(n, value, _)| format!("{value} = {n}")).collect::<Vec<_>>().join(", ")
+                ),
+            };
+            // The description must not close the comment.
+            let description = v.description.replace("*/", "* /");
+            text.push_str(&format!("#define {name} {}u /* {} ({kind}): {description} */\n", v.vr, v.name));
+        }
+    }
+    text.push_str(&format!("\n#endif /* {prefix}_H */\n"));
+    Ok(text)
 }

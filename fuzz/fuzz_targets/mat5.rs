@@ -1,0 +1,7 @@
+//! cargo fuzz run mat5: the reader on arbitrary bytes returns Ok or an error, never panics,
+//! never allocates beyond its documented limits (see fuzz/README.md).
+#![no_main]
+
+libfuzzer_sys::fuzz_target!(|data: &[u8]| {
+    let _ = mvms::io::mat5::parse(data, "f.mat");
+});
