@@ -1,6 +1,8 @@
 //! `cargo bench`: the cost of one communication step of Mvms2Dof at h = 1e-4 s through the C
 //! interface (inputs set, step, outputs read), beside scipy.signal.dlsim computing the same
-//! trajectory in the same run. Prints figures; asserts nothing about time.
+//! trajectory in the same run; then the study's two loops in `mvms simulate`'s master
+//! (`mvms::cosim`) beside libcosim and the FMPy master, with the share spent inside the FMUs.
+//! Prints figures; asserts nothing about time.
 
 #[path = "../tests/common/mod.rs"]
 mod common;
@@ -56,6 +58,7 @@ fn main() {
     let python = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("target/venv/bin/python");
     peer_dlsim(&python, ns_per_step, checksum);
     loop_share(&python);
+    sensor_loop();
 }
 
 /// Seconds for `steps` steps of one FMU at h through the C interface, with its inputs set and
@@ -101,15 +104,19 @@ fn loop_share(python: &std::path::Path) {
         ("DisturbanceFeedforward", &["a0_meas"], &["f_ff"]),
         ("SkyhookFeedback", &["a_meas", "f_ff"], &["f_c", "f_demand"]),
     ];
-    let inside: f64 = components.iter().map(|(id, i, o)| fmu_seconds(id, i, o, steps, 1e-3)).sum();
     println!("\nActuator-mode loop (6 FMUs), 1000 s at h = 1e-3 s");
-    println!("  the FMUs alone through their C interface: {inside:.2} s");
+    let (inside, ours) = our_master("ActuatorMode", &components, steps, 1e-3);
     let script = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("benches/loops.py");
     match Command::new(python).arg(&script).output() {
         Ok(out) if out.status.success() => {
             let text = String::from_utf8_lossy(&out.stdout);
             let times: Vec<f64> = text.split_whitespace().filter_map(|s| s.parse().ok()).collect();
             if let [libcosim, fmpy] = times[..] {
+                println!(
+                    "  mvms simulate is {:.1}x faster than libcosim, {:.1}x faster than the FMPy master",
+                    libcosim / ours,
+                    fmpy / ours
+                );
                 println!(
                     "  libcosim (libcosimpy):  {libcosim:6.2} s wall, {:4.1} % of it inside our FMUs",
                     100.0 * inside / libcosim
@@ -122,6 +129,64 @@ fn loop_share(python: &std::path::Path) {
         }
         other => println!("  loop peers not run ({other:?}); run the README's test command once to create target/venv"),
     }
+}
+
+/// The sensor-mode loop (4 FMUs) over 1000 s at h = 1e-4 s: the FMUs alone, and our master.
+fn sensor_loop() {
+    let steps = 10_000_000;
+    let components: [(&str, &[&str], &[&str]); 4] = [
+        ("IutDisturbance", &[], &["f_iut"]),
+        ("Mvms2Dof", &["f_iut", "f_c2"], &["d_mplat"]),
+        ("Interferometer", &["d"], &["d_meas"]),
+        ("HinfController", &["d_meas"], &["f_c"]),
+    ];
+    println!("\nSensor-mode loop (4 FMUs), 1000 s at h = 1e-4 s");
+    our_master("SensorMode", &components, steps, 1e-4);
+}
+
+/// Prints, for fmu/NAME.ssp over `steps` steps of h, the seconds the FMUs need alone and the
+/// wall time of our master, with its own cost per component and step; returns both.
+fn our_master(name: &str, components: &[(&str, &[&str], &[&str])], steps: usize, step: f64) -> (f64, f64) {
+    let inside: f64 = components.iter().map(|(id, i, o)| fmu_seconds(id, i, o, steps, step)).sum();
+    println!("  the FMUs alone through their C interface: {inside:.2} s");
+    let ours = simulate_seconds(name, steps as f64 * step);
+    println!(
+        "  mvms simulate (mvms::cosim, Jacobi): {ours:6.2} s wall, {:4.1} % of it inside our FMUs; the master's own cost {:.0} ns per component and step",
+        100.0 * inside / ours,
+        (ours - inside) / (components.len() * steps) as f64 * 1e9
+    );
+    (inside, ours)
+}
+
+/// Counts the recorded points and keeps the last, so that recording costs what it would.
+struct LastValue(usize, f64);
+
+impl mvms::cosim::Observer for LastValue {
+    fn record(&mut self, _time: f64, values: &[f64]) -> Result<(), mvms::cosim::CosimError> {
+        self.0 += 1;
+        self.1 = values.first().copied().unwrap_or(0.0);
+        Ok(())
+    }
+}
+
+/// Wall seconds of fmu/NAME.ssp over `stop` s with mvms::cosim, recording the plant's a1.
+fn simulate_seconds(name: &str, stop: f64) -> f64 {
+    use mvms::cosim::{Options, Simulation, System, VariablePath};
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("fmu").join(format!("{name}.ssp"));
+    let system = System::read(&path).expect("the shipped system");
+    let options = Options {
+        stop: Some(stop),
+        record: Some(vec![VariablePath { component: "plant".into(), variable: "a1".into() }]),
+        quiet: true,
+        ..Options::default()
+    };
+    let begin = Instant::now();
+    let mut simulation = Simulation::new(&system, &options).expect("the shipped system sets up");
+    let mut last = LastValue(0, 0.0);
+    simulation.run(&mut last, &mut |_| {}).expect("the shipped system runs");
+    let seconds = begin.elapsed().as_secs_f64();
+    assert_eq!(last.0 as u64, simulation.steps() + 1);
+    seconds
 }
 
 fn peer_dlsim(python: &std::path::Path, ns_per_step: f64, checksum: f64) {

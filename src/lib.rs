@@ -12,6 +12,8 @@
 //! - [`lti`], [`sparse`], [`validate`]: the numerics, free of FMI.
 
 pub mod control;
+#[cfg(feature = "cli")]
+pub mod cosim;
 pub mod estimate;
 pub mod fmi2;
 pub mod io;

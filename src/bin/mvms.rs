@@ -70,6 +70,10 @@ enum Command {
     /// Build an MvmsCB plant FMU from a user's Craig-Bampton (or, with --cut-off, full) mass,
     /// stiffness and optional damping matrices and a DOF map (TOML).
     ExportPlant(plant_command::ExportPlantArgs),
+    /// Run an SSP system of FMI 2.0 Co-Simulation FMUs (an .ssp, or an .ssd beside its .fmu
+    /// files) with a fixed-step Jacobi master in libcosim's order, and write the recorded
+    /// variables as CSV (docs/simulate.md).
+    Simulate(simulate_command::SimulateArgs),
 }
 
 #[path = "mvms/hinf_command.rs"]
@@ -78,6 +82,8 @@ mod hinf_command;
 mod plant_command;
 #[path = "mvms/repackage.rs"]
 mod repackage;
+#[path = "mvms/simulate_command.rs"]
+mod simulate_command;
 #[path = "mvms/structure_command.rs"]
 mod structure_command;
 
@@ -181,6 +187,7 @@ fn run(cli: Cli) -> Result<(), String> {
         Command::Modes(args) => structure_command::modes(args)?,
         Command::ReferencePlants(args) => plant_command::reference_plants(&args)?,
         Command::ExportPlant(args) => plant_command::export_plant(&args)?,
+        Command::Simulate(args) => simulate_command::run(args)?,
         Command::Convert { input, output, variable } => {
             let matrix = read_matrix(&input, variable.as_deref())?;
             mvms::io::write_atomically(&output, mvms::io::matrix_market::to_text(&matrix).as_bytes())

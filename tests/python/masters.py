@@ -54,7 +54,11 @@ class FmpyMaster:
         for name, (identifier, parameters) in structure.components.items():
             values = dict(parameters)
             values.update(overrides.get(name, {}))
-            slave = Slave(identifier, initialise=False, name=name)
+            # A component is one of the project's FMUs by identifier, or any FMU by path.
+            path = None
+            if str(identifier).endswith(".fmu"):
+                path, identifier = identifier, pathlib.Path(identifier).stem
+            slave = Slave(identifier, initialise=False, name=name, path=path)
             slave.fmu.setupExperiment(startTime=0.0)
             slave.fmu.enterInitializationMode()
             slave.set(values)
@@ -129,6 +133,48 @@ class FmpyMaster:
             self.transfer()
         self.wall_time = time.perf_counter() - begin
         self.time = t
+        return np.arange(n + 1) * step, {key: history[:, j] for j, key in enumerate(record)}
+
+    def run_gauss_seidel(self, step, stop, record, order):
+        """Gauss-Seidel over the components in `order`: each steps, then its connected outputs
+        are read and passed on at once, so the components after it step with them."""
+        n = int(round(stop / step))
+        history = np.empty((n + 1, len(record)))
+
+        def read(name):
+            s = self.slaves[name]
+            _, _, vr_out, out = self.buffers[name]
+            if len(out) and s.fmu.dll.fmi2GetReal(s.fmu.component, vr_out, len(out), out):
+                raise RuntimeError("fmi2GetReal refused")
+
+        def sample(k):
+            for j, (c, v) in enumerate(record):
+                history[k, j] = self.slaves[c].get([v])[0]
+
+        def write(name):
+            s = self.slaves[name]
+            vr_in, values, _, _ = self.buffers[name]
+            if len(values) and s.fmu.dll.fmi2SetReal(s.fmu.component, vr_in, len(values), values):
+                raise RuntimeError("fmi2SetReal refused")
+
+        sample(0)
+        self.transfer()
+        for k in range(1, n + 1):
+            t = (k - 1) * round(step * NANOSECONDS) / NANOSECONDS
+            for name in order:
+                s = self.slaves[name]
+                if s.fmu.dll.fmi2DoStep(s.fmu.component, ctypes.c_double(t), ctypes.c_double(step), 1):
+                    raise RuntimeError(f"fmi2DoStep refused at t = {t}")
+                read(name)
+                targets = []
+                for source, kk, target, jj in self.routes:
+                    if source == name:
+                        self.buffers[target][1][jj] = self.buffers[source][3][kk]
+                        if target not in targets:
+                            targets.append(target)
+                for target in targets:
+                    write(target)
+            sample(k)
         return np.arange(n + 1) * step, {key: history[:, j] for j, key in enumerate(record)}
 
     def free(self):

@@ -1,0 +1,137 @@
+//! `mvms simulate`: a thin layer over `mvms::cosim`.
+
+use std::io::IsTerminal;
+use std::path::PathBuf;
+use std::time::Instant;
+
+use mvms::cosim::{Algorithm, CosimError, CsvWriter, History, Options, Setting, Simulation, System, VariablePath};
+
+#[derive(clap::Args)]
+pub struct SimulateArgs {
+    /// The system: an .ssp (with SystemStructure.ssd and its FMUs) or an .ssd whose components
+    /// name .fmu files relative to it.
+    system: PathBuf,
+    /// Stop time, s (default: the SSD's DefaultExperiment).
+    #[arg(long)]
+    stop: Option<f64>,
+    /// Start time, s (default: the SSD's DefaultExperiment, else 0).
+    #[arg(long)]
+    start: Option<f64>,
+    /// Communication step, s (default: the SSD's FixedStepAlgorithm annotation).
+    #[arg(long)]
+    step: Option<f64>,
+    /// Component.variable=value, for a parameter or an unconnected input (repeatable); an
+    /// Enumeration by item name or number, a Boolean as true/false/1/0.
+    #[arg(long = "set", value_name = "COMPONENT.VARIABLE=VALUE")]
+    set: Vec<String>,
+    /// Component=file.ssv: a parameter set applied to one component (repeatable), after the
+    /// SSD's own values and before --set.
+    #[arg(long = "parameter-set", value_name = "COMPONENT=FILE.ssv")]
+    parameter_set: Vec<String>,
+    /// Component=path/Other.fmu: run another FMU in a component's place (repeatable); every
+    /// connected variable must exist in it with the same causality and a compatible type.
+    #[arg(long = "replace", value_name = "COMPONENT=FMU")]
+    replace: Vec<String>,
+    /// Component.variable to record (repeatable; default: every connected output).
+    #[arg(long = "record", value_name = "COMPONENT.VARIABLE")]
+    record: Vec<String>,
+    /// Record every this many seconds (a whole number of steps; default: every step).
+    #[arg(long)]
+    record_interval: Option<f64>,
+    /// The CSV to write: time, then one column per recorded variable.
+    #[arg(long)]
+    output: Option<PathBuf>,
+    /// Only the FMUs' warnings and errors on standard error.
+    #[arg(long)]
+    quiet: bool,
+    /// jacobi: libcosim's order (every FMU steps with the inputs of the last communication
+    /// point); gauss-seidel: one after the other in the order of the connections' dependency
+    /// graph, each with what its sources have just reached.
+    #[arg(long, value_enum, default_value = "jacobi")]
+    algorithm: AlgorithmArg,
+}
+
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum AlgorithmArg {
+    Jacobi,
+    GaussSeidel,
+}
+
+fn pairs(list: &[String], option: &str) -> Result<Vec<(String, PathBuf)>, String> {
+    list.iter()
+        .map(|text| match text.split_once('=') {
+            Some((component, path)) if !component.is_empty() && !path.is_empty() => Ok((component.into(), path.into())),
+            _ => Err(format!("{option} {text}: expected COMPONENT=PATH")),
+        })
+        .collect()
+}
+
+pub fn run(args: SimulateArgs) -> Result<(), String> {
+    let text = |e: CosimError| e.to_string();
+    let system = System::read(&args.system).map_err(text)?;
+    let mut options = Options {
+        start: args.start,
+        stop: args.stop,
+        step: args.step,
+        parameter_sets: pairs(&args.parameter_set, "--parameter-set")?,
+        settings: args.set.iter().map(|s| Setting::parse(s)).collect::<Result<_, _>>().map_err(text)?,
+        replacements: pairs(&args.replace, "--replace")?,
+        record: None,
+        record_every: 1,
+        quiet: args.quiet,
+        algorithm: match args.algorithm {
+            AlgorithmArg::Jacobi => Algorithm::Jacobi,
+            AlgorithmArg::GaussSeidel => Algorithm::GaussSeidel,
+        },
+    };
+    if !args.record.is_empty() {
+        options.record =
+            Some(args.record.iter().map(|r| VariablePath::parse(r)).collect::<Result<_, _>>().map_err(text)?);
+    }
+    let step = options.step.or(system.structure.step_size);
+    if let (Some(interval), Some(step)) = (args.record_interval, step) {
+        let every = interval / step;
+        if !(every >= 0.5 && (every - every.round()).abs() < 1e-9 * every.max(1.0)) {
+            return Err(format!("--record-interval {interval} s is not a whole number of steps of {step} s"));
+        }
+        options.record_every = every.round() as usize;
+    }
+    let mut simulation = Simulation::new(&system, &options).map_err(text)?;
+    if options.algorithm == Algorithm::GaussSeidel {
+        eprintln!("stepping order: {}", simulation.order().join(", "));
+    }
+    let (steps, stop) = (simulation.steps(), options.stop.or(system.structure.stop_time).unwrap_or(0.0));
+    let terminal = std::io::stderr().is_terminal();
+    let begin = Instant::now();
+    let mut last_shown = begin;
+    let mut progress = |time: f64| {
+        if terminal && last_shown.elapsed().as_secs_f64() > 0.2 {
+            last_shown = Instant::now();
+            let factor = time / begin.elapsed().as_secs_f64();
+            eprint!("\r  t = {time:.3} s of {stop} s, {factor:.0}x real time   ");
+        }
+    };
+    let outcome = match &args.output {
+        Some(path) => {
+            let mut csv = CsvWriter::create(path, &simulation.recorded_names).map_err(text)?;
+            let outcome = simulation.run(&mut csv, &mut progress);
+            // The CSV holds every communication point up to the last good one, also after a
+            // failure.
+            csv.finish().map_err(text)?;
+            outcome
+        }
+        None => simulation.run(&mut History::default(), &mut progress),
+    };
+    if terminal {
+        eprintln!();
+    }
+    outcome.map_err(text)?;
+    let wall = begin.elapsed().as_secs_f64();
+    eprintln!(
+        "{}: {steps} steps of {} s in {wall:.3} s ({:.0}x real time)",
+        args.system.display(),
+        simulation.step_size(),
+        steps as f64 * simulation.step_size() / wall
+    );
+    Ok(())
+}

@@ -1,0 +1,947 @@
+//! A fixed-step co-simulation master for SSP systems of FMI 2.0 Co-Simulation FMUs: what
+//! `mvms simulate` runs, and what the campaign runner and the benches call. It knows nothing
+//! of the MVMS: any FMU with a binary for this platform runs.
+//!
+//! The algorithm is libcosim's fixed-step Jacobi (docs/simulate.md): every FMU steps from the
+//! same instant with the inputs of the last communication point, then every connection
+//! transfers. Time is counted in integer nanoseconds, as libcosim counts it, so the instants
+//! passed to the FMUs are libcosim's to the bit.
+
+pub mod fmu;
+pub mod ssd;
+pub mod xml;
+
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use fmu::{Fmu, Instance, ScalarVariable, ValueType};
+use ssd::{ParameterValue, SsdError, SystemStructure};
+
+/// Why a system cannot be loaded, set up or run. Every message names the file or the
+/// component and variable concerned.
+#[derive(Debug, thiserror::Error)]
+pub enum CosimError {
+    #[error("{0}")]
+    Ssd(#[from] SsdError),
+    #[error("{}: {reason}", path.display())]
+    System { path: PathBuf, reason: String },
+    #[error("{}: {reason}", path.display())]
+    Fmu { path: PathBuf, reason: String },
+    /// A connection, a setting, a record request or a replacement that does not fit the FMUs.
+    #[error("{0}")]
+    Wiring(String),
+    #[error("component {component}: {function}{} failed: {message}", time.map(|t| format!(" at t = {t} s")).unwrap_or_default())]
+    Refused { component: String, function: &'static str, time: Option<f64>, message: String },
+    #[error("component {component}: {variable} = {value} at t = {time} s is not finite")]
+    NotFinite { component: String, variable: String, value: f64, time: f64 },
+    #[error("{}: {reason}", path.display())]
+    Output { path: PathBuf, reason: String },
+    #[error("an FMU's instance counter was poisoned by a panic")]
+    Poisoned,
+}
+
+/// A variable of one component, as `Component.variable`.
+#[derive(Debug, Clone, PartialEq, Eq, Hash)]
+pub struct VariablePath {
+    pub component: String,
+    pub variable: String,
+}
+
+impl VariablePath {
+    pub fn parse(text: &str) -> Result<Self, CosimError> {
+        match text.split_once('.') {
+            Some((component, variable)) if !component.is_empty() && !variable.is_empty() => {
+                Ok(VariablePath { component: component.into(), variable: variable.into() })
+            }
+            _ => Err(CosimError::Wiring(format!("\"{text}\" is not Component.variable"))),
+        }
+    }
+}
+
+impl std::fmt::Display for VariablePath {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}.{}", self.component, self.variable)
+    }
+}
+
+/// A value given on the command line or in a campaign: parsed by the variable's type when the
+/// FMU is known (an Enumeration by item name or number, a Boolean as true/false/1/0).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Setting {
+    pub target: VariablePath,
+    pub value: String,
+}
+
+impl Setting {
+    /// `Component.variable=value`.
+    pub fn parse(text: &str) -> Result<Self, CosimError> {
+        let (target, value) = text
+            .split_once('=')
+            .ok_or_else(|| CosimError::Wiring(format!("\"{text}\" is not Component.variable=value")))?;
+        Ok(Setting { target: VariablePath::parse(target.trim())?, value: value.trim().into() })
+    }
+}
+
+/// What to run and how: everything `mvms simulate`'s options say.
+#[derive(Debug, Clone, Default)]
+pub struct Options {
+    /// Overrides of the SSD's default experiment and step annotation, s.
+    pub start: Option<f64>,
+    pub stop: Option<f64>,
+    pub step: Option<f64>,
+    /// Parameter sets (.ssv) applied to the components they name in order, after the SSD's
+    /// own bindings. Each entry: the component and the file.
+    pub parameter_sets: Vec<(String, PathBuf)>,
+    /// Values applied after the SSD's bindings and the parameter sets.
+    pub settings: Vec<Setting>,
+    /// Components whose FMU is swapped for another.
+    pub replacements: Vec<(String, PathBuf)>,
+    /// What to record; `None`: every connected output.
+    pub record: Option<Vec<VariablePath>>,
+    /// Record every n-th communication point; 1 (or 0): every one.
+    pub record_every: usize,
+    /// Keep the FMUs' OK-level log messages off standard error.
+    pub quiet: bool,
+    pub algorithm: Algorithm,
+}
+
+/// How the components advance over one communication step.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Algorithm {
+    /// libcosim's fixed-step order: every component steps from the same instant with the inputs
+    /// of the last communication point, then every connection transfers.
+    #[default]
+    Jacobi,
+    /// The components step one after the other in the order of the connections' dependency
+    /// graph, each with the outputs its sources have just reached (a feedback loop is opened
+    /// at the component declared first); see `Simulation::order`.
+    GaussSeidel,
+}
+
+/// A system read from an .ssp or .ssd, with its FMUs' files found (an .ssp is unpacked into a
+/// temporary folder, removed when the system is dropped).
+pub struct System {
+    pub path: PathBuf,
+    pub structure: SystemStructure,
+    /// The FMU file of each component, in the order of `structure.components`.
+    pub sources: Vec<PathBuf>,
+    _unpacked: Option<tempfile::TempDir>,
+}
+
+impl System {
+    pub fn read(path: &Path) -> Result<System, CosimError> {
+        let fail = |reason: String| CosimError::System { path: path.to_path_buf(), reason };
+        let is_ssp = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("ssp"));
+        let (folder, unpacked) = if is_ssp {
+            let file = std::fs::File::open(path).map_err(|e| fail(format!("cannot open it: {e}")))?;
+            let mut archive =
+                zip::ZipArchive::new(file).map_err(|e| fail(format!("not a readable SSP (zip) archive: {e}")))?;
+            let folder = tempfile::Builder::new()
+                .prefix("mvms-ssp-")
+                .tempdir()
+                .map_err(|e| fail(format!("cannot make a temporary folder: {e}")))?;
+            archive.extract(folder.path()).map_err(|e| fail(format!("cannot unpack it: {e}")))?;
+            (folder.path().to_path_buf(), Some(folder))
+        } else {
+            (path.parent().unwrap_or(Path::new(".")).to_path_buf(), None)
+        };
+        let ssd_path = if is_ssp { folder.join("SystemStructure.ssd") } else { path.to_path_buf() };
+        let text = std::fs::read_to_string(&ssd_path).map_err(|e| {
+            fail(if is_ssp { format!("SystemStructure.ssd: {e}") } else { format!("cannot read it: {e}") })
+        })?;
+        let read = |p: &Path| std::fs::read_to_string(p).map_err(|e| e.to_string());
+        let shown = if is_ssp { path.join("SystemStructure.ssd") } else { path.to_path_buf() };
+        let structure = SystemStructure::parse(&text, &shown, &folder, &read)?;
+        let sources = structure.components.iter().map(|c| folder.join(&c.source)).collect();
+        Ok(System { path: path.to_path_buf(), structure, sources, _unpacked: unpacked })
+    }
+}
+
+/// The connected or recorded variables of one component, by type, with one buffer each so
+/// that one fmi2Get/Set call moves them all.
+#[derive(Default)]
+struct Channels {
+    real: (Vec<u32>, Vec<f64>),
+    integer: (Vec<u32>, Vec<i32>),
+    boolean: (Vec<u32>, Vec<i32>),
+    /// For messages: the name of each Real, in order.
+    real_names: Vec<String>,
+}
+
+impl Channels {
+    /// The index of `v` in its type's buffer, added if new.
+    fn slot(&mut self, v: &ScalarVariable) -> (ValueType, usize) {
+        let (list, kind) = match v.value_type {
+            ValueType::Real => (&mut self.real.0, ValueType::Real),
+            ValueType::Boolean => (&mut self.boolean.0, ValueType::Boolean),
+            _ => (&mut self.integer.0, ValueType::Integer),
+        };
+        if let Some(i) = list.iter().position(|&r| r == v.value_reference) {
+            return (kind, i);
+        }
+        list.push(v.value_reference);
+        match kind {
+            ValueType::Real => {
+                self.real.1.push(0.0);
+                self.real_names.push(v.name.clone());
+            }
+            ValueType::Boolean => self.boolean.1.push(0),
+            _ => self.integer.1.push(0),
+        }
+        (kind, list.len() - 1)
+    }
+
+    fn value(&self, (kind, i): (ValueType, usize)) -> f64 {
+        match kind {
+            ValueType::Real => self.real.1[i],
+            ValueType::Boolean => f64::from(self.boolean.1[i]),
+            _ => f64::from(self.integer.1[i]),
+        }
+    }
+
+    fn read(&mut self, instance: &mut Instance) -> Result<(), CosimError> {
+        if !self.real.0.is_empty() {
+            instance.get_real(&self.real.0, &mut self.real.1)?;
+        }
+        if !self.integer.0.is_empty() {
+            instance.get_integer(&self.integer.0, &mut self.integer.1)?;
+        }
+        if !self.boolean.0.is_empty() {
+            instance.get_boolean(&self.boolean.0, &mut self.boolean.1)?;
+        }
+        Ok(())
+    }
+
+    fn write(&self, instance: &mut Instance) -> Result<(), CosimError> {
+        if !self.real.0.is_empty() {
+            instance.set_real(&self.real.0, &self.real.1)?;
+        }
+        if !self.integer.0.is_empty() {
+            instance.set_integer(&self.integer.0, &self.integer.1)?;
+        }
+        if !self.boolean.0.is_empty() {
+            instance.set_boolean(&self.boolean.0, &self.boolean.1)?;
+        }
+        Ok(())
+    }
+
+    /// The first Real that is not finite.
+    fn non_finite(&self) -> Option<(&str, f64)> {
+        self.real.1.iter().position(|v| !v.is_finite()).map(|i| (self.real_names[i].as_str(), self.real.1[i]))
+    }
+}
+
+/// One connection, resolved to buffer slots: y = factor x + offset.
+struct Route {
+    from: (usize, (ValueType, usize)),
+    to: (usize, (ValueType, usize)),
+    factor: f64,
+    offset: f64,
+}
+
+/// What receives the recorded values at each recorded communication point.
+pub trait Observer {
+    fn record(&mut self, time: f64, values: &[f64]) -> Result<(), CosimError>;
+}
+
+/// The recorded histories in memory, one column per recorded variable.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct History {
+    pub names: Vec<VariablePath>,
+    pub time: Vec<f64>,
+    pub columns: Vec<Vec<f64>>,
+}
+
+impl Observer for History {
+    fn record(&mut self, time: f64, values: &[f64]) -> Result<(), CosimError> {
+        self.time.push(time);
+        self.columns.resize(values.len(), Vec::new());
+        for (column, &v) in self.columns.iter_mut().zip(values) {
+            column.push(v);
+        }
+        Ok(())
+    }
+}
+
+const NANOSECONDS: f64 = 1e9;
+
+/// A system instantiated and initialised, ready to step.
+pub struct Simulation {
+    names: Vec<String>,
+    instances: Vec<Instance>,
+    outputs: Vec<Channels>,
+    inputs: Vec<Channels>,
+    recorded: Vec<Channels>,
+    routes: Vec<Route>,
+    /// The routes leaving each component, and the components each one drives.
+    routes_from: Vec<Vec<usize>>,
+    targets_of: Vec<Vec<usize>>,
+    /// The order in which the components step (Gauss-Seidel) or are listed (Jacobi).
+    order: Vec<usize>,
+    algorithm: Algorithm,
+    /// How many transfers carry an initial output along the longest chain of direct
+    /// feedthrough.
+    initial_transfers: usize,
+    /// (component, slot) of each recorded variable, in the order of `recorded_names`.
+    record_slots: Vec<(usize, (ValueType, usize))>,
+    pub recorded_names: Vec<VariablePath>,
+    start_ns: i64,
+    step_ns: i64,
+    steps: u64,
+    record_every: u64,
+    row: Vec<f64>,
+}
+
+fn seconds_to_ns(what: &str, seconds: f64) -> Result<i64, CosimError> {
+    let ns = (seconds * NANOSECONDS).round();
+    if !seconds.is_finite() || ns.abs() > 9.0e18 {
+        return Err(CosimError::Wiring(format!("{what} = {seconds} s is not a time this master counts")));
+    }
+    Ok(ns as i64)
+}
+
+impl Simulation {
+    /// Loads every FMU (each file once), checks every connection, setting and record request
+    /// against the FMUs' descriptions, instantiates and initialises.
+    pub fn new(system: &System, options: &Options) -> Result<Simulation, CosimError> {
+        let structure = &system.structure;
+        let start = options.start.or(structure.start_time).unwrap_or(0.0);
+        let stop = options.stop.or(structure.stop_time).ok_or_else(|| {
+            CosimError::Wiring(format!(
+                "{}: no stop time (the SSD's DefaultExperiment gives none); give --stop",
+                system.path.display()
+            ))
+        })?;
+        let step = options.step.or(structure.step_size).ok_or_else(|| {
+            CosimError::Wiring(format!(
+                "{}: no step size (the SSD has no FixedStepAlgorithm annotation); give --step",
+                system.path.display()
+            ))
+        })?;
+        let (start_ns, stop_ns, step_ns) =
+            (seconds_to_ns("start", start)?, seconds_to_ns("stop", stop)?, seconds_to_ns("step", step)?);
+        if step_ns <= 0 {
+            return Err(CosimError::Wiring(format!("the step {step} s is not a positive number of nanoseconds")));
+        }
+        if stop_ns < start_ns {
+            return Err(CosimError::Wiring(format!("the stop time {stop} s is before the start {start} s")));
+        }
+        let steps = ((stop_ns - start_ns) / step_ns) as u64;
+
+        let names: Vec<String> = structure.components.iter().map(|c| c.name.clone()).collect();
+        let index_of = |name: &str, what: &str| {
+            names.iter().position(|n| n == name).ok_or_else(|| {
+                CosimError::Wiring(format!("{what}: the system has no component {name} (it has {})", names.join(", ")))
+            })
+        };
+        let mut sources = system.sources.clone();
+        for (component, path) in &options.replacements {
+            sources[index_of(component, "--replace")?] = path.clone();
+        }
+        let mut loaded: HashMap<PathBuf, Arc<Fmu>> = HashMap::new();
+        let mut instances = Vec::with_capacity(names.len());
+        for (name, source) in names.iter().zip(&sources) {
+            let fmu = match loaded.get(source) {
+                Some(fmu) => fmu.clone(),
+                None => {
+                    let fmu = Fmu::load(source)?;
+                    loaded.insert(source.clone(), fmu.clone());
+                    fmu
+                }
+            };
+            instances.push(Instance::new(&fmu, name, options.quiet)?);
+        }
+        let fmus: Vec<Arc<Fmu>> = instances.iter().map(|i| i.fmu.clone()).collect();
+        let variable = |component: usize, name: &str| -> Result<ScalarVariable, CosimError> {
+            let fmu = &fmus[component];
+            fmu.description.variable(name).cloned().ok_or_else(|| {
+                CosimError::Wiring(format!(
+                    "component {} ({}) has no variable {name}",
+                    names[component],
+                    fmu.path.file_name().map(|f| f.to_string_lossy().into_owned()).unwrap_or_default()
+                ))
+            })
+        };
+
+        let count = names.len();
+        let (mut outputs, mut inputs, mut recorded) = (
+            (0..count).map(|_| Channels::default()).collect::<Vec<_>>(),
+            (0..count).map(|_| Channels::default()).collect::<Vec<_>>(),
+            (0..count).map(|_| Channels::default()).collect::<Vec<_>>(),
+        );
+        let mut routes = Vec::new();
+        let mut connected_inputs: HashMap<(usize, u32), String> = HashMap::new();
+        for c in &structure.connections {
+            let shown = format!("{}.{} -> {}.{}", c.start_element, c.start_connector, c.end_element, c.end_connector);
+            let (from, to) = (index_of(&c.start_element, &shown)?, index_of(&c.end_element, &shown)?);
+            let (output, input) = (variable(from, &c.start_connector)?, variable(to, &c.end_connector)?);
+            if output.causality != "output" {
+                return Err(CosimError::Wiring(format!(
+                    "connection {shown}: {}.{} is {}, not an output",
+                    c.start_element, output.name, output.causality
+                )));
+            }
+            if input.causality != "input" {
+                return Err(CosimError::Wiring(format!(
+                    "connection {shown}: {}.{} is {}, not an input",
+                    c.end_element, input.name, input.causality
+                )));
+            }
+            if !output.value_type.connects_to(input.value_type) || output.value_type == ValueType::String {
+                return Err(CosimError::Wiring(format!(
+                    "connection {shown}: a {} output cannot drive a {} input",
+                    output.value_type.name(),
+                    input.value_type.name()
+                )));
+            }
+            if output.value_type != ValueType::Real && (c.factor != 1.0 || c.offset != 0.0) {
+                return Err(CosimError::Wiring(format!(
+                    "connection {shown}: a linear transformation applies to Real connections only"
+                )));
+            }
+            if let Some(earlier) = connected_inputs.insert((to, input.value_reference), shown.clone()) {
+                return Err(CosimError::Wiring(format!(
+                    "connection {shown}: {}.{} is already driven by {earlier}",
+                    c.end_element, input.name
+                )));
+            }
+            routes.push(Route {
+                from: (from, outputs[from].slot(&output)),
+                to: (to, inputs[to].slot(&input)),
+                factor: c.factor,
+                offset: c.offset,
+            });
+        }
+
+        let graph = Graph::of(&fmus, &names, structure)?;
+
+        let wanted: Vec<VariablePath> = match &options.record {
+            Some(list) => list.clone(),
+            None => {
+                let mut all = Vec::new();
+                for c in &structure.connections {
+                    let p = VariablePath { component: c.start_element.clone(), variable: c.start_connector.clone() };
+                    if !all.contains(&p) {
+                        all.push(p);
+                    }
+                }
+                all
+            }
+        };
+        let mut record_slots = Vec::with_capacity(wanted.len());
+        for p in &wanted {
+            let component = index_of(&p.component, &format!("--record {p}"))?;
+            let v = variable(component, &p.variable)?;
+            if v.value_type == ValueType::String {
+                return Err(CosimError::Wiring(format!("--record {p}: String variables cannot be recorded")));
+            }
+            record_slots.push((component, recorded[component].slot(&v)));
+        }
+
+        for instance in &mut instances {
+            instance.setup_experiment(start, None)?;
+            instance.enter_initialization_mode()?;
+        }
+        // Parameter values: the SSD's bindings, then the parameter sets, then the settings.
+        let mut assignments: Vec<(usize, String, ParameterValue)> = Vec::new();
+        for (k, component) in structure.components.iter().enumerate() {
+            for (name, value) in &component.parameters {
+                assignments.push((k, name.clone(), value.clone()));
+            }
+        }
+        for (component, path) in &options.parameter_sets {
+            let k = index_of(component, &format!("--parameter-set {}", path.display()))?;
+            for (name, value) in ssd::read_parameter_set(path)? {
+                assignments.push((k, name, value));
+            }
+        }
+        for (k, name, value) in &assignments {
+            let v = variable(*k, name)?;
+            apply(&mut instances[*k], &v, &Parsed::Typed(value.clone()))?;
+        }
+        for setting in &options.settings {
+            let k = index_of(&setting.target.component, &format!("--set {}", setting.target))?;
+            let v = variable(k, &setting.target.variable)?;
+            apply(&mut instances[k], &v, &Parsed::Text(&setting.value))?;
+        }
+
+        let record_every = options.record_every.max(1) as u64;
+        let mut routes_from = vec![Vec::new(); count];
+        let mut targets_of: Vec<Vec<usize>> = vec![Vec::new(); count];
+        for (r, route) in routes.iter().enumerate() {
+            routes_from[route.from.0].push(r);
+            if !targets_of[route.from.0].contains(&route.to.0) {
+                targets_of[route.from.0].push(route.to.0);
+            }
+        }
+        let mut simulation = Simulation {
+            names,
+            instances,
+            outputs,
+            inputs,
+            recorded,
+            routes,
+            routes_from,
+            targets_of,
+            order: graph.stepping_order(),
+            algorithm: options.algorithm,
+            initial_transfers: graph.longest_feedthrough_chain + 1,
+            record_slots,
+            recorded_names: wanted,
+            start_ns,
+            step_ns,
+            steps,
+            record_every,
+            row: Vec::new(),
+        };
+        // Initial outputs travel along every chain of the structure: each transfer carries them
+        // one connection further, through the outputs that depend directly on inputs.
+        for _ in 0..simulation.initial_transfers {
+            simulation.transfer(None)?;
+        }
+        for instance in &mut simulation.instances {
+            instance.exit_initialization_mode()?;
+        }
+        Ok(simulation)
+    }
+
+    /// The number of steps from start to stop.
+    pub fn steps(&self) -> u64 {
+        self.steps
+    }
+
+    pub fn step_size(&self) -> f64 {
+        self.step_ns as f64 / NANOSECONDS
+    }
+
+    fn time(&self, k: u64) -> f64 {
+        (self.start_ns + k as i64 * self.step_ns) as f64 / NANOSECONDS
+    }
+
+    /// The order in which the components step under Gauss-Seidel, by name.
+    pub fn order(&self) -> Vec<&str> {
+        self.order.iter().map(|&k| self.names[k].as_str()).collect()
+    }
+
+    /// Reads a component's connected outputs; with a time, a non-finite one stops the run.
+    fn read_outputs(&mut self, k: usize, time: Option<f64>) -> Result<(), CosimError> {
+        let channels = &mut self.outputs[k];
+        channels.read(&mut self.instances[k])?;
+        if let (Some(time), Some((variable, value))) = (time, channels.non_finite()) {
+            return Err(CosimError::NotFinite {
+                component: self.names[k].clone(),
+                variable: variable.into(),
+                value,
+                time,
+            });
+        }
+        Ok(())
+    }
+
+    fn route(&mut self, r: usize) {
+        let route = &self.routes[r];
+        let x = self.outputs[route.from.0].value(route.from.1);
+        let target = &mut self.inputs[route.to.0];
+        let (kind, i) = route.to.1;
+        match kind {
+            ValueType::Real => target.real.1[i] = route.factor * x + route.offset,
+            ValueType::Boolean => target.boolean.1[i] = x as i32,
+            _ => target.integer.1[i] = x as i32,
+        }
+    }
+
+    /// Reads every connected output, checks it, and sets every connected input.
+    fn transfer(&mut self, time: Option<f64>) -> Result<(), CosimError> {
+        for k in 0..self.instances.len() {
+            self.read_outputs(k, time)?;
+        }
+        for r in 0..self.routes.len() {
+            self.route(r);
+        }
+        for (channels, instance) in self.inputs.iter().zip(&mut self.instances) {
+            channels.write(instance)?;
+        }
+        Ok(())
+    }
+
+    /// One Gauss-Seidel step: each component in turn, its new outputs passed on at once.
+    fn gauss_seidel_step(&mut self, time: f64, step: f64, reached: f64) -> Result<(), CosimError> {
+        for i in 0..self.order.len() {
+            let k = self.order[i];
+            self.instances[k].do_step(time, step)?;
+            self.read_outputs(k, Some(reached))?;
+            for j in 0..self.routes_from[k].len() {
+                self.route(self.routes_from[k][j]);
+            }
+            for j in 0..self.targets_of[k].len() {
+                let target = self.targets_of[k][j];
+                self.inputs[target].write(&mut self.instances[target])?;
+            }
+        }
+        Ok(())
+    }
+
+    fn sample(&mut self, k: u64, observer: &mut dyn Observer) -> Result<(), CosimError> {
+        let time = self.time(k);
+        for (channels, instance) in self.recorded.iter_mut().zip(&mut self.instances) {
+            channels.read(instance)?;
+        }
+        self.row.clear();
+        for &(component, slot) in &self.record_slots {
+            self.row.push(self.recorded[component].value(slot));
+        }
+        for (k, channels) in self.recorded.iter().enumerate() {
+            if let Some((variable, value)) = channels.non_finite() {
+                return Err(CosimError::NotFinite {
+                    component: self.names[k].clone(),
+                    variable: variable.into(),
+                    value,
+                    time,
+                });
+            }
+        }
+        observer.record(time, &self.row)
+    }
+
+    /// Runs from start to stop, handing the recorded values to `observer` at the start and
+    /// after every `record_every`-th step; `progress` is called with the time after each step.
+    /// On a failure the observer holds every communication point up to the last good one.
+    pub fn run(&mut self, observer: &mut dyn Observer, progress: &mut dyn FnMut(f64)) -> Result<(), CosimError> {
+        self.sample(0, observer)?;
+        self.transfer(Some(self.time(0)))?;
+        let step = self.step_size();
+        for k in 1..=self.steps {
+            let (time, reached) = (self.time(k - 1), self.time(k));
+            match self.algorithm {
+                Algorithm::Jacobi => {
+                    for instance in &mut self.instances {
+                        instance.do_step(time, step)?;
+                    }
+                }
+                Algorithm::GaussSeidel => self.gauss_seidel_step(time, step, reached)?,
+            }
+            // As libcosim's observers: the values right after the step, before any input moves.
+            if k % self.record_every == 0 {
+                self.sample(k, observer)?;
+            }
+            if self.algorithm == Algorithm::Jacobi {
+                self.transfer(Some(reached))?;
+            }
+            progress(reached);
+        }
+        Ok(())
+    }
+}
+
+/// The dependencies of a system: between components (who drives whom) and between variables
+/// (connections, and each FMU's direct feedthrough from its ModelStructure).
+struct Graph {
+    /// The components each component drives, in declaration order.
+    drives: Vec<Vec<usize>>,
+    longest_feedthrough_chain: usize,
+}
+
+impl Graph {
+    fn of(fmus: &[Arc<Fmu>], names: &[String], structure: &SystemStructure) -> Result<Graph, CosimError> {
+        let count = names.len();
+        let mut drives = vec![Vec::new(); count];
+        // Variable nodes (component, position in its description), and their edges.
+        let mut edges: HashMap<(usize, usize), Vec<(usize, usize)>> = HashMap::new();
+        let position = |k: usize, name: &str| fmus[k].description.variables.iter().position(|v| v.name == name);
+        for c in &structure.connections {
+            let (Some(from), Some(to)) =
+                (names.iter().position(|n| *n == c.start_element), names.iter().position(|n| *n == c.end_element))
+            else {
+                continue;
+            };
+            if !drives[from].contains(&to) {
+                drives[from].push(to);
+            }
+            if let (Some(output), Some(input)) = (position(from, &c.start_connector), position(to, &c.end_connector)) {
+                edges.entry((from, output)).or_default().push((to, input));
+            }
+        }
+        for list in &mut drives {
+            list.sort_unstable();
+        }
+        // Inside each FMU: a connected input reaches the outputs that depend on it directly.
+        let connected_inputs: Vec<(usize, usize)> = edges.values().flatten().copied().collect();
+        for &(k, input) in &connected_inputs {
+            for (output, v) in fmus[k].description.variables.iter().enumerate() {
+                let depends = v.causality == "output" && v.depends_on.as_ref().is_none_or(|list| list.contains(&input));
+                if depends {
+                    edges.entry((k, input)).or_default().push((k, output));
+                }
+            }
+        }
+        // Depth-first search: a node met again on the current path closes an algebraic loop;
+        // otherwise the longest path, counted in connections, sets the initial transfers.
+        let name = |(k, v): (usize, usize)| format!("{}.{}", names[k], fmus[k].description.variables[v].name);
+        let mut longest: HashMap<(usize, usize), usize> = HashMap::new();
+        let mut path: Vec<(usize, usize)> = Vec::new();
+        fn visit(
+            node: (usize, usize),
+            edges: &HashMap<(usize, usize), Vec<(usize, usize)>>,
+            longest: &mut HashMap<(usize, usize), usize>,
+            path: &mut Vec<(usize, usize)>,
+        ) -> Result<usize, Vec<(usize, usize)>> {
+            if let Some(at) = path.iter().position(|&n| n == node) {
+                let mut cycle = path[at..].to_vec();
+                cycle.push(node);
+                return Err(cycle);
+            }
+            if let Some(&known) = longest.get(&node) {
+                return Ok(known);
+            }
+            path.push(node);
+            let mut best = 0;
+            for &next in edges.get(&node).map(Vec::as_slice).unwrap_or(&[]) {
+                let through_connection = usize::from(next.0 != node.0);
+                best = best.max(through_connection + visit(next, edges, longest, path)?);
+            }
+            path.pop();
+            longest.insert(node, best);
+            Ok(best)
+        }
+        let mut starts: Vec<(usize, usize)> = edges.keys().copied().collect();
+        starts.sort_unstable();
+        let mut chain = 0;
+        for start in starts {
+            match visit(start, &edges, &mut longest, &mut path) {
+                Ok(length) => chain = chain.max(length),
+                Err(cycle) => {
+                    let names: Vec<String> = cycle.into_iter().map(name).collect();
+                    return Err(CosimError::Wiring(format!(
+                        "algebraic loop: {} (each output depends directly on the input before it; a fixed-step master cannot solve it)",
+                        names.join(" -> ")
+                    )));
+                }
+            }
+        }
+        Ok(Graph { drives, longest_feedthrough_chain: chain })
+    }
+
+    /// A topological order of the components (sources first); where a feedback loop leaves no
+    /// component free, the one declared first among those waiting is taken next, which opens
+    /// the loop there. Ties go to the order of declaration.
+    fn stepping_order(&self) -> Vec<usize> {
+        let count = self.drives.len();
+        let mut waiting_on = vec![0usize; count];
+        for list in &self.drives {
+            for &to in list {
+                waiting_on[to] += 1;
+            }
+        }
+        let mut done = vec![false; count];
+        let mut order = Vec::with_capacity(count);
+        while order.len() < count {
+            let next = (0..count)
+                .find(|&k| !done[k] && waiting_on[k] == 0)
+                .or_else(|| (0..count).find(|&k| !done[k]))
+                .expect("a component is left while the order is short");
+            done[next] = true;
+            order.push(next);
+            for &to in &self.drives[next] {
+                waiting_on[to] = waiting_on[to].saturating_sub(1);
+            }
+        }
+        order
+    }
+}
+
+/// A value to set: from an SSD or .ssv (typed), or from the command line (text, parsed by
+/// the variable's type).
+enum Parsed<'a> {
+    Typed(ParameterValue),
+    Text(&'a str),
+}
+
+fn apply(instance: &mut Instance, v: &ScalarVariable, value: &Parsed) -> Result<(), CosimError> {
+    let target = format!("{}.{}", instance.name, v.name);
+    if !matches!(v.causality.as_str(), "parameter" | "input") {
+        return Err(CosimError::Wiring(format!("{target} is {}: only parameters and inputs can be set", v.causality)));
+    }
+    let wrong =
+        |given: &str| CosimError::Wiring(format!("{target} is {}; {given} does not fit it", v.value_type.name()));
+    let number = |text: &str| text.trim().parse::<f64>().ok().filter(|x| x.is_finite());
+    let vr = [v.value_reference];
+    match v.value_type {
+        ValueType::Real => {
+            let x = match value {
+                Parsed::Typed(ParameterValue::Real(x)) => *x,
+                Parsed::Typed(ParameterValue::Integer(i)) => f64::from(*i),
+                Parsed::Text(text) => number(text).ok_or_else(|| wrong(&format!("\"{text}\"")))?,
+                Parsed::Typed(other) => return Err(wrong(&format!("{other:?}"))),
+            };
+            instance.set_real(&vr, &[x])
+        }
+        ValueType::Integer | ValueType::Enumeration => {
+            let i = match value {
+                Parsed::Typed(ParameterValue::Integer(i)) => *i,
+                Parsed::Typed(ParameterValue::Enumeration(name)) => {
+                    integer_value(instance.fmu.description.items_of(v), v, &target, name)?
+                }
+                Parsed::Text(text) => integer_value(instance.fmu.description.items_of(v), v, &target, text)?,
+                Parsed::Typed(other) => return Err(wrong(&format!("{other:?}"))),
+            };
+            instance.set_integer(&vr, &[i])
+        }
+        ValueType::Boolean => {
+            let b = match value {
+                Parsed::Typed(ParameterValue::Boolean(b)) => *b,
+                Parsed::Text(text) => match text.trim() {
+                    "true" | "1" => true,
+                    "false" | "0" => false,
+                    _ => return Err(wrong(&format!("\"{text}\""))),
+                },
+                Parsed::Typed(other) => return Err(wrong(&format!("{other:?}"))),
+            };
+            instance.set_boolean(&vr, &[b as i32])
+        }
+        ValueType::String => {
+            Err(CosimError::Wiring(format!("{target}: String variables cannot be set by this master")))
+        }
+    }
+    .map_err(|e| match e {
+        CosimError::Refused { component, function, time, message } => {
+            CosimError::Refused { component, function, time, message: format!("setting {}: {message}", v.name) }
+        }
+        other => other,
+    })
+}
+
+/// An Integer's or Enumeration's value from text: an item's name (an Enumeration's) or a
+/// whole number.
+fn integer_value(items: &[(String, i32)], v: &ScalarVariable, target: &str, text: &str) -> Result<i32, CosimError> {
+    let text = text.trim();
+    if let Some((_, value)) = items.iter().find(|(name, _)| name == text) {
+        return Ok(*value);
+    }
+    let whole = text.parse::<f64>().ok().filter(|x| x.fract() == 0.0 && x.abs() <= f64::from(i32::MAX));
+    match whole {
+        Some(x) => Ok(x as i32),
+        None if v.value_type == ValueType::Enumeration => {
+            let known: Vec<String> = items.iter().map(|(n, k)| format!("{n} = {k}")).collect();
+            Err(CosimError::Wiring(format!("{target}: \"{text}\" is not an item ({})", known.join(", "))))
+        }
+        None => Err(CosimError::Wiring(format!("{target} is Integer; \"{text}\" is not a whole number"))),
+    }
+}
+
+/// Writes the recorded values as CSV: `time`, then one column per variable named
+/// `Component.variable`; every number in the shortest form that reads back to the same bits.
+/// The file is written as FILE.partial and renamed when finished, also after a failure (then
+/// it holds every communication point up to the last good one).
+pub struct CsvWriter {
+    path: PathBuf,
+    partial: PathBuf,
+    out: std::io::BufWriter<std::fs::File>,
+    line: String,
+}
+
+impl CsvWriter {
+    pub fn create(path: &Path, names: &[VariablePath]) -> Result<Self, CosimError> {
+        let fail = |e: std::io::Error| CosimError::Output { path: path.to_path_buf(), reason: e.to_string() };
+        let mut partial = path.as_os_str().to_owned();
+        partial.push(".partial");
+        let partial = PathBuf::from(partial);
+        let file = std::fs::File::create(&partial).map_err(fail)?;
+        let mut writer =
+            CsvWriter { path: path.to_path_buf(), partial, out: std::io::BufWriter::new(file), line: String::new() };
+        writer.line.push_str("time");
+        for name in names {
+            writer.line.push(',');
+            writer.line.push_str(&name.to_string());
+        }
+        writer.write_line()?;
+        Ok(writer)
+    }
+
+    fn write_line(&mut self) -> Result<(), CosimError> {
+        use std::io::Write;
+        self.line.push('\n');
+        self.out
+            .write_all(self.line.as_bytes())
+            .map_err(|e| CosimError::Output { path: self.path.clone(), reason: e.to_string() })?;
+        self.line.clear();
+        Ok(())
+    }
+
+    /// Flushes and moves the file into place.
+    pub fn finish(mut self) -> Result<(), CosimError> {
+        use std::io::Write;
+        let fail =
+            |e: std::io::Error, path: &Path| CosimError::Output { path: path.to_path_buf(), reason: e.to_string() };
+        self.out.flush().map_err(|e| fail(e, &self.path))?;
+        self.out.get_ref().sync_all().map_err(|e| fail(e, &self.path))?;
+        std::fs::rename(&self.partial, &self.path).map_err(|e| fail(e, &self.path))
+    }
+}
+
+impl Observer for CsvWriter {
+    fn record(&mut self, time: f64, values: &[f64]) -> Result<(), CosimError> {
+        number(&mut self.line, time);
+        for &v in values {
+            self.line.push(',');
+            number(&mut self.line, v);
+        }
+        self.write_line()
+    }
+}
+
+/// The shortest decimal that reads back to the same bits: plain between 1e-5 and 1e16, with
+/// an exponent outside (Rust's plain form of 1e300 has 301 digits).
+fn number(line: &mut String, v: f64) {
+    use std::fmt::Write;
+    let magnitude = v.abs();
+    let _ = if v == 0.0 || (1e-5..1e16).contains(&magnitude) { write!(line, "{v}") } else { write!(line, "{v:e}") };
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const DESCRIPTION: &str = r#"<fmiModelDescription fmiVersion="2.0" modelName="m" guid="{g}">
+        <CoSimulation modelIdentifier="m"/>
+        <TypeDefinitions><SimpleType name="Mode"><Enumeration>
+          <Item name="force" value="1"/><Item name="voltage" value="2"/></Enumeration></SimpleType></TypeDefinitions>
+        <ModelVariables>
+          <ScalarVariable name="mode" valueReference="3" causality="parameter" variability="fixed"><Enumeration declaredType="Mode" start="1"/></ScalarVariable>
+          <ScalarVariable name="n" valueReference="4" causality="parameter" variability="fixed"><Integer start="1"/></ScalarVariable>
+          <ScalarVariable name="y" valueReference="0" causality="output"><Real/></ScalarVariable>
+        </ModelVariables></fmiModelDescription>"#;
+
+    #[test]
+    fn enumerations_are_set_by_item_name_or_number() {
+        let d = fmu::ModelDescription::parse(DESCRIPTION).unwrap();
+        let mode = d.variable("mode").unwrap();
+        assert_eq!(mode.value_type, ValueType::Enumeration);
+        assert_eq!(integer_value(d.items_of(mode), mode, "c.mode", "voltage").unwrap(), 2);
+        assert_eq!(integer_value(d.items_of(mode), mode, "c.mode", "1").unwrap(), 1);
+        let e = integer_value(d.items_of(mode), mode, "c.mode", "sticky").unwrap_err().to_string();
+        assert_eq!(e, "c.mode: \"sticky\" is not an item (force = 1, voltage = 2)");
+        let n = d.variable("n").unwrap();
+        assert!(integer_value(d.items_of(n), n, "c.n", "1.5").is_err());
+        assert_eq!(d.variable("y").unwrap().causality, "output");
+    }
+
+    #[test]
+    fn descriptions_that_cannot_run_are_refused() {
+        let me =
+            DESCRIPTION.replace(r#"<CoSimulation modelIdentifier="m"/>"#, r#"<ModelExchange modelIdentifier="m"/>"#);
+        assert!(fmu::ModelDescription::parse(&me).unwrap_err().contains("Model Exchange"));
+        let fmi3 = DESCRIPTION.replace(r#"fmiVersion="2.0""#, r#"fmiVersion="3.0""#);
+        assert!(fmu::ModelDescription::parse(&fmi3).unwrap_err().contains("FMI 2.0"));
+    }
+
+    #[test]
+    fn numbers_are_written_to_read_back_to_the_same_bits() {
+        for v in [0.0, -0.0, 1e-300, 1.5, 0.1 + 0.2, 1e300, f64::MIN_POSITIVE, -123456.789e-7, 2.5e15, 1e16] {
+            let mut line = String::new();
+            number(&mut line, v);
+            assert_eq!(line.parse::<f64>().unwrap().to_bits(), v.to_bits(), "{line}");
+            assert!(line.len() < 26, "{line}");
+        }
+    }
+}
