@@ -1,6 +1,8 @@
 //! `mvms simulate`: a thin layer over `mvms::cosim`.
 
 use std::io::IsTerminal;
+
+use indicatif::{ProgressBar, ProgressStyle};
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -101,14 +103,20 @@ pub fn run(args: SimulateArgs) -> Result<(), String> {
         eprintln!("stepping order: {}", simulation.order().join(", "));
     }
     let (steps, stop) = (simulation.steps(), options.stop.or(system.structure.stop_time).unwrap_or(0.0));
-    let terminal = std::io::stderr().is_terminal();
+    // A progress bar with the simulated time and the real-time factor, when someone watches.
+    let bar = if std::io::stderr().is_terminal() { ProgressBar::new(steps) } else { ProgressBar::hidden() };
+    if let Ok(style) = ProgressStyle::with_template("{bar:40} {msg} (ETA {eta})") {
+        bar.set_style(style);
+    }
     let begin = Instant::now();
-    let mut last_shown = begin;
+    let mut calls = 0u64;
     let mut progress = |time: f64| {
-        if terminal && last_shown.elapsed().as_secs_f64() > 0.2 {
-            last_shown = Instant::now();
+        calls += 1;
+        // A message costs a formatted string: one per 4096 steps is plenty for the eye.
+        if calls.is_multiple_of(4096) && !bar.is_hidden() {
+            bar.set_position(calls);
             let factor = time / begin.elapsed().as_secs_f64();
-            eprint!("\r  t = {time:.3} s of {stop} s, {factor:.0}x real time   ");
+            bar.set_message(format!("t = {time:.3} s of {stop} s, {factor:.0}x real time"));
         }
     };
     let outcome = match &args.output {
@@ -122,9 +130,7 @@ pub fn run(args: SimulateArgs) -> Result<(), String> {
         }
         None => simulation.run(&mut History::default(), &mut progress),
     };
-    if terminal {
-        eprintln!();
-    }
+    bar.finish_and_clear();
     outcome.map_err(text)?;
     let wall = begin.elapsed().as_secs_f64();
     eprintln!(
