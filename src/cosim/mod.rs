@@ -90,9 +90,10 @@ pub struct Options {
     pub start: Option<f64>,
     pub stop: Option<f64>,
     pub step: Option<f64>,
-    /// Parameter sets (.ssv) applied to the components they name in order, after the SSD's
-    /// own bindings. Each entry: the component and the file.
-    pub parameter_sets: Vec<(String, PathBuf)>,
+    /// Parameter sets (.ssv) applied in order after the SSD's own bindings. Each entry: the
+    /// file, and the component it applies to; without one, the file's parameters are named
+    /// `Component.variable` (a parameter set of the whole system).
+    pub parameter_sets: Vec<(Option<String>, PathBuf)>,
     /// Values applied after the SSD's bindings and the parameter sets.
     pub settings: Vec<Setting>,
     /// Components whose FMU is swapped for another.
@@ -451,8 +452,17 @@ impl Simulation {
             }
         }
         for (component, path) in &options.parameter_sets {
-            let k = index_of(component, &format!("--parameter-set {}", path.display()))?;
+            let shown = format!("--parameter-set {}", path.display());
             for (name, value) in ssd::read_parameter_set(path)? {
+                let (k, name) = match component {
+                    Some(component) => (index_of(component, &shown)?, name),
+                    None => {
+                        let target = VariablePath::parse(&name).map_err(|_| {
+                            CosimError::Wiring(format!("{shown}: parameter \"{name}\" is not Component.variable (a set for one component is given as COMPONENT=FILE.ssv)"))
+                        })?;
+                        (index_of(&target.component, &shown)?, target.variable)
+                    }
+                };
                 assignments.push((k, name, value));
             }
         }

@@ -215,8 +215,9 @@ def test_an_algebraic_loop_is_reported_by_the_names_in_it(tmp_path):
 
 
 def test_parameter_sets_and_the_record_interval(tmp_path):
-    """--parameter-set applies an .ssv to one component (as --set would), and --record-interval
-    keeps every n-th communication point of the same run."""
+    """--parameter-set applies an .ssv to one component, or one with Component.variable names to
+    the system (as --set would), and --record-interval keeps every n-th communication point of
+    the same run."""
     ssv = tmp_path / "gain.ssv"
     ssv.write_text('''<?xml version="1.0" encoding="UTF-8"?>
 <ssv:ParameterSet xmlns:ssv="http://ssp-standard.org/SSP1/SystemStructureParameterValues" version="1.0" name="gain">
@@ -225,13 +226,17 @@ def test_parameter_sets_and_the_record_interval(tmp_path):
   </ssv:Parameters>
 </ssv:ParameterSet>
 ''')
+    system_ssv = tmp_path / "system.ssv"
+    system_ssv.write_text(ssv.read_text().replace('name="g"', 'name="skyhook.g"'))
     runs = {}
     for name, arguments in [("ssv", ["--parameter-set", f"skyhook={ssv}"]), ("set", ["--set", "skyhook.g=400"]),
+                            ("system", ["--parameter-set", str(system_ssv)]),
                             ("every", ["--set", "skyhook.g=400", "--record-interval", "0.01"]), ("nominal", [])]:
         output = tmp_path / f"{name}.csv"
         simulate(FMU_DIR / "ActuatorMode.ssp", "--stop", 2, "--record", "plant.a1", "--output", output, *arguments)
         runs[name] = read_csv(output)[1]
     assert np.array_equal(runs["ssv"], runs["set"])
+    assert np.array_equal(runs["system"], runs["set"])
     assert not np.array_equal(runs["ssv"], runs["nominal"])
     assert np.array_equal(runs["every"], runs["set"][::10])
 
@@ -352,3 +357,19 @@ def test_a_replacement_that_does_not_fit_is_named():
                     check=False)
     assert done.returncode == 1
     assert "--replace: the system has no component pump (it has ground, plant," in done.stderr, done.stderr
+
+
+def test_the_csv_is_what_mvms_tfestimate_reads(tmp_path):
+    """The simulated actuator-mode histories through the project's own estimator: the VIBISIO's
+    response to the ground well above the isolation corner is far below 1."""
+    output = tmp_path / "history.csv"
+    simulate(FMU_DIR / "ActuatorMode.ssp", "--stop", 200, "--record", "ground.a0", "--record", "plant.a1",
+             "--output", output)
+    done = subprocess.run([str(MVMS), "tfestimate", str(output), "ground.a0", "plant.a1", "--fs", "1000", "--segment",
+                           "8192"], capture_output=True, text=True, timeout=120)
+    assert done.returncode == 0, done.stderr
+    rows = np.array([[float(x) for x in line.split(",")] for line in done.stdout.splitlines()[1:]])
+    frequency, magnitude_db = rows[:, 0], rows[:, 3]
+    assert np.all(np.isfinite(rows))
+    band = (frequency > 5) & (frequency < 20)
+    assert np.max(magnitude_db[band]) < -20, np.max(magnitude_db[band])

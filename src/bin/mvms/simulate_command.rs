@@ -26,9 +26,10 @@ pub struct SimulateArgs {
     /// Enumeration by item name or number, a Boolean as true/false/1/0.
     #[arg(long = "set", value_name = "COMPONENT.VARIABLE=VALUE")]
     set: Vec<String>,
-    /// Component=file.ssv: a parameter set applied to one component (repeatable), after the
-    /// SSD's own values and before --set.
-    #[arg(long = "parameter-set", value_name = "COMPONENT=FILE.ssv")]
+    /// file.ssv with parameters named Component.variable, or Component=file.ssv with the
+    /// component's own names: applied (repeatable, in order) after the SSD's own values and
+    /// before --set.
+    #[arg(long = "parameter-set", value_name = "[COMPONENT=]FILE.ssv")]
     parameter_set: Vec<String>,
     /// Component=path/Other.fmu: run another FMU in a component's place (repeatable); every
     /// connected variable must exist in it with the same causality and a compatible type.
@@ -68,6 +69,23 @@ fn pairs(list: &[String], option: &str) -> Result<Vec<(String, PathBuf)>, String
         .collect()
 }
 
+/// `file.ssv` (an existing file, whatever its name holds) or `Component=file.ssv`.
+fn parameter_sets(list: &[String]) -> Result<Vec<(Option<String>, PathBuf)>, String> {
+    list.iter()
+        .map(|text| {
+            if std::path::Path::new(text).is_file() {
+                return Ok((None, PathBuf::from(text)));
+            }
+            match text.split_once('=') {
+                Some((component, path)) if !component.is_empty() && !path.is_empty() => {
+                    Ok((Some(component.into()), path.into()))
+                }
+                _ => Err(format!("--parameter-set {text}: no such file (nor COMPONENT=FILE.ssv)")),
+            }
+        })
+        .collect()
+}
+
 pub fn run(args: SimulateArgs) -> Result<(), String> {
     let text = |e: CosimError| e.to_string();
     let system = System::read(&args.system).map_err(text)?;
@@ -75,7 +93,7 @@ pub fn run(args: SimulateArgs) -> Result<(), String> {
         start: args.start,
         stop: args.stop,
         step: args.step,
-        parameter_sets: pairs(&args.parameter_set, "--parameter-set")?,
+        parameter_sets: parameter_sets(&args.parameter_set)?,
         settings: args.set.iter().map(|s| Setting::parse(s)).collect::<Result<_, _>>().map_err(text)?,
         replacements: pairs(&args.replace, "--replace")?,
         record: None,
