@@ -328,6 +328,11 @@ impl Simulation {
         if stop_ns < start_ns {
             return Err(CosimError::Wiring(format!("the stop time {stop} s is before the start {start} s")));
         }
+        if (stop_ns - start_ns) % step_ns != 0 {
+            return Err(CosimError::Wiring(format!(
+                "from {start} s to {stop} s is not a whole number of steps of {step} s"
+            )));
+        }
         let steps = ((stop_ns - start_ns) / step_ns) as u64;
 
         let names: Vec<String> = structure.components.iter().map(|c| c.name.clone()).collect();
@@ -473,6 +478,12 @@ impl Simulation {
         for setting in &options.settings {
             let k = index_of(&setting.target.component, &format!("--set {}", setting.target))?;
             let v = variable(k, &setting.target.variable)?;
+            if let Some(connection) = connected_inputs.get(&(k, v.value_reference)) {
+                return Err(CosimError::Wiring(format!(
+                    "--set {}: the input is driven by the connection {connection}, which would overwrite the value",
+                    setting.target
+                )));
+            }
             apply(&mut instances[k], &v, &Parsed::Text(&setting.value))?;
         }
 

@@ -110,6 +110,17 @@ def test_a_setting_the_fmu_refuses_is_reported_with_the_fmus_reason():
     assert "plant.damping is Integer; \"rayleigh\" is not a whole number" in done.stderr, done.stderr
 
 
+def test_options_that_cannot_be_honoured_are_refused():
+    """A connected input cannot be set (the connection would overwrite it), and a run must be a
+    whole number of steps."""
+    done = simulate(FMU_DIR / "ActuatorMode.ssp", "--stop", 0.01, "--set", "plant.f_c1=1", check=False)
+    assert done.returncode == 1
+    assert "--set plant.f_c1: the input is driven by the connection skyhook.f_c -> plant.f_c1" in done.stderr, done.stderr
+    done = simulate(FMU_DIR / "ActuatorMode.ssp", "--stop", 1, "--step", 0.3, check=False)
+    assert done.returncode == 1
+    assert "from 0 s to 1 s is not a whole number of steps of 0.3 s" in done.stderr, done.stderr
+
+
 def rewritten_ssd(tmp_path, old, new):
     ssd = unpacked_ssd(tmp_path, "ActuatorMode")
     text = ssd.read_text()
