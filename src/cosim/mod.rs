@@ -307,190 +307,27 @@ impl Simulation {
     /// against the FMUs' descriptions, instantiates and initialises.
     pub fn new(system: &System, options: &Options) -> Result<Simulation, CosimError> {
         let structure = &system.structure;
-        let start = options.start.or(structure.start_time).unwrap_or(0.0);
-        let stop = options.stop.or(structure.stop_time).ok_or_else(|| {
-            CosimError::Wiring(format!(
-                "{}: no stop time (the SSD's DefaultExperiment gives none); give --stop",
-                system.path.display()
-            ))
-        })?;
-        let step = options.step.or(structure.step_size).ok_or_else(|| {
-            CosimError::Wiring(format!(
-                "{}: no step size (the SSD has no FixedStepAlgorithm annotation); give --step",
-                system.path.display()
-            ))
-        })?;
-        let (start_ns, stop_ns, step_ns) =
-            (seconds_to_ns("start", start)?, seconds_to_ns("stop", stop)?, seconds_to_ns("step", step)?);
-        if step_ns <= 0 {
-            return Err(CosimError::Wiring(format!("the step {step} s is not a positive number of nanoseconds")));
-        }
-        if stop_ns < start_ns {
-            return Err(CosimError::Wiring(format!("the stop time {stop} s is before the start {start} s")));
-        }
-        if (stop_ns - start_ns) % step_ns != 0 {
-            return Err(CosimError::Wiring(format!(
-                "from {start} s to {stop} s is not a whole number of steps of {step} s"
-            )));
-        }
-        let steps = ((stop_ns - start_ns) / step_ns) as u64;
-
+        let experiment = Experiment::of(system, options)?;
         let names: Vec<String> = structure.components.iter().map(|c| c.name.clone()).collect();
-        let index_of = |name: &str, what: &str| {
-            names.iter().position(|n| n == name).ok_or_else(|| {
-                CosimError::Wiring(format!("{what}: the system has no component {name} (it has {})", names.join(", ")))
-            })
-        };
         let mut sources = system.sources.clone();
         for (component, path) in &options.replacements {
-            sources[index_of(component, "--replace")?] = path.clone();
+            sources[index_of(&names, component, "--replace")?] = path.clone();
         }
-        let mut loaded: HashMap<PathBuf, Arc<Fmu>> = HashMap::new();
-        let mut instances = Vec::with_capacity(names.len());
-        for (name, source) in names.iter().zip(&sources) {
-            let fmu = match loaded.get(source) {
-                Some(fmu) => fmu.clone(),
-                None => {
-                    let fmu = Fmu::load(source)?;
-                    loaded.insert(source.clone(), fmu.clone());
-                    fmu
-                }
-            };
-            instances.push(Instance::new(&fmu, name, options.quiet)?);
-        }
-        let fmus: Vec<Arc<Fmu>> = instances.iter().map(|i| i.fmu.clone()).collect();
-        let variable = |component: usize, name: &str| -> Result<ScalarVariable, CosimError> {
-            let fmu = &fmus[component];
-            fmu.description.variable(name).cloned().ok_or_else(|| {
-                CosimError::Wiring(format!(
-                    "component {} ({}) has no variable {name}",
-                    names[component],
-                    fmu.path.file_name().map(|f| f.to_string_lossy().into_owned()).unwrap_or_default()
-                ))
-            })
-        };
-
-        let count = names.len();
-        let (mut outputs, mut inputs, mut recorded) = (
-            (0..count).map(|_| Channels::default()).collect::<Vec<_>>(),
-            (0..count).map(|_| Channels::default()).collect::<Vec<_>>(),
-            (0..count).map(|_| Channels::default()).collect::<Vec<_>>(),
-        );
-        let mut routes = Vec::new();
-        let mut connected_inputs: HashMap<(usize, u32), String> = HashMap::new();
-        for c in &structure.connections {
-            let shown = format!("{}.{} -> {}.{}", c.start_element, c.start_connector, c.end_element, c.end_connector);
-            let (from, to) = (index_of(&c.start_element, &shown)?, index_of(&c.end_element, &shown)?);
-            let (output, input) = (variable(from, &c.start_connector)?, variable(to, &c.end_connector)?);
-            if output.causality != "output" {
-                return Err(CosimError::Wiring(format!(
-                    "connection {shown}: {}.{} is {}, not an output",
-                    c.start_element, output.name, output.causality
-                )));
-            }
-            if input.causality != "input" {
-                return Err(CosimError::Wiring(format!(
-                    "connection {shown}: {}.{} is {}, not an input",
-                    c.end_element, input.name, input.causality
-                )));
-            }
-            if !output.value_type.connects_to(input.value_type) || output.value_type == ValueType::String {
-                return Err(CosimError::Wiring(format!(
-                    "connection {shown}: a {} output cannot drive a {} input",
-                    output.value_type.name(),
-                    input.value_type.name()
-                )));
-            }
-            if output.value_type != ValueType::Real && (c.factor != 1.0 || c.offset != 0.0) {
-                return Err(CosimError::Wiring(format!(
-                    "connection {shown}: a linear transformation applies to Real connections only"
-                )));
-            }
-            if let Some(earlier) = connected_inputs.insert((to, input.value_reference), shown.clone()) {
-                return Err(CosimError::Wiring(format!(
-                    "connection {shown}: {}.{} is already driven by {earlier}",
-                    c.end_element, input.name
-                )));
-            }
-            routes.push(Route {
-                from: (from, outputs[from].slot(&output)),
-                to: (to, inputs[to].slot(&input)),
-                factor: c.factor,
-                offset: c.offset,
-            });
-        }
-
-        let graph = Graph::of(&fmus, &names, structure)?;
-
-        let wanted: Vec<VariablePath> = match &options.record {
-            Some(list) => list.clone(),
-            None => {
-                let mut all = Vec::new();
-                for c in &structure.connections {
-                    let p = VariablePath { component: c.start_element.clone(), variable: c.start_connector.clone() };
-                    if !all.contains(&p) {
-                        all.push(p);
-                    }
-                }
-                all
-            }
-        };
-        let mut record_slots = Vec::with_capacity(wanted.len());
-        for p in &wanted {
-            let component = index_of(&p.component, &format!("--record {p}"))?;
-            let v = variable(component, &p.variable)?;
-            if v.value_type == ValueType::String {
-                return Err(CosimError::Wiring(format!("--record {p}: String variables cannot be recorded")));
-            }
-            record_slots.push((component, recorded[component].slot(&v)));
-        }
-
+        let mut instances = instantiate(&names, &sources, options.quiet)?;
+        let lookup = Lookup { names: &names, fmus: instances.iter().map(|i| i.fmu.clone()).collect() };
+        let wiring = Wiring::of(&lookup, structure)?;
+        let graph = Graph::of(&lookup.fmus, &names, structure)?;
+        let (recorded_names, recorded, record_slots) = recording(&lookup, structure, options)?;
         for instance in &mut instances {
-            instance.setup_experiment(start, None)?;
+            instance.setup_experiment(experiment.start, None)?;
             instance.enter_initialization_mode()?;
         }
-        // Parameter values: the SSD's bindings, then the parameter sets, then the settings.
-        let mut assignments: Vec<(usize, String, ParameterValue)> = Vec::new();
-        for (k, component) in structure.components.iter().enumerate() {
-            for (name, value) in &component.parameters {
-                assignments.push((k, name.clone(), value.clone()));
-            }
-        }
-        for (component, path) in &options.parameter_sets {
-            let shown = format!("--parameter-set {}", path.display());
-            for (name, value) in ssd::read_parameter_set(path)? {
-                let (k, name) = match component {
-                    Some(component) => (index_of(component, &shown)?, name),
-                    None => {
-                        let target = VariablePath::parse(&name).map_err(|_| {
-                            CosimError::Wiring(format!("{shown}: parameter \"{name}\" is not Component.variable (a set for one component is given as COMPONENT=FILE.ssv)"))
-                        })?;
-                        (index_of(&target.component, &shown)?, target.variable)
-                    }
-                };
-                assignments.push((k, name, value));
-            }
-        }
-        for (k, name, value) in &assignments {
-            let v = variable(*k, name)?;
-            apply(&mut instances[*k], &v, &Parsed::Typed(value.clone()))?;
-        }
-        for setting in &options.settings {
-            let k = index_of(&setting.target.component, &format!("--set {}", setting.target))?;
-            let v = variable(k, &setting.target.variable)?;
-            if let Some(connection) = connected_inputs.get(&(k, v.value_reference)) {
-                return Err(CosimError::Wiring(format!(
-                    "--set {}: the input is driven by the connection {connection}, which would overwrite the value",
-                    setting.target
-                )));
-            }
-            apply(&mut instances[k], &v, &Parsed::Text(&setting.value))?;
-        }
+        assign_values(&lookup, &mut instances, structure, options, &wiring.connected_inputs)?;
 
-        let record_every = options.record_every.max(1) as u64;
+        let count = names.len();
         let mut routes_from = vec![Vec::new(); count];
         let mut targets_of: Vec<Vec<usize>> = vec![Vec::new(); count];
-        for (r, route) in routes.iter().enumerate() {
+        for (r, route) in wiring.routes.iter().enumerate() {
             routes_from[route.from.0].push(r);
             if !targets_of[route.from.0].contains(&route.to.0) {
                 targets_of[route.from.0].push(route.to.0);
@@ -499,21 +336,21 @@ impl Simulation {
         let mut simulation = Simulation {
             names,
             instances,
-            outputs,
-            inputs,
+            outputs: wiring.outputs,
+            inputs: wiring.inputs,
             recorded,
-            routes,
+            routes: wiring.routes,
             routes_from,
             targets_of,
             order: graph.stepping_order(),
             algorithm: options.algorithm,
             initial_transfers: graph.longest_feedthrough_chain + 1,
             record_slots,
-            recorded_names: wanted,
-            start_ns,
-            step_ns,
-            steps,
-            record_every,
+            recorded_names,
+            start_ns: experiment.start_ns,
+            step_ns: experiment.step_ns,
+            steps: experiment.steps,
+            record_every: options.record_every.max(1) as u64,
             row: Vec::new(),
         };
         // Initial outputs travel along every chain of the structure: each transfer carries them
@@ -653,6 +490,230 @@ impl Simulation {
         }
         Ok(())
     }
+}
+
+/// Start, step and number of steps, in libcosim's integer nanoseconds.
+struct Experiment {
+    start: f64,
+    start_ns: i64,
+    step_ns: i64,
+    steps: u64,
+}
+
+impl Experiment {
+    fn of(system: &System, options: &Options) -> Result<Experiment, CosimError> {
+        let structure = &system.structure;
+        let start = options.start.or(structure.start_time).unwrap_or(0.0);
+        let stop = options.stop.or(structure.stop_time).ok_or_else(|| {
+            CosimError::Wiring(format!(
+                "{}: no stop time (the SSD's DefaultExperiment gives none); give --stop",
+                system.path.display()
+            ))
+        })?;
+        let step = options.step.or(structure.step_size).ok_or_else(|| {
+            CosimError::Wiring(format!(
+                "{}: no step size (the SSD has no FixedStepAlgorithm annotation); give --step",
+                system.path.display()
+            ))
+        })?;
+        let (start_ns, stop_ns, step_ns) =
+            (seconds_to_ns("start", start)?, seconds_to_ns("stop", stop)?, seconds_to_ns("step", step)?);
+        if step_ns <= 0 {
+            return Err(CosimError::Wiring(format!("the step {step} s is not a positive number of nanoseconds")));
+        }
+        if stop_ns < start_ns {
+            return Err(CosimError::Wiring(format!("the stop time {stop} s is before the start {start} s")));
+        }
+        if (stop_ns - start_ns) % step_ns != 0 {
+            return Err(CosimError::Wiring(format!(
+                "from {start} s to {stop} s is not a whole number of steps of {step} s"
+            )));
+        }
+        Ok(Experiment { start, start_ns, step_ns, steps: ((stop_ns - start_ns) / step_ns) as u64 })
+    }
+}
+
+fn index_of(names: &[String], name: &str, what: &str) -> Result<usize, CosimError> {
+    names.iter().position(|n| n == name).ok_or_else(|| {
+        CosimError::Wiring(format!("{what}: the system has no component {name} (it has {})", names.join(", ")))
+    })
+}
+
+/// One instance per component; a file that several components use is loaded once.
+fn instantiate(names: &[String], sources: &[PathBuf], quiet: bool) -> Result<Vec<Instance>, CosimError> {
+    let mut loaded: HashMap<&PathBuf, Arc<Fmu>> = HashMap::new();
+    let mut instances = Vec::with_capacity(names.len());
+    for (name, source) in names.iter().zip(sources) {
+        let fmu = match loaded.get(source) {
+            Some(fmu) => fmu.clone(),
+            None => {
+                let fmu = Fmu::load(source)?;
+                loaded.insert(source, fmu.clone());
+                fmu
+            }
+        };
+        instances.push(Instance::new(&fmu, name, quiet)?);
+    }
+    Ok(instances)
+}
+
+/// Finds components and their variables, with messages that name them.
+struct Lookup<'a> {
+    names: &'a [String],
+    fmus: Vec<Arc<Fmu>>,
+}
+
+impl Lookup<'_> {
+    fn component(&self, name: &str, what: &str) -> Result<usize, CosimError> {
+        index_of(self.names, name, what)
+    }
+
+    fn variable(&self, component: usize, name: &str) -> Result<ScalarVariable, CosimError> {
+        let fmu = &self.fmus[component];
+        fmu.description.variable(name).cloned().ok_or_else(|| {
+            CosimError::Wiring(format!(
+                "component {} ({}) has no variable {name}",
+                self.names[component],
+                fmu.path.file_name().map(|f| f.to_string_lossy().into_owned()).unwrap_or_default()
+            ))
+        })
+    }
+}
+
+/// The connections checked against the FMUs and resolved to buffer slots.
+struct Wiring {
+    outputs: Vec<Channels>,
+    inputs: Vec<Channels>,
+    routes: Vec<Route>,
+    /// Each driven input, with the connection that drives it (as shown in messages).
+    connected_inputs: HashMap<(usize, u32), String>,
+}
+
+impl Wiring {
+    fn of(lookup: &Lookup, structure: &SystemStructure) -> Result<Wiring, CosimError> {
+        let count = lookup.names.len();
+        let mut wiring = Wiring {
+            outputs: (0..count).map(|_| Channels::default()).collect(),
+            inputs: (0..count).map(|_| Channels::default()).collect(),
+            routes: Vec::new(),
+            connected_inputs: HashMap::new(),
+        };
+        for c in &structure.connections {
+            let shown = format!("{}.{} -> {}.{}", c.start_element, c.start_connector, c.end_element, c.end_connector);
+            let (from, to) = (lookup.component(&c.start_element, &shown)?, lookup.component(&c.end_element, &shown)?);
+            let (output, input) = (lookup.variable(from, &c.start_connector)?, lookup.variable(to, &c.end_connector)?);
+            let refuse = |why: String| Err(CosimError::Wiring(format!("connection {shown}: {why}")));
+            if output.causality != "output" {
+                return refuse(format!("{}.{} is {}, not an output", c.start_element, output.name, output.causality));
+            }
+            if input.causality != "input" {
+                return refuse(format!("{}.{} is {}, not an input", c.end_element, input.name, input.causality));
+            }
+            if !output.value_type.connects_to(input.value_type) || output.value_type == ValueType::String {
+                return refuse(format!(
+                    "a {} output cannot drive a {} input",
+                    output.value_type.name(),
+                    input.value_type.name()
+                ));
+            }
+            if output.value_type != ValueType::Real && (c.factor != 1.0 || c.offset != 0.0) {
+                return refuse("a linear transformation applies to Real connections only".into());
+            }
+            if let Some(earlier) = wiring.connected_inputs.insert((to, input.value_reference), shown.clone()) {
+                return refuse(format!("{}.{} is already driven by {earlier}", c.end_element, input.name));
+            }
+            wiring.routes.push(Route {
+                from: (from, wiring.outputs[from].slot(&output)),
+                to: (to, wiring.inputs[to].slot(&input)),
+                factor: c.factor,
+                offset: c.offset,
+            });
+        }
+        Ok(wiring)
+    }
+}
+
+type RecordSlots = Vec<(usize, (ValueType, usize))>;
+
+/// The recorded variables (default: every connected output): their names, per-component
+/// buffers and slots.
+fn recording(
+    lookup: &Lookup,
+    structure: &SystemStructure,
+    options: &Options,
+) -> Result<(Vec<VariablePath>, Vec<Channels>, RecordSlots), CosimError> {
+    let wanted: Vec<VariablePath> = match &options.record {
+        Some(list) => list.clone(),
+        None => {
+            let mut all = Vec::new();
+            for c in &structure.connections {
+                let p = VariablePath { component: c.start_element.clone(), variable: c.start_connector.clone() };
+                if !all.contains(&p) {
+                    all.push(p);
+                }
+            }
+            all
+        }
+    };
+    let mut recorded: Vec<Channels> = (0..lookup.names.len()).map(|_| Channels::default()).collect();
+    let mut slots = Vec::with_capacity(wanted.len());
+    for p in &wanted {
+        let component = lookup.component(&p.component, &format!("--record {p}"))?;
+        let v = lookup.variable(component, &p.variable)?;
+        if v.value_type == ValueType::String {
+            return Err(CosimError::Wiring(format!("--record {p}: String variables cannot be recorded")));
+        }
+        slots.push((component, recorded[component].slot(&v)));
+    }
+    Ok((wanted, recorded, slots))
+}
+
+/// Sets the values, each later one winning: the SSD's bindings, the parameter sets, the
+/// settings (which may not name a connected input).
+fn assign_values(
+    lookup: &Lookup,
+    instances: &mut [Instance],
+    structure: &SystemStructure,
+    options: &Options,
+    connected_inputs: &HashMap<(usize, u32), String>,
+) -> Result<(), CosimError> {
+    let mut assignments: Vec<(usize, String, ParameterValue)> = Vec::new();
+    for (k, component) in structure.components.iter().enumerate() {
+        for (name, value) in &component.parameters {
+            assignments.push((k, name.clone(), value.clone()));
+        }
+    }
+    for (component, path) in &options.parameter_sets {
+        let shown = format!("--parameter-set {}", path.display());
+        for (name, value) in ssd::read_parameter_set(path)? {
+            let (k, name) = match component {
+                Some(component) => (lookup.component(component, &shown)?, name),
+                None => {
+                    let target = VariablePath::parse(&name).map_err(|_| {
+                        CosimError::Wiring(format!("{shown}: parameter \"{name}\" is not Component.variable (a set for one component is given as COMPONENT=FILE.ssv)"))
+                    })?;
+                    (lookup.component(&target.component, &shown)?, target.variable)
+                }
+            };
+            assignments.push((k, name, value));
+        }
+    }
+    for (k, name, value) in &assignments {
+        let v = lookup.variable(*k, name)?;
+        apply(&mut instances[*k], &v, &Parsed::Typed(value.clone()))?;
+    }
+    for setting in &options.settings {
+        let k = lookup.component(&setting.target.component, &format!("--set {}", setting.target))?;
+        let v = lookup.variable(k, &setting.target.variable)?;
+        if let Some(connection) = connected_inputs.get(&(k, v.value_reference)) {
+            return Err(CosimError::Wiring(format!(
+                "--set {}: the input is driven by the connection {connection}, which would overwrite the value",
+                setting.target
+            )));
+        }
+        apply(&mut instances[k], &v, &Parsed::Text(&setting.value))?;
+    }
+    Ok(())
 }
 
 /// The dependencies of a system: between components (who drives whom) and between variables
