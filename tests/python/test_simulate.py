@@ -8,7 +8,6 @@ import subprocess
 import sys
 import sysconfig
 import textwrap
-import types
 import zipfile
 
 import numpy as np
@@ -320,11 +319,30 @@ def third_party(tmp_path_factory):
     return folder, env
 
 
-def third_party_structure(folder):
-    return types.SimpleNamespace(
-        components={"ground": ("GroundNoise", {}), "gain": (str(folder / "Gain.fmu"), {"k": 3.0}),
-                    "seismometer": ("Seismometer", {})},
-        connections=[("ground", "a0", "gain", "u"), ("gain", "y", "seismometer", "a")])
+def fmpy_in_a_child(folder, result):
+    """The FMPy master on the same system, in a child process: PythonFMU's binary runs inside
+    FMPy's own interpreter there, and the child leaves with os._exit once the histories are
+    saved, so that PythonFMU's teardown at interpreter exit (not ours to test) cannot touch the
+    test's process."""
+    script = textwrap.dedent(f"""
+        import os, sys, types
+        import numpy as np
+        sys.path.insert(0, {str(ROOT / "tests" / "python")!r})
+        from masters import FmpyMaster
+        structure = types.SimpleNamespace(
+            components={{"ground": ("GroundNoise", {{}}), "gain": ({str(folder / "Gain.fmu")!r}, {{"k": 3.0}}),
+                        "seismometer": ("Seismometer", {{}})}},
+            connections=[("ground", "a0", "gain", "u"), ("gain", "y", "seismometer", "a")])
+        master = FmpyMaster(structure)
+        _, history = master.run(1e-3, 2.0, [("gain", "y"), ("seismometer", "a_meas")])
+        master.free()
+        np.save({str(result)!r}, np.column_stack([history[("gain", "y")], history[("seismometer", "a_meas")]]))
+        sys.stdout.flush()
+        os._exit(0)
+    """)
+    done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stderr
+    return np.load(result)
 
 
 def test_a_third_party_fmu_runs_beside_ours_as_in_fmpy(tmp_path, third_party):
@@ -334,13 +352,11 @@ def test_a_third_party_fmu_runs_beside_ours_as_in_fmpy(tmp_path, third_party):
              "seismometer.a_meas", env=env)
     names, data = read_csv(output)
     assert names == ["time", "gain.y", "seismometer.a_meas"]
-    master = FmpyMaster(third_party_structure(folder))
-    _, fmpy = master.run(1e-3, 2.0, [("gain", "y"), ("seismometer", "a_meas")])
-    master.free()
+    fmpy = fmpy_in_a_child(folder, tmp_path / "fmpy.npy")
     assert data.shape == (2001, 3)
-    for j, key in enumerate([("gain", "y"), ("seismometer", "a_meas")], start=1):
-        assert np.any(fmpy[key] != 0.0)
-        assert np.array_equal(data[:, j], fmpy[key]), key
+    for j in (1, 2):
+        assert np.any(fmpy[:, j - 1] != 0.0)
+        assert np.array_equal(data[:, j], fmpy[:, j - 1]), names[j]
 
 
 def test_an_fmu_that_fails_at_half_a_second_stops_the_run_with_a_complete_csv(tmp_path, third_party):
