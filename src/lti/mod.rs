@@ -264,17 +264,7 @@ impl LinearBlock {
 
     /// Restores a state saved with [`LinearBlock::state`].
     pub fn set_state(&mut self, state: &[f64]) -> Result<(), LtiError> {
-        if state.len() != self.state.len() {
-            return Err(LtiError::Dimension {
-                name: "state",
-                rows: state.len(),
-                cols: 1,
-                expected_rows: self.state.len(),
-                expected_cols: 1,
-            });
-        }
-        self.state.copy_from_slice(state);
-        Ok(())
+        restore_state(&mut self.state, state)
     }
 }
 
@@ -337,6 +327,21 @@ impl Stepper {
             Stepper::Modal(b) => b.set_state(state),
         }
     }
+}
+
+/// Copies a saved state into a block's, refusing one of another length.
+pub(crate) fn restore_state(into: &mut DVector<f64>, state: &[f64]) -> Result<(), LtiError> {
+    if state.len() != into.len() {
+        return Err(LtiError::Dimension {
+            name: "state",
+            rows: state.len(),
+            cols: 1,
+            expected_rows: into.len(),
+            expected_cols: 1,
+        });
+    }
+    into.copy_from_slice(state);
+    Ok(())
 }
 
 /// A single-input single-output transfer function num(s)/den(s), coefficients in descending

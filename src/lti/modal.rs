@@ -549,17 +549,7 @@ impl ModalBlock {
     }
 
     pub fn set_state(&mut self, state: &[f64]) -> Result<(), LtiError> {
-        if state.len() != self.state.len() {
-            return Err(LtiError::Dimension {
-                name: "state",
-                rows: state.len(),
-                cols: 1,
-                expected_rows: self.state.len(),
-                expected_cols: 1,
-            });
-        }
-        self.state.copy_from_slice(state);
-        Ok(())
+        super::restore_state(&mut self.state, state)
     }
 }
 
