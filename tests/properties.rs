@@ -67,13 +67,7 @@ fn resources() -> CString {
 }
 
 fn instantiate() -> fmi2Component {
-    let callbacks = fmi2CallbackFunctions {
-        logger: None,
-        allocateMemory: None,
-        freeMemory: None,
-        stepFinished: None,
-        componentEnvironment: null_mut(),
-    };
+    let callbacks = fmi2CallbackFunctions::silent();
     let name = CString::new("property").unwrap();
     let (guid, resources) = (mvms2dof_guid(), resources());
     fmi2Instantiate(name.as_ptr(), fmi2CoSimulation, guid.as_ptr(), resources.as_ptr(), &callbacks, 0, 0)
@@ -288,6 +282,8 @@ fn hostile_real() -> impl Strategy<Value = f64> {
         Just(-1e300),
         Just(5e-324),
         Just(1e308),
+        // Finite, yet A h overflows in A^8: the step that hung nalgebra's exponential.
+        Just(1e50),
     ]
 }
 

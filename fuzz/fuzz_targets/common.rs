@@ -1,7 +1,6 @@
 //! What the targets on the C interface share: an Mvms2Dof instance from the project's data/.
 
 use std::ffi::CString;
-use std::ptr::null_mut;
 
 use mvms::fmi2::exports::*;
 use mvms::fmi2::types::*;
@@ -11,13 +10,7 @@ pub fn instantiate() -> fmi2Component {
     let guid = CString::new(mvms::fmi2::describe::guid(spec).expect("guid")).unwrap();
     let resources = CString::new(format!("file://{}/../data", env!("CARGO_MANIFEST_DIR"))).unwrap();
     let name = CString::new("fuzz").unwrap();
-    let callbacks = fmi2CallbackFunctions {
-        logger: None,
-        allocateMemory: None,
-        freeMemory: None,
-        stepFinished: None,
-        componentEnvironment: null_mut(),
-    };
+    let callbacks = fmi2CallbackFunctions::silent();
     fmi2Instantiate(name.as_ptr(), fmi2CoSimulation, guid.as_ptr(), resources.as_ptr(), &callbacks, 0, 0)
 }
 

@@ -302,7 +302,7 @@ impl Instance {
             }
             Err(e) => {
                 self.phase = Phase::Error;
-                Err(Refusal::error(format!("fmi2DoStep at t = {current} s, h = {step} s: {e}")))
+                Err(Refusal::error(format!("fmi2DoStep at t = {current} s, h = {step:e} s: {e}")))
             }
         }
     }

@@ -69,6 +69,20 @@ pub struct fmi2CallbackFunctions {
     pub componentEnvironment: fmi2ComponentEnvironment,
 }
 
+impl fmi2CallbackFunctions {
+    /// Callbacks without a logger or an environment: what a test or a fuzz target passes when
+    /// it checks statuses and values only (an FMU must accept a null logger).
+    pub fn silent() -> Self {
+        fmi2CallbackFunctions {
+            logger: None,
+            allocateMemory: None,
+            freeMemory: None,
+            stepFinished: None,
+            componentEnvironment: std::ptr::null_mut(),
+        }
+    }
+}
+
 /// fmi2EventInfo (Model Exchange only; declared so that every fmi2 symbol has its signature).
 #[repr(C)]
 pub struct fmi2EventInfo {

@@ -7,6 +7,10 @@ pub use modal::{ModalBlock, ModalDiscrete, ModalError, ModalForm};
 
 use nalgebra::{Complex, DMatrix, DVector};
 
+/// The largest 1-norm of [[A, B], [0, 0]] h whose exponential is formed (see
+/// `StateSpace::discretize_zoh`).
+pub const MAX_EXPONENT_NORM: f64 = 1e30;
+
 /// Why a linear system could not be built or discretised.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum LtiError {
@@ -14,9 +18,11 @@ pub enum LtiError {
     Dimension { name: &'static str, rows: usize, cols: usize, expected_rows: usize, expected_cols: usize },
     #[error("matrix {name} has a non-finite entry at ({row}, {col})")]
     NonFinite { name: &'static str, row: usize, col: usize },
-    #[error("communication step {0} s must be positive and finite")]
+    #[error("communication step {0:e} s must be positive and finite")]
     Step(f64),
-    #[error("the matrix exponential for step {0} s is not finite (the system is too fast or unstable for this step)")]
+    #[error(
+        "the matrix exponential for step {0:e} s cannot be formed (the system is too fast or unstable for this step)"
+    )]
     Exponential(f64),
     #[error("transfer function: {0}")]
     TransferFunction(String),
@@ -99,6 +105,16 @@ impl StateSpace {
         let mut augmented = DMatrix::<f64>::zeros(n + m, n + m);
         augmented.view_mut((0, 0), (n, n)).copy_from(&(&self.a * step));
         augmented.view_mut((0, n), (n, m)).copy_from(&(&self.b * step));
+        // nalgebra's exponential squares log2 of its norm estimate (from |A^8|^(1/8)) times:
+        // once A h is so large that A^8 overflows, that count is infinite and the call never
+        // returns. No system this crate steps comes near the bound (the stiffest plant mode,
+        // 3e4 rad/s, times a 1e6 s step is 3e10); beyond it the exponential cannot be formed.
+        let norm = (0..augmented.ncols())
+            .map(|j| augmented.column(j).iter().map(|x| x.abs()).sum::<f64>())
+            .fold(0.0, f64::max);
+        if norm.is_nan() || norm > MAX_EXPONENT_NORM {
+            return Err(LtiError::Exponential(step));
+        }
         let exponential = augmented.exp();
         if exponential.iter().any(|x| !x.is_finite()) {
             return Err(LtiError::Exponential(step));
@@ -484,5 +500,38 @@ mod tests {
             Err(LtiError::NonFinite { name: "A", row: 1, col: 0 })
         );
         assert!(TransferFunction::new(vec![1.0, 0.0, 0.0], vec![1.0, 1.0]).is_err());
+    }
+
+    /// Steps whose A h is too large for the exponential are refused at once. The last case was
+    /// found by the call_sequence fuzz target (an Mvms2Dof step that never returned).
+    #[test]
+    fn a_step_that_overflows_a_h_is_refused_not_a_hang() {
+        let fast = StateSpace::new(
+            DMatrix::from_row_slice(2, 2, &[0.0, 1.0, -1e300, -1e300]),
+            DMatrix::from_row_slice(2, 1, &[0.0, 1.0]),
+            DMatrix::from_row_slice(1, 2, &[1.0, 0.0]),
+            DMatrix::zeros(1, 1),
+        )
+        .unwrap();
+        assert_eq!(fast.discretize_zoh(1e10).unwrap_err(), LtiError::Exponential(1e10));
+        // Entries that are finite but whose column sum overflows the norm.
+        let sum = StateSpace::new(
+            DMatrix::from_row_slice(2, 2, &[-1e308, 0.0, -1e308, -1.0]),
+            DMatrix::from_row_slice(2, 1, &[0.0, 1.0]),
+            DMatrix::from_row_slice(1, 2, &[1.0, 0.0]),
+            DMatrix::zeros(1, 1),
+        )
+        .unwrap();
+        assert_eq!(sum.discretize_zoh(1.0).unwrap_err(), LtiError::Exponential(1.0));
+        // Finite, but A^8 overflows: this one hung in nalgebra's squaring loop.
+        let lag = StateSpace::new(
+            DMatrix::from_element(1, 1, -1.0),
+            DMatrix::from_element(1, 1, 1.0),
+            DMatrix::from_element(1, 1, 1.0),
+            DMatrix::zeros(1, 1),
+        )
+        .unwrap();
+        assert_eq!(lag.discretize_zoh(1e50).unwrap_err(), LtiError::Exponential(1e50));
+        assert!(lag.discretize_zoh(1e6).is_ok());
     }
 }

@@ -355,6 +355,12 @@ impl ModalForm {
         let mut transition = Vec::with_capacity(self.blocks.len());
         let mut input = self.input.clone();
         for (&(start, size), e) in self.blocks.iter().zip(&self.lambda) {
+            // The bound of the dense discretisation (`super::MAX_EXPONENT_NORM`): beyond it
+            // nalgebra's exponential of the 2x2 block's Van Loan matrix never returns.
+            let norm = step * (e[0].abs().max(e[1].abs()) + e[2].abs().max(e[3].abs()) + 1.0);
+            if norm.is_nan() || norm > super::MAX_EXPONENT_NORM {
+                return Err(LtiError::Exponential(step));
+            }
             let (exponential, gain) = small_exponential(size, *e, step);
             if exponential.iter().chain(&gain).any(|v| !v.is_finite()) {
                 return Err(LtiError::Exponential(step));

@@ -4,7 +4,6 @@
 
 use std::ffi::CString;
 use std::path::PathBuf;
-use std::ptr::null_mut;
 
 use fmi::traits::FmiImport;
 use mvms::fmi2::types::*;
@@ -78,13 +77,7 @@ pub unsafe fn start(api: &Api, guid: &str, resources: &str, parameters: &[(fmi2V
 /// # Safety
 /// `api` must come from [`load`] with its library still loaded.
 pub unsafe fn start_with(api: &Api, guid: &str, resources: &str, set: impl Fn(fmi2Component)) -> fmi2Component {
-    let callbacks = fmi2CallbackFunctions {
-        logger: None,
-        allocateMemory: None,
-        freeMemory: None,
-        stepFinished: None,
-        componentEnvironment: null_mut(),
-    };
+    let callbacks = fmi2CallbackFunctions::silent();
     let name = CString::new("rust-master").unwrap();
     let guid = CString::new(guid).unwrap();
     let resources = CString::new(resources).unwrap();

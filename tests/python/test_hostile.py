@@ -161,6 +161,22 @@ def test_plant_file_defaults_pass_the_parameter_checks(tmp_path, name, value):
     assert any("mvms_cb.plant" in m and "its default" in m and name in m for m in logbook.errors()), logbook.errors()
 
 
+@pytest.mark.parametrize("identifier", ["Mvms2Dof", "Seismometer", "SkyhookFeedback"])
+def test_a_step_too_long_for_the_exponential_is_refused_at_once(identifier):
+    """The call_sequence fuzz target found an fmi2DoStep of Mvms2Dof that never returned: a huge
+    finite step made the matrix exponential's squaring count infinite. Such a step is refused
+    with fmi2Error and a reason; a state saved before it restores, and stepping goes on."""
+    s = Slave(identifier)
+    state = s.fmu.getFMUstate()
+    assert call_status(s.fmu.doStep, 0.0, 1e50) == ERROR
+    assert any("matrix exponential for step 1e50 s cannot be formed" in m for m in s.logbook.errors()), s.logbook.errors()
+    s.fmu.setFMUstate(state)
+    for j in range(10):
+        s.fmu.doStep(j * 1e-3, 1e-3)
+    assert all_outputs_finite(s)
+    s.free()
+
+
 def test_communication_points_far_into_a_run_are_held_to_the_step_not_to_the_time():
     s = Slave("Mvms2Dof", initialise=False)
     start = 1e6
