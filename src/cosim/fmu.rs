@@ -193,6 +193,25 @@ pub struct Fmu {
 /// The largest FMU archive entry unpacked, a guard against a zip bomb.
 const MAX_ENTRY_BYTES: u64 = 2 << 30;
 
+/// The modelDescription.xml of an FMU file, read without unpacking or loading anything else
+/// (what a campaign checks its names against).
+pub fn read_description(path: &Path) -> Result<ModelDescription, CosimError> {
+    let fail = |reason: String| CosimError::Fmu { path: path.to_path_buf(), reason };
+    let file = std::fs::File::open(path).map_err(|e| fail(format!("cannot open it: {e}")))?;
+    let mut archive = zip::ZipArchive::new(file).map_err(|e| fail(format!("not a readable zip archive: {e}")))?;
+    let entry = archive.by_name("modelDescription.xml").map_err(|e| fail(format!("modelDescription.xml: {e}")))?;
+    if entry.size() > MAX_ENTRY_BYTES {
+        return Err(fail(format!(
+            "modelDescription.xml unpacks to {} bytes, more than the {MAX_ENTRY_BYTES} read",
+            entry.size()
+        )));
+    }
+    let mut text = String::new();
+    std::io::Read::read_to_string(&mut std::io::Read::take(entry, MAX_ENTRY_BYTES), &mut text)
+        .map_err(|e| fail(format!("modelDescription.xml: {e}")))?;
+    ModelDescription::parse(&text).map_err(|e| fail(format!("modelDescription.xml: {e}")))
+}
+
 impl Fmu {
     pub fn load(path: &Path) -> Result<Arc<Fmu>, CosimError> {
         let fail = |reason: String| CosimError::Fmu { path: path.to_path_buf(), reason };

@@ -306,6 +306,12 @@ impl Simulation {
     /// Loads every FMU (each file once), checks every connection, setting and record request
     /// against the FMUs' descriptions, instantiates and initialises.
     pub fn new(system: &System, options: &Options) -> Result<Simulation, CosimError> {
+        Simulation::with_fmus(system, options, &FmuCache::default())
+    }
+
+    /// As [`Simulation::new`], taking FMUs already loaded from `cache` (and leaving there those
+    /// it loads): a campaign unpacks each FMU once, not once a case.
+    pub fn with_fmus(system: &System, options: &Options, cache: &FmuCache) -> Result<Simulation, CosimError> {
         let structure = &system.structure;
         let experiment = Experiment::of(system, options)?;
         let names: Vec<String> = structure.components.iter().map(|c| c.name.clone()).collect();
@@ -313,7 +319,7 @@ impl Simulation {
         for (component, path) in &options.replacements {
             sources[index_of(&names, component, "--replace")?] = path.clone();
         }
-        let mut instances = instantiate(&names, &sources, options.quiet)?;
+        let mut instances = instantiate(&names, &sources, options.quiet, cache)?;
         let lookup = Lookup { names: &names, fmus: instances.iter().map(|i| i.fmu.clone()).collect() };
         let wiring = Wiring::of(&lookup, structure)?;
         let graph = Graph::of(&lookup.fmus, &names, structure)?;
@@ -540,21 +546,38 @@ fn index_of(names: &[String], name: &str, what: &str) -> Result<usize, CosimErro
 }
 
 /// One instance per component; a file that several components use is loaded once.
-fn instantiate(names: &[String], sources: &[PathBuf], quiet: bool) -> Result<Vec<Instance>, CosimError> {
-    let mut loaded: HashMap<&PathBuf, Arc<Fmu>> = HashMap::new();
+fn instantiate(
+    names: &[String],
+    sources: &[PathBuf],
+    quiet: bool,
+    cache: &FmuCache,
+) -> Result<Vec<Instance>, CosimError> {
     let mut instances = Vec::with_capacity(names.len());
     for (name, source) in names.iter().zip(sources) {
-        let fmu = match loaded.get(source) {
-            Some(fmu) => fmu.clone(),
-            None => {
-                let fmu = Fmu::load(source)?;
-                loaded.insert(source, fmu.clone());
-                fmu
-            }
-        };
-        instances.push(Instance::new(&fmu, name, quiet)?);
+        instances.push(Instance::new(&cache.load(source)?, name, quiet)?);
     }
     Ok(instances)
+}
+
+/// Loaded FMUs by file, shared between simulations (and threads). An FMU that may be
+/// instantiated only once per process is loaded afresh for each use instead: each copy is
+/// unpacked into its own folder, so its library is a library of its own.
+#[derive(Default)]
+pub struct FmuCache {
+    loaded: std::sync::Mutex<HashMap<PathBuf, Arc<Fmu>>>,
+}
+
+impl FmuCache {
+    pub fn load(&self, path: &Path) -> Result<Arc<Fmu>, CosimError> {
+        if let Some(fmu) = self.loaded.lock().map_err(|_| CosimError::Poisoned)?.get(path) {
+            return Ok(fmu.clone());
+        }
+        let fmu = Fmu::load(path)?;
+        if !fmu.description.instantiate_once {
+            self.loaded.lock().map_err(|_| CosimError::Poisoned)?.insert(path.to_path_buf(), fmu.clone());
+        }
+        Ok(fmu)
+    }
 }
 
 /// Finds components and their variables, with messages that name them.
