@@ -11,6 +11,8 @@
 //! - [`control`], [`structure`]: the controllers and the plants;
 //! - [`lti`], [`sparse`], [`validate`]: the numerics, free of FMI.
 
+#[cfg(feature = "cli")]
+pub mod campaign;
 pub mod control;
 #[cfg(feature = "cli")]
 pub mod cosim;

@@ -74,8 +74,15 @@ enum Command {
     /// files) with a fixed-step Jacobi master in libcosim's order, and write the recorded
     /// variables as CSV (docs/simulate.md).
     Simulate(simulate_command::SimulateArgs),
+    /// Virtual-testing campaigns: one system over factors, each case measured and judged
+    /// against requirements, results in a SQLite database that a rerun resumes
+    /// (docs/campaigns.md).
+    #[command(subcommand)]
+    Campaign(campaign_command::CampaignCommand),
 }
 
+#[path = "mvms/campaign_command.rs"]
+mod campaign_command;
 #[path = "mvms/hinf_command.rs"]
 mod hinf_command;
 #[path = "mvms/plant_command.rs"]
@@ -188,6 +195,7 @@ fn run(cli: Cli) -> Result<(), String> {
         Command::ReferencePlants(args) => plant_command::reference_plants(&args)?,
         Command::ExportPlant(args) => plant_command::export_plant(&args)?,
         Command::Simulate(args) => simulate_command::run(args)?,
+        Command::Campaign(command) => campaign_command::run(command)?,
         Command::Convert { input, output, variable } => {
             let matrix = read_matrix(&input, variable.as_deref())?;
             mvms::io::write_atomically(&output, mvms::io::matrix_market::to_text(&matrix).as_bytes())

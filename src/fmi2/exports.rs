@@ -13,7 +13,8 @@ use super::phase::{Call, CallResult, Phase, Refusal};
 use super::snapshot::{Snapshot, SnapshotBox, SNAPSHOT_MAGIC};
 use super::types::*;
 
-fn panic_text(payload: Box<dyn std::any::Any + Send>) -> String {
+/// The message of a caught panic (also what `campaign` records of a case that panicked).
+pub fn panic_text(payload: Box<dyn std::any::Any + Send>) -> String {
     payload
         .downcast_ref::<&str>()
         .map(|s| s.to_string())

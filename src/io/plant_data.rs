@@ -38,7 +38,8 @@ pub const MAX_DOFS: usize = 5_000;
 pub const MAX_FILE_BYTES: u64 = 3 * (MAX_DOFS * MAX_DOFS * 8) as u64 + (64 << 20);
 pub const VERSION: u32 = 1;
 
-fn fnv1a(bytes: &[u8]) -> u64 {
+/// The 64-bit FNV-1a digest (of a plant file's body; also what a campaign records of its file).
+pub fn fnv1a(bytes: &[u8]) -> u64 {
     bytes.iter().fold(0xcbf2_9ce4_8422_2325u64, |h, b| (h ^ u64::from(*b)).wrapping_mul(0x0100_0000_01b3))
 }
 

@@ -1,0 +1,223 @@
+//! From factors to cases: the cartesian product of the levels, the samples of the random
+//! factors, and the seeds, each a pure function of the campaign seed and the case (so a case
+//! gives the same bits alone, in any order, on any worker).
+
+use std::path::PathBuf;
+
+use super::file::{Campaign, Distribution, Factor, Overrides, Sampling};
+use crate::cosim::VariablePath;
+use crate::io::plant_data::fnv1a;
+use crate::noise::SampleStream;
+
+/// The id of the baseline case; the grid's cases are 1..=n, a search's evaluations
+/// [`search_case_id`].
+pub const BASELINE_ID: i64 = 0;
+
+/// The id of evaluation `k` of search `s` (k = 0 and 1: the bracket's ends).
+pub fn search_case_id(search: usize, evaluation: usize) -> i64 {
+    1_000_000 * (search as i64 + 1) + evaluation as i64
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum CaseKind {
+    Baseline,
+    Grid,
+    Search,
+}
+
+impl CaseKind {
+    pub fn name(self) -> &'static str {
+        match self {
+            CaseKind::Baseline => "baseline",
+            CaseKind::Grid => "case",
+            CaseKind::Search => "search",
+        }
+    }
+}
+
+/// One run of the system.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Case {
+    pub id: i64,
+    pub kind: CaseKind,
+    /// The factors' levels, for people: `controller.g=111.1, sample=3`.
+    pub label: String,
+    /// What the factors set, by column (`Component.variable`, or `Component.fmu` for a swap).
+    pub columns: Vec<(String, String)>,
+    /// Everything the case sets and swaps, the campaign's base first.
+    pub overrides: Overrides,
+}
+
+/// Seed `level` of a seeds factor: a non-negative Integer.
+pub fn derived_seed(campaign_seed: u64, factor: &str, level: usize) -> i32 {
+    let stream = SampleStream::new((campaign_seed ^ fnv1a(factor.as_bytes())) as i64);
+    (stream.uniform(level as i64) * f64::from(i32::MAX)) as i32
+}
+
+/// The value of a random factor in sample `sample` of `samples`.
+pub fn random_value(
+    campaign_seed: u64,
+    factor: &str,
+    distribution: Distribution,
+    sampling: Sampling,
+    sample: usize,
+    samples: usize,
+) -> f64 {
+    let stream = SampleStream::new((campaign_seed ^ fnv1a(factor.as_bytes()) ^ 0x5eed) as i64);
+    let u = match sampling {
+        Sampling::MonteCarlo => stream.uniform(sample as i64),
+        Sampling::LatinHypercube => {
+            // Each of the `samples` strata of [0, 1) holds one sample: a Fisher-Yates
+            // permutation (drawn from the same stream, after the offsets) assigns strata.
+            let mut strata: Vec<usize> = (0..samples).collect();
+            for j in (1..samples).rev() {
+                let pick = (stream.uniform((samples + j) as i64) * (j + 1) as f64) as usize;
+                strata.swap(j, pick.min(j));
+            }
+            (strata[sample] as f64 + stream.uniform(sample as i64)) / samples as f64
+        }
+    };
+    quantile(distribution, u)
+}
+
+/// The inverse distribution function at u in [0, 1).
+pub fn quantile(distribution: Distribution, u: f64) -> f64 {
+    match distribution {
+        Distribution::Uniform { low, high } => low + (high - low) * u,
+        Distribution::Relative { nominal, percent } => nominal * (1.0 + percent / 100.0 * (2.0 * u - 1.0)),
+        Distribution::Normal { mean, deviation } => {
+            use statrs::distribution::{ContinuousCDF, Normal};
+            // u = 0 would be minus infinity: the smallest u a 53-bit sample can be instead.
+            let u = u.clamp(f64::EPSILON / 2.0, 1.0 - f64::EPSILON / 2.0);
+            match Normal::new(mean, deviation) {
+                Ok(normal) => normal.inverse_cdf(u),
+                Err(_) => f64::NAN,
+            }
+        }
+    }
+}
+
+/// Adds `values` and `replacements` over `base`: a later value of the same variable, or a later
+/// swap of the same component, takes the place of the earlier one.
+pub fn layered(base: &Overrides, values: &[(VariablePath, String)], replacements: &[(String, PathBuf)]) -> Overrides {
+    let mut out = base.clone();
+    for (target, value) in values {
+        out.values.retain(|(t, _)| t != target);
+        out.values.push((target.clone(), value.clone()));
+    }
+    for (component, fmu) in replacements {
+        out.replacements.retain(|(c, _)| c != component);
+        out.replacements.push((component.clone(), fmu.clone()));
+    }
+    out
+}
+
+fn file_name(path: &std::path::Path) -> String {
+    path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default()
+}
+
+impl Factor {
+    /// How many levels the factor contributes to the grid (a random factor varies with the
+    /// sample instead: one).
+    pub fn level_count(&self) -> usize {
+        match self {
+            Factor::Levels { levels, .. } => levels.len(),
+            Factor::Swap { fmus, .. } => fmus.len(),
+            Factor::Seeds { count, .. } => *count,
+            Factor::Random { .. } => 1,
+        }
+    }
+}
+
+impl Campaign {
+    /// How many grid cases the factors give.
+    pub fn case_count(&self) -> usize {
+        self.factors.iter().map(Factor::level_count).product::<usize>() * self.samples
+    }
+
+    /// Grid case `id` (1-based), without building the others.
+    pub fn case(&self, id: i64) -> Option<Case> {
+        let count = self.case_count();
+        if id < 1 || id as usize > count {
+            return None;
+        }
+        let mut rest = id as usize - 1;
+        // The random factors' sample varies fastest, then the last factor, and so on.
+        let sample = rest % self.samples;
+        rest /= self.samples;
+        let mut picks = vec![0; self.factors.len()];
+        for (k, factor) in self.factors.iter().enumerate().rev() {
+            picks[k] = rest % factor.level_count();
+            rest /= factor.level_count();
+        }
+        let (mut values, mut replacements, mut columns, mut label) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+        for (factor, &pick) in self.factors.iter().zip(&picks) {
+            match factor {
+                Factor::Levels { parameters, levels, .. } => {
+                    for (parameter, value) in parameters.iter().zip(&levels[pick]) {
+                        values.push((parameter.clone(), value.clone()));
+                        columns.push((parameter.to_string(), value.clone()));
+                        label.push(format!("{parameter}={value}"));
+                    }
+                }
+                Factor::Swap { component, fmus, .. } => {
+                    replacements.push((component.clone(), fmus[pick].clone()));
+                    columns.push((format!("{component}.fmu"), file_name(&fmus[pick])));
+                    label.push(format!("{component}={}", file_name(&fmus[pick])));
+                }
+                Factor::Seeds { name, parameter, .. } => {
+                    let seed = derived_seed(self.seed, name, pick).to_string();
+                    values.push((parameter.clone(), seed.clone()));
+                    columns.push((parameter.to_string(), seed.clone()));
+                    label.push(format!("{parameter}={seed}"));
+                }
+                Factor::Random { name, parameter, distribution } => {
+                    let x = random_value(self.seed, name, *distribution, self.sampling, sample, self.samples);
+                    let text = format!("{x:?}");
+                    values.push((parameter.clone(), text.clone()));
+                    columns.push((parameter.to_string(), text.clone()));
+                    label.push(format!("{parameter}={text}"));
+                }
+            }
+        }
+        if self.samples > 1 {
+            label.push(format!("sample={sample}"));
+        }
+        Some(Case {
+            id,
+            kind: CaseKind::Grid,
+            label: label.join(", "),
+            columns,
+            overrides: layered(&self.base, &values, &replacements),
+        })
+    }
+
+    pub fn cases(&self) -> Vec<Case> {
+        (1..=self.case_count() as i64).filter_map(|id| self.case(id)).collect()
+    }
+
+    pub fn baseline_case(&self) -> Option<Case> {
+        let own = self.baseline.as_ref()?;
+        Some(Case {
+            id: BASELINE_ID,
+            kind: CaseKind::Baseline,
+            label: "baseline".into(),
+            columns: Vec::new(),
+            overrides: layered(&self.base, &own.values, &own.replacements),
+        })
+    }
+
+    /// Evaluation `k` of search `s`, with the parameter at `value`.
+    pub fn search_case(&self, s: usize, k: usize, value: f64) -> Case {
+        let search = &self.searches[s];
+        let text = format!("{value:?}");
+        let base = layered(&self.base, &search.overrides.values, &search.overrides.replacements);
+        Case {
+            id: search_case_id(s, k),
+            kind: CaseKind::Search,
+            label: format!("{} #{k}: {}={text}", search.name, search.parameter),
+            columns: vec![(search.parameter.to_string(), text.clone())],
+            overrides: layered(&base, &[(search.parameter.clone(), text)], &[]),
+        }
+    }
+}

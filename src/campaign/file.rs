@@ -1,0 +1,802 @@
+//! The campaign file (TOML; docs/campaigns.md): what it may hold, and the checks that refuse a
+//! malformed one with its line and the reason before any case runs.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use serde::Deserialize;
+use toml::Spanned;
+
+use super::CampaignError;
+use crate::cosim::VariablePath;
+
+/// A campaign as read from its file, every name checked against the system's FMUs.
+#[derive(Debug, Clone)]
+pub struct Campaign {
+    pub path: PathBuf,
+    /// The file's text, and its FNV-1a digest (what a resumed run must find unchanged).
+    pub text: String,
+    pub digest: String,
+    pub system: PathBuf,
+    pub start: Option<f64>,
+    pub stop: Option<f64>,
+    pub step: Option<f64>,
+    /// Record every this many steps (from `record_interval`; 1 without it).
+    pub record_every: usize,
+    pub record: Vec<VariablePath>,
+    pub seed: u64,
+    /// Write each case's recorded histories to DIR/histories/.
+    pub histories: bool,
+    /// Values and FMU swaps every case starts from.
+    pub base: Overrides,
+    pub baseline: Option<Overrides>,
+    pub factors: Vec<Factor>,
+    /// How many samples the random factors draw, and how.
+    pub samples: usize,
+    pub sampling: Sampling,
+    pub metrics: Vec<Metric>,
+    pub requirements: Vec<Requirement>,
+    pub searches: Vec<Search>,
+}
+
+/// Parameter values (as text, parsed by the variable's type when the FMU is known, as
+/// `mvms simulate --set` does) and component swaps.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Overrides {
+    pub values: Vec<(VariablePath, String)>,
+    pub replacements: Vec<(String, PathBuf)>,
+}
+
+/// One dimension of the campaign: the cases are the cartesian product of the factors' levels
+/// (the last factor varying fastest), times the samples of the random factors.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Factor {
+    /// Levels of one or several parameters that move together (`parameter` or `parameters`
+    /// with `values`).
+    Levels { name: String, parameters: Vec<VariablePath>, levels: Vec<Vec<String>> },
+    /// Another FMU in a component's place.
+    Swap { name: String, component: String, fmus: Vec<PathBuf> },
+    /// `count` seeds for an Integer parameter, derived from the campaign seed and the level.
+    Seeds { name: String, parameter: VariablePath, count: usize },
+    /// One value per sample of the random factors.
+    Random { name: String, parameter: VariablePath, distribution: Distribution },
+}
+
+impl Factor {
+    pub fn name(&self) -> &str {
+        match self {
+            Factor::Levels { name, .. }
+            | Factor::Swap { name, .. }
+            | Factor::Seeds { name, .. }
+            | Factor::Random { name, .. } => name,
+        }
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Distribution {
+    Uniform {
+        low: f64,
+        high: f64,
+    },
+    Normal {
+        mean: f64,
+        deviation: f64,
+    },
+    /// Uniform within +-percent of a nominal value.
+    Relative {
+        nominal: f64,
+        percent: f64,
+    },
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Sampling {
+    #[default]
+    MonteCarlo,
+    LatinHypercube,
+}
+
+/// A number computed from one case's recorded histories.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Metric {
+    pub name: String,
+    pub kind: MetricKind,
+    /// The time window the metric looks at, s (the whole run without it).
+    pub from: Option<f64>,
+    pub to: Option<f64>,
+    /// The value minus the baseline case's value of the same metric.
+    pub relative: bool,
+    /// Added last (the study's "distance from 20 dB below the open loop" is relative + 20).
+    pub offset: f64,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub enum MetricKind {
+    /// |H| in dB of the H1 estimate from input to output (Hann-windowed segments of `segment`
+    /// samples, half overlapping), at a frequency or as the peak in a band, Hz.
+    Transmissibility {
+        input: VariablePath,
+        output: VariablePath,
+        segment: usize,
+        at: Frequencies,
+    },
+    Rms(VariablePath),
+    MaxAbs(VariablePath),
+    /// The fraction of recorded samples where the (Boolean) signal is non-zero.
+    FractionTrue(VariablePath),
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Frequencies {
+    At(f64),
+    PeakIn(f64, f64),
+}
+
+/// A metric against a limit (or against the baseline's value plus a limit).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Requirement {
+    pub name: String,
+    pub metric: String,
+    pub bound: Bound,
+    pub limit: f64,
+    pub relative: bool,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Bound {
+    AtMost,
+    AtLeast,
+}
+
+/// The boundary of a requirement along one parameter, by bisection.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Search {
+    pub name: String,
+    pub parameter: VariablePath,
+    pub low: f64,
+    pub high: f64,
+    pub tolerance: f64,
+    pub requirement: String,
+    /// Values and swaps of this search, over the campaign's base.
+    pub overrides: Overrides,
+}
+
+// ---- the file as TOML gives it ----
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawCampaign {
+    system: Spanned<String>,
+    start: Option<f64>,
+    stop: Option<f64>,
+    step: Option<f64>,
+    record: Spanned<Vec<Spanned<String>>>,
+    record_interval: Option<Spanned<f64>>,
+    seed: u64,
+    #[serde(default)]
+    histories: bool,
+    #[serde(default)]
+    set: BTreeMap<Spanned<String>, Spanned<toml::Value>>,
+    #[serde(default)]
+    replace: BTreeMap<Spanned<String>, Spanned<String>>,
+    baseline: Option<RawOverrides>,
+    #[serde(default)]
+    factor: Vec<Spanned<RawFactor>>,
+    random: Option<Spanned<RawRandom>>,
+    #[serde(default)]
+    metric: Vec<Spanned<RawMetric>>,
+    #[serde(default)]
+    requirement: Vec<Spanned<RawRequirement>>,
+    #[serde(default)]
+    search: Vec<Spanned<RawSearch>>,
+}
+
+#[derive(Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+struct RawOverrides {
+    #[serde(default)]
+    set: BTreeMap<Spanned<String>, Spanned<toml::Value>>,
+    #[serde(default)]
+    replace: BTreeMap<Spanned<String>, Spanned<String>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawFactor {
+    name: Option<String>,
+    parameter: Option<Spanned<String>>,
+    parameters: Option<Vec<Spanned<String>>>,
+    values: Option<Vec<Spanned<toml::Value>>>,
+    replace: Option<Spanned<String>>,
+    fmus: Option<Vec<String>>,
+    seeds: Option<usize>,
+    distribution: Option<Spanned<String>>,
+    low: Option<f64>,
+    high: Option<f64>,
+    mean: Option<f64>,
+    deviation: Option<f64>,
+    nominal: Option<f64>,
+    percent: Option<f64>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawRandom {
+    samples: usize,
+    #[serde(default)]
+    method: Option<String>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawMetric {
+    name: String,
+    kind: Spanned<String>,
+    input: Option<Spanned<String>>,
+    output: Option<Spanned<String>>,
+    signal: Option<Spanned<String>>,
+    segment: Option<usize>,
+    at: Option<f64>,
+    band: Option<[f64; 2]>,
+    from: Option<f64>,
+    to: Option<f64>,
+    #[serde(default)]
+    relative: bool,
+    #[serde(default)]
+    offset: f64,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawRequirement {
+    name: String,
+    metric: Spanned<String>,
+    max: Option<f64>,
+    min: Option<f64>,
+    #[serde(default)]
+    relative: bool,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawSearch {
+    name: String,
+    parameter: Spanned<String>,
+    bracket: Spanned<[f64; 2]>,
+    tolerance: f64,
+    requirement: Spanned<String>,
+    #[serde(default)]
+    set: BTreeMap<Spanned<String>, Spanned<toml::Value>>,
+    #[serde(default)]
+    replace: BTreeMap<Spanned<String>, Spanned<String>>,
+}
+
+/// What the checks need to know of the system: its components, and for each the variables a
+/// campaign may set (parameters and inputs) and record (any), from the FMUs' descriptions.
+pub trait Catalogue {
+    /// None: no such component.
+    fn settable(&self, component: &str, fmu: Option<&Path>, variable: &str) -> Option<Result<(), String>>;
+    fn recordable(&self, component: &str, variable: &str) -> Option<Result<(), String>>;
+    /// Can `fmu` stand in for the component? Err: why not.
+    fn swappable(&self, component: &str, fmu: &Path) -> Option<Result<(), String>>;
+}
+
+/// Turns byte offsets into `file: line N`.
+struct Lines<'a> {
+    path: &'a Path,
+    text: &'a str,
+}
+
+impl Lines<'_> {
+    fn fail(&self, at: std::ops::Range<usize>, reason: impl Into<String>) -> CampaignError {
+        let line = self.text[..at.start.min(self.text.len())].matches('\n').count() + 1;
+        CampaignError::File { path: self.path.to_path_buf(), line, reason: reason.into() }
+    }
+}
+
+fn value_text(value: &toml::Value) -> Option<String> {
+    match value {
+        toml::Value::Float(x) => Some(format!("{x:?}")),
+        toml::Value::Integer(i) => Some(i.to_string()),
+        toml::Value::Boolean(b) => Some(b.to_string()),
+        toml::Value::String(s) => Some(s.clone()),
+        _ => None,
+    }
+}
+
+impl Campaign {
+    pub fn read(path: &Path) -> Result<Campaign, CampaignError> {
+        let text = std::fs::read_to_string(path).map_err(|e| CampaignError::File {
+            path: path.to_path_buf(),
+            line: 0,
+            reason: format!("cannot read it: {e}"),
+        })?;
+        Campaign::parse(path, text, &|system: &Path| super::SystemCatalogue::load(system))
+    }
+
+    /// Parses `text` (the contents of `path`), with the system's catalogue from `catalogue`
+    /// (given the system's path, relative names resolved against the campaign file's folder).
+    pub fn parse<C: Catalogue>(
+        path: &Path,
+        text: String,
+        catalogue: &dyn Fn(&Path) -> Result<C, CampaignError>,
+    ) -> Result<Campaign, CampaignError> {
+        let lines = Lines { path, text: &text };
+        let raw: RawCampaign = toml::from_str(&text).map_err(|e| {
+            let at = e.span().unwrap_or(0..0);
+            lines.fail(at, e.message().to_string())
+        })?;
+        let folder = path.parent().unwrap_or(Path::new(".")).to_path_buf();
+        let system = folder.join(raw.system.get_ref());
+        if !system.is_file() {
+            return Err(lines.fail(raw.system.span(), format!("system {} does not exist", system.display())));
+        }
+        let catalogue = catalogue(&system)?;
+        let checker = Checker { lines: &lines, catalogue: &catalogue, folder: &folder };
+
+        for (name, value) in [("start", raw.start), ("stop", raw.stop), ("step", raw.step)] {
+            if value.is_some_and(|v| !v.is_finite()) {
+                return Err(lines.fail(0..0, format!("{name} must be a finite number of seconds")));
+            }
+        }
+        let step = raw.step;
+        let record_every = match &raw.record_interval {
+            None => 1,
+            Some(interval) => {
+                let step = step.ok_or_else(|| lines.fail(interval.span(), "record_interval needs step"))?;
+                let every = interval.get_ref() / step;
+                if !(every >= 0.5 && (every - every.round()).abs() < 1e-9 * every.max(1.0)) {
+                    return Err(lines.fail(
+                        interval.span(),
+                        format!("record_interval {} s is not a whole number of steps of {step} s", interval.get_ref()),
+                    ));
+                }
+                every.round() as usize
+            }
+        };
+        if raw.record.get_ref().is_empty() {
+            return Err(lines.fail(raw.record.span(), "record names no signal"));
+        }
+        let mut record = Vec::new();
+        for signal in raw.record.get_ref() {
+            let path = checker.path(signal)?;
+            checker.known(signal.span(), catalogue.recordable(&path.component, &path.variable), &path)?;
+            if record.contains(&path) {
+                return Err(lines.fail(signal.span(), format!("{path} is recorded twice")));
+            }
+            record.push(path);
+        }
+
+        let base = checker.overrides(&raw.set, &raw.replace)?;
+        let baseline = raw.baseline.as_ref().map(|b| checker.overrides(&b.set, &b.replace)).transpose()?;
+
+        let mut factors = Vec::new();
+        for (k, factor) in raw.factor.iter().enumerate() {
+            let factor = checker.factor(factor, k)?;
+            if factors.iter().any(|f: &Factor| f.name() == factor.name()) {
+                return Err(lines.fail(raw.factor[k].span(), format!("a second factor is named {}", factor.name())));
+            }
+            factors.push(factor);
+        }
+        let random_factors = factors.iter().filter(|f| matches!(f, Factor::Random { .. })).count();
+        let (samples, sampling) = match &raw.random {
+            None if random_factors > 0 => {
+                return Err(lines.fail(0..0, "random factors need a [random] table with samples"));
+            }
+            None => (1, Sampling::MonteCarlo),
+            Some(random) => {
+                let r = random.get_ref();
+                if r.samples == 0 || random_factors == 0 {
+                    return Err(lines.fail(random.span(), "[random] needs samples >= 1 and at least one random factor"));
+                }
+                let sampling = match r.method.as_deref() {
+                    None | Some("monte-carlo") => Sampling::MonteCarlo,
+                    Some("latin-hypercube") => Sampling::LatinHypercube,
+                    Some(other) => {
+                        return Err(lines.fail(
+                            random.span(),
+                            format!("method \"{other}\": expected monte-carlo or latin-hypercube"),
+                        ))
+                    }
+                };
+                (r.samples, sampling)
+            }
+        };
+
+        let mut metrics: Vec<Metric> = Vec::new();
+        for m in &raw.metric {
+            let metric = checker.metric(m, &record)?;
+            if metric.relative && baseline.is_none() {
+                return Err(
+                    lines.fail(m.span(), format!("metric {} is relative, but there is no [baseline]", metric.name))
+                );
+            }
+            if metrics.iter().any(|other| other.name == metric.name) {
+                return Err(lines.fail(m.span(), format!("a second metric is named {}", metric.name)));
+            }
+            metrics.push(metric);
+        }
+        let mut requirements: Vec<Requirement> = Vec::new();
+        for r in &raw.requirement {
+            let requirement = checker.requirement(r, &metrics, baseline.is_some())?;
+            if requirements.iter().any(|other| other.name == requirement.name) {
+                return Err(lines.fail(r.span(), format!("a second requirement is named {}", requirement.name)));
+            }
+            requirements.push(requirement);
+        }
+        let mut searches: Vec<Search> = Vec::new();
+        for s in &raw.search {
+            let search = checker.search(s, &requirements)?;
+            if searches.iter().any(|other| other.name == search.name) {
+                return Err(lines.fail(s.span(), format!("a second search is named {}", search.name)));
+            }
+            searches.push(search);
+        }
+
+        let digest = format!("{:016x}", crate::io::plant_data::fnv1a(text.as_bytes()));
+        Ok(Campaign {
+            path: path.to_path_buf(),
+            digest,
+            system,
+            start: raw.start,
+            stop: raw.stop,
+            step,
+            record_every,
+            record,
+            seed: raw.seed,
+            histories: raw.histories,
+            base,
+            baseline,
+            factors,
+            samples,
+            sampling,
+            metrics,
+            requirements,
+            searches,
+            text,
+        })
+    }
+}
+
+struct Checker<'a, C: Catalogue> {
+    lines: &'a Lines<'a>,
+    catalogue: &'a C,
+    folder: &'a Path,
+}
+
+impl<C: Catalogue> Checker<'_, C> {
+    fn path(&self, text: &Spanned<String>) -> Result<VariablePath, CampaignError> {
+        VariablePath::parse(text.get_ref()).map_err(|e| self.lines.fail(text.span(), e.to_string()))
+    }
+
+    fn known(
+        &self,
+        at: std::ops::Range<usize>,
+        answer: Option<Result<(), String>>,
+        path: &VariablePath,
+    ) -> Result<(), CampaignError> {
+        match answer {
+            None => Err(self.lines.fail(at, format!("the system has no component {}", path.component))),
+            Some(Err(reason)) => Err(self.lines.fail(at, format!("{path}: {reason}"))),
+            Some(Ok(())) => Ok(()),
+        }
+    }
+
+    fn parameter(&self, text: &Spanned<String>, swapped: Option<&Path>) -> Result<VariablePath, CampaignError> {
+        let path = self.path(text)?;
+        self.known(text.span(), self.catalogue.settable(&path.component, swapped, &path.variable), &path)?;
+        Ok(path)
+    }
+
+    fn value(&self, value: &Spanned<toml::Value>) -> Result<String, CampaignError> {
+        let text = value_text(value.get_ref())
+            .ok_or_else(|| self.lines.fail(value.span(), "a value must be a number, a Boolean or an item name"))?;
+        if matches!(value.get_ref(), toml::Value::Float(x) if !x.is_finite()) {
+            return Err(self.lines.fail(value.span(), format!("{text} is not a finite value")));
+        }
+        Ok(text)
+    }
+
+    fn fmu(&self, component: &Spanned<String>, file: &str) -> Result<PathBuf, CampaignError> {
+        let fmu = self.folder.join(file);
+        match self.catalogue.swappable(component.get_ref(), &fmu) {
+            None => {
+                Err(self.lines.fail(component.span(), format!("the system has no component {}", component.get_ref())))
+            }
+            Some(Err(reason)) => Err(self
+                .lines
+                .fail(component.span(), format!("{} cannot replace {}: {reason}", fmu.display(), component.get_ref()))),
+            Some(Ok(())) => Ok(fmu),
+        }
+    }
+
+    fn overrides(
+        &self,
+        set: &BTreeMap<Spanned<String>, Spanned<toml::Value>>,
+        replace: &BTreeMap<Spanned<String>, Spanned<String>>,
+    ) -> Result<Overrides, CampaignError> {
+        let mut overrides = Overrides::default();
+        for (component, file) in replace {
+            overrides.replacements.push((component.get_ref().clone(), self.fmu(component, file.get_ref())?));
+        }
+        for (target, value) in set {
+            let swapped = self.swapped_fmu(&overrides, target);
+            overrides.values.push((self.parameter(target, swapped.as_deref())?, self.value(value)?));
+        }
+        Ok(overrides)
+    }
+
+    fn swapped_fmu(&self, overrides: &Overrides, target: &Spanned<String>) -> Option<PathBuf> {
+        let component = target.get_ref().split('.').next()?;
+        overrides.replacements.iter().find(|(c, _)| c == component).map(|(_, f)| f.clone())
+    }
+
+    fn factor(&self, spanned: &Spanned<RawFactor>, index: usize) -> Result<Factor, CampaignError> {
+        let at = spanned.span();
+        let f = spanned.get_ref();
+        let fail = |reason: String| self.lines.fail(at.clone(), reason);
+        let name_of = |fallback: String| f.name.clone().unwrap_or(fallback);
+        let kinds = [f.replace.is_some(), f.seeds.is_some(), f.distribution.is_some(), f.parameters.is_some()];
+        if kinds.iter().filter(|&&k| k).count() > 1
+            || (f.parameter.is_some() && (f.replace.is_some() || f.parameters.is_some()))
+        {
+            return Err(fail(format!(
+                "factor {} mixes kinds: give parameter and values, parameters and values (paired), replace and fmus, parameter and seeds, or parameter and distribution",
+                index + 1
+            )));
+        }
+        if let Some(component) = &f.replace {
+            let files = f
+                .fmus
+                .as_ref()
+                .filter(|l| !l.is_empty())
+                .ok_or_else(|| fail("a swap factor needs fmus = [...]".into()))?;
+            let fmus = files.iter().map(|file| self.fmu(component, file)).collect::<Result<Vec<_>, _>>()?;
+            return Ok(Factor::Swap {
+                name: name_of(format!("{}.fmu", component.get_ref())),
+                component: component.get_ref().clone(),
+                fmus,
+            });
+        }
+        if f.fmus.is_some() {
+            return Err(fail("fmus belongs to a swap factor (replace = \"component\")".into()));
+        }
+        if let Some(count) = f.seeds {
+            let parameter =
+                f.parameter.as_ref().ok_or_else(|| fail("a seeds factor needs the parameter it sets".into()))?;
+            if count == 0 || f.values.is_some() || f.distribution.is_some() {
+                return Err(fail("a seeds factor has seeds >= 1 and neither values nor a distribution".into()));
+            }
+            let parameter_path = self.parameter(parameter, None)?;
+            return Ok(Factor::Seeds { name: name_of(parameter.get_ref().clone()), parameter: parameter_path, count });
+        }
+        if let Some(kind) = &f.distribution {
+            let parameter =
+                f.parameter.as_ref().ok_or_else(|| fail("a random factor needs the parameter it sets".into()))?;
+            let parameter_path = self.parameter(parameter, None)?;
+            let need = |value: Option<f64>, what: &str| {
+                value.filter(|v| v.is_finite()).ok_or_else(|| {
+                    self.lines.fail(kind.span(), format!("distribution {} needs a finite {what}", kind.get_ref()))
+                })
+            };
+            let distribution = match kind.get_ref().as_str() {
+                "uniform" => {
+                    let (low, high) = (need(f.low, "low")?, need(f.high, "high")?);
+                    if low >= high {
+                        return Err(self
+                            .lines
+                            .fail(kind.span(), format!("uniform from {low} to {high}: low must be below high")));
+                    }
+                    Distribution::Uniform { low, high }
+                }
+                "normal" => {
+                    let (mean, deviation) = (need(f.mean, "mean")?, need(f.deviation, "deviation")?);
+                    if deviation <= 0.0 {
+                        return Err(self
+                            .lines
+                            .fail(kind.span(), format!("normal deviation {deviation} must be positive")));
+                    }
+                    Distribution::Normal { mean, deviation }
+                }
+                "relative" => {
+                    let (nominal, percent) = (need(f.nominal, "nominal")?, need(f.percent, "percent")?);
+                    if !(percent > 0.0 && percent < 100.0) {
+                        return Err(self.lines.fail(kind.span(), format!("percent {percent} must lie in (0, 100)")));
+                    }
+                    Distribution::Relative { nominal, percent }
+                }
+                other => {
+                    return Err(self
+                        .lines
+                        .fail(kind.span(), format!("distribution \"{other}\": expected uniform, normal or relative")))
+                }
+            };
+            return Ok(Factor::Random {
+                name: name_of(parameter.get_ref().clone()),
+                parameter: parameter_path,
+                distribution,
+            });
+        }
+        if f.parameter.is_none() && f.parameters.is_none() {
+            return Err(fail(format!(
+                "factor {}: give parameter and values, parameters and values (paired), replace and fmus, parameter and seeds, or parameter and distribution",
+                index + 1
+            )));
+        }
+        let values = f
+            .values
+            .as_ref()
+            .filter(|v| !v.is_empty())
+            .ok_or_else(|| fail("values must list at least one level".into()))?;
+        if let Some(parameter) = &f.parameter {
+            let path = self.parameter(parameter, None)?;
+            let levels = values.iter().map(|v| Ok(vec![self.value(v)?])).collect::<Result<Vec<_>, CampaignError>>()?;
+            return Ok(Factor::Levels { name: name_of(parameter.get_ref().clone()), parameters: vec![path], levels });
+        }
+        let names =
+            f.parameters.as_ref().filter(|p| !p.is_empty()).ok_or_else(|| fail("parameters is empty".into()))?;
+        let parameters = names.iter().map(|p| self.parameter(p, None)).collect::<Result<Vec<_>, _>>()?;
+        let mut levels = Vec::new();
+        for level in values {
+            let items = match level.get_ref() {
+                toml::Value::Array(items) if items.len() == parameters.len() => items,
+                _ => {
+                    return Err(self.lines.fail(
+                        level.span(),
+                        format!("each level of paired parameters is a list of {} values", parameters.len()),
+                    ))
+                }
+            };
+            let texts = items
+                .iter()
+                .map(|v| {
+                    value_text(v).ok_or_else(|| {
+                        self.lines.fail(level.span(), "a value must be a number, a Boolean or an item name")
+                    })
+                })
+                .collect::<Result<Vec<_>, _>>()?;
+            levels.push(texts);
+        }
+        let joined = names.iter().map(|n| n.get_ref().as_str()).collect::<Vec<_>>().join("+");
+        Ok(Factor::Levels { name: name_of(joined), parameters, levels })
+    }
+
+    fn metric(&self, spanned: &Spanned<RawMetric>, record: &[VariablePath]) -> Result<Metric, CampaignError> {
+        let m = spanned.get_ref();
+        let signal = |text: &Option<Spanned<String>>, what: &str| -> Result<VariablePath, CampaignError> {
+            let text = text.as_ref().ok_or_else(|| {
+                self.lines
+                    .fail(spanned.span(), format!("metric {}: a {} metric needs {what}", m.name, m.kind.get_ref()))
+            })?;
+            let path = self.path(text)?;
+            if !record.contains(&path) {
+                return Err(self.lines.fail(text.span(), format!("{path} is not recorded (add it to record)")));
+            }
+            Ok(path)
+        };
+        let kind = match m.kind.get_ref().as_str() {
+            "transmissibility" => {
+                let at = match (m.at, m.band) {
+                    (Some(f), None) if f.is_finite() && f >= 0.0 => Frequencies::At(f),
+                    (None, Some([low, high])) if low.is_finite() && high.is_finite() && 0.0 <= low && low < high => {
+                        Frequencies::PeakIn(low, high)
+                    }
+                    _ => {
+                        return Err(self.lines.fail(
+                            spanned.span(),
+                            format!("metric {}: give at = frequency or band = [low, high] (Hz, low < high)", m.name),
+                        ))
+                    }
+                };
+                let segment = m.segment.unwrap_or(crate::estimate::STUDY_SEGMENT);
+                if segment < 16 {
+                    return Err(self
+                        .lines
+                        .fail(spanned.span(), format!("metric {}: segment {segment} is too short", m.name)));
+                }
+                MetricKind::Transmissibility {
+                    input: signal(&m.input, "input")?,
+                    output: signal(&m.output, "output")?,
+                    segment,
+                    at,
+                }
+            }
+            "rms" => MetricKind::Rms(signal(&m.signal, "signal")?),
+            "max_abs" => MetricKind::MaxAbs(signal(&m.signal, "signal")?),
+            "fraction_true" => MetricKind::FractionTrue(signal(&m.signal, "signal")?),
+            other => {
+                return Err(self.lines.fail(
+                    m.kind.span(),
+                    format!("metric kind \"{other}\": expected transmissibility, rms, max_abs or fraction_true"),
+                ))
+            }
+        };
+        if let (Some(from), Some(to)) = (m.from, m.to) {
+            if from >= to || from.is_nan() || to.is_nan() {
+                return Err(self
+                    .lines
+                    .fail(spanned.span(), format!("metric {}: from {from} s is not before to {to} s", m.name)));
+            }
+        }
+        if !m.offset.is_finite() {
+            return Err(self.lines.fail(spanned.span(), format!("metric {}: offset must be finite", m.name)));
+        }
+        Ok(Metric { name: m.name.clone(), kind, from: m.from, to: m.to, relative: m.relative, offset: m.offset })
+    }
+
+    fn requirement(
+        &self,
+        spanned: &Spanned<RawRequirement>,
+        metrics: &[Metric],
+        has_baseline: bool,
+    ) -> Result<Requirement, CampaignError> {
+        let r = spanned.get_ref();
+        if !metrics.iter().any(|m| &m.name == r.metric.get_ref()) {
+            return Err(self
+                .lines
+                .fail(r.metric.span(), format!("requirement {}: no metric named {}", r.name, r.metric.get_ref())));
+        }
+        let (bound, limit) = match (r.max, r.min) {
+            (Some(max), None) if max.is_finite() => (Bound::AtMost, max),
+            (None, Some(min)) if min.is_finite() => (Bound::AtLeast, min),
+            _ => {
+                return Err(self
+                    .lines
+                    .fail(spanned.span(), format!("requirement {}: give one finite max or min", r.name)))
+            }
+        };
+        if r.relative && !has_baseline {
+            return Err(self
+                .lines
+                .fail(spanned.span(), format!("requirement {} is relative, but there is no [baseline]", r.name)));
+        }
+        Ok(Requirement { name: r.name.clone(), metric: r.metric.get_ref().clone(), bound, limit, relative: r.relative })
+    }
+
+    fn search(&self, spanned: &Spanned<RawSearch>, requirements: &[Requirement]) -> Result<Search, CampaignError> {
+        let s = spanned.get_ref();
+        let overrides = self.overrides(&s.set, &s.replace)?;
+        let swapped = self.swapped_fmu(&overrides, &s.parameter);
+        let parameter = self.parameter(&s.parameter, swapped.as_deref())?;
+        let [low, high] = *s.bracket.get_ref();
+        if !(low.is_finite() && high.is_finite() && low < high) {
+            return Err(self.lines.fail(
+                s.bracket.span(),
+                format!("search {}: bracket [{low}, {high}] is not an interval (low < high, both finite)", s.name),
+            ));
+        }
+        if !(s.tolerance > 0.0 && s.tolerance < high - low) {
+            return Err(self.lines.fail(
+                spanned.span(),
+                format!(
+                    "search {}: tolerance {} must be positive and below the bracket's width {}",
+                    s.name,
+                    s.tolerance,
+                    high - low
+                ),
+            ));
+        }
+        if (high - low) / s.tolerance > 1e15 {
+            return Err(self.lines.fail(
+                spanned.span(),
+                format!("search {}: tolerance {} is finer than the numbers resolve", s.name, s.tolerance),
+            ));
+        }
+        if !requirements.iter().any(|r| &r.name == s.requirement.get_ref()) {
+            return Err(self.lines.fail(
+                s.requirement.span(),
+                format!("search {}: no requirement named {}", s.name, s.requirement.get_ref()),
+            ));
+        }
+        Ok(Search {
+            name: s.name.clone(),
+            parameter,
+            low,
+            high,
+            tolerance: s.tolerance,
+            requirement: s.requirement.get_ref().clone(),
+            overrides,
+        })
+    }
+}

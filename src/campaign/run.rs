@@ -1,0 +1,395 @@
+//! Running a campaign: the baseline first, then the grid's cases and the searches on `jobs`
+//! threads, each finished case written to the store by the one thread that owns it.
+
+use std::collections::{BTreeMap, HashMap, VecDeque};
+use std::panic::AssertUnwindSafe;
+use std::path::PathBuf;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{mpsc, Mutex};
+use std::time::Instant;
+
+use super::expand::{search_case_id, Case, BASELINE_ID};
+use super::file::{Campaign, Factor};
+use super::metrics::{judge, measure, value};
+use super::store::{CaseRecord, CaseResults, SearchRecord, Store};
+use super::{CampaignError, SystemCatalogue};
+use crate::cosim::fmu::read_description;
+use crate::fmi2::exports::panic_text;
+use crate::cosim::{Algorithm, CsvWriter, FmuCache, History, Observer, Options, Setting, Simulation, System};
+
+#[derive(Debug, Clone)]
+pub struct RunOptions {
+    /// The folder of the results database (and of the histories).
+    pub output: PathBuf,
+    /// Threads running cases; 0: one per core.
+    pub jobs: usize,
+    /// Discard the results of another version of the campaign file instead of refusing.
+    pub restart: bool,
+}
+
+/// How far a run has come, for a progress display.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Tally {
+    /// Cases (and expected search evaluations) this run has to do.
+    pub total: usize,
+    pub done: usize,
+    pub failed: usize,
+    /// Finished before this run, skipped.
+    pub skipped: usize,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Summary {
+    pub tally: Tally,
+    pub searches: Vec<SearchRecord>,
+    pub wall_seconds: f64,
+}
+
+/// The baseline case's measured metrics and values, which relative metrics and requirements
+/// are taken against.
+#[derive(Debug, Clone, Default)]
+struct Baseline {
+    raw: BTreeMap<String, f64>,
+    values: BTreeMap<String, f64>,
+}
+
+struct Runner<'a> {
+    campaign: &'a Campaign,
+    system: &'a System,
+    cache: &'a FmuCache,
+    histories: Option<PathBuf>,
+}
+
+impl Runner<'_> {
+    /// Runs one case; never fails: a case that cannot run is a failed case with the reason.
+    fn run(&self, case: &Case, baseline: Option<&Baseline>) -> CaseRecord {
+        let begin = Instant::now();
+        let outcome =
+            std::panic::catch_unwind(AssertUnwindSafe(|| self.evaluate(case, baseline))).unwrap_or_else(|payload| {
+                Err(format!("internal error (a bug; please report it): {}", panic_text(payload)))
+            });
+        CaseRecord {
+            id: case.id,
+            kind: case.kind.name(),
+            label: case.label.clone(),
+            columns: case.columns.clone(),
+            outcome,
+            wall_seconds: begin.elapsed().as_secs_f64(),
+        }
+    }
+
+    fn evaluate(&self, case: &Case, baseline: Option<&Baseline>) -> Result<CaseResults, String> {
+        let campaign = self.campaign;
+        let options = Options {
+            start: campaign.start,
+            stop: campaign.stop,
+            step: campaign.step,
+            parameter_sets: Vec::new(),
+            settings: case
+                .overrides
+                .values
+                .iter()
+                .map(|(target, value)| Setting { target: target.clone(), value: value.clone() })
+                .collect(),
+            replacements: case.overrides.replacements.clone(),
+            record: Some(campaign.record.clone()),
+            record_every: campaign.record_every,
+            quiet: true,
+            algorithm: Algorithm::Jacobi,
+        };
+        let mut simulation = Simulation::with_fmus(self.system, &options, self.cache).map_err(|e| e.to_string())?;
+        let sampling_frequency = 1.0 / (simulation.step_size() * campaign.record_every as f64);
+        let mut history = History { names: simulation.recorded_names.clone(), ..History::default() };
+        simulation.run(&mut history, &mut |_| {}).map_err(|e| e.to_string())?;
+        drop(simulation);
+        if let Some(folder) = &self.histories {
+            write_history(&folder.join(format!("case-{}.csv", case.id)), &history).map_err(|e| e.to_string())?;
+        }
+
+        let mut results = CaseResults::default();
+        let mut raw = BTreeMap::new();
+        for metric in &campaign.metrics {
+            let measured = measure(metric, &history, sampling_frequency)?;
+            raw.insert(metric.name.clone(), measured.raw);
+            if let Some(curve) = measured.curve {
+                results.curves.insert(metric.name.clone(), curve);
+            }
+        }
+        // The baseline case is its own baseline.
+        let reference_raw = baseline.map_or(&raw, |b| &b.raw);
+        let mut values = BTreeMap::new();
+        for metric in &campaign.metrics {
+            let measured = raw[&metric.name];
+            let v = value(metric, measured, reference_raw)?;
+            values.insert(metric.name.clone(), v);
+            results.metrics.insert(metric.name.clone(), (measured, v));
+        }
+        let reference_values = baseline.map_or(&values, |b| &b.values);
+        for requirement in &campaign.requirements {
+            results.verdicts.insert(requirement.name.clone(), judge(requirement, &values, reference_values)?);
+        }
+        Ok(results)
+    }
+}
+
+fn write_history(path: &std::path::Path, history: &History) -> Result<(), CampaignError> {
+    if let Some(folder) = path.parent() {
+        std::fs::create_dir_all(folder)
+            .map_err(|e| CampaignError::Output { path: folder.to_path_buf(), reason: e.to_string() })?;
+    }
+    let mut csv = CsvWriter::create(path, &history.names)?;
+    let mut row = vec![0.0; history.columns.len()];
+    for (k, &time) in history.time.iter().enumerate() {
+        for (slot, column) in row.iter_mut().zip(&history.columns) {
+            *slot = column[k];
+        }
+        csv.record(time, &row)?;
+    }
+    Ok(csv.finish()?)
+}
+
+enum Task {
+    Case(Case),
+    Search(usize),
+}
+
+enum Outcome {
+    Case(CaseRecord),
+    Search(SearchRecord),
+}
+
+/// The most evaluations a search makes: both ends, then one per halving to the tolerance.
+fn evaluations_of(campaign: &Campaign, s: usize) -> usize {
+    let search = &campaign.searches[s];
+    2 + ((search.high - search.low) / search.tolerance).log2().ceil().max(0.0) as usize
+}
+
+/// Runs the campaign into `options.output`, resuming what the store holds; `progress` hears
+/// of every finished case.
+pub fn run(
+    campaign: &Campaign,
+    options: &RunOptions,
+    progress: &mut dyn FnMut(&Tally),
+) -> Result<Summary, CampaignError> {
+    let begin = Instant::now();
+    let store = Store::open(&options.output, &campaign.digest, &campaign.text, options.restart)?;
+    let histories = options.output.join("histories");
+    if options.restart && histories.is_dir() {
+        std::fs::remove_dir_all(&histories)
+            .map_err(|e| CampaignError::Output { path: histories.clone(), reason: e.to_string() })?;
+    }
+    store.record_fmus(&fmus_of(campaign)?)?;
+    let system = System::read(&campaign.system)?;
+    let cache = FmuCache::default();
+    let runner =
+        Runner { campaign, system: &system, cache: &cache, histories: campaign.histories.then(|| histories.clone()) };
+    let finished = store.finished()?;
+    let mut tally = Tally::default();
+
+    let baseline = match campaign.baseline_case() {
+        None => Baseline::default(),
+        Some(case) => {
+            if finished.contains_key(&BASELINE_ID) {
+                tally.skipped += 1;
+            } else {
+                let record = runner.run(&case, None);
+                store.insert_case(&record)?;
+            }
+            match store.results(BASELINE_ID)? {
+                Some(Ok(results)) => Baseline {
+                    raw: results.metrics.iter().map(|(n, (raw, _))| (n.clone(), *raw)).collect(),
+                    values: results.metrics.iter().map(|(n, (_, v))| (n.clone(), *v)).collect(),
+                },
+                Some(Err(message)) => return Err(CampaignError::Baseline(message)),
+                None => return Err(CampaignError::Baseline("it left no record".into())),
+            }
+        }
+    };
+
+    let mut tasks = VecDeque::new();
+    for id in 1..=campaign.case_count() as i64 {
+        if finished.contains_key(&id) {
+            tally.skipped += 1;
+        } else if let Some(case) = campaign.case(id) {
+            tasks.push_back(Task::Case(case));
+            tally.total += 1;
+        }
+    }
+    // What a resumed search has already evaluated: (id -> the requirement passed, or failed).
+    let mut evaluated: HashMap<i64, Result<bool, String>> = HashMap::new();
+    for (s, search) in campaign.searches.iter().enumerate() {
+        if store.search_finished(&search.name)? {
+            continue;
+        }
+        let most = evaluations_of(campaign, s);
+        for k in 0..most {
+            let id = search_case_id(s, k);
+            if let Some(result) = store.results(id)? {
+                evaluated.insert(id, result.map(|r| r.verdicts.get(&search.requirement).is_some_and(|v| v.pass)));
+                tally.skipped += 1;
+            }
+        }
+        tasks.push_back(Task::Search(s));
+        tally.total += most;
+    }
+    progress(&tally);
+
+    let jobs = match options.jobs {
+        0 => std::thread::available_parallelism().map_or(1, |n| n.get()),
+        n => n,
+    };
+    let queue = Mutex::new(tasks);
+    let stop = AtomicBool::new(false);
+    let (sender, receiver) = mpsc::channel::<Outcome>();
+    let mut searches = Vec::new();
+    let mut failure = None;
+    std::thread::scope(|scope| {
+        for _ in 0..jobs {
+            let sender = sender.clone();
+            let (queue, stop, runner, baseline, evaluated) = (&queue, &stop, &runner, &baseline, &evaluated);
+            scope.spawn(move || loop {
+                if stop.load(Ordering::Relaxed) {
+                    break;
+                }
+                let task = match queue.lock() {
+                    Ok(mut q) => q.pop_front(),
+                    Err(_) => None,
+                };
+                match task {
+                    None => break,
+                    Some(Task::Case(case)) => {
+                        if sender.send(Outcome::Case(runner.run(&case, Some(baseline)))).is_err() {
+                            break;
+                        }
+                    }
+                    Some(Task::Search(s)) => {
+                        let record = bisect(runner, s, baseline, evaluated, &mut |record| {
+                            sender.send(Outcome::Case(record)).is_ok()
+                        });
+                        if sender.send(Outcome::Search(record)).is_err() {
+                            break;
+                        }
+                    }
+                }
+            });
+        }
+        drop(sender);
+        // Only this thread writes: one finished case, one transaction.
+        for outcome in receiver {
+            if failure.is_some() {
+                continue;
+            }
+            let written = match &outcome {
+                Outcome::Case(record) => {
+                    let written = store.insert_case(record);
+                    if written.is_ok() {
+                        tally.done += 1;
+                        tally.failed += usize::from(record.outcome.is_err());
+                    }
+                    written
+                }
+                Outcome::Search(record) => store.insert_search(record),
+            };
+            match written {
+                Ok(()) => {
+                    if let Outcome::Search(record) = outcome {
+                        searches.push(record);
+                    }
+                    progress(&tally);
+                }
+                Err(e) => {
+                    stop.store(true, Ordering::Relaxed);
+                    failure = Some(e);
+                }
+            }
+        }
+    });
+    if let Some(e) = failure {
+        return Err(e);
+    }
+    Ok(Summary { tally, searches: store.searches()?, wall_seconds: begin.elapsed().as_secs_f64() })
+}
+
+/// The GUID of every FMU the campaign may run: the system's, and every swap's.
+fn fmus_of(campaign: &Campaign) -> Result<Vec<(String, String, String)>, CampaignError> {
+    let mut fmus = SystemCatalogue::load(&campaign.system)?.fmus;
+    let mut swaps: Vec<PathBuf> = Vec::new();
+    for factor in &campaign.factors {
+        if let Factor::Swap { fmus, .. } = factor {
+            swaps.extend(fmus.iter().cloned());
+        }
+    }
+    let overrides = std::iter::once(&campaign.base)
+        .chain(campaign.baseline.as_ref())
+        .chain(campaign.searches.iter().map(|s| &s.overrides));
+    for o in overrides {
+        swaps.extend(o.replacements.iter().map(|(_, f)| f.clone()));
+    }
+    swaps.sort();
+    swaps.dedup();
+    for path in swaps {
+        let description = read_description(&path)?;
+        fmus.push((path.display().to_string(), description.guid, description.model_name));
+    }
+    Ok(fmus)
+}
+
+/// The boundary of a search's requirement by bisection. The requirement must pass at one end
+/// of the bracket and fail at the other; the bracket then halves, keeping that so, until it is
+/// no wider than the tolerance. The boundary reported is the passing end.
+fn bisect(
+    runner: &Runner,
+    s: usize,
+    baseline: &Baseline,
+    evaluated: &HashMap<i64, Result<bool, String>>,
+    record: &mut dyn FnMut(CaseRecord) -> bool,
+) -> SearchRecord {
+    let search = &runner.campaign.searches[s];
+    let mut evaluations = 0;
+    let mut passes = |value: f64, evaluations: &mut usize| -> Result<bool, String> {
+        let k = *evaluations;
+        *evaluations += 1;
+        if let Some(known) = evaluated.get(&search_case_id(s, k)) {
+            return known.clone();
+        }
+        let case = runner.campaign.search_case(s, k, value);
+        let result = runner.run(&case, Some(baseline));
+        let pass = match &result.outcome {
+            Ok(r) => Ok(r.verdicts.get(&search.requirement).is_some_and(|v| v.pass)),
+            Err(message) => Err(message.clone()),
+        };
+        if !record(result) {
+            return Err("the run was stopped".into());
+        }
+        pass
+    };
+    let outcome = (|| -> Result<(f64, f64), String> {
+        let at_low = passes(search.low, &mut evaluations)
+            .map_err(|e| format!("at {} = {}: {e}", search.parameter, search.low))?;
+        let at_high = passes(search.high, &mut evaluations)
+            .map_err(|e| format!("at {} = {}: {e}", search.parameter, search.high))?;
+        if at_low == at_high {
+            return Err(format!(
+                "requirement {} {} at both ends of [{}, {}]: the bracket holds no boundary",
+                search.requirement,
+                if at_low { "passes" } else { "fails" },
+                search.low,
+                search.high
+            ));
+        }
+        // Invariant: the requirement's verdict at `low` is `at_low`, at `high` the other.
+        let (mut low, mut high) = (search.low, search.high);
+        while high - low > search.tolerance {
+            let middle = 0.5 * (low + high);
+            let pass =
+                passes(middle, &mut evaluations).map_err(|e| format!("at {} = {middle}: {e}", search.parameter))?;
+            if pass == at_low {
+                low = middle;
+            } else {
+                high = middle;
+            }
+        }
+        Ok(if at_low { (low, high) } else { (high, low) })
+    })();
+    SearchRecord { name: search.name.clone(), parameter: search.parameter.to_string(), outcome, evaluations }
+}

@@ -1,0 +1,424 @@
+//! The results database of a campaign: SQLite (rusqlite, its bundled SQLite), in DIR/results.db.
+//!
+//! Each finished case is written in one transaction (the case, its values, metrics, verdicts
+//! and curves), with the write-ahead log and `synchronous = FULL`: a process killed at any
+//! moment, SIGKILL included, leaves either the whole case or none of it. A resumed run skips the
+//! cases the database holds.
+
+use std::collections::{BTreeMap, HashMap};
+use std::path::{Path, PathBuf};
+
+use rusqlite::{params, Connection, OptionalExtension};
+
+use super::metrics::{Curve, Verdict};
+use super::CampaignError;
+
+/// The layout version of the database; another is refused.
+pub const FORMAT: &str = "1";
+
+const SCHEMA: &str = "
+CREATE TABLE IF NOT EXISTS campaign (key TEXT PRIMARY KEY, value TEXT NOT NULL);
+CREATE TABLE IF NOT EXISTS components (
+    fmu TEXT PRIMARY KEY, guid TEXT NOT NULL, model_name TEXT NOT NULL);
+CREATE TABLE IF NOT EXISTS cases (
+    id INTEGER PRIMARY KEY,
+    kind TEXT NOT NULL CHECK (kind IN ('baseline', 'case', 'search')),
+    label TEXT NOT NULL,
+    status TEXT NOT NULL CHECK (status IN ('done', 'failed')),
+    message TEXT,
+    wall_seconds REAL NOT NULL);
+CREATE TABLE IF NOT EXISTS case_values (
+    case_id INTEGER NOT NULL REFERENCES cases(id), position INTEGER NOT NULL,
+    name TEXT NOT NULL, value TEXT NOT NULL, PRIMARY KEY (case_id, name));
+CREATE TABLE IF NOT EXISTS metrics (
+    case_id INTEGER NOT NULL REFERENCES cases(id), name TEXT NOT NULL,
+    raw REAL NOT NULL, value REAL NOT NULL, PRIMARY KEY (case_id, name));
+CREATE TABLE IF NOT EXISTS verdicts (
+    case_id INTEGER NOT NULL REFERENCES cases(id), requirement TEXT NOT NULL,
+    pass INTEGER NOT NULL, margin REAL NOT NULL, PRIMARY KEY (case_id, requirement));
+CREATE TABLE IF NOT EXISTS curves (
+    case_id INTEGER NOT NULL REFERENCES cases(id), metric TEXT NOT NULL,
+    frequency BLOB NOT NULL, magnitude_db BLOB NOT NULL, PRIMARY KEY (case_id, metric));
+CREATE TABLE IF NOT EXISTS searches (
+    name TEXT PRIMARY KEY, parameter TEXT NOT NULL,
+    status TEXT NOT NULL CHECK (status IN ('done', 'failed')), message TEXT,
+    boundary REAL, passing_end REAL, failing_end REAL, evaluations INTEGER NOT NULL);
+";
+
+/// One finished case, as it is written.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CaseRecord {
+    pub id: i64,
+    pub kind: &'static str,
+    pub label: String,
+    pub columns: Vec<(String, String)>,
+    /// Err: why the case failed.
+    pub outcome: Result<CaseResults, String>,
+    pub wall_seconds: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct CaseResults {
+    /// name -> (measured, value).
+    pub metrics: BTreeMap<String, (f64, f64)>,
+    pub verdicts: BTreeMap<String, Verdict>,
+    pub curves: BTreeMap<String, Curve>,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct SearchRecord {
+    pub name: String,
+    pub parameter: String,
+    /// Ok((boundary = the passing end, the failing end)) or why the search failed.
+    pub outcome: Result<(f64, f64), String>,
+    pub evaluations: usize,
+}
+
+pub struct Store {
+    path: PathBuf,
+    connection: Connection,
+}
+
+fn blob(values: &[f64]) -> Vec<u8> {
+    values.iter().flat_map(|v| v.to_le_bytes()).collect()
+}
+
+fn floats(bytes: &[u8]) -> Vec<f64> {
+    bytes.chunks_exact(8).map(|c| f64::from_le_bytes(c.try_into().unwrap_or([0; 8]))).collect()
+}
+
+impl Store {
+    fn fail(&self, e: rusqlite::Error) -> CampaignError {
+        CampaignError::Store { path: self.path.clone(), reason: e.to_string() }
+    }
+
+    /// Opens (or creates) DIR/results.db for the campaign whose file has `digest`. A database
+    /// of another campaign file is refused unless `restart`, which empties it.
+    pub fn open(folder: &Path, digest: &str, text: &str, restart: bool) -> Result<Store, CampaignError> {
+        let path = folder.join("results.db");
+        let fail = |reason: String| CampaignError::Store { path: path.clone(), reason };
+        std::fs::create_dir_all(folder).map_err(|e| fail(format!("cannot make its folder: {e}")))?;
+        let connection = Connection::open(&path).map_err(|e| fail(e.to_string()))?;
+        let store = Store { path: path.clone(), connection };
+        store
+            .connection
+            .execute_batch("PRAGMA journal_mode = WAL; PRAGMA synchronous = FULL; PRAGMA foreign_keys = ON;")
+            .map_err(|e| store.fail(e))?;
+        if restart {
+            store
+                .connection
+                .execute_batch(
+                    "DROP TABLE IF EXISTS curves; DROP TABLE IF EXISTS verdicts; DROP TABLE IF EXISTS metrics;
+                     DROP TABLE IF EXISTS case_values; DROP TABLE IF EXISTS cases; DROP TABLE IF EXISTS searches;
+                     DROP TABLE IF EXISTS components; DROP TABLE IF EXISTS campaign;",
+                )
+                .map_err(|e| store.fail(e))?;
+        }
+        store.connection.execute_batch(SCHEMA).map_err(|e| store.fail(e))?;
+        let known = |key: &str| -> Result<Option<String>, CampaignError> {
+            store
+                .connection
+                .query_row("SELECT value FROM campaign WHERE key = ?1", [key], |r| r.get(0))
+                .optional()
+                .map_err(|e| store.fail(e))
+        };
+        match (known("format")?, known("digest")?) {
+            (None, _) => {
+                let tx = store.connection.unchecked_transaction().map_err(|e| store.fail(e))?;
+                for (key, value) in [("format", FORMAT), ("digest", digest), ("file", text)] {
+                    tx.execute("INSERT INTO campaign (key, value) VALUES (?1, ?2)", [key, value])
+                        .map_err(|e| store.fail(e))?;
+                }
+                tx.commit().map_err(|e| store.fail(e))?;
+            }
+            (Some(format), _) if format != FORMAT => {
+                return Err(fail(format!("holds results in layout {format}; this build reads layout {FORMAT}")));
+            }
+            (Some(_), Some(old)) if old != digest => {
+                return Err(fail(format!(
+                    "holds results of another version of the campaign file (digest {old}, the file now {digest}); \
+                     rerun with --restart to discard them, or use another --output"
+                )));
+            }
+            _ => {}
+        }
+        Ok(store)
+    }
+
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
+    /// Records the GUID of every FMU the campaign uses; a rebuilt FMU (another GUID) under a
+    /// name the database knows is refused: its results would not be comparable.
+    pub fn record_fmus(&self, fmus: &[(String, String, String)]) -> Result<(), CampaignError> {
+        for (fmu, guid, model_name) in fmus {
+            let known: Option<String> = self
+                .connection
+                .query_row("SELECT guid FROM components WHERE fmu = ?1", [fmu], |r| r.get(0))
+                .optional()
+                .map_err(|e| self.fail(e))?;
+            match known {
+                Some(old) if &old != guid => {
+                    return Err(CampaignError::Store {
+                        path: self.path.clone(),
+                        reason: format!(
+                            "holds results of {fmu} with GUID {old}, which is now {guid}; rerun with --restart"
+                        ),
+                    })
+                }
+                Some(_) => {}
+                None => {
+                    self.connection
+                        .execute(
+                            "INSERT INTO components (fmu, guid, model_name) VALUES (?1, ?2, ?3)",
+                            params![fmu, guid, model_name],
+                        )
+                        .map_err(|e| self.fail(e))?;
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// The ids of the finished cases (done or failed).
+    pub fn finished(&self) -> Result<HashMap<i64, bool>, CampaignError> {
+        let mut statement = self.connection.prepare("SELECT id, status FROM cases").map_err(|e| self.fail(e))?;
+        let rows = statement
+            .query_map([], |r| Ok((r.get::<_, i64>(0)?, r.get::<_, String>(1)? == "done")))
+            .map_err(|e| self.fail(e))?;
+        rows.collect::<Result<_, _>>().map_err(|e| self.fail(e))
+    }
+
+    /// A finished case's metric values and verdicts (for the baseline and for searches).
+    pub fn results(&self, id: i64) -> Result<Option<Result<CaseResults, String>>, CampaignError> {
+        let status: Option<(String, Option<String>)> = self
+            .connection
+            .query_row("SELECT status, message FROM cases WHERE id = ?1", [id], |r| Ok((r.get(0)?, r.get(1)?)))
+            .optional()
+            .map_err(|e| self.fail(e))?;
+        let Some((status, message)) = status else { return Ok(None) };
+        if status != "done" {
+            return Ok(Some(Err(message.unwrap_or_default())));
+        }
+        let mut results = CaseResults::default();
+        let mut metrics = self
+            .connection
+            .prepare("SELECT name, raw, value FROM metrics WHERE case_id = ?1")
+            .map_err(|e| self.fail(e))?;
+        for row in metrics
+            .query_map([id], |r| Ok((r.get::<_, String>(0)?, (r.get::<_, f64>(1)?, r.get::<_, f64>(2)?))))
+            .map_err(|e| self.fail(e))?
+        {
+            let (name, value) = row.map_err(|e| self.fail(e))?;
+            results.metrics.insert(name, value);
+        }
+        let mut verdicts = self
+            .connection
+            .prepare("SELECT requirement, pass, margin FROM verdicts WHERE case_id = ?1")
+            .map_err(|e| self.fail(e))?;
+        for row in verdicts
+            .query_map([id], |r| {
+                Ok((r.get::<_, String>(0)?, Verdict { pass: r.get::<_, i64>(1)? != 0, margin: r.get(2)? }))
+            })
+            .map_err(|e| self.fail(e))?
+        {
+            let (name, verdict) = row.map_err(|e| self.fail(e))?;
+            results.verdicts.insert(name, verdict);
+        }
+        let mut curves = self
+            .connection
+            .prepare("SELECT metric, frequency, magnitude_db FROM curves WHERE case_id = ?1")
+            .map_err(|e| self.fail(e))?;
+        for row in curves
+            .query_map([id], |r| Ok((r.get::<_, String>(0)?, r.get::<_, Vec<u8>>(1)?, r.get::<_, Vec<u8>>(2)?)))
+            .map_err(|e| self.fail(e))?
+        {
+            let (name, frequency, magnitude) = row.map_err(|e| self.fail(e))?;
+            results.curves.insert(name, Curve { frequency: floats(&frequency), magnitude_db: floats(&magnitude) });
+        }
+        Ok(Some(Ok(results)))
+    }
+
+    /// Writes a finished case, all of it or none.
+    pub fn insert_case(&self, case: &CaseRecord) -> Result<(), CampaignError> {
+        let tx = self.connection.unchecked_transaction().map_err(|e| self.fail(e))?;
+        let (status, message) = match &case.outcome {
+            Ok(_) => ("done", None),
+            Err(message) => ("failed", Some(message.as_str())),
+        };
+        tx.execute(
+            "INSERT INTO cases (id, kind, label, status, message, wall_seconds) VALUES (?1, ?2, ?3, ?4, ?5, ?6)",
+            params![case.id, case.kind, case.label, status, message, case.wall_seconds],
+        )
+        .map_err(|e| self.fail(e))?;
+        for (position, (name, value)) in case.columns.iter().enumerate() {
+            tx.execute(
+                "INSERT INTO case_values (case_id, position, name, value) VALUES (?1, ?2, ?3, ?4)",
+                params![case.id, position as i64, name, value],
+            )
+            .map_err(|e| self.fail(e))?;
+        }
+        if let Ok(results) = &case.outcome {
+            for (name, (raw, value)) in &results.metrics {
+                tx.execute(
+                    "INSERT INTO metrics (case_id, name, raw, value) VALUES (?1, ?2, ?3, ?4)",
+                    params![case.id, name, raw, value],
+                )
+                .map_err(|e| self.fail(e))?;
+            }
+            for (name, verdict) in &results.verdicts {
+                tx.execute(
+                    "INSERT INTO verdicts (case_id, requirement, pass, margin) VALUES (?1, ?2, ?3, ?4)",
+                    params![case.id, name, verdict.pass as i64, verdict.margin],
+                )
+                .map_err(|e| self.fail(e))?;
+            }
+            for (name, curve) in &results.curves {
+                tx.execute(
+                    "INSERT INTO curves (case_id, metric, frequency, magnitude_db) VALUES (?1, ?2, ?3, ?4)",
+                    params![case.id, name, blob(&curve.frequency), blob(&curve.magnitude_db)],
+                )
+                .map_err(|e| self.fail(e))?;
+            }
+        }
+        tx.commit().map_err(|e| self.fail(e))
+    }
+
+    pub fn search_finished(&self, name: &str) -> Result<bool, CampaignError> {
+        let found: Option<i64> = self
+            .connection
+            .query_row("SELECT 1 FROM searches WHERE name = ?1", [name], |r| r.get(0))
+            .optional()
+            .map_err(|e| self.fail(e))?;
+        Ok(found.is_some())
+    }
+
+    pub fn insert_search(&self, search: &SearchRecord) -> Result<(), CampaignError> {
+        let (status, message, boundary, failing) = match &search.outcome {
+            Ok((boundary, failing)) => ("done", None, Some(*boundary), Some(*failing)),
+            Err(message) => ("failed", Some(message.as_str()), None, None),
+        };
+        self.connection
+            .execute(
+                "INSERT INTO searches (name, parameter, status, message, boundary, passing_end, failing_end, evaluations)
+                 VALUES (?1, ?2, ?3, ?4, ?5, ?5, ?6, ?7)",
+                params![search.name, search.parameter, status, message, boundary, failing, search.evaluations as i64],
+            )
+            .map(drop)
+            .map_err(|e| self.fail(e))
+    }
+
+    /// Every case as one table: id, kind, label, status, the factor columns, the metric values,
+    /// each requirement's pass and margin, wall time and message; columns in a stable order.
+    pub fn table(&self) -> Result<(Vec<String>, Vec<Vec<String>>), CampaignError> {
+        let names = |sql: &str| -> Result<Vec<String>, CampaignError> {
+            let mut statement = self.connection.prepare(sql).map_err(|e| self.fail(e))?;
+            let rows = statement.query_map([], |r| r.get::<_, String>(0)).map_err(|e| self.fail(e))?;
+            rows.collect::<Result<_, _>>().map_err(|e| self.fail(e))
+        };
+        let value_names = names("SELECT name FROM case_values GROUP BY name ORDER BY MIN(position), name")?;
+        let metric_names = names("SELECT DISTINCT name FROM metrics ORDER BY name")?;
+        let requirement_names = names("SELECT DISTINCT requirement FROM verdicts ORDER BY requirement")?;
+        let mut header: Vec<String> = ["case", "kind", "label", "status"].map(String::from).to_vec();
+        header.extend(value_names.iter().cloned());
+        header.extend(metric_names.iter().cloned());
+        for r in &requirement_names {
+            header.push(format!("{r}.pass"));
+            header.push(format!("{r}.margin"));
+        }
+        header.extend(["wall_seconds", "message"].map(String::from));
+
+        let mut statement = self
+            .connection
+            .prepare("SELECT id, kind, label, status, message, wall_seconds FROM cases ORDER BY id")
+            .map_err(|e| self.fail(e))?;
+        let cases = statement
+            .query_map([], |r| {
+                Ok((
+                    r.get::<_, i64>(0)?,
+                    r.get::<_, String>(1)?,
+                    r.get::<_, String>(2)?,
+                    r.get::<_, String>(3)?,
+                    r.get::<_, Option<String>>(4)?,
+                    r.get::<_, f64>(5)?,
+                ))
+            })
+            .map_err(|e| self.fail(e))?
+            .collect::<Result<Vec<_>, _>>()
+            .map_err(|e| self.fail(e))?;
+        let mut rows = Vec::with_capacity(cases.len());
+        for (id, kind, label, status, message, wall) in cases {
+            let mut values = HashMap::new();
+            let mut statement = self
+                .connection
+                .prepare("SELECT name, value FROM case_values WHERE case_id = ?1")
+                .map_err(|e| self.fail(e))?;
+            for row in statement
+                .query_map([id], |r| Ok((r.get::<_, String>(0)?, r.get::<_, String>(1)?)))
+                .map_err(|e| self.fail(e))?
+            {
+                let (name, value) = row.map_err(|e| self.fail(e))?;
+                values.insert(name, value);
+            }
+            let results = match self.results(id)? {
+                Some(Ok(results)) => results,
+                _ => CaseResults::default(),
+            };
+            let mut row = vec![id.to_string(), kind, label, status];
+            row.extend(value_names.iter().map(|n| values.get(n).cloned().unwrap_or_default()));
+            row.extend(
+                metric_names.iter().map(|n| results.metrics.get(n).map(|(_, v)| format!("{v:?}")).unwrap_or_default()),
+            );
+            for r in &requirement_names {
+                match results.verdicts.get(r) {
+                    Some(v) => {
+                        row.push(v.pass.to_string());
+                        row.push(format!("{:?}", v.margin));
+                    }
+                    None => row.extend([String::new(), String::new()]),
+                }
+            }
+            row.push(format!("{wall:?}"));
+            row.push(message.unwrap_or_default());
+            rows.push(row);
+        }
+        Ok((header, rows))
+    }
+
+    /// The searches: name, parameter, status, boundary, failing end, evaluations, message.
+    pub fn searches(&self) -> Result<Vec<SearchRecord>, CampaignError> {
+        let mut statement = self
+            .connection
+            .prepare("SELECT name, parameter, status, message, boundary, failing_end, evaluations FROM searches ORDER BY name")
+            .map_err(|e| self.fail(e))?;
+        let rows = statement
+            .query_map([], |r| {
+                let outcome = if r.get::<_, String>(2)? == "done" {
+                    Ok((r.get::<_, f64>(4)?, r.get::<_, f64>(5)?))
+                } else {
+                    Err(r.get::<_, Option<String>>(3)?.unwrap_or_default())
+                };
+                Ok(SearchRecord {
+                    name: r.get(0)?,
+                    parameter: r.get(1)?,
+                    outcome,
+                    evaluations: r.get::<_, i64>(6)? as usize,
+                })
+            })
+            .map_err(|e| self.fail(e))?;
+        rows.collect::<Result<_, _>>().map_err(|e| self.fail(e))
+    }
+
+    /// Opens an existing results database for reading (`export`, `report`).
+    pub fn open_existing(folder: &Path) -> Result<Store, CampaignError> {
+        let path = folder.join("results.db");
+        if !path.is_file() {
+            return Err(CampaignError::Store { path, reason: "does not exist (run the campaign first)".into() });
+        }
+        // Read-write: a reader of a write-ahead-logged database may have to make its index file.
+        let connection = Connection::open_with_flags(&path, rusqlite::OpenFlags::SQLITE_OPEN_READ_WRITE)
+            .map_err(|e| CampaignError::Store { path: path.clone(), reason: e.to_string() })?;
+        Ok(Store { path, connection })
+    }
+}

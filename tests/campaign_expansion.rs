@@ -1,0 +1,158 @@
+//! The campaign file's expansion into cases (docs/campaigns.md), and its refusals, checked
+//! against the documented rules: the cartesian product with the last factor fastest, paired
+//! levels moving together, Latin-hypercube strata each holding one sample, seeds that depend
+//! only on the campaign seed, the factor and the level.
+
+use std::collections::BTreeSet;
+use std::path::Path;
+
+use mvms::campaign::file::{Catalogue, Distribution, Sampling};
+use mvms::campaign::{Campaign, CampaignError};
+use proptest::prelude::*;
+
+/// A system with one component `c` whose parameters are p, q and seed, and an output y.
+struct OneComponent;
+
+impl Catalogue for OneComponent {
+    fn settable(&self, component: &str, _fmu: Option<&Path>, variable: &str) -> Option<Result<(), String>> {
+        (component == "c").then(|| {
+            if ["p", "q", "seed"].contains(&variable) {
+                Ok(())
+            } else {
+                Err(format!("has no variable {variable}"))
+            }
+        })
+    }
+    fn recordable(&self, component: &str, variable: &str) -> Option<Result<(), String>> {
+        (component == "c").then(|| if variable == "y" { Ok(()) } else { Err(format!("has no variable {variable}")) })
+    }
+    fn swappable(&self, component: &str, _fmu: &Path) -> Option<Result<(), String>> {
+        (component == "c").then_some(Ok(()))
+    }
+}
+
+fn parse(body: &str) -> Result<Campaign, CampaignError> {
+    let folder = tempfile::tempdir().unwrap();
+    std::fs::write(folder.path().join("system.ssd"), "").unwrap();
+    let text = format!("system = \"system.ssd\"\nrecord = [\"c.y\"]\nseed = 11\n{body}");
+    Campaign::parse(&folder.path().join("campaign.toml"), text, &|_: &Path| Ok(OneComponent))
+}
+
+fn value_of(case: &mvms::campaign::Case, column: &str) -> String {
+    case.columns.iter().find(|(n, _)| n == column).map(|(_, v)| v.clone()).unwrap()
+}
+
+#[test]
+fn a_grid_is_the_cartesian_product_with_the_last_factor_fastest() {
+    let c = parse(
+        "[[factor]]\nparameter = \"c.p\"\nvalues = [1.0, 2.0, 3.0]\n\
+         [[factor]]\nparameters = [\"c.q\", \"c.seed\"]\nvalues = [[10.0, 5], [20.0, 6]]\n",
+    )
+    .unwrap();
+    let cases = c.cases();
+    assert_eq!(cases.len(), 6);
+    let seen: Vec<(String, String, String)> =
+        cases.iter().map(|k| (value_of(k, "c.p"), value_of(k, "c.q"), value_of(k, "c.seed"))).collect();
+    let mut expected = Vec::new();
+    for p in ["1.0", "2.0", "3.0"] {
+        // Paired levels move together: q = 10 always with seed 5.
+        for (q, seed) in [("10.0", "5"), ("20.0", "6")] {
+            expected.push((p.to_string(), q.to_string(), seed.to_string()));
+        }
+    }
+    assert_eq!(seen, expected);
+    assert_eq!(cases.iter().map(|k| k.id).collect::<Vec<_>>(), (1..=6).collect::<Vec<_>>());
+    // Every value a case sets is in its overrides, once.
+    assert_eq!(cases[3].overrides.values.len(), 3);
+}
+
+#[test]
+fn a_case_is_the_same_built_alone_or_with_the_others() {
+    let c = parse(
+        "[[factor]]\nparameter = \"c.p\"\nvalues = [1.0, 2.0]\n[[factor]]\nseeds = 3\nparameter = \"c.seed\"\n\
+         [[factor]]\nparameter = \"c.q\"\ndistribution = \"normal\"\nmean = 1.0\ndeviation = 0.1\n\
+         [random]\nsamples = 4\nmethod = \"latin-hypercube\"\n",
+    )
+    .unwrap();
+    let all = c.cases();
+    assert_eq!(all.len(), 2 * 3 * 4);
+    for case in all.iter().rev() {
+        assert_eq!(c.case(case.id).as_ref(), Some(case));
+    }
+    // A seed depends on its level only: the same level under another p gives the same seed.
+    assert_eq!(value_of(&all[0], "c.seed"), value_of(&all[12], "c.seed"));
+    let seeds: BTreeSet<String> = all.iter().map(|k| value_of(k, "c.seed")).collect();
+    assert_eq!(seeds.len(), 3);
+    assert!(seeds.iter().all(|s| s.parse::<i32>().unwrap() >= 0));
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 64, failure_persistence: None, ..ProptestConfig::default() })]
+
+    /// Latin hypercube: each of the n equal strata of [low, high) holds exactly one sample.
+    #[test]
+    fn latin_hypercube_puts_one_sample_in_each_stratum(seed in any::<u64>(), n in 1usize..40, low in -5.0..5.0f64, width in 0.1..10.0f64) {
+        let d = Distribution::Uniform { low, high: low + width };
+        let mut strata = vec![0; n];
+        for s in 0..n {
+            let x = mvms::campaign::expand::random_value(seed, "c.p", d, Sampling::LatinHypercube, s, n);
+            prop_assert!(x >= low && x < low + width);
+            strata[(((x - low) / width * n as f64) as usize).min(n - 1)] += 1;
+        }
+        prop_assert!(strata.iter().all(|&k| k == 1), "{:?}", strata);
+    }
+
+    /// Monte Carlo: +-x % around a nominal stays inside, and the sample does not depend on how
+    /// many samples there are.
+    #[test]
+    fn monte_carlo_samples_stay_in_their_range_and_do_not_depend_on_the_count(seed in any::<u64>(), s in 0usize..50) {
+        let d = Distribution::Relative { nominal: 2500.0, percent: 10.0 };
+        let x = mvms::campaign::expand::random_value(seed, "c.p", d, Sampling::MonteCarlo, s, 50);
+        prop_assert!((2250.0..=2750.0).contains(&x));
+        prop_assert_eq!(x, mvms::campaign::expand::random_value(seed, "c.p", d, Sampling::MonteCarlo, s, 500));
+    }
+}
+
+#[test]
+fn the_normal_quantile_matches_known_points() {
+    use mvms::campaign::expand::quantile;
+    let d = Distribution::Normal { mean: 1.0, deviation: 2.0 };
+    assert_eq!(quantile(d, 0.5), 1.0);
+    // Phi^-1(0.975) = 1.959963984540054 (tables; SciPy's norm.ppf gives the same digits).
+    assert!((quantile(d, 0.975) - (1.0 + 2.0 * 1.959_963_984_540_054)).abs() < 1e-9);
+    assert!(quantile(d, 0.0).is_finite());
+}
+
+fn refusal(body: &str) -> String {
+    parse(body).unwrap_err().to_string()
+}
+
+#[test]
+fn malformed_campaign_files_are_refused_with_the_line_and_the_reason() {
+    let cases = [
+        // (body, the line it is on counting the three lines parse() puts first, the reason)
+        ("[[factor]]\nparameter = \"c.nope\"\nvalues = [1.0]\n", 5, "has no variable nope"),
+        ("[[factor]]\nparameter = \"d.p\"\nvalues = [1.0]\n", 5, "no component d"),
+        (
+            "[[requirement]]\nname = \"r\"\nmetric = \"m\"\nmax = 1.0\n[[metric]]\nname = \"m\"\nkind = \"rms\"\nsignal = \"c.y\"\n\
+             [[search]]\nname = \"s\"\nparameter = \"c.p\"\nbracket = [3.0, 1.0]\ntolerance = 0.1\nrequirement = \"r\"\n",
+            15,
+            "is not an interval",
+        ),
+        (
+            "[[factor]]\nparameter = \"c.p\"\ndistribution = \"lognormal\"\nmean = 1.0\n[random]\nsamples = 3\n",
+            6,
+            "expected uniform, normal or relative",
+        ),
+        ("[[factor]]\nparameter = \"c.p\"\ndistribution = \"normal\"\nmean = 1.0\ndeviation = -1.0\n[random]\nsamples = 3\n", 6, "must be positive"),
+        ("[[metric]]\nname = \"m\"\nkind = \"rms\"\nsignal = \"c.z\"\n", 7, "c.z is not recorded"),
+        ("[[metric]]\nname = \"m\"\nkind = \"peak\"\nsignal = \"c.y\"\n", 6, "expected transmissibility"),
+        ("stop = \"long\"\n", 4, "invalid type"),
+        ("[[factor]]\nparameter = \"c.p\"\nvalues = [1.0]\ncolour = 3\n", 7, "unknown field `colour`"),
+    ];
+    for (body, line, reason) in cases {
+        let message = refusal(body);
+        assert!(message.contains(&format!("campaign.toml: line {line}: ")), "{body}\n=> {message}");
+        assert!(message.contains(reason), "{body}\n=> {message}");
+    }
+}

@@ -1,0 +1,241 @@
+"""`mvms campaign`: runs through the Rust master, results in SQLite, resumable after SIGKILL,
+metrics checked against SciPy on the recorded histories, export read by pandas
+(docs/campaigns.md)."""
+import os
+import signal
+import sqlite3
+import subprocess
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+from scipy import signal as sps
+
+ROOT = Path(__file__).resolve().parents[2]
+MVMS = str(ROOT / "target/release/mvms")
+EXAMPLE = ROOT / "campaigns/skyhook_sweep.toml"
+
+
+def campaign_file(tmp_path, stop=100.0, gains=(0.0, 300.0, 600.0, 824.83), seeds=2, extra=""):
+    text = f"""
+system = "{ROOT / 'fmu/ActuatorMode.ssp'}"
+stop = {stop}
+step = 1e-3
+record = ["ground.a0", "plant.a1", "skyhook.f_c", "skyhook.saturated"]
+record_interval = 0.01
+seed = 99
+{extra}
+[baseline]
+set = {{ "skyhook.g" = 0.0 }}
+
+[[factor]]
+parameter = "skyhook.g"
+values = {list(gains)}
+
+[[factor]]
+parameter = "ground.seed"
+seeds = {seeds}
+
+[[metric]]
+name = "a1_first"
+kind = "transmissibility"
+input = "ground.a0"
+output = "plant.a1"
+segment = 2048
+band = [0.3, 1.5]
+relative = true
+offset = 20.0
+
+[[metric]]
+name = "f_rms"
+kind = "rms"
+signal = "skyhook.f_c"
+from = 10.0
+
+[[metric]]
+name = "saturated"
+kind = "fraction_true"
+signal = "skyhook.saturated"
+
+[[requirement]]
+name = "isolation"
+metric = "a1_first"
+max = 0.0
+
+[[requirement]]
+name = "never_saturates"
+metric = "saturated"
+max = 0.0
+
+[[search]]
+name = "largest_gain"
+parameter = "skyhook.g"
+bracket = [0.0, 4000.0]
+tolerance = 100.0
+requirement = "never_saturates"
+"""
+    path = tmp_path / "campaign.toml"
+    path.write_text(text)
+    return path
+
+
+def run(*arguments, check=True):
+    done = subprocess.run([MVMS, "campaign", *map(str, arguments)], capture_output=True, text=True, timeout=600)
+    if check:
+        assert done.returncode == 0, done.stderr
+    return done
+
+
+def contents(database):
+    """Every table's rows, sorted, without the wall times (the one column that may differ)."""
+    with sqlite3.connect(database) as db:
+        tables = [r[0] for r in db.execute("SELECT name FROM sqlite_master WHERE type = 'table' ORDER BY name")]
+        out = {}
+        for table in tables:
+            columns = [r[1] for r in db.execute(f"PRAGMA table_info({table})") if r[1] != "wall_seconds"]
+            out[table] = sorted(db.execute(f"SELECT {', '.join(columns)} FROM {table}").fetchall(), key=repr)
+        return out
+
+
+def test_a_campaign_run_twice_and_with_one_or_two_jobs_gives_the_same_database(tmp_path):
+    path = campaign_file(tmp_path)
+    run("run", path, "--output", tmp_path / "a", "--jobs", "2")
+    run("run", path, "--output", tmp_path / "b", "--jobs", "1")
+    a, b = contents(tmp_path / "a/results.db"), contents(tmp_path / "b/results.db")
+    assert a == b
+    assert len(a["cases"]) == 1 + 4 * 2 + next(r for r in a["searches"])[-1]
+    assert all(row[3] == "done" for row in a["cases"]), a["cases"]
+
+
+def test_a_rerun_skips_finished_cases_and_a_changed_file_is_refused_unless_restart(tmp_path):
+    path = campaign_file(tmp_path, gains=(0.0, 824.83), seeds=1)
+    run("run", path, "--output", tmp_path / "out")
+    again = run("run", path, "--output", tmp_path / "out")
+    assert "0 cases run" in again.stderr and "3 done before" in again.stderr, again.stderr
+    path.write_text(path.read_text().replace("stop = 100.0", "stop = 120.0"))
+    refused = run("run", path, "--output", tmp_path / "out", check=False)
+    assert refused.returncode != 0
+    assert "results.db" in refused.stderr and "another version of the campaign file" in refused.stderr, refused.stderr
+    restarted = run("run", path, "--output", tmp_path / "out", "--restart")
+    assert "0 done before" in restarted.stderr, restarted.stderr
+
+
+def test_sigkill_in_the_middle_loses_no_finished_case_and_the_rerun_does_each_case_once(tmp_path):
+    path = campaign_file(tmp_path, stop=200.0, gains=[100.0 * k for k in range(12)], seeds=2)
+    database = tmp_path / "killed/results.db"
+    process = subprocess.Popen([MVMS, "campaign", "run", str(path), "--output", str(tmp_path / "killed")],
+                               stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    done = 0
+    deadline = time.monotonic() + 300
+    while done < 5 and time.monotonic() < deadline and process.poll() is None:
+        time.sleep(0.02)
+        if database.exists():
+            try:
+                with sqlite3.connect(database, timeout=1) as db:
+                    done = db.execute("SELECT COUNT(*) FROM cases").fetchone()[0]
+            except sqlite3.OperationalError:
+                pass
+    assert process.poll() is None, "the campaign finished before it could be killed"
+    os.kill(process.pid, signal.SIGKILL)
+    process.wait()
+    with sqlite3.connect(database) as db:
+        survived = db.execute("SELECT COUNT(*) FROM cases").fetchone()[0]
+        # No torn case: every case that is there has all of its metrics.
+        torn = db.execute("SELECT COUNT(*) FROM cases WHERE status = 'done' AND id NOT IN "
+                          "(SELECT case_id FROM metrics GROUP BY case_id HAVING COUNT(*) = 3)").fetchone()[0]
+    assert survived >= 5 and torn == 0
+    resumed = run("run", path, "--output", tmp_path / "killed")
+    assert f"{survived} done before" in resumed.stderr or "done before" in resumed.stderr, resumed.stderr
+    run("run", path, "--output", tmp_path / "clean")
+    killed, clean = contents(database), contents(tmp_path / "clean/results.db")
+    assert killed == clean
+    ids = [row[0] for row in killed["cases"]]
+    assert len(ids) == len(set(ids)) == 1 + 24 + killed["searches"][0][-1]
+
+
+def test_metrics_agree_with_scipy_on_the_recorded_histories(tmp_path):
+    path = campaign_file(tmp_path, gains=(0.0, 600.0), seeds=1, extra="histories = true")
+    run("run", path, "--output", tmp_path / "out")
+    with sqlite3.connect(tmp_path / "out/results.db") as db:
+        rows = db.execute("SELECT case_id, name, raw, value FROM metrics WHERE case_id IN (0, 1, 2)").fetchall()
+        searches = db.execute("SELECT boundary, failing_end FROM searches").fetchall()
+    metrics = {(c, n): (raw, value) for c, n, raw, value in rows}
+    for case in (0, 1, 2):
+        data = np.genfromtxt(tmp_path / f"out/histories/case-{case}.csv", delimiter=",", names=True)
+        x, y = data["grounda0"], data["planta1"]
+        # MATLAB's hann(N), the symmetric window tfestimate takes.
+        window = sps.windows.hann(2048, sym=True)
+        f, pxy = sps.csd(x, y, fs=100.0, window=window, noverlap=1024, detrend=False)
+        _, pxx = sps.welch(x, fs=100.0, window=window, noverlap=1024, detrend=False)
+        magnitude = 20 * np.log10(np.abs(pxy / pxx))
+        band = (f >= 0.3) & (f <= 1.5)
+        assert metrics[(case, "a1_first")][0] == pytest.approx(magnitude[band].max(), abs=1e-9)
+        force = data["skyhookf_c"][data["time"] >= 10.0 - 1e-9]
+        assert metrics[(case, "f_rms")][0] == pytest.approx(np.sqrt(np.mean(force ** 2)), rel=1e-12)
+        assert metrics[(case, "saturated")][0] == pytest.approx(np.mean(data["skyhooksaturated"] != 0), abs=0)
+    # Relative: minus the baseline's peak, plus the offset of 20 dB.
+    open_peak = metrics[(0, "a1_first")][0]
+    for case in (0, 1, 2):
+        raw, value = metrics[(case, "a1_first")]
+        assert value == pytest.approx(raw - open_peak + 20.0, abs=1e-12)
+    # The search brackets the saturation boundary: the passing end never saturated, the failing end did.
+    boundary, failing = searches[0]
+    assert failing - boundary == pytest.approx(4000.0 / 64) and boundary < failing
+
+
+def test_a_failing_case_is_recorded_with_its_message_and_the_others_run(tmp_path):
+    path = campaign_file(tmp_path, gains=(0.0, 600.0, 824.83), seeds=1)
+    # A saturation below the declared minimum of 0 N: SkyhookFeedback refuses it when it is set.
+    text = path.read_text().replace('parameter = "skyhook.g"\nvalues = [0.0, 600.0, 824.83]',
+                                    'parameter = "skyhook.f_sat"\nvalues = [3.0, -1.0, 4.0]')
+    assert "skyhook.f_sat" in text
+    path.write_text(text)
+    run("run", path, "--output", tmp_path / "out")
+    with sqlite3.connect(tmp_path / "out/results.db") as db:
+        rows = db.execute("SELECT label, status, message FROM cases WHERE kind = 'case' ORDER BY id").fetchall()
+    assert [r[1] for r in rows] == ["done", "failed", "done"]
+    assert "skyhook" in rows[1][2] and "f_sat" in rows[1][2], rows[1]
+
+
+def test_export_is_one_table_pandas_reads_in_one_call(tmp_path):
+    import pandas as pd
+    path = campaign_file(tmp_path, gains=(0.0, 824.83), seeds=2)
+    run("run", path, "--output", tmp_path / "out")
+    run("export", tmp_path / "out", "--csv", tmp_path / "table.csv")
+    table = pd.read_csv(tmp_path / "table.csv")
+    cases = table[table["kind"] == "case"]
+    assert len(cases) == 4
+    for column in ("skyhook.g", "ground.seed", "a1_first", "f_rms", "saturated", "isolation.pass", "isolation.margin"):
+        assert column in table.columns, list(table.columns)
+    assert sorted(cases["skyhook.g"].unique()) == [0.0, 824.83]
+    # The margin is the limit minus the metric, as documented.
+    assert np.allclose(cases["isolation.margin"], 0.0 - cases["a1_first"])
+    assert (cases["isolation.pass"] == (cases["isolation.margin"] >= 0)).all()
+
+
+def test_malformed_files_and_missing_results_are_refused_with_the_file_and_line(tmp_path):
+    path = campaign_file(tmp_path)
+    path.write_text(path.read_text().replace('parameter = "ground.seed"', 'parameter = "gound.seed"'))
+    done = run("run", path, "--output", tmp_path / "out", check=False)
+    assert done.returncode != 0 and "campaign.toml: line" in done.stderr and "no component gound" in done.stderr, done.stderr
+    assert not (tmp_path / "out").exists()
+    missing = run("export", tmp_path / "nothing", check=False)
+    assert missing.returncode != 0 and "results.db" in missing.stderr and "does not exist" in missing.stderr
+
+
+def test_the_shipped_example_is_the_one_the_documentation_shows_and_it_runs(tmp_path):
+    docs = (ROOT / "docs/campaigns.md").read_text()
+    assert EXAMPLE.read_text() in docs
+    shorter = tmp_path / "example.toml"
+    text = EXAMPLE.read_text().replace('"../fmu/ActuatorMode.ssp"', f'"{ROOT / "fmu/ActuatorMode.ssp"}"')
+    shorter.write_text(text.replace("stop = 200.0", "stop = 100.0"))
+    run("run", shorter, "--output", tmp_path / "out")
+    with sqlite3.connect(tmp_path / "out/results.db") as db:
+        statuses = db.execute("SELECT status, COUNT(*) FROM cases GROUP BY status").fetchall()
+    assert statuses == [("done", 1 + 9 * 2 + db_search_evaluations(tmp_path / "out/results.db"))]
+
+
+def db_search_evaluations(database):
+    with sqlite3.connect(database) as db:
+        return db.execute("SELECT SUM(evaluations) FROM searches").fetchone()[0]
