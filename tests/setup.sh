@@ -15,7 +15,8 @@ cd "$(dirname "$0")/.."
 #   bindings with bindgen, which loads libclang.so at build time.
 # binutils: objdump, which checks the glibc symbol versions of the distribution build.
 # gcc, g++: the C and C++ programs that drive the FMUs through the generated headers.
-DEBIAN_PACKAGES=(libclang-dev binutils gcc g++)
+# chromium, chromium-driver: the headless browser that opens `mvms campaign report`'s page.
+DEBIAN_PACKAGES=(libclang-dev binutils gcc g++ chromium chromium-driver)
 
 debian_package_installed() {
     [ "$(dpkg-query -W -f='${db:Status-Status}' "$1" 2>/dev/null)" = "installed" ]

@@ -9,6 +9,7 @@
 pub mod expand;
 pub mod file;
 pub mod metrics;
+pub mod report;
 pub mod run;
 pub mod store;
 

@@ -14,8 +14,8 @@ use super::metrics::{judge, measure, value};
 use super::store::{CaseRecord, CaseResults, SearchRecord, Store};
 use super::{CampaignError, SystemCatalogue};
 use crate::cosim::fmu::read_description;
-use crate::fmi2::exports::panic_text;
 use crate::cosim::{Algorithm, CsvWriter, FmuCache, History, Observer, Options, Setting, Simulation, System};
+use crate::fmi2::exports::panic_text;
 
 #[derive(Debug, Clone)]
 pub struct RunOptions {

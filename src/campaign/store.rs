@@ -65,6 +65,18 @@ pub struct CaseResults {
     pub curves: BTreeMap<String, Curve>,
 }
 
+/// A case as the database holds it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StoredCase {
+    pub id: i64,
+    pub kind: String,
+    pub label: String,
+    pub done: bool,
+    pub message: Option<String>,
+    pub columns: Vec<(String, String)>,
+    pub results: Option<CaseResults>,
+}
+
 #[derive(Debug, Clone, PartialEq)]
 pub struct SearchRecord {
     pub name: String,
@@ -408,6 +420,53 @@ impl Store {
             })
             .map_err(|e| self.fail(e))?;
         rows.collect::<Result<_, _>>().map_err(|e| self.fail(e))
+    }
+
+    /// Every case with its factor values and (when done) its results, by id.
+    pub fn cases(&self) -> Result<Vec<StoredCase>, CampaignError> {
+        let mut statement = self
+            .connection
+            .prepare("SELECT id, kind, label, status, message FROM cases ORDER BY id")
+            .map_err(|e| self.fail(e))?;
+        let heads = statement
+            .query_map([], |r| {
+                Ok((
+                    r.get::<_, i64>(0)?,
+                    r.get::<_, String>(1)?,
+                    r.get::<_, String>(2)?,
+                    r.get::<_, String>(3)?,
+                    r.get::<_, Option<String>>(4)?,
+                ))
+            })
+            .map_err(|e| self.fail(e))?
+            .collect::<Result<Vec<_>, _>>()
+            .map_err(|e| self.fail(e))?;
+        let mut values = self
+            .connection
+            .prepare("SELECT name, value FROM case_values WHERE case_id = ?1 ORDER BY position")
+            .map_err(|e| self.fail(e))?;
+        let mut cases = Vec::with_capacity(heads.len());
+        for (id, kind, label, status, message) in heads {
+            let columns = values
+                .query_map([id], |r| Ok((r.get::<_, String>(0)?, r.get::<_, String>(1)?)))
+                .map_err(|e| self.fail(e))?
+                .collect::<Result<Vec<_>, _>>()
+                .map_err(|e| self.fail(e))?;
+            let results = match self.results(id)? {
+                Some(Ok(results)) => Some(results),
+                _ => None,
+            };
+            cases.push(StoredCase { id, kind, label, done: status == "done", message, columns, results });
+        }
+        Ok(cases)
+    }
+
+    /// A value of the campaign table: `digest`, `file` (the campaign file's text), `format`.
+    pub fn campaign_value(&self, key: &str) -> Result<Option<String>, CampaignError> {
+        self.connection
+            .query_row("SELECT value FROM campaign WHERE key = ?1", [key], |r| r.get(0))
+            .optional()
+            .map_err(|e| self.fail(e))
     }
 
     /// Opens an existing results database for reading (`export`, `report`).

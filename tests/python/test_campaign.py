@@ -239,3 +239,56 @@ def test_the_shipped_example_is_the_one_the_documentation_shows_and_it_runs(tmp_
 def db_search_evaluations(database):
     with sqlite3.connect(database) as db:
         return db.execute("SELECT SUM(evaluations) FROM searches").fetchone()[0]
+
+
+def test_the_report_opens_in_headless_chromium_with_every_image_and_table(tmp_path):
+    """`mvms campaign report`, served on localhost and opened by Debian's chromium through
+    chromium-driver: every image loads, the tables are there, the console stays clean, and the
+    per-level table holds the means pandas computes from the export."""
+    import functools
+    import http.server
+    import threading
+    import pandas as pd
+    from selenium import webdriver
+    from selenium.webdriver.chrome.service import Service
+    from selenium.webdriver.common.by import By
+
+    path = campaign_file(tmp_path, gains=(0.0, 300.0, 824.83), seeds=2)
+    run("run", path, "--output", tmp_path / "out")
+    run("report", tmp_path / "out")
+    run("export", tmp_path / "out", "--csv", tmp_path / "table.csv")
+    handler = functools.partial(http.server.SimpleHTTPRequestHandler, directory=str(tmp_path / "out/report"))
+    handler.log_message = lambda *args: None
+    server = http.server.ThreadingHTTPServer(("127.0.0.1", 0), handler)
+    threading.Thread(target=server.serve_forever, daemon=True).start()
+    options = webdriver.ChromeOptions()
+    options.binary_location = "/usr/bin/chromium"
+    for flag in ("--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
+                 "--disable-background-networking", "--disable-component-update", "--disable-sync",
+                 f"--user-data-dir={tmp_path / 'profile'}"):
+        options.add_argument(flag)
+    options.set_capability("goog:loggingPrefs", {"browser": "ALL"})
+    driver = webdriver.Chrome(service=Service("/usr/bin/chromedriver"), options=options)
+    try:
+        driver.get(f"http://127.0.0.1:{server.server_address[1]}/index.html")
+        images = driver.execute_script(
+            "return Array.from(document.images).map(i => [i.getAttribute('src'), i.complete, i.naturalWidth]);")
+        # Three metrics against each of the two swept factors, and the curves by each.
+        assert len(images) == 3 * 2 + 2, images
+        assert all(complete and width > 0 for _, complete, width in images), images
+        headings = [h.text for h in driver.find_elements(By.TAG_NAME, "h2")]
+        assert {"Requirements", "Searches", "By skyhook.g", "By ground.seed", "Every case"} <= set(headings), headings
+        tables = driver.find_elements(By.TAG_NAME, "table")
+        by_gain = tables[headings.index("By skyhook.g")]
+        header = [th.text for th in by_gain.find_elements(By.TAG_NAME, "th")]
+        cells = [[td.text for td in tr.find_elements(By.TAG_NAME, "td")] for tr in by_gain.find_elements(By.TAG_NAME, "tr")[1:]]
+        table = pd.read_csv(tmp_path / "table.csv")
+        means = table[table["kind"] == "case"].groupby("skyhook.g")["a1_first"].mean()
+        column = header.index("a1_first (mean)")
+        for row in cells:
+            assert float(row[column]) == pytest.approx(means[float(row[0])], abs=1e-4)
+        errors = [entry for entry in driver.get_log("browser") if entry["level"] == "SEVERE"]
+        assert errors == [], errors
+    finally:
+        driver.quit()
+        server.shutdown()

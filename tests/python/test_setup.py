@@ -38,14 +38,14 @@ def test_a_debian_package_that_is_not_installed_is_installed_whatever_files_lie_
     """The defect of the old glob: libclang-cpp.so.14 on a fresh machine passed for libclang,
     and libclang-dev was never installed. The package manager is asked instead; when even the
     install leaves the package missing, the set-up stops and names it."""
-    done, apt_calls = run_setup(tmp_path, installed=["binutils", "gcc", "g++"])
+    done, apt_calls = run_setup(tmp_path, installed=["binutils", "gcc", "g++", "chromium", "chromium-driver"])
     assert "install -y -qq libclang-dev" in apt_calls, apt_calls
     assert done.returncode == 1
     assert "the Debian package libclang-dev is still not installed" in done.stderr, done.stderr
 
 
 def test_installed_debian_packages_are_not_installed_again(tmp_path):
-    done, apt_calls = run_setup(tmp_path, installed=["libclang-dev", "binutils", "gcc", "g++"])
+    done, apt_calls = run_setup(tmp_path, installed=["libclang-dev", "binutils", "gcc", "g++", "chromium", "chromium-driver"])
     assert apt_calls == ""
     # This machine's own libclang.so (libclang-dev was installed by the real set-up) is found.
     assert done.returncode == 0, done.stderr

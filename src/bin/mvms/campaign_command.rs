@@ -1,4 +1,4 @@
-//! `mvms campaign run | export`: a thin layer over `mvms::campaign`.
+//! `mvms campaign run | report | export`: a thin layer over `mvms::campaign`.
 
 use std::io::IsTerminal;
 use std::path::PathBuf;
@@ -22,6 +22,12 @@ pub enum CampaignCommand {
         /// Discard results of another version of the campaign file instead of refusing.
         #[arg(long)]
         restart: bool,
+    },
+    /// Write DIR/report/index.html: the verdicts, the searches, a table per swept factor, the
+    /// metrics against each factor and the transmissibility curves overlaid (SVG), every case.
+    Report {
+        /// The results folder of `campaign run`.
+        dir: PathBuf,
     },
     /// Write the results as one table, one row per case: its factors (Component.variable),
     /// metrics, verdicts and margins.
@@ -71,6 +77,11 @@ pub fn run(command: CampaignCommand) -> Result<(), String> {
                     Err(message) => eprintln!("search {} failed: {message}", search.name),
                 }
             }
+            Ok(())
+        }
+        CampaignCommand::Report { dir } => {
+            let page = mvms::campaign::report::write_report(&dir).map_err(text)?;
+            eprintln!("{}", page.display());
             Ok(())
         }
         CampaignCommand::Export { dir, csv } => {
