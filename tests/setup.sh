@@ -65,9 +65,24 @@ ensure_venv() {
     "$venv/bin/python" tests/python/requirements.py "$requirements"
 }
 
+# The project's own Python package (python/, `mvms-campaign`), installed editable so that the
+# venv runs this checkout's code; asked by importing it and comparing where it comes from.
+ensure_project_package() {
+    local venv=$1 check='import pathlib, sys, mvms_campaign; sys.exit(pathlib.Path(mvms_campaign.__file__).resolve().parent != pathlib.Path("python/mvms_campaign").resolve())'
+    if ! "$venv/bin/python" -c "$check" 2>/dev/null || [ ! -x "$venv/bin/mvms-campaign" ]; then
+        echo "== installing python/ (mvms-campaign) into $venv"
+        "$venv/bin/pip" install -q --disable-pip-version-check --no-deps -e ./python
+    fi
+    if ! "$venv/bin/python" -c "$check" || [ ! -x "$venv/bin/mvms-campaign" ]; then
+        echo "tests/setup.sh: python/ (mvms-campaign) is not installed from this checkout in $venv" >&2
+        exit 1
+    fi
+}
+
 install_python_venvs() {
     # The independent peers of the tests: FMPy, NumPy, SciPy, python-control, libcosim, pytest.
     ensure_venv target/venv tests/python/requirements.txt
+    ensure_project_package target/venv
     # pyNastran (which needs numpy < 2.4) in a venv of its own.
     ensure_venv target/venv-nastran tests/python/requirements-nastran.txt
 }

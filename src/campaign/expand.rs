@@ -153,11 +153,17 @@ impl Campaign {
         let (mut values, mut replacements, mut columns, mut label) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
         for (factor, &pick) in self.factors.iter().zip(&picks) {
             match factor {
-                Factor::Levels { parameters, levels, .. } => {
+                Factor::Levels { name, parameters, levels, labels } => {
+                    if let Some(labels) = labels {
+                        columns.push((name.clone(), labels[pick].clone()));
+                        label.push(format!("{name}={}", labels[pick]));
+                    }
                     for (parameter, value) in parameters.iter().zip(&levels[pick]) {
                         values.push((parameter.clone(), value.clone()));
                         columns.push((parameter.to_string(), value.clone()));
-                        label.push(format!("{parameter}={value}"));
+                        if labels.is_none() {
+                            label.push(format!("{parameter}={value}"));
+                        }
                     }
                 }
                 Factor::Swap { component, fmus, .. } => {

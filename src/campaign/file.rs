@@ -53,7 +53,8 @@ pub struct Overrides {
 pub enum Factor {
     /// Levels of one or several parameters that move together (`parameter` or `parameters`
     /// with `values`).
-    Levels { name: String, parameters: Vec<VariablePath>, levels: Vec<Vec<String>> },
+    /// `labels` name the levels (a scenario table: each level a row of paired values).
+    Levels { name: String, parameters: Vec<VariablePath>, levels: Vec<Vec<String>>, labels: Option<Vec<String>> },
     /// Another FMU in a component's place.
     Swap { name: String, component: String, fmus: Vec<PathBuf> },
     /// `count` seeds for an Integer parameter, derived from the campaign seed and the level.
@@ -105,6 +106,8 @@ pub struct Metric {
     /// The time window the metric looks at, s (the whole run without it).
     pub from: Option<f64>,
     pub to: Option<f64>,
+    /// 20 log10 of an RMS or a largest absolute value (so that a relative one is a ratio in dB).
+    pub decibels: bool,
     /// The value minus the baseline case's value of the same metric.
     pub relative: bool,
     /// Added last (the study's "distance from 20 dB below the open loop" is relative + 20).
@@ -208,6 +211,7 @@ struct RawFactor {
     parameter: Option<Spanned<String>>,
     parameters: Option<Vec<Spanned<String>>>,
     values: Option<Vec<Spanned<toml::Value>>>,
+    labels: Option<Spanned<Vec<String>>>,
     replace: Option<Spanned<String>>,
     fmus: Option<Vec<String>>,
     seeds: Option<usize>,
@@ -241,6 +245,8 @@ struct RawMetric {
     band: Option<[f64; 2]>,
     from: Option<f64>,
     to: Option<f64>,
+    #[serde(default)]
+    decibels: bool,
     #[serde(default)]
     relative: bool,
     #[serde(default)]
@@ -629,10 +635,30 @@ impl<C: Catalogue> Checker<'_, C> {
             .as_ref()
             .filter(|v| !v.is_empty())
             .ok_or_else(|| fail("values must list at least one level".into()))?;
+        let labels = match &f.labels {
+            None => None,
+            Some(labels) if labels.get_ref().len() == values.len() => {
+                let mut seen = std::collections::HashSet::new();
+                if let Some(twice) = labels.get_ref().iter().find(|l| !seen.insert(l.as_str())) {
+                    return Err(self.lines.fail(labels.span(), format!("the label {twice} names two levels")));
+                }
+                Some(labels.get_ref().clone())
+            }
+            Some(labels) => {
+                return Err(self
+                    .lines
+                    .fail(labels.span(), format!("{} labels for {} levels", labels.get_ref().len(), values.len())))
+            }
+        };
         if let Some(parameter) = &f.parameter {
             let path = self.parameter(parameter, None)?;
             let levels = values.iter().map(|v| Ok(vec![self.value(v)?])).collect::<Result<Vec<_>, CampaignError>>()?;
-            return Ok(Factor::Levels { name: name_of(parameter.get_ref().clone()), parameters: vec![path], levels });
+            return Ok(Factor::Levels {
+                name: name_of(parameter.get_ref().clone()),
+                parameters: vec![path],
+                levels,
+                labels,
+            });
         }
         let names =
             f.parameters.as_ref().filter(|p| !p.is_empty()).ok_or_else(|| fail("parameters is empty".into()))?;
@@ -650,16 +676,12 @@ impl<C: Catalogue> Checker<'_, C> {
             };
             let texts = items
                 .iter()
-                .map(|v| {
-                    value_text(v).ok_or_else(|| {
-                        self.lines.fail(level.span(), "a value must be a number, a Boolean or an item name")
-                    })
-                })
+                .map(|v| self.value(&Spanned::new(level.span(), v.clone())))
                 .collect::<Result<Vec<_>, _>>()?;
             levels.push(texts);
         }
         let joined = names.iter().map(|n| n.get_ref().as_str()).collect::<Vec<_>>().join("+");
-        Ok(Factor::Levels { name: name_of(joined), parameters, levels })
+        Ok(Factor::Levels { name: name_of(joined), parameters, levels, labels })
     }
 
     fn metric(&self, spanned: &Spanned<RawMetric>, record: &[VariablePath]) -> Result<Metric, CampaignError> {
@@ -722,7 +744,21 @@ impl<C: Catalogue> Checker<'_, C> {
         if !m.offset.is_finite() {
             return Err(self.lines.fail(spanned.span(), format!("metric {}: offset must be finite", m.name)));
         }
-        Ok(Metric { name: m.name.clone(), kind, from: m.from, to: m.to, relative: m.relative, offset: m.offset })
+        if m.decibels && !matches!(kind, MetricKind::Rms(_) | MetricKind::MaxAbs(_)) {
+            return Err(self.lines.fail(
+                spanned.span(),
+                format!("metric {}: decibels applies to rms and max_abs (a transmissibility is in dB already)", m.name),
+            ));
+        }
+        Ok(Metric {
+            name: m.name.clone(),
+            kind,
+            from: m.from,
+            to: m.to,
+            decibels: m.decibels,
+            relative: m.relative,
+            offset: m.offset,
+        })
     }
 
     fn requirement(

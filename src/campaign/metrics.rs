@@ -7,7 +7,7 @@ use crate::cosim::{History, VariablePath};
 use crate::estimate::tfestimate;
 
 /// A transmissibility curve: frequency (Hz) and magnitude (dB).
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Curve {
     pub frequency: Vec<f64>,
     pub magnitude_db: Vec<f64>,
@@ -20,7 +20,7 @@ pub struct Measured {
     pub curve: Option<Curve>,
 }
 
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Verdict {
     pub pass: bool,
     /// How far inside the limit the metric is (negative: how far outside), in its unit.
@@ -74,6 +74,7 @@ pub fn measure(metric: &Metric, history: &History, sampling_frequency: f64) -> R
             return finite(metric, value).map(|raw| Measured { raw, curve: Some(Curve { frequency, magnitude_db }) });
         }
     };
+    let raw = if metric.decibels { 20.0 * raw.log10() } else { raw };
     finite(metric, raw).map(|raw| Measured { raw, curve: None })
 }
 
@@ -143,7 +144,7 @@ mod tests {
     }
 
     fn metric(kind: MetricKind, from: Option<f64>, to: Option<f64>) -> Metric {
-        Metric { name: "m".into(), kind, from, to, relative: false, offset: 0.0 }
+        Metric { name: "m".into(), kind, from, to, decibels: false, relative: false, offset: 0.0 }
     }
 
     #[test]
@@ -159,7 +160,12 @@ mod tests {
         let fraction =
             measure(&metric(MetricKind::FractionTrue(x.clone()), Some(0.5), Some(1.5)), &h, 2.0).unwrap().raw;
         assert_eq!(fraction, 2.0 / 3.0);
-        assert!(measure(&metric(MetricKind::Rms(x), Some(10.0), None), &h, 2.0).is_err());
+        assert!(measure(&metric(MetricKind::Rms(x.clone()), Some(10.0), None), &h, 2.0).is_err());
+        // In dB: 20 log10 of the same RMS; of an all-zero window, refused (minus infinity).
+        let db = Metric { decibels: true, ..metric(MetricKind::Rms(x.clone()), None, None) };
+        assert_eq!(measure(&db, &h, 2.0).unwrap().raw, 20.0 * (26.0f64 / 5.0).sqrt().log10());
+        let silent = Metric { decibels: true, ..metric(MetricKind::Rms(x), Some(1.0), Some(1.0)) };
+        assert!(measure(&silent, &h, 2.0).is_err());
     }
 
     #[test]

@@ -6,6 +6,7 @@
 //! Above `cosim` (each case is a `cosim::Simulation`); like it, this layer knows nothing of the
 //! MVMS: it names components and variables only as the campaign file does.
 
+pub mod distributed;
 pub mod expand;
 pub mod file;
 pub mod metrics;

@@ -47,22 +47,43 @@ pub struct Summary {
 
 /// The baseline case's measured metrics and values, which relative metrics and requirements
 /// are taken against.
-#[derive(Debug, Clone, Default)]
-struct Baseline {
-    raw: BTreeMap<String, f64>,
-    values: BTreeMap<String, f64>,
+#[derive(Debug, Clone, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Baseline {
+    pub raw: BTreeMap<String, f64>,
+    pub values: BTreeMap<String, f64>,
 }
 
-struct Runner<'a> {
+impl Baseline {
+    /// The baseline as the store holds it; an error when it failed or has not run.
+    pub fn from_store(store: &Store) -> Result<Baseline, CampaignError> {
+        match store.results(BASELINE_ID)? {
+            Some(Ok(results)) => Ok(Baseline {
+                raw: results.metrics.iter().map(|(n, (raw, _))| (n.clone(), *raw)).collect(),
+                values: results.metrics.iter().map(|(n, (_, v))| (n.clone(), *v)).collect(),
+            }),
+            Some(Err(message)) => Err(CampaignError::Baseline(message)),
+            None => Err(CampaignError::Baseline("it has not run".into())),
+        }
+    }
+}
+
+/// Runs cases of one campaign: the system read once, its FMUs loaded once.
+pub struct Runner<'a> {
     campaign: &'a Campaign,
     system: &'a System,
     cache: &'a FmuCache,
     histories: Option<PathBuf>,
 }
 
-impl Runner<'_> {
+impl<'a> Runner<'a> {
+    /// `histories`: the folder for each case's recorded signals, or none.
+    pub fn new(campaign: &'a Campaign, system: &'a System, cache: &'a FmuCache, histories: Option<PathBuf>) -> Self {
+        Runner { campaign, system, cache, histories }
+    }
+
     /// Runs one case; never fails: a case that cannot run is a failed case with the reason.
-    fn run(&self, case: &Case, baseline: Option<&Baseline>) -> CaseRecord {
+    /// Without a baseline, the case is its own (as the baseline case is).
+    pub fn run(&self, case: &Case, baseline: Option<&Baseline>) -> CaseRecord {
         let begin = Instant::now();
         let outcome =
             std::panic::catch_unwind(AssertUnwindSafe(|| self.evaluate(case, baseline))).unwrap_or_else(|payload| {
@@ -70,7 +91,7 @@ impl Runner<'_> {
             });
         CaseRecord {
             id: case.id,
-            kind: case.kind.name(),
+            kind: case.kind.name().into(),
             label: case.label.clone(),
             columns: case.columns.clone(),
             outcome,
@@ -159,7 +180,7 @@ enum Outcome {
 }
 
 /// The most evaluations a search makes: both ends, then one per halving to the tolerance.
-fn evaluations_of(campaign: &Campaign, s: usize) -> usize {
+pub fn most_evaluations(campaign: &Campaign, s: usize) -> usize {
     let search = &campaign.searches[s];
     2 + ((search.high - search.low) / search.tolerance).log2().ceil().max(0.0) as usize
 }
@@ -172,17 +193,11 @@ pub fn run(
     progress: &mut dyn FnMut(&Tally),
 ) -> Result<Summary, CampaignError> {
     let begin = Instant::now();
-    let store = Store::open(&options.output, &campaign.digest, &campaign.text, options.restart)?;
-    let histories = options.output.join("histories");
-    if options.restart && histories.is_dir() {
-        std::fs::remove_dir_all(&histories)
-            .map_err(|e| CampaignError::Output { path: histories.clone(), reason: e.to_string() })?;
-    }
-    store.record_fmus(&fmus_of(campaign)?)?;
+    let store = open_store(campaign, &options.output, options.restart)?;
     let system = System::read(&campaign.system)?;
     let cache = FmuCache::default();
-    let runner =
-        Runner { campaign, system: &system, cache: &cache, histories: campaign.histories.then(|| histories.clone()) };
+    let histories = campaign.histories.then(|| options.output.join("histories"));
+    let runner = Runner::new(campaign, &system, &cache, histories);
     let finished = store.finished()?;
     let mut tally = Tally::default();
 
@@ -192,17 +207,9 @@ pub fn run(
             if finished.contains_key(&BASELINE_ID) {
                 tally.skipped += 1;
             } else {
-                let record = runner.run(&case, None);
-                store.insert_case(&record)?;
+                store.insert_case(&runner.run(&case, None))?;
             }
-            match store.results(BASELINE_ID)? {
-                Some(Ok(results)) => Baseline {
-                    raw: results.metrics.iter().map(|(n, (raw, _))| (n.clone(), *raw)).collect(),
-                    values: results.metrics.iter().map(|(n, (_, v))| (n.clone(), *v)).collect(),
-                },
-                Some(Err(message)) => return Err(CampaignError::Baseline(message)),
-                None => return Err(CampaignError::Baseline("it left no record".into())),
-            }
+            Baseline::from_store(&store)?
         }
     };
 
@@ -221,7 +228,7 @@ pub fn run(
         if store.search_finished(&search.name)? {
             continue;
         }
-        let most = evaluations_of(campaign, s);
+        let most = most_evaluations(campaign, s);
         for k in 0..most {
             let id = search_case_id(s, k);
             if let Some(result) = store.results(id)? {
@@ -310,6 +317,19 @@ pub fn run(
     Ok(Summary { tally, searches: store.searches()?, wall_seconds: begin.elapsed().as_secs_f64() })
 }
 
+/// Opens the campaign's store in `output` (refusing another campaign's unless `restart`, which
+/// also removes the old histories) and records the GUIDs of the FMUs it may run.
+pub fn open_store(campaign: &Campaign, output: &std::path::Path, restart: bool) -> Result<Store, CampaignError> {
+    let store = Store::open(output, &campaign.digest, &campaign.text, restart)?;
+    let histories = output.join("histories");
+    if restart && histories.is_dir() {
+        std::fs::remove_dir_all(&histories)
+            .map_err(|e| CampaignError::Output { path: histories.clone(), reason: e.to_string() })?;
+    }
+    store.record_fmus(&fmus_of(campaign)?)?;
+    Ok(store)
+}
+
 /// The GUID of every FMU the campaign may run: the system's, and every swap's.
 fn fmus_of(campaign: &Campaign) -> Result<Vec<(String, String, String)>, CampaignError> {
     let mut fmus = SystemCatalogue::load(&campaign.system)?.fmus;
@@ -337,7 +357,7 @@ fn fmus_of(campaign: &Campaign) -> Result<Vec<(String, String, String)>, Campaig
 /// The boundary of a search's requirement by bisection. The requirement must pass at one end
 /// of the bracket and fail at the other; the bracket then halves, keeping that so, until it is
 /// no wider than the tolerance. The boundary reported is the passing end.
-fn bisect(
+pub fn bisect(
     runner: &Runner,
     s: usize,
     baseline: &Baseline,

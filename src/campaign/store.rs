@@ -46,10 +46,11 @@ CREATE TABLE IF NOT EXISTS searches (
 ";
 
 /// One finished case, as it is written.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct CaseRecord {
     pub id: i64,
-    pub kind: &'static str,
+    /// baseline, case or search.
+    pub kind: String,
     pub label: String,
     pub columns: Vec<(String, String)>,
     /// Err: why the case failed.
@@ -57,7 +58,7 @@ pub struct CaseRecord {
     pub wall_seconds: f64,
 }
 
-#[derive(Debug, Clone, PartialEq, Default)]
+#[derive(Debug, Clone, PartialEq, Default, serde::Serialize, serde::Deserialize)]
 pub struct CaseResults {
     /// name -> (measured, value).
     pub metrics: BTreeMap<String, (f64, f64)>,
@@ -77,7 +78,7 @@ pub struct StoredCase {
     pub results: Option<CaseResults>,
 }
 
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct SearchRecord {
     pub name: String,
     pub parameter: String,

@@ -144,14 +144,22 @@ def test_sigkill_in_the_middle_loses_no_finished_case_and_the_rerun_does_each_ca
         # No torn case: every case that is there has all of its metrics.
         torn = db.execute("SELECT COUNT(*) FROM cases WHERE status = 'done' AND id NOT IN "
                           "(SELECT case_id FROM metrics GROUP BY case_id HAVING COUNT(*) = 3)").fetchone()[0]
+        finished_search = db.execute("SELECT COALESCE(SUM(evaluations), 0) FROM searches").fetchone()[0]
     assert survived >= 5 and torn == 0
     resumed = run("run", path, "--output", tmp_path / "killed")
-    assert f"{survived} done before" in resumed.stderr or "done before" in resumed.stderr, resumed.stderr
+    # Every surviving case is skipped (those of a finished search are not even looked at).
+    assert f" {survived - finished_search} done before" in resumed.stderr, resumed.stderr
+    assert_same_as_a_clean_run(tmp_path, path, database, grid_cases=24)
+
+
+def assert_same_as_a_clean_run(tmp_path, path, database, grid_cases):
+    """The database equals that of a clean `mvms campaign run` of the same file (every column
+    but the wall time), and holds each case once."""
     run("run", path, "--output", tmp_path / "clean")
-    killed, clean = contents(database), contents(tmp_path / "clean/results.db")
-    assert killed == clean
-    ids = [row[0] for row in killed["cases"]]
-    assert len(ids) == len(set(ids)) == 1 + 24 + killed["searches"][0][-1]
+    got, clean = contents(database), contents(tmp_path / "clean/results.db")
+    assert got == clean
+    ids = [row[0] for row in got["cases"]]
+    assert len(ids) == len(set(ids)) == 1 + grid_cases + sum(row[-1] for row in got["searches"])
 
 
 def test_metrics_agree_with_scipy_on_the_recorded_histories(tmp_path):
@@ -292,3 +300,63 @@ def test_the_report_opens_in_headless_chromium_with_every_image_and_table(tmp_pa
     finally:
         driver.quit()
         server.shutdown()
+
+
+def test_the_study_campaign_sky_hook_sweeps_agree_with_the_closed_form_loop(tmp_path):
+    """campaigns/study.toml as shipped: the sky-hook sweeps without and with the feedforward
+    give, at the open-loop resonances, the closed-form T1 and T2 of docs/models.md 3.1 as the
+    Welch estimator sees them (test_loops.as_estimated), within 0.5 dB; every case runs."""
+    from test_loops import FS, SEGMENT, as_estimated, closed_loop
+    study = ROOT / "campaigns/study.toml"
+    done = run("run", study, "--output", tmp_path / "study")
+    print("\n" + done.stderr)
+    with sqlite3.connect(tmp_path / "study/results.db") as db:
+        failed = db.execute("SELECT label, message FROM cases WHERE status != 'done'").fetchall()
+        rows = db.execute(
+            "SELECT v.value, m.name, m.raw FROM metrics m JOIN case_values v ON v.case_id = m.case_id "
+            "WHERE v.name = 'scenario' AND v.value LIKE 'sky-hook%'").fetchall()
+        gains = dict(db.execute("SELECT v.case_id, v.value FROM case_values v WHERE v.name = 'skyhook.g'").fetchall())
+        labels = dict(db.execute("SELECT case_id, value FROM case_values WHERE name = 'scenario'").fetchall())
+    assert failed == []
+    measured = {(label, name): raw for label, name, raw in rows}
+    g_of = {labels[c]: float(gains[c]) for c in labels}
+    bins = np.arange(SEGMENT // 2 + 1) * FS / SEGMENT
+
+    def estimated_db(g, feedforward, which, f):
+        # The metric reads the estimate at f linearly in dB between the two nearest bins.
+        k = int(np.searchsorted(bins, f))
+        seen = as_estimated(lambda x: closed_loop(x, g, feedforward)[which], [bins[k - 1], bins[k]])
+        db = 20 * np.log10(np.abs(seen))
+        w = (f - bins[k - 1]) / (bins[k] - bins[k - 1])
+        return db[0] * (1 - w) + db[1] * w
+
+    checked = 0
+    report = []
+    for label, g in sorted(g_of.items(), key=lambda item: (item[0], item[1])):
+        if not label.startswith("sky-hook"):
+            continue
+        feedforward = label.startswith("sky-hook+FF")
+        for name, which, f in (("a1_first", 0, 0.45), ("a1_second", 0, 0.93), ("a2_first", 1, 0.45), ("a2_second", 1, 0.93)):
+            expected = estimated_db(g, feedforward, which, f)
+            got = measured[(label, name)]
+            report.append(f"{label:24s} {name:9s} {got:8.2f} dB, closed form as estimated {expected:8.2f} dB")
+            assert abs(got - expected) < 0.5, report[-1]
+            checked += 1
+    print("\n".join(report))
+    assert checked == 2 * 9 * 4
+
+
+@pytest.mark.parametrize("name", ["skyhook_sweep", "study", "sensor_mode"])
+def test_every_shipped_campaign_checks_and_counts_the_cases_its_factors_give(name):
+    """`mvms campaign check` on each file of campaigns/: the case count is the product of the
+    factors' levels as Python's own TOML reader counts them."""
+    import tomllib
+    path = ROOT / "campaigns" / f"{name}.toml"
+    spec = tomllib.loads(path.read_text())
+    expected = 1
+    for factor in spec.get("factor", []):
+        expected *= factor["seeds"] if "seeds" in factor else len(factor.get("values", factor.get("fmus", [])))
+    done = run("check", path)
+    assert f"{path}: {expected} cases" in done.stdout, done.stdout
+    assert ("baseline: 1 case" in done.stdout) == ("baseline" in spec)
+    assert done.stdout.count("\nsearch ") == len(spec.get("search", []))

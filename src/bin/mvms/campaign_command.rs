@@ -1,11 +1,21 @@
-//! `mvms campaign run | report | export`: a thin layer over `mvms::campaign`.
+//! `mvms campaign check | run | report | export`: a thin layer over `mvms::campaign`.
 
 use std::io::IsTerminal;
 use std::path::PathBuf;
 
 use indicatif::{ProgressBar, ProgressStyle};
 
+use mvms::campaign::distributed::{self, Message};
+use mvms::campaign::run::Baseline;
 use mvms::campaign::{Campaign, RunOptions, Store};
+
+fn json<T: serde::Serialize>(value: &T) -> Result<String, String> {
+    serde_json::to_string(value).map_err(|e| format!("cannot write JSON: {e}"))
+}
+
+fn parse_baseline(text: &str) -> Result<Baseline, String> {
+    serde_json::from_str(text).map_err(|e| format!("--baseline: not the JSON of `mvms campaign baseline`: {e}"))
+}
 
 #[derive(clap::Subcommand)]
 pub enum CampaignCommand {
@@ -23,11 +33,54 @@ pub enum CampaignCommand {
         #[arg(long)]
         restart: bool,
     },
+    /// Check a campaign file against its system's FMUs without running anything, and print
+    /// what it would run: the cases, the baseline, the searches and their evaluations.
+    Check {
+        /// The campaign file.
+        file: PathBuf,
+    },
     /// Write DIR/report/index.html: the verdicts, the searches, a table per swept factor, the
     /// metrics against each factor and the transmissibility curves overlaid (SVG), every case.
     Report {
         /// The results folder of `campaign run`.
         dir: PathBuf,
+    },
+    /// For a distributed runner (mvms-campaign on Dask): open or create DIR/results.db as `run`
+    /// does and print, as JSON, what is left to run.
+    Plan {
+        file: PathBuf,
+        #[arg(long)]
+        output: PathBuf,
+        #[arg(long)]
+        restart: bool,
+    },
+    /// For a distributed runner: run one case (0: the baseline) here and print its record as a
+    /// JSON line.
+    Case {
+        file: PathBuf,
+        #[arg(long)]
+        id: i64,
+        /// The baseline's results, as `campaign baseline` prints them.
+        #[arg(long)]
+        baseline: Option<String>,
+    },
+    /// For a distributed runner: run one search (by its index in the file) here and print its
+    /// evaluations and result as JSON lines.
+    Search {
+        file: PathBuf,
+        #[arg(long)]
+        index: usize,
+        #[arg(long)]
+        baseline: Option<String>,
+    },
+    /// For a distributed runner: print the baseline's results from DIR/results.db as JSON.
+    Baseline { dir: PathBuf },
+    /// For a distributed runner: write the JSON lines on standard input into DIR/results.db.
+    Ingest {
+        dir: PathBuf,
+        /// The campaign file's digest (from `campaign plan`), which the database must hold.
+        #[arg(long)]
+        digest: String,
     },
     /// Write the results as one table, one row per case: its factors (Component.variable),
     /// metrics, verdicts and margins.
@@ -77,6 +130,68 @@ pub fn run(command: CampaignCommand) -> Result<(), String> {
                     Err(message) => eprintln!("search {} failed: {message}", search.name),
                 }
             }
+            Ok(())
+        }
+        CampaignCommand::Check { file } => {
+            let campaign = Campaign::read(&file).map_err(text)?;
+            println!("{}: {} cases", file.display(), campaign.case_count());
+            if campaign.baseline.is_some() {
+                println!("baseline: 1 case");
+            }
+            for (s, search) in campaign.searches.iter().enumerate() {
+                println!(
+                    "search {}: {} in [{}, {}] to {}, at most {} evaluations",
+                    search.name,
+                    search.parameter,
+                    search.low,
+                    search.high,
+                    search.tolerance,
+                    mvms::campaign::run::most_evaluations(&campaign, s)
+                );
+            }
+            Ok(())
+        }
+        CampaignCommand::Plan { file, output, restart } => {
+            let campaign = Campaign::read(&file).map_err(text)?;
+            let plan = distributed::plan(&campaign, &output, restart).map_err(text)?;
+            println!("{}", json(&plan)?);
+            Ok(())
+        }
+        CampaignCommand::Case { file, id, baseline } => {
+            let campaign = Campaign::read(&file).map_err(text)?;
+            let baseline = baseline.map(|b| parse_baseline(&b)).transpose()?;
+            let record = distributed::run_case(&campaign, id, baseline.as_ref()).map_err(text)?;
+            println!("{}", json(&Message::Case(record))?);
+            Ok(())
+        }
+        CampaignCommand::Search { file, index, baseline } => {
+            let campaign = Campaign::read(&file).map_err(text)?;
+            let baseline = baseline.map(|b| parse_baseline(&b)).transpose()?;
+            for message in distributed::run_search(&campaign, index, baseline.as_ref()).map_err(text)? {
+                println!("{}", json(&message)?);
+            }
+            Ok(())
+        }
+        CampaignCommand::Baseline { dir } => {
+            let store = Store::open_existing(&dir).map_err(text)?;
+            println!("{}", json(&Baseline::from_store(&store).map_err(text)?)?);
+            Ok(())
+        }
+        CampaignCommand::Ingest { dir, digest } => {
+            let mut input = String::new();
+            std::io::Read::read_to_string(&mut std::io::stdin(), &mut input)
+                .map_err(|e| format!("standard input: {e}"))?;
+            let messages = input
+                .lines()
+                .enumerate()
+                .filter(|(_, line)| !line.trim().is_empty())
+                .map(|(k, line)| {
+                    serde_json::from_str::<Message>(line)
+                        .map_err(|e| format!("standard input: line {}: not a case or search record: {e}", k + 1))
+                })
+                .collect::<Result<Vec<_>, _>>()?;
+            let written = distributed::ingest(&dir, &digest, &messages).map_err(text)?;
+            eprintln!("{}: {written} of {} records written", dir.join("results.db").display(), messages.len());
             Ok(())
         }
         CampaignCommand::Report { dir } => {

@@ -1,0 +1,81 @@
+//! `cargo bench --bench campaign`: the whole study campaign (campaigns/study.toml) through
+//! `mvms campaign run` on every core, beside the same cases run one by one through libcosim
+//! (the first few, extrapolated to the campaign's count), and the study tables it gives.
+
+use std::process::Command;
+
+use mvms::campaign::{Campaign, RunOptions, Store};
+
+fn main() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let file = root.join("campaigns/study.toml");
+    let campaign = match Campaign::read(&file) {
+        Ok(c) => c,
+        Err(e) => {
+            println!("study campaign not run: {e} (run `cargo build --release` first: it builds fmu/)");
+            return;
+        }
+    };
+    let folder = tempfile::tempdir().expect("a temporary folder");
+    let options = RunOptions { output: folder.path().to_path_buf(), jobs: 0, restart: false };
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let summary = match mvms::campaign::run(&campaign, &options, &mut |_| {}) {
+        Ok(summary) => summary,
+        Err(e) => {
+            println!("study campaign failed: {e}");
+            return;
+        }
+    };
+    let runs = summary.tally.done;
+    println!(
+        "Study campaign (campaigns/study.toml): {runs} runs of 1000 s at 1 ms ({} failed) on {cores} cores: {:.1} s wall, {:.2} s a run",
+        summary.tally.failed,
+        summary.wall_seconds,
+        summary.wall_seconds / runs as f64
+    );
+
+    let python = root.join("target/venv/bin/python");
+    let sample = 2;
+    match Command::new(&python).arg(root.join("benches/campaign_peer.py")).arg(sample.to_string()).output() {
+        Ok(out) if out.status.success() => {
+            let text = String::from_utf8_lossy(&out.stdout);
+            let numbers: Vec<f64> = text.split_whitespace().filter_map(|s| s.parse().ok()).collect();
+            if let [n, per_case] = numbers[..] {
+                let total = per_case * runs as f64;
+                println!(
+                    "  libcosim, one case after the other: {per_case:.2} s a run ({n} runs timed), so {total:.0} s for the campaign's {runs}: mvms campaign is {:.1}x faster",
+                    total / summary.wall_seconds
+                );
+            }
+        }
+        other => {
+            println!("  libcosim peer not run ({other:?}); run the README's test command once to create target/venv")
+        }
+    }
+
+    // The study's tables, as the campaign prints them: dB above the target of 20 dB below the
+    // open loop, at the first and second resonance, for a1 and a2.
+    let Ok(store) = Store::open_existing(folder.path()) else { return };
+    let Ok((header, rows)) = store.table() else { return };
+    let column = |name: &str| header.iter().position(|h| h == name);
+    let wanted = ["scenario", "a1_first", "a1_second", "a2_first", "a2_second", "force_peak"];
+    let columns: Vec<Option<usize>> = wanted.iter().map(|w| column(w)).collect();
+    println!(
+        "\n  {:<40} {:>9} {:>9} {:>9} {:>9} {:>10}",
+        "scenario", "a1 first", "a1 second", "a2 first", "a2 second", "force [N]"
+    );
+    for row in rows.iter().filter(|r| r[1] == "case") {
+        let cell = |k: usize| columns[k].map(|c| row[c].clone()).unwrap_or_default();
+        let number =
+            |k: usize| cell(k).parse::<f64>().map(|x| format!("{x:9.2}")).unwrap_or_else(|_| format!("{:>9}", "-"));
+        println!("  {:<40} {} {} {} {} {:>10}", cell(0), number(1), number(2), number(3), number(4), number(5));
+    }
+    for search in &summary.searches {
+        match &search.outcome {
+            Ok((boundary, failing)) => {
+                println!("  search {}: {} = {boundary:.3} passes, {failing:.3} fails", search.name, search.parameter)
+            }
+            Err(message) => println!("  search {}: {message}", search.name),
+        }
+    }
+}
