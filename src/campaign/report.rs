@@ -253,6 +253,8 @@ fn searches_table(html: &mut String, searches: &[SearchRecord]) {
 /// Writes DIR/report/index.html and its plots; returns the page's path.
 pub fn write_report(folder: &Path) -> Result<PathBuf, CampaignError> {
     let store = Store::open_existing(folder)?;
+    crate::plot::register_fonts()
+        .map_err(|e| CampaignError::Output { path: folder.join("report"), reason: e.to_string() })?;
     let cases = store.cases()?;
     let searches = store.searches()?;
     let (header, rows) = store.table()?;
