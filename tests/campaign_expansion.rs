@@ -148,6 +148,7 @@ fn malformed_campaign_files_are_refused_with_the_line_and_the_reason() {
         ("[[metric]]\nname = \"m\"\nkind = \"rms\"\nsignal = \"c.z\"\n", 7, "c.z is not recorded"),
         ("[[metric]]\nname = \"m\"\nkind = \"peak\"\nsignal = \"c.y\"\n", 6, "expected transmissibility"),
         ("stop = \"long\"\n", 4, "invalid type"),
+        ("step = -1e-3\n", 4, "step = -0.001 must be a positive, finite number of seconds"),
         ("[[factor]]\nparameter = \"c.p\"\nvalues = [1.0]\ncolour = 3\n", 7, "unknown field `colour`"),
     ];
     for (body, line, reason) in cases {

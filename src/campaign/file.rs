@@ -171,9 +171,9 @@ pub struct Search {
 #[serde(deny_unknown_fields)]
 struct RawCampaign {
     system: Spanned<String>,
-    start: Option<f64>,
-    stop: Option<f64>,
-    step: Option<f64>,
+    start: Option<Spanned<f64>>,
+    stop: Option<Spanned<f64>>,
+    step: Option<Spanned<f64>>,
     record: Spanned<Vec<Spanned<String>>>,
     record_interval: Option<Spanned<f64>>,
     seed: u64,
@@ -341,12 +341,22 @@ impl Campaign {
         let catalogue = catalogue(&system)?;
         let checker = Checker { lines: &lines, catalogue: &catalogue, folder: &folder };
 
-        for (name, value) in [("start", raw.start), ("stop", raw.stop), ("step", raw.step)] {
-            if value.is_some_and(|v| !v.is_finite()) {
-                return Err(lines.fail(0..0, format!("{name} must be a finite number of seconds")));
+        for (name, value, positive) in
+            [("start", &raw.start, false), ("stop", &raw.stop, true), ("step", &raw.step, true)]
+        {
+            if let Some(value) = value {
+                let v = *value.get_ref();
+                if !v.is_finite() || (positive && v <= 0.0) {
+                    let what = if positive { "a positive, finite" } else { "a finite" };
+                    return Err(lines.fail(value.span(), format!("{name} = {v} must be {what} number of seconds")));
+                }
             }
         }
-        let step = raw.step;
+        let (start, stop, step) = (
+            raw.start.as_ref().map(|v| *v.get_ref()),
+            raw.stop.as_ref().map(|v| *v.get_ref()),
+            raw.step.as_ref().map(|v| *v.get_ref()),
+        );
         let record_every = match &raw.record_interval {
             None => 1,
             Some(interval) => {
@@ -445,8 +455,8 @@ impl Campaign {
             path: path.to_path_buf(),
             digest,
             system,
-            start: raw.start,
-            stop: raw.stop,
+            start,
+            stop,
             step,
             record_every,
             record,

@@ -37,7 +37,9 @@ pub enum CampaignError {
     Store { path: PathBuf, reason: String },
     #[error("{}: {reason}", path.display())]
     Output { path: PathBuf, reason: String },
-    #[error("the baseline case failed, so no relative metric can be formed: {0}")]
+    #[error(
+        "the baseline case failed, so no relative metric can be formed (mend the cause and rerun with --restart): {0}"
+    )]
     Baseline(String),
 }
 

@@ -360,3 +360,36 @@ def test_every_shipped_campaign_checks_and_counts_the_cases_its_factors_give(nam
     assert f"{path}: {expected} cases" in done.stdout, done.stdout
     assert ("baseline: 1 case" in done.stdout) == ("baseline" in spec)
     assert done.stdout.count("\nsearch ") == len(spec.get("search", []))
+
+
+def test_a_swap_factor_runs_the_other_fmu_as_mvms_simulate_replace_does(tmp_path):
+    """A factor that swaps the plant: each case's recorded history is the one `mvms simulate
+    --replace` (itself checked against the FMPy master) writes for the same settings, bit for
+    bit, and the database records the GUID of both plants."""
+    path = campaign_file(tmp_path, stop=20.0, gains=(600.0,), seeds=1, extra="histories = true")
+    text = path.read_text().replace("[[factor]]\nparameter = \"ground.seed\"", f"""[[factor]]
+replace = "plant"
+fmus = ["{ROOT / 'fmu/Mvms2Dof.fmu'}", "{ROOT / 'fmu/MvmsCondensedCB.fmu'}"]
+
+[[factor]]
+parameter = "ground.seed\"""")
+    text = text.replace("segment = 2048", "segment = 512")
+    path.write_text(text)
+    run("run", path, "--output", tmp_path / "out")
+    with sqlite3.connect(tmp_path / "out/results.db") as db:
+        cases = db.execute("SELECT c.id, v.value FROM cases c JOIN case_values v ON v.case_id = c.id "
+                           "WHERE v.name = 'plant.fmu' ORDER BY c.id").fetchall()
+        seeds = dict(db.execute("SELECT case_id, value FROM case_values WHERE name = 'ground.seed'").fetchall())
+        models = sorted(r[0] for r in db.execute("SELECT model_name FROM components"))
+    assert [fmu for _, fmu in cases] == ["Mvms2Dof.fmu", "MvmsCondensedCB.fmu"]
+    assert "Mvms2Dof" in models and "MvmsCondensedCB" in models, models
+    for case_id, fmu in cases:
+        out = tmp_path / f"simulate-{case_id}.csv"
+        done = subprocess.run([MVMS, "simulate", str(ROOT / "fmu/ActuatorMode.ssp"), "--stop", "20", "--step", "1e-3",
+                               "--replace", f"plant={ROOT / 'fmu' / fmu}", "--set", "skyhook.g=600.0",
+                               "--set", f"ground.seed={seeds[case_id]}", "--record-interval", "0.01",
+                               "--record", "ground.a0", "--record", "plant.a1", "--record", "skyhook.f_c",
+                               "--record", "skyhook.saturated", "--output", str(out), "--quiet"],
+                              capture_output=True, text=True, timeout=300)
+        assert done.returncode == 0, done.stderr
+        assert out.read_text() == (tmp_path / f"out/histories/case-{case_id}.csv").read_text()
