@@ -41,7 +41,7 @@ pub enum Message {
 
 /// Opens (or creates) the store as `campaign run` does and says what is left.
 pub fn plan(campaign: &Campaign, output: &Path, restart: bool) -> Result<Plan, CampaignError> {
-    let store = open_store(campaign, output, restart)?;
+    let store = open_store(campaign, &System::read(&campaign.system)?, output, restart)?;
     let finished = store.finished()?;
     let mut searches = Vec::new();
     for (s, search) in campaign.searches.iter().enumerate() {

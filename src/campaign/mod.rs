@@ -56,7 +56,11 @@ pub struct SystemCatalogue {
 
 impl SystemCatalogue {
     pub fn load(path: &Path) -> Result<SystemCatalogue, CampaignError> {
-        let system = System::read(path)?;
+        SystemCatalogue::of(&System::read(path)?)
+    }
+
+    /// The catalogue of a system already read.
+    pub fn of(system: &System) -> Result<SystemCatalogue, CampaignError> {
         let mut components = HashMap::new();
         let mut fmus = Vec::new();
         for (component, source) in system.structure.components.iter().zip(&system.sources) {

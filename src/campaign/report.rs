@@ -11,7 +11,7 @@ use std::path::{Path, PathBuf};
 
 use plotters::prelude::*;
 
-use super::store::{SearchRecord, Store, StoredCase};
+use super::store::{table_of, SearchRecord, Store, StoredCase};
 use super::CampaignError;
 
 /// A factor column that takes more than one value over the grid's cases.
@@ -84,6 +84,11 @@ fn axis(values: impl Iterator<Item = f64>) -> std::ops::Range<f64> {
     (low - pad)..(high + pad)
 }
 
+fn write(path: &Path, bytes: &[u8]) -> Result<(), CampaignError> {
+    crate::io::write_atomically(path, bytes)
+        .map_err(|e| CampaignError::Output { path: path.to_path_buf(), reason: e.to_string() })
+}
+
 fn plot_error<E: std::error::Error>(path: &Path) -> impl Fn(E) -> CampaignError + '_ {
     move |e| CampaignError::Output { path: path.to_path_buf(), reason: format!("cannot draw the plot: {e}") }
 }
@@ -133,8 +138,7 @@ fn metric_plot(path: &Path, factor: &Swept, metric: &str, grid: &[&StoredCase]) 
         chart.configure_series_labels().background_style(WHITE.mix(0.8)).border_style(BLACK).draw().map_err(&fail)?;
         root.present().map_err(&fail)?;
     }
-    crate::io::write_atomically(path, svg.as_bytes())
-        .map_err(|e| CampaignError::Output { path: path.to_path_buf(), reason: e.to_string() })
+    write(path, svg.as_bytes())
 }
 
 /// The transmissibility curves of a metric, one line per level of a factor (the mean in dB of
@@ -190,8 +194,7 @@ fn curve_plot(path: &Path, factor: &Swept, metric: &str, grid: &[&StoredCase]) -
         chart.configure_series_labels().background_style(WHITE.mix(0.8)).border_style(BLACK).draw().map_err(&fail)?;
         root.present().map_err(&fail)?;
     }
-    crate::io::write_atomically(path, svg.as_bytes())
-        .map_err(|e| CampaignError::Output { path: path.to_path_buf(), reason: e.to_string() })?;
+    write(path, svg.as_bytes())?;
     Ok(true)
 }
 
@@ -257,7 +260,7 @@ pub fn write_report(folder: &Path) -> Result<PathBuf, CampaignError> {
         .map_err(|e| CampaignError::Output { path: folder.join("report"), reason: e.to_string() })?;
     let cases = store.cases()?;
     let searches = store.searches()?;
-    let (header, rows) = store.table()?;
+    let (header, rows) = table_of(&cases);
     let digest = store.campaign_value("digest")?.unwrap_or_default();
     let out = folder.join("report");
     std::fs::create_dir_all(&out).map_err(|e| CampaignError::Output { path: out.clone(), reason: e.to_string() })?;
@@ -367,7 +370,6 @@ pub fn write_report(folder: &Path) -> Result<PathBuf, CampaignError> {
     }
     html.push_str("</body>\n</html>\n");
     let page = out.join("index.html");
-    crate::io::write_atomically(&page, html.as_bytes())
-        .map_err(|e| CampaignError::Output { path: page.clone(), reason: e.to_string() })?;
+    write(&page, html.as_bytes())?;
     Ok(page)
 }

@@ -193,8 +193,8 @@ pub fn run(
     progress: &mut dyn FnMut(&Tally),
 ) -> Result<Summary, CampaignError> {
     let begin = Instant::now();
-    let store = open_store(campaign, &options.output, options.restart)?;
     let system = System::read(&campaign.system)?;
+    let store = open_store(campaign, &system, &options.output, options.restart)?;
     let cache = FmuCache::default();
     let histories = campaign.histories.then(|| options.output.join("histories"));
     let runner = Runner::new(campaign, &system, &cache, histories);
@@ -319,20 +319,25 @@ pub fn run(
 
 /// Opens the campaign's store in `output` (refusing another campaign's unless `restart`, which
 /// also removes the old histories) and records the GUIDs of the FMUs it may run.
-pub fn open_store(campaign: &Campaign, output: &std::path::Path, restart: bool) -> Result<Store, CampaignError> {
+pub fn open_store(
+    campaign: &Campaign,
+    system: &System,
+    output: &std::path::Path,
+    restart: bool,
+) -> Result<Store, CampaignError> {
     let store = Store::open(output, &campaign.digest, &campaign.text, restart)?;
     let histories = output.join("histories");
     if restart && histories.is_dir() {
         std::fs::remove_dir_all(&histories)
             .map_err(|e| CampaignError::Output { path: histories.clone(), reason: e.to_string() })?;
     }
-    store.record_fmus(&fmus_of(campaign)?)?;
+    store.record_fmus(&fmus_of(campaign, system)?)?;
     Ok(store)
 }
 
 /// The GUID of every FMU the campaign may run: the system's, and every swap's.
-fn fmus_of(campaign: &Campaign) -> Result<Vec<(String, String, String)>, CampaignError> {
-    let mut fmus = SystemCatalogue::load(&campaign.system)?.fmus;
+fn fmus_of(campaign: &Campaign, system: &System) -> Result<Vec<(String, String, String)>, CampaignError> {
+    let mut fmus = SystemCatalogue::of(system)?.fmus;
     let mut swaps: Vec<PathBuf> = Vec::new();
     for factor in &campaign.factors {
         if let Factor::Swap { fmus, .. } = factor {

@@ -74,6 +74,8 @@ pub struct StoredCase {
     pub label: String,
     pub done: bool,
     pub message: Option<String>,
+    pub wall_seconds: f64,
+    /// The factor values, in the order of the factors.
     pub columns: Vec<(String, String)>,
     pub results: Option<CaseResults>,
 }
@@ -214,6 +216,11 @@ impl Store {
         if status != "done" {
             return Ok(Some(Err(message.unwrap_or_default())));
         }
+        self.done_results(id).map(|r| Some(Ok(r)))
+    }
+
+    /// The metrics, verdicts and curves of a case that is done.
+    fn done_results(&self, id: i64) -> Result<CaseResults, CampaignError> {
         let mut results = CaseResults::default();
         let mut metrics = self
             .connection
@@ -250,7 +257,7 @@ impl Store {
             let (name, frequency, magnitude) = row.map_err(|e| self.fail(e))?;
             results.curves.insert(name, Curve { frequency: floats(&frequency), magnitude_db: floats(&magnitude) });
         }
-        Ok(Some(Ok(results)))
+        Ok(results)
     }
 
     /// Writes a finished case, all of it or none.
@@ -322,81 +329,9 @@ impl Store {
             .map_err(|e| self.fail(e))
     }
 
-    /// Every case as one table: id, kind, label, status, the factor columns, the metric values,
-    /// each requirement's pass and margin, wall time and message; columns in a stable order.
+    /// Every case as one table ([`table_of`] of [`Store::cases`]).
     pub fn table(&self) -> Result<(Vec<String>, Vec<Vec<String>>), CampaignError> {
-        let names = |sql: &str| -> Result<Vec<String>, CampaignError> {
-            let mut statement = self.connection.prepare(sql).map_err(|e| self.fail(e))?;
-            let rows = statement.query_map([], |r| r.get::<_, String>(0)).map_err(|e| self.fail(e))?;
-            rows.collect::<Result<_, _>>().map_err(|e| self.fail(e))
-        };
-        let value_names = names("SELECT name FROM case_values GROUP BY name ORDER BY MIN(position), name")?;
-        let metric_names = names("SELECT DISTINCT name FROM metrics ORDER BY name")?;
-        let requirement_names = names("SELECT DISTINCT requirement FROM verdicts ORDER BY requirement")?;
-        let mut header: Vec<String> = ["case", "kind", "label", "status"].map(String::from).to_vec();
-        header.extend(value_names.iter().cloned());
-        header.extend(metric_names.iter().cloned());
-        for r in &requirement_names {
-            header.push(format!("{r}.pass"));
-            header.push(format!("{r}.margin"));
-        }
-        header.extend(["wall_seconds", "message"].map(String::from));
-
-        let mut statement = self
-            .connection
-            .prepare("SELECT id, kind, label, status, message, wall_seconds FROM cases ORDER BY id")
-            .map_err(|e| self.fail(e))?;
-        let cases = statement
-            .query_map([], |r| {
-                Ok((
-                    r.get::<_, i64>(0)?,
-                    r.get::<_, String>(1)?,
-                    r.get::<_, String>(2)?,
-                    r.get::<_, String>(3)?,
-                    r.get::<_, Option<String>>(4)?,
-                    r.get::<_, f64>(5)?,
-                ))
-            })
-            .map_err(|e| self.fail(e))?
-            .collect::<Result<Vec<_>, _>>()
-            .map_err(|e| self.fail(e))?;
-        let mut rows = Vec::with_capacity(cases.len());
-        for (id, kind, label, status, message, wall) in cases {
-            let mut values = HashMap::new();
-            let mut statement = self
-                .connection
-                .prepare("SELECT name, value FROM case_values WHERE case_id = ?1")
-                .map_err(|e| self.fail(e))?;
-            for row in statement
-                .query_map([id], |r| Ok((r.get::<_, String>(0)?, r.get::<_, String>(1)?)))
-                .map_err(|e| self.fail(e))?
-            {
-                let (name, value) = row.map_err(|e| self.fail(e))?;
-                values.insert(name, value);
-            }
-            let results = match self.results(id)? {
-                Some(Ok(results)) => results,
-                _ => CaseResults::default(),
-            };
-            let mut row = vec![id.to_string(), kind, label, status];
-            row.extend(value_names.iter().map(|n| values.get(n).cloned().unwrap_or_default()));
-            row.extend(
-                metric_names.iter().map(|n| results.metrics.get(n).map(|(_, v)| format!("{v:?}")).unwrap_or_default()),
-            );
-            for r in &requirement_names {
-                match results.verdicts.get(r) {
-                    Some(v) => {
-                        row.push(v.pass.to_string());
-                        row.push(format!("{:?}", v.margin));
-                    }
-                    None => row.extend([String::new(), String::new()]),
-                }
-            }
-            row.push(format!("{wall:?}"));
-            row.push(message.unwrap_or_default());
-            rows.push(row);
-        }
-        Ok((header, rows))
+        Ok(table_of(&self.cases()?))
     }
 
     /// The searches: name, parameter, status, boundary, failing end, evaluations, message.
@@ -427,7 +362,7 @@ impl Store {
     pub fn cases(&self) -> Result<Vec<StoredCase>, CampaignError> {
         let mut statement = self
             .connection
-            .prepare("SELECT id, kind, label, status, message FROM cases ORDER BY id")
+            .prepare("SELECT id, kind, label, status, message, wall_seconds FROM cases ORDER BY id")
             .map_err(|e| self.fail(e))?;
         let heads = statement
             .query_map([], |r| {
@@ -437,6 +372,7 @@ impl Store {
                     r.get::<_, String>(2)?,
                     r.get::<_, String>(3)?,
                     r.get::<_, Option<String>>(4)?,
+                    r.get::<_, f64>(5)?,
                 ))
             })
             .map_err(|e| self.fail(e))?
@@ -447,17 +383,15 @@ impl Store {
             .prepare("SELECT name, value FROM case_values WHERE case_id = ?1 ORDER BY position")
             .map_err(|e| self.fail(e))?;
         let mut cases = Vec::with_capacity(heads.len());
-        for (id, kind, label, status, message) in heads {
+        for (id, kind, label, status, message, wall_seconds) in heads {
             let columns = values
                 .query_map([id], |r| Ok((r.get::<_, String>(0)?, r.get::<_, String>(1)?)))
                 .map_err(|e| self.fail(e))?
                 .collect::<Result<Vec<_>, _>>()
                 .map_err(|e| self.fail(e))?;
-            let results = match self.results(id)? {
-                Some(Ok(results)) => Some(results),
-                _ => None,
-            };
-            cases.push(StoredCase { id, kind, label, done: status == "done", message, columns, results });
+            let done = status == "done";
+            let results = if done { Some(self.done_results(id)?) } else { None };
+            cases.push(StoredCase { id, kind, label, done, message, wall_seconds, columns, results });
         }
         Ok(cases)
     }
@@ -481,4 +415,59 @@ impl Store {
             .map_err(|e| CampaignError::Store { path: path.clone(), reason: e.to_string() })?;
         Ok(Store { path, connection })
     }
+}
+
+/// Cases as one table: case, kind, label, status, the factor columns (in the order the factors
+/// give them), the metric values, each requirement's pass and margin, wall time and message;
+/// metrics and requirements by name.
+pub fn table_of(cases: &[StoredCase]) -> (Vec<String>, Vec<Vec<String>>) {
+    let mut first_position: HashMap<&str, usize> = HashMap::new();
+    let mut metric_names = std::collections::BTreeSet::new();
+    let mut requirement_names = std::collections::BTreeSet::new();
+    for case in cases {
+        for (position, (name, _)) in case.columns.iter().enumerate() {
+            let at = first_position.entry(name.as_str()).or_insert(position);
+            *at = (*at).min(position);
+        }
+        if let Some(results) = &case.results {
+            metric_names.extend(results.metrics.keys().map(String::as_str));
+            requirement_names.extend(results.verdicts.keys().map(String::as_str));
+        }
+    }
+    let mut value_names: Vec<(usize, &str)> = first_position.into_iter().map(|(name, at)| (at, name)).collect();
+    value_names.sort_unstable();
+    let mut header: Vec<String> = ["case", "kind", "label", "status"].map(String::from).to_vec();
+    header.extend(value_names.iter().map(|(_, n)| n.to_string()));
+    header.extend(metric_names.iter().map(|n| n.to_string()));
+    for r in &requirement_names {
+        header.push(format!("{r}.pass"));
+        header.push(format!("{r}.margin"));
+    }
+    header.extend(["wall_seconds", "message"].map(String::from));
+
+    let empty = CaseResults::default();
+    let rows = cases
+        .iter()
+        .map(|case| {
+            let results = case.results.as_ref().unwrap_or(&empty);
+            let status = if case.done { "done" } else { "failed" };
+            let mut row = vec![case.id.to_string(), case.kind.clone(), case.label.clone(), status.to_string()];
+            row.extend(value_names.iter().map(|(_, n)| {
+                case.columns.iter().find(|(name, _)| name == n).map(|(_, v)| v.clone()).unwrap_or_default()
+            }));
+            row.extend(
+                metric_names.iter().map(|n| results.metrics.get(*n).map(|(_, v)| format!("{v:?}")).unwrap_or_default()),
+            );
+            for r in &requirement_names {
+                match results.verdicts.get(*r) {
+                    Some(v) => row.extend([v.pass.to_string(), format!("{:?}", v.margin)]),
+                    None => row.extend([String::new(), String::new()]),
+                }
+            }
+            row.push(format!("{:?}", case.wall_seconds));
+            row.push(case.message.clone().unwrap_or_default());
+            row
+        })
+        .collect();
+    (header, rows)
 }
