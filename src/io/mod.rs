@@ -3,6 +3,7 @@
 
 pub mod controller;
 pub mod dmig;
+pub mod geometry;
 pub mod mat5;
 pub mod matrix;
 pub mod matrix_market;

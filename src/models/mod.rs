@@ -32,6 +32,10 @@ catalogue![
     hinf_controller,
 ];
 
+/// The geometry file of the Craig-Bampton plant (io/geometry.rs) under data/, which the six-DoF
+/// controllers carry in their resources/.
+pub const GEOMETRY_RESOURCE: &str = "mvms_cb.geometry.json";
+
 /// Every FMU of this binary, in a fixed order.
 pub fn catalogue() -> &'static [ModelSpec] {
     CATALOGUE

@@ -9,6 +9,7 @@ pub mod electromechanical;
 pub mod elements;
 pub mod equivalent;
 mod error;
+pub mod geometry;
 pub mod modal;
 pub mod plant;
 pub mod plant_data;

@@ -718,6 +718,12 @@ impl ReferenceModel {
         mass_properties(&self.model, &self.part, part)
     }
 
+    /// The rigid-body mass matrix of one part (with what it carries) for motions of the MPLAT
+    /// plate centre, the point of docs/models.md 2.10.
+    pub fn rigid_mass_at_top_plate(&self, part: Part) -> Result<DMatrix<f64>, StructureError> {
+        rigid_mass(&self.model, &self.part, part, self.model.nodes()[self.mplat_centre])
+    }
+
     /// The MVMS interface set of docs/models.md 2.2 for a reduction of `assembled` (feet free): each
     /// actuator's coil and body DoF along its axis, the feet translations, the six DoFs of the
     /// MPLAT plate centre (the IUT interface), the vertical DoF of the VIBISIO top plate centre
@@ -802,17 +808,7 @@ impl ReferenceModel {
 /// Mass, centre of gravity and inertia of one part, from its share of the assembled mass
 /// matrix (R^T M R over the part's DoFs).
 fn mass_properties(model: &FeModel, part_of: &[Part], part: Part) -> Result<MassProperties, StructureError> {
-    let assembled = model.assemble()?;
-    let mut rigid = rigid_body_vectors(&assembled, model.nodes(), Vector3::zeros());
-    for (row, &(node, _)) in assembled.dofs.iter().enumerate() {
-        if part_of[node] != part {
-            rigid.row_mut(row).fill(0.0);
-        }
-    }
-    let m = SparseMatrix::from_triplets(&assembled.mass)
-        .map_err(|source| StructureError::Matrix { matrix: "mass", source })?
-        .mul_dense(&rigid);
-    let rigid_mass = rigid.transpose() * m;
+    let rigid_mass = rigid_mass(model, part_of, part, Vector3::zeros())?;
     let mass = rigid_mass[(0, 0)];
     if mass.is_nan() || mass <= 0.0 {
         return Err(StructureError::Parameter { name: "part mass", value: mass, reason: "must be positive" });
@@ -823,6 +819,27 @@ fn mass_properties(model: &FeModel, part_of: &[Part], part: Part) -> Result<Mass
     let c = centre;
     let parallel = (Matrix3::identity() * c.norm_squared() - c * c.transpose()) * mass;
     Ok(MassProperties { mass, centre, inertia: about_origin - parallel })
+}
+
+/// The 6x6 rigid-body mass matrix of one part for motions of `point` (x, y, z, rx, ry, rz):
+/// R^T M R with the rigid-body vectors restricted to the part's DoFs.
+fn rigid_mass(
+    model: &FeModel,
+    part_of: &[Part],
+    part: Part,
+    point: Vector3<f64>,
+) -> Result<DMatrix<f64>, StructureError> {
+    let assembled = model.assemble()?;
+    let mut rigid = rigid_body_vectors(&assembled, model.nodes(), point);
+    for (row, &(node, _)) in assembled.dofs.iter().enumerate() {
+        if part_of[node] != part {
+            rigid.row_mut(row).fill(0.0);
+        }
+    }
+    let m = SparseMatrix::from_triplets(&assembled.mass)
+        .map_err(|source| StructureError::Matrix { matrix: "mass", source })?
+        .mul_dense(&rigid);
+    Ok(rigid.transpose() * m)
 }
 
 /// The model with the feet's translations held too (their rotations always are).

@@ -7,8 +7,11 @@ use nalgebra::{DMatrix, DVector};
 use super::condensed::{condense, tie};
 use super::craig_bampton::{CraigBampton, InterfaceDof};
 use super::eigen::LanczosOptions;
-use super::reference::ReferenceModel;
+use super::geometry::Geometry;
+use super::modal::rigid_body_vectors;
+use super::reference::{Part, ReferenceModel};
 use super::StructureError;
+use crate::io::geometry::GeometryFile;
 use crate::sparse::Triplets;
 use crate::structure::plant_data::{GroundGroup, PlantData, Port};
 use crate::structure::ports::{
@@ -164,4 +167,48 @@ pub fn condensed_plant(reference: &ReferenceModel) -> Result<PlantData, Structur
     };
     data.check().map_err(|e| StructureError::Interface(e.to_string()))?;
     Ok(data)
+}
+
+/// The geometry file of the reference Craig-Bampton plant (docs/models.md 2.10): the mappings
+/// derived from the plant's ports and the rigid motions of the model's node coordinates, and the VIBISIO's and the MPLAT's rigid-body masses from the
+/// reference model's parts (which the plant file does not record).
+pub fn reference_geometry(reference: &ReferenceModel, plant: &PlantData) -> Result<GeometryFile, StructureError> {
+    let geometry = Geometry::from_rigid_motions(plant, &rigid_motions(reference, plant.dofs())?)
+        .map_err(|e| StructureError::Interface(e.to_string()))?;
+    Ok(GeometryFile {
+        description: format!("geometry of {}", plant.description),
+        geometry,
+        vibisio_mass: Some(symmetric(&reference.rigid_mass_at_top_plate(Part::Vibisio)?)),
+        mplat_mass: Some(symmetric(&reference.rigid_mass_at_top_plate(Part::Mplat)?)),
+    })
+}
+
+/// The six rigid motions of the top-plate centre in the Craig-Bampton plant's coordinates, from
+/// the reference model's node coordinates: each interface DoF takes its node's motion (along its
+/// axis), and the fixed-interface modal coordinates are zero, since the constraint modes carry a
+/// rigid motion of the interface into the interior exactly.
+pub fn rigid_motions(reference: &ReferenceModel, dofs: usize) -> Result<DMatrix<f64>, StructureError> {
+    let free = reference.assemble(false)?;
+    let interface = reference.interface(&free)?;
+    let centre = reference.model.nodes()[reference.mplat_centre];
+    let r = rigid_body_vectors(&free, reference.model.nodes(), centre);
+    if interface.len() > dofs {
+        return Err(StructureError::Interface(format!(
+            "a plant of {dofs} DoFs cannot hold the {} interface DoFs",
+            interface.len()
+        )));
+    }
+    let mut rigid = DMatrix::zeros(dofs, 6);
+    for (k, dof) in interface.iter().enumerate() {
+        for d in 0..6 {
+            rigid[(k, d)] = match *dof {
+                InterfaceDof::Row(row) => r[(row, d)],
+                InterfaceDof::Along { translations, axis } => {
+                    let a = axis.normalize();
+                    (0..3).map(|i| a[i] * r[(translations[i], d)]).sum()
+                }
+            };
+        }
+    }
+    Ok(rigid)
 }

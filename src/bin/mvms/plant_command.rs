@@ -7,7 +7,7 @@ use std::time::Instant;
 use clap::Args;
 
 use mvms::structure::reference::{ReferenceModel, ReferenceOptions};
-use mvms::structure::reference_plant::{condensed_plant, craig_bampton_plant};
+use mvms::structure::reference_plant::{condensed_plant, craig_bampton_plant, reference_geometry};
 
 #[derive(Args)]
 pub struct ReferencePlantsArgs {
@@ -37,19 +37,48 @@ pub fn reference_plants(args: &ReferencePlantsArgs) -> Result<(), String> {
         ("mvms_condensed_cb.plant", condensed_plant(&reference)),
     ] {
         let data = data.map_err(|e| e.to_string())?;
-        if let (Some(folder), "mvms_cb.plant") = (&args.matrices, file) {
-            write_matrices(&data, folder)?;
-        }
         let path = args.output.join(file);
         data.write(&path).map_err(|e| format!("{}: {e}", path.display()))?;
         println!("{}: {} DoFs, {} ports; {}", path.display(), data.dofs(), data.ports.len(), data.description);
+        if file == "mvms_cb.plant" {
+            let geometry = reference_geometry(&reference, &data).map_err(|e| e.to_string())?;
+            if let Some(folder) = &args.matrices {
+                write_matrices(&data, &geometry, folder)?;
+            }
+            let path = args.output.join(mvms::models::GEOMETRY_RESOURCE);
+            geometry.write(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+            print_geometry(&path, &geometry.geometry);
+        }
     }
     println!("built in {:.1} s", begin.elapsed().as_secs_f64());
     Ok(())
 }
 
-/// Writes K, M as Matrix Market and the DOF map of the ports that are single rows.
-fn write_matrices(data: &mvms::io::plant_data::PlantData, folder: &std::path::Path) -> Result<(), String> {
+/// What a geometry file holds, with the condition numbers of the kinematics it inverts.
+fn print_geometry(path: &std::path::Path, geometry: &mvms::structure::geometry::Geometry) {
+    let parts = [
+        ("seismometers", &geometry.seismometers),
+        ("interferometers", &geometry.interferometers),
+        ("VIBISIO actuators", &geometry.vibisio_actuators),
+        ("MPLAT actuators", &geometry.mplat_actuators),
+    ];
+    let listed: Vec<String> = parts
+        .iter()
+        .map(|(what, m)| match m {
+            Some(m) => format!("{what} (condition number {:.2})", m.condition),
+            None => format!("no {what}"),
+        })
+        .collect();
+    println!("{}: {}", path.display(), listed.join(", "));
+}
+
+/// Writes K, M as Matrix Market and the DOF map of the ports that are single rows, with the
+/// bodies' masses of the geometry.
+fn write_matrices(
+    data: &mvms::io::plant_data::PlantData,
+    geometry: &mvms::io::geometry::GeometryFile,
+    folder: &std::path::Path,
+) -> Result<(), String> {
     use mvms::structure::ports::{ACTUATOR_LABELS, INTERFEROMETER_PORTS, TOP_PLATE_PORTS};
     use std::fmt::Write as _;
     std::fs::create_dir_all(folder).map_err(|e| format!("{}: {e}", folder.display()))?;
@@ -99,6 +128,19 @@ fn write_matrices(data: &mvms::io::plant_data::PlantData, folder: &std::path::Pa
             first + 1,
             last + 1
         );
+    }
+    for (key, mass) in [("vibisio_mass", &geometry.vibisio_mass), ("mplat_mass", &geometry.mplat_mass)] {
+        if let Some(mass) = mass {
+            let rows: Vec<String> = mass
+                .row_iter()
+                .map(|r| format!("[{}]", r.iter().map(|x| format!("{x:?}")).collect::<Vec<_>>().join(", ")))
+                .collect();
+            let _ = writeln!(
+                map,
+                "\n# rigid-body mass matrix for motions of the top-plate centre (x, y, z, rx, ry, rz)\n{key} = [{}]",
+                rows.join(", ")
+            );
+        }
     }
     for label in ACTUATOR_LABELS {
         let _ = writeln!(
@@ -176,6 +218,13 @@ struct DofMap {
     /// Inclusive ranges [first, last] of modal rows.
     #[serde(default)]
     modal: Vec<[usize; 2]>,
+    /// The rigid-body mass matrices of the VIBISIO and of the MPLAT with its specimen, for
+    /// motions of the top-plate centre: the geometry file carries them for the six-DoF
+    /// controllers (the MPLAT's is what the IUT estimator needs).
+    #[serde(default)]
+    vibisio_mass: Option<[[f64; 6]; 6]>,
+    #[serde(default)]
+    mplat_mass: Option<[[f64; 6]; 6]>,
 }
 
 impl DofMap {
@@ -435,10 +484,37 @@ pub fn export_plant(args: &ExportPlantArgs) -> Result<(), String> {
         &[(resource.as_str(), &data.to_bytes()), ("modelDescription.xml", xml.as_bytes())],
     )?;
     println!("{}: {}; {} ports", fmu.display(), data.description, data.ports.len());
+    write_user_geometry(&data, &map, &args.output)?;
     if !absent.is_empty() {
         println!("not in the DOF map, so these read 0 (or do nothing): {}", absent.join(", "));
     }
     println!("exported in {:.2} s", begin.elapsed().as_secs_f64());
+    Ok(())
+}
+
+/// The geometry of a user's plant from its stiffness and ports (docs/models.md 2.10), with the
+/// masses the DOF map gives; a plant that is not free gets none, and the command says why.
+fn write_user_geometry(
+    data: &mvms::io::plant_data::PlantData,
+    map: &DofMap,
+    output: &std::path::Path,
+) -> Result<(), String> {
+    use mvms::io::geometry::GeometryFile;
+    let mass = |m: &Option<[[f64; 6]; 6]>| m.map(|m| nalgebra::DMatrix::from_fn(6, 6, |i, j| m[i][j]));
+    match mvms::structure::geometry::Geometry::of(data) {
+        Ok(geometry) => {
+            let file = GeometryFile {
+                description: format!("geometry of {}", data.description),
+                geometry,
+                vibisio_mass: mass(&map.vibisio_mass),
+                mplat_mass: mass(&map.mplat_mass),
+            };
+            let path = output.join("geometry.json");
+            file.write(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+            print_geometry(&path, &file.geometry);
+        }
+        Err(e) => println!("no geometry.json (the six-DoF controllers need it): {e}"),
+    }
     Ok(())
 }
 
