@@ -11,15 +11,21 @@ fn corner(name: &'static str, f: f64) -> Result<f64, LtiError> {
     Ok(TWO_PI * crate::validate::positive(name, f)?)
 }
 
+/// The band-pass's corners a = 2 pi f_low below b = 2 pi f_high, rad/s.
+fn band(f_low: f64, f_high: f64) -> Result<(f64, f64), LtiError> {
+    let (a, b) = (corner("f_low", f_low)?, corner("f_high", f_high)?);
+    if a >= b {
+        return Err(LtiError::TransferFunction(format!("f_low = {f_low} Hz must be below f_high = {f_high} Hz")));
+    }
+    Ok((a, b))
+}
+
 /// The seismometer (Guralp CMG-3T) as the band-pass H(s) = s/(s+a) b/(s+b) on acceleration
 /// [3.38], a = 2 pi f_low, b = 2 pi f_high. Outputs: [band-passed acceleration, band-passed
 /// velocity], the velocity being H(s)/s times the acceleration (what the instrument's
 /// velocity output measures).
 pub fn seismometer(f_low: f64, f_high: f64) -> Result<StateSpace, LtiError> {
-    let (a, b) = (corner("f_low", f_low)?, corner("f_high", f_high)?);
-    if a >= b {
-        return Err(LtiError::TransferFunction(format!("f_low = {f_low} Hz must be below f_high = {f_high} Hz")));
-    }
+    let (a, b) = band(f_low, f_high)?;
     // Velocity: G(s) = b / ((s + a)(s + b)); acceleration: s G(s), whose realisation shares
     // the states: C_acc = C A, D_acc = C B.
     let velocity = TransferFunction::new(vec![b], vec![1.0, a + b, a * b])?.to_state_space()?;
@@ -31,6 +37,14 @@ pub fn seismometer(f_low: f64, f_high: f64) -> Result<StateSpace, LtiError> {
     let mut d = DMatrix::zeros(2, 1);
     d[(0, 0)] = d_acc[(0, 0)];
     StateSpace::new(velocity.a().clone(), velocity.b().clone(), c, d)
+}
+
+/// The seismometer's band-pass H(s) = s/(s+a) b/(s+b) [3.38] as a transfer function from the
+/// velocity to the band-passed velocity (what the voltage output is, over the sensitivity):
+/// b s / ((s + a)(s + b)), strictly proper.
+pub fn seismometer_on_velocity(f_low: f64, f_high: f64) -> Result<TransferFunction, LtiError> {
+    let (a, b) = band(f_low, f_high)?;
+    TransferFunction::new(vec![b, 0.0], vec![1.0, a + b, a * b])
 }
 
 /// The interferometer's high-pass H_int(s) = s / (s + h), h = 2 pi f_high_pass [3.74].

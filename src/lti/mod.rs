@@ -417,6 +417,50 @@ impl TransferFunction {
     }
 }
 
+/// One path of [`sum_of_paths`]: a single-input single-output `system` that reads the weighted
+/// sum `weights . u` of the inputs and adds its output to output `output`.
+#[derive(Debug, Clone)]
+pub struct Path {
+    pub system: StateSpace,
+    pub weights: Vec<f64>,
+    pub output: usize,
+}
+
+/// The multi-input multi-output system y_o = sum over the paths into o of G_k(s) (w_k . u):
+/// the paths' states side by side (A block diagonal), each path's B spread over the inputs by
+/// its weights. A bank of filters, or a mixing matrix followed by one filter per channel.
+pub fn sum_of_paths(paths: &[Path], inputs: usize, outputs: usize) -> Result<StateSpace, LtiError> {
+    let states: usize = paths.iter().map(|p| p.system.states()).sum();
+    let (mut a, mut b) = (DMatrix::zeros(states, states), DMatrix::zeros(states, inputs));
+    let (mut c, mut d) = (DMatrix::zeros(outputs, states), DMatrix::zeros(outputs, inputs));
+    let mut at = 0;
+    for (k, path) in paths.iter().enumerate() {
+        let g = &path.system;
+        if g.inputs() != 1 || g.outputs() != 1 || path.weights.len() != inputs || path.output >= outputs {
+            return Err(LtiError::TransferFunction(format!(
+                "path {k}: a {}x{} system with {} weights into output {} of a {inputs}-input, {outputs}-output sum",
+                g.outputs(),
+                g.inputs(),
+                path.weights.len(),
+                path.output
+            )));
+        }
+        let n = g.states();
+        a.view_mut((at, at), (n, n)).copy_from(g.a());
+        for (j, &w) in path.weights.iter().enumerate() {
+            for i in 0..n {
+                b[(at + i, j)] += g.b()[(i, 0)] * w;
+            }
+            d[(path.output, j)] += g.d()[(0, 0)] * w;
+        }
+        for i in 0..n {
+            c[(path.output, at + i)] = g.c()[(0, i)];
+        }
+        at += n;
+    }
+    StateSpace::new(a, b, c, d)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

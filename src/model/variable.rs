@@ -39,6 +39,7 @@ impl Unit {
     pub const PER_SECOND2: Unit = Unit::new("1/s2", 0, 0, -2, 0, 0);
     pub const RADIAN_PER_SECOND2: Unit = Unit::new("rad/s2", 0, 0, -2, 0, 1);
     pub const NEWTON_METRE: Unit = Unit::new("N.m", 1, 2, -2, 0, 0);
+    pub const NEWTON_METRE_SECOND_PER_RADIAN: Unit = Unit::new("N.m.s/rad", 1, 2, -1, 0, -1);
 }
 
 /// An FMI 2.0 Enumeration type: a name and its (item name, value, description) list.

@@ -30,6 +30,8 @@ catalogue![
     skyhook_feedback,
     disturbance_feedforward,
     hinf_controller,
+    seismometer_array,
+    vibisio_controller,
 ];
 
 /// The geometry file of the Craig-Bampton plant (io/geometry.rs) under data/, which the six-DoF

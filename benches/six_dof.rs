@@ -1,0 +1,97 @@
+//! `cargo bench --bench six_dof`: the six-DoF actuator-mode loop on the full plant
+//! (fmu/ActuatorModeCB.ssp: 3 ground sources, MvmsCB, SeismometerArray, VibisioController) over
+//! 1000 s at h = 1e-4 s through `mvms simulate`'s master, its real-time factor, and the share
+//! of it spent stepping `MvmsCB` (the plant alone in the same master, in the same force mode,
+//! over the same steps); beside libcosim on the same .ssp over 10 s, scaled to 1000 s.
+//! Prints figures; asserts nothing about time.
+
+use std::process::Command;
+use std::time::Instant;
+
+use mvms::cosim::{Observer, Options, Setting, Simulation, System, VariablePath};
+
+const STEP: f64 = 1e-4;
+const STOP: f64 = 1000.0;
+
+struct Count(usize);
+
+impl Observer for Count {
+    fn record(&mut self, _time: f64, _values: &[f64]) -> Result<(), mvms::cosim::CosimError> {
+        self.0 += 1;
+        Ok(())
+    }
+}
+
+/// Wall seconds of `system` over STOP at STEP, recording one variable.
+fn seconds(system: &System, record: (&str, &str), settings: &[&str]) -> f64 {
+    let options = Options {
+        stop: Some(STOP),
+        step: Some(STEP),
+        record: Some(vec![VariablePath { component: record.0.into(), variable: record.1.into() }]),
+        settings: settings.iter().map(|s| Setting::parse(s).expect("a setting")).collect(),
+        quiet: true,
+        ..Options::default()
+    };
+    let begin = Instant::now();
+    let mut simulation = Simulation::new(system, &options).expect("the system sets up");
+    let mut count = Count(0);
+    simulation.run(&mut count, &mut |_| {}).expect("the system runs");
+    assert_eq!(count.0 as u64, simulation.steps() + 1);
+    begin.elapsed().as_secs_f64()
+}
+
+fn main() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let loop_path = root.join("fmu/ActuatorModeCB.ssp");
+    let system = System::read(&loop_path).expect("fmu/ActuatorModeCB.ssp (cargo build --release first)");
+    let steps = (STOP / STEP).round();
+    println!("ActuatorModeCB (6 FMUs: 3 GroundNoise, MvmsCB in force mode, SeismometerArray, VibisioController), {STOP} s at h = {STEP} s");
+    let whole = seconds(&system, ("plant", "a_top_plate_z"), &[]);
+    println!(
+        "  mvms simulate: {whole:.2} s wall, {:.0}x real time, {:.2} us per step",
+        STOP / whole,
+        whole / steps * 1e6
+    );
+
+    // The plant alone: a structure of MvmsCB only, in force mode, in the same master.
+    let folder = tempfile::tempdir().expect("a temporary folder");
+    std::fs::create_dir_all(folder.path().join("resources")).expect("resources/");
+    std::fs::copy(root.join("fmu/MvmsCB.fmu"), folder.path().join("resources/MvmsCB.fmu")).expect("MvmsCB.fmu");
+    let ssd = folder.path().join("PlantAlone.ssd");
+    std::fs::write(&ssd, PLANT_ALONE).expect("the .ssd");
+    let plant = System::read(&ssd).expect("the plant-alone structure");
+    let alone = seconds(&plant, ("plant", "a_top_plate_z"), &["plant.actuators=1", "plant.f_sat=0"]);
+    println!("  MvmsCB alone: {alone:.2} s, {:.0} % of the loop's wall time", 100.0 * alone / whole);
+
+    let python = root.join("target/venv/bin/python");
+    let script = root.join("benches/six_dof_peer.py");
+    match Command::new(&python).arg(&script).output() {
+        Ok(out) if out.status.success() => {
+            let text = String::from_utf8_lossy(&out.stdout);
+            if let Some(libcosim) = text.split_whitespace().next().and_then(|s| s.parse::<f64>().ok()) {
+                let scaled = libcosim * 100.0;
+                println!("  libcosim (libcosimpy), 10 s of the same .ssp: {libcosim:.2} s, so about {scaled:.0} s for 1000 s");
+                println!("  mvms simulate is {:.0}x faster than libcosim", scaled / whole);
+            }
+        }
+        other => {
+            println!("  libcosim peer not run ({other:?}); run the README's test command once to create target/venv")
+        }
+    }
+}
+
+const PLANT_ALONE: &str = r#"<?xml version="1.0" encoding="UTF-8"?>
+<ssd:SystemStructureDescription version="1.0" name="PlantAlone"
+    xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon"
+    xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription">
+  <ssd:System name="PlantAlone">
+    <ssd:Elements>
+      <ssd:Component name="plant" source="resources/MvmsCB.fmu" type="application/x-fmu-sharedlibrary">
+        <ssd:Connectors>
+          <ssd:Connector name="a_top_plate_z" kind="output"><ssc:Real unit="m/s2"/></ssd:Connector>
+        </ssd:Connectors>
+      </ssd:Component>
+    </ssd:Elements>
+  </ssd:System>
+</ssd:SystemStructureDescription>
+"#;
