@@ -197,3 +197,41 @@ fn shipped_condensed_controller_is_todays_design_and_holds_the_whole_plant() {
     let abscissa = poles(&closed).unwrap().iter().map(|p| p.re).fold(f64::NEG_INFINITY, f64::max);
     assert!(abscissa < 0.0, "the controller leaves the whole condensed plant unstable: {abscissa}");
 }
+
+/// Issue 15: the design can keep every mode of the condensed plant. The (A4) check used to
+/// refuse it: the Hamiltonian's slow eigenvalues (the interferometer's 1 mHz high-pass) fell
+/// within 1e3 eps ||H|| of the imaginary axis; the Riccati solver now retries after balancing.
+/// The closed loop on the whole plant must be stable and stay below gamma; the delay margins of
+/// both designs on the whole plant are printed for comparison.
+#[test]
+fn a_design_on_every_mode_of_the_condensed_plant_holds_the_whole_plant() {
+    use mvms::control::analysis::{hinf_norm, loop_margins, poles};
+    use mvms::control::hinf::HinfOptions;
+    use mvms::control::mplat::design;
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    let data = mvms::io::plant_data::PlantData::read(&root.join("data/mvms_condensed_cb.plant")).unwrap();
+    let whole = SensorModePlant::from_structural(&data, "mplat", "actuator2", 0.05, None).unwrap();
+    let truncated = SensorModePlant::from_structural(&data, "mplat", "actuator2", 0.05, Some(200.0)).unwrap();
+    let options = HinfOptions { suboptimality: 1.5, ..HinfOptions::default() };
+    let weights = MplatWeights::default();
+    let full = design(&whole, &weights, &options).unwrap();
+    let closed = full.disturbance_response(&whole, &weights).unwrap();
+    let abscissa = poles(&closed).unwrap().iter().map(|p| p.re).fold(f64::NEG_INFINITY, f64::max);
+    assert!(abscissa < 0.0, "the full design leaves the whole plant unstable: {abscissa}");
+    let (norm, _) = hinf_norm(&full.synthesis.closed_loop, 1e-6).unwrap();
+    let gamma = full.synthesis.gamma;
+    assert!(norm <= gamma * 1.001, "closed-loop norm {norm} above gamma {gamma}");
+    let delay = |controller: &mvms::control::mplat::MplatDesign| {
+        loop_margins(&controller.loop_gain(&whole, &weights).unwrap(), 1e-4, 1e5).unwrap().delay_margin
+    };
+    let short = design(&truncated, &weights, &options).unwrap();
+    // Keeping the modes above 200 Hz costs little performance: the achieved norms agree to 10 %.
+    let (short_norm, _) = hinf_norm(&short.synthesis.closed_loop, 1e-6).unwrap();
+    assert!(norm <= 1.1 * short_norm, "{norm} against {short_norm}");
+    println!(
+        "on the whole plant: the design on every mode has closed-loop norm {norm:.4e} (gamma {gamma:.4e}, optimum {:.4e}) and delay margin {:?} s; the design on the modes below 200 Hz {:?} s",
+        full.synthesis.gamma_optimal,
+        delay(&full),
+        delay(&short)
+    );
+}

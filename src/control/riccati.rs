@@ -115,6 +115,41 @@ pub fn solve_care(a: &DMatrix<f64>, g: &DMatrix<f64>, q: &DMatrix<f64>) -> Resul
     h.view_mut((0, n), (n, n)).copy_from(&(&g * -s));
     h.view_mut((n, 0), (n, n)).copy_from(&(&q * (-1.0 / s)));
     h.view_mut((n, n), (n, n)).copy_from(&(-a.transpose()));
+    // The Hamiltonian as it stands first, so that every problem it solves keeps its bits; when
+    // it finds an eigenvalue within rounding of the imaginary axis, again after balancing
+    // (docs/models.md 4.1): the eigenvalues of a structural plant span 1e-3 to 1e4 rad/s and its
+    // weights 1e-9 to 1e9, and the slow ones are then lost in the rounding of ||H||, which
+    // balancing brings down by orders of magnitude.
+    let (u1, u2, scale) = match stable_basis(&h, n) {
+        Err(RiccatiError::ImaginaryAxis { .. }) => {
+            let (scale, balanced) = balance(&h);
+            let (u1, u2) = stable_basis(&balanced, n)?;
+            (u1, u2, scale)
+        }
+        Ok((u1, u2)) => (u1, u2, vec![1.0; 2 * n]),
+        Err(e) => return Err(e),
+    };
+    // X = U2 U1^-1 from the stable subspace [U1; U2]: solve U1^T X^T = U2^T.
+    let lu = u1.transpose().lu();
+    if lu.u().diagonal().iter().any(|d| d.norm() <= f64::EPSILON * u1.norm() * n as f64) {
+        return Err(RiccatiError::NoStabilisingSolution);
+    }
+    let xt = lu.solve(&u2.transpose()).ok_or(RiccatiError::NoStabilisingSolution)?;
+    // With H = D Hb D^-1 the subspace of H is D [U1; U2], so X = D2 (U2 U1^-1) D1^-1.
+    let x_complex = DMatrix::from_fn(n, n, |i, j| xt[(j, i)] * (scale[n + i] / scale[j]));
+    let x = x_complex.map(|c| c.re) * s;
+    let x = (&x + x.transpose()) * 0.5;
+    let relative_residual = relative_residual(a, &g, &q, &x);
+    if relative_residual.is_nan() || relative_residual > RESIDUAL_LIMIT {
+        return Err(RiccatiError::Residual(relative_residual));
+    }
+    Ok(CareSolution { x, relative_residual })
+}
+
+/// The stable invariant subspace [U1; U2] of a 2n x 2n Hamiltonian, through its complex Schur
+/// form reordered with the stable eigenvalues first; refused when an eigenvalue lies within
+/// 1e3 eps ||H|| of the imaginary axis.
+fn stable_basis(h: &DMatrix<f64>, n: usize) -> Result<(DMatrix<C64>, DMatrix<C64>), RiccatiError> {
     let tolerance = 1e3 * f64::EPSILON * h.norm();
 
     let complex = h.map(|x| C64::new(x, 0.0));
@@ -143,22 +178,40 @@ pub fn solve_care(a: &DMatrix<f64>, g: &DMatrix<f64>, q: &DMatrix<f64>) -> Resul
     if placed != n {
         return Err(RiccatiError::NoStabilisingSolution);
     }
-    // X = U2 U1^-1 from the stable subspace [U1; U2]: solve U1^T X^T = U2^T.
-    let u1 = z.view((0, 0), (n, n)).into_owned();
-    let u2 = z.view((n, 0), (n, n)).into_owned();
-    let lu = u1.transpose().lu();
-    if lu.u().diagonal().iter().any(|d| d.norm() <= f64::EPSILON * u1.norm() * n as f64) {
-        return Err(RiccatiError::NoStabilisingSolution);
+    Ok((z.view((0, 0), (n, n)).into_owned(), z.view((n, 0), (n, n)).into_owned()))
+}
+
+/// Diagonal similarity D^-1 H D by powers of two that brings each row's and column's norms
+/// together (Parlett and Reinsch, as LAPACK's DGEBAL does without its permutations): the same
+/// eigenvalues, and a norm that no longer carries the spread of the entries. Written by hand:
+/// nalgebra and faer do not balance. Returns (D, D^-1 H D).
+fn balance(h: &DMatrix<f64>) -> (Vec<f64>, DMatrix<f64>) {
+    let m = h.nrows();
+    let mut b = h.clone();
+    let mut d = vec![1.0; m];
+    let mut changed = true;
+    let mut sweeps = 0;
+    while changed && sweeps < 100 {
+        changed = false;
+        sweeps += 1;
+        for i in 0..m {
+            let column: f64 = (0..m).filter(|&k| k != i).map(|k| b[(k, i)].abs()).sum();
+            let row: f64 = (0..m).filter(|&k| k != i).map(|k| b[(i, k)].abs()).sum();
+            if column == 0.0 || row == 0.0 {
+                continue;
+            }
+            // The power of two nearest sqrt(row / column) makes both sums alike.
+            let f = 2f64.powi((0.5 * (row / column).log2()).round() as i32);
+            // Scale only when it lowers the row-plus-column sum by 5 % at least.
+            if f != 1.0 && column * f + row / f < 0.95 * (column + row) {
+                changed = true;
+                d[i] *= f;
+                b.row_mut(i).scale_mut(1.0 / f);
+                b.column_mut(i).scale_mut(f);
+            }
+        }
     }
-    let xt = lu.solve(&u2.transpose()).ok_or(RiccatiError::NoStabilisingSolution)?;
-    let x_complex = xt.transpose();
-    let x = x_complex.map(|c| c.re) * s;
-    let x = (&x + x.transpose()) * 0.5;
-    let relative_residual = relative_residual(a, &g, &q, &x);
-    if relative_residual.is_nan() || relative_residual > RESIDUAL_LIMIT {
-        return Err(RiccatiError::Residual(relative_residual));
-    }
-    Ok(CareSolution { x, relative_residual })
+    (d, b)
 }
 
 #[cfg(test)]
@@ -201,5 +254,30 @@ mod tests {
         assert!(matches!(solve_care(&a, &zero, &zero), Err(RiccatiError::ImaginaryAxis { .. })));
         let bad = DMatrix::from_row_slice(2, 2, &[0.0, 1.0, 0.0, 0.0]);
         assert!(matches!(solve_care(&a, &bad, &DMatrix::identity(2, 2)), Err(RiccatiError::NotSymmetric("G"))));
+    }
+
+    /// Two decoupled states whose weights are scaled oppositely by 1e20 (G large where Q is
+    /// small, and the reverse), as a structural plant's weights are: no single scale s fixes
+    /// both, ||H|| is 1e10 while the slow eigenvalue is 1e-3, so the plain Schur form cannot
+    /// tell it from the imaginary axis; after balancing each state has the scalar closed form
+    /// x = q / (sqrt(a^2 + g q) - a).
+    #[test]
+    fn a_badly_scaled_equation_is_solved_after_balancing() {
+        let (a, g, q) = ([-1e-3, -2.0], [1e10, 1e-10], [1e-22, 1e10]);
+        let diagonal = |v: [f64; 2]| DMatrix::from_diagonal(&nalgebra::DVector::from_row_slice(&v));
+        let (am, gm, qm) = (diagonal(a), diagonal(g), diagonal(q));
+        let mut h = DMatrix::<f64>::zeros(4, 4);
+        h.view_mut((0, 0), (2, 2)).copy_from(&am);
+        h.view_mut((0, 2), (2, 2)).copy_from(&(-&gm));
+        h.view_mut((2, 0), (2, 2)).copy_from(&(-&qm));
+        h.view_mut((2, 2), (2, 2)).copy_from(&(-&am));
+        assert!(matches!(stable_basis(&h, 2), Err(RiccatiError::ImaginaryAxis { .. })));
+        let x = solve_care(&am, &gm, &qm).unwrap().x;
+        for i in 0..2 {
+            let expected = q[i] / ((a[i] * a[i] + g[i] * q[i]).sqrt() - a[i]);
+            assert!((x[(i, i)] / expected - 1.0).abs() < 1e-9, "x{i} = {} vs {expected}", x[(i, i)]);
+        }
+        // The coupling is zero; what remains is rounding of the larger entry.
+        assert!(x[(0, 1)].abs() < 1e-12 * x.norm(), "{}", x[(0, 1)]);
     }
 }
