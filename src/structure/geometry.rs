@@ -103,22 +103,13 @@ pub fn rigid_motions(data: &PlantData) -> Result<DMatrix<f64>, GeometryError> {
     bordered.view_mut((0, 0), (n, n)).copy_from(&(&data.stiffness / scale));
     bordered.view_mut((0, n), (n, 6)).copy_from(&top);
     bordered.view_mut((n, 0), (6, n)).copy_from(&top.transpose());
-    let mut rhs = DMatrix::zeros(n + 6, 6);
+    let mut rhs = DMatrix::<f64>::zeros(n + 6, 6);
     rhs.view_mut((n, 0), (6, 6)).fill_with_identity();
-    let lu = bordered.clone().lu();
-    let mut solution = lu.solve(&rhs).ok_or(GeometryError::Bordered)?;
-    // The soft isolators make the bordered matrix poorly conditioned (1e9 and more on the
-    // reference plant), which leaves 1e-6 errors in a plain solve. Iterative refinement with
-    // the residual formed in twice the working precision (compensated dot products) recovers a
-    // solution accurate to rounding, while the factorisation stays in f64.
-    for _ in 0..MAX_REFINEMENTS {
-        let residual = compensated_residual(&bordered, &solution, &rhs);
-        let Some(correction) = lu.solve(&residual) else { break };
-        solution += &correction;
-        if correction.amax() <= f64::EPSILON * solution.amax() {
-            break;
-        }
-    }
+    // The soft isolators make the bordered matrix poorly conditioned (about 1e9 on the reference
+    // plant). Refining the solve, even with residuals in twice the precision, does not help:
+    // the stored K's own null space is only that accurate (see above), so a plain LU solve is
+    // as good as any.
+    let solution = bordered.clone().lu().solve(&rhs).ok_or(GeometryError::Bordered)?;
     let rigid = solution.rows(0, n).into_owned();
     // Strain energy relative to the stiffness: zero for a free structure.
     let strained = (&data.stiffness * &rigid).norm() / (data.stiffness.norm() * rigid.norm()).max(f64::MIN_POSITIVE);
@@ -126,38 +117,6 @@ pub fn rigid_motions(data: &PlantData) -> Result<DMatrix<f64>, GeometryError> {
         return Err(GeometryError::NotFree(strained));
     }
     Ok(rigid)
-}
-
-/// Refinement steps at most: each gains about 16 - log10(condition) digits.
-const MAX_REFINEMENTS: usize = 6;
-
-/// a * b as the rounded product and its exact rounding error (the FMA gives the error).
-fn two_product(a: f64, b: f64) -> (f64, f64) {
-    let p = a * b;
-    (p, a.mul_add(b, -p))
-}
-
-/// a + b as the rounded sum and its exact rounding error (Knuth's branch-free form).
-fn two_sum(a: f64, b: f64) -> (f64, f64) {
-    let s = a + b;
-    let z = s - a;
-    (s, (a - (s - z)) + (b - z))
-}
-
-/// rhs - A x, each entry accumulated as if in twice the precision of f64 (the Dot2 scheme of
-/// Ogita, Rump and Oishi: error-free sums and products, their errors summed apart). Written by
-/// hand: nalgebra and faer have no extended-precision products.
-fn compensated_residual(a: &DMatrix<f64>, x: &DMatrix<f64>, rhs: &DMatrix<f64>) -> DMatrix<f64> {
-    DMatrix::from_fn(rhs.nrows(), rhs.ncols(), |i, k| {
-        let (mut sum, mut error) = (rhs[(i, k)], 0.0);
-        for j in 0..a.ncols() {
-            let (p, product_error) = two_product(-a[(i, j)], x[(j, k)]);
-            let (s, sum_error) = two_sum(sum, p);
-            sum = s;
-            error += product_error + sum_error;
-        }
-        sum + error
-    })
 }
 
 /// The condition number of a matrix of full column rank, from its singular values.

@@ -513,7 +513,14 @@ fn write_user_geometry(
             file.write(&path).map_err(|e| format!("{}: {e}", path.display()))?;
             print_geometry(&path, &file.geometry);
         }
-        Err(e) => println!("no geometry.json (the six-DoF controllers need it): {e}"),
+        Err(e) => {
+            // A geometry.json of an earlier export would not describe this plant.
+            let stale = output.join("geometry.json");
+            if stale.exists() {
+                std::fs::remove_file(&stale).map_err(|e| format!("{}: {e}", stale.display()))?;
+            }
+            println!("no geometry.json (the six-DoF controllers need it): {e}");
+        }
     }
     Ok(())
 }
