@@ -45,20 +45,7 @@ const TOP_PLATE_NAMES: [&str; 6] =
     ["a_top_plate_x", "a_top_plate_y", "a_top_plate_z", "a_top_plate_rx", "a_top_plate_ry", "a_top_plate_rz"];
 const VIBISIO_NAMES: [&str; 6] =
     ["a_vibisio_x", "a_vibisio_y", "a_vibisio_z", "a_vibisio_rx", "a_vibisio_ry", "a_vibisio_rz"];
-const SEISMOMETER_NAMES: [&str; 12] = [
-    "v_seismometer1_x",
-    "v_seismometer1_y",
-    "v_seismometer1_z",
-    "v_seismometer2_x",
-    "v_seismometer2_y",
-    "v_seismometer2_z",
-    "v_seismometer3_x",
-    "v_seismometer3_y",
-    "v_seismometer3_z",
-    "v_seismometer4_x",
-    "v_seismometer4_y",
-    "v_seismometer4_z",
-];
+const SEISMOMETER_NAMES: [&str; 12] = super::seismometer_array::channels!("v_");
 const INTERFEROMETER_NAMES: [&str; 6] = [
     "d_interferometer1",
     "d_interferometer2",

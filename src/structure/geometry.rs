@@ -17,7 +17,7 @@
 use nalgebra::DMatrix;
 
 use crate::structure::plant_data::PlantData;
-use crate::structure::ports::{ACTUATOR_LABELS, INTERFEROMETER_PORTS, SEISMOMETER_PORTS, TOP_PLATE_PORTS};
+use crate::structure::ports::{ACTUATOR_LABELS, DOF_NAMES, INTERFEROMETER_PORTS, SEISMOMETER_PORTS, TOP_PLATE_PORTS};
 
 /// The relative strain energy of the computed rigid motions above which the structure is taken
 /// to be held somewhere (not free): rounding leaves about 1e-15 on the reference plant.
@@ -63,8 +63,6 @@ pub struct Geometry {
     /// A wrench at the top-plate centre to the six MPLAT coil forces that exert it on the MPLAT.
     pub mplat_actuators: Option<Mapping>,
 }
-
-pub const DOF_NAMES: [&str; 6] = ["x", "y", "z", "rx", "ry", "rz"];
 
 /// The columns of the named ports, or the first missing name.
 fn ports(data: &PlantData, names: &[&str], part: fn(f64) -> f64) -> Result<DMatrix<f64>, GeometryError> {

@@ -34,6 +34,9 @@ macro_rules! labels {
 /// The twelve actuators, in the study's order: each one's port is +1 on its coil and -1 on its
 /// body along its axis.
 pub const ACTUATOR_LABELS: [&str; 12] = with_actuator_labels!(labels, "");
+/// The names of the six DoFs of a point, in the order of the FE node's DoFs (and of every
+/// six-DoF motion and wrench).
+pub const DOF_NAMES: [&str; 6] = ["x", "y", "z", "rx", "ry", "rz"];
 /// The MPLAT plate centre in its six DoFs, where the IUT acts.
 pub const TOP_PLATE_PORTS: [&str; 6] =
     ["top_plate.x", "top_plate.y", "top_plate.z", "top_plate.rx", "top_plate.ry", "top_plate.rz"];

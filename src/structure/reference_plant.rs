@@ -18,8 +18,7 @@ use crate::structure::ports::{
     condensed as condensed_ports, INTERFEROMETER_PORTS, SEISMOMETER_PORTS, TOP_PLATE_PORTS, VIBISIO_PORTS,
 };
 
-/// The names of the six DoFs of a point, in the order of the FE node's DoFs.
-pub const DOF_NAMES: [&str; 6] = ["x", "y", "z", "rx", "ry", "rz"];
+pub use crate::structure::ports::DOF_NAMES;
 
 fn unit(n: usize, row: usize) -> DVector<f64> {
     let mut e = DVector::zeros(n);
