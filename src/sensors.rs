@@ -47,6 +47,33 @@ pub fn seismometer_on_velocity(f_low: f64, f_high: f64) -> Result<TransferFuncti
     TransferFunction::new(vec![b, 0.0], vec![1.0, a + b, a * b])
 }
 
+/// The low-pass w^4 / (s + w)^4, w = 2 pi `corner`, behind the estimate's differentiations
+/// (docs/models.md 4.2); its phase at f is 4 atan(f / corner). Four poles, not two, so that
+/// the estimates keep a relative degree of two: an FMU's inputs are held over each step, and
+/// a filter with a direct term (or one of relative degree one) differentiates the staircase's
+/// jumps and reads a 1 Hz sine 1.9 times too large at a 1e-4 s step.
+fn estimate_low_pass(corner_hz: f64) -> Result<(f64, Vec<f64>), LtiError> {
+    let w = corner("f_estimate", corner_hz)?;
+    let w2 = w * w;
+    Ok((w2 * w2, vec![1.0, 4.0 * w, 6.0 * w2, 4.0 * w2 * w, w2 * w2]))
+}
+
+/// The acceleration a seismometer reads, from its voltage over the sensitivity: the inverse
+/// of its band-pass on the velocity times s, (s + a)(s + b) / b [3.38], behind the
+/// estimate's low-pass (docs/models.md 4.2).
+pub fn acceleration_from_seismometer(f_low: f64, f_high: f64, corner_hz: f64) -> Result<TransferFunction, LtiError> {
+    let (a, b) = band(f_low, f_high)?;
+    let (gain, den) = estimate_low_pass(corner_hz)?;
+    TransferFunction::new(vec![gain / b, gain * (a + b) / b, gain * a], den)
+}
+
+/// The second derivative of a measured displacement behind the estimate's low-pass:
+/// w^4 s^2 / (s + w)^4 (docs/models.md 4.2).
+pub fn acceleration_from_displacement(corner_hz: f64) -> Result<TransferFunction, LtiError> {
+    let (gain, den) = estimate_low_pass(corner_hz)?;
+    TransferFunction::new(vec![gain, 0.0, 0.0], den)
+}
+
 /// The interferometer's high-pass H_int(s) = s / (s + h), h = 2 pi f_high_pass [3.74].
 pub fn interferometer(f_high_pass: f64) -> Result<StateSpace, LtiError> {
     let h = corner("f_high_pass", f_high_pass)?;
@@ -57,6 +84,28 @@ pub fn interferometer(f_high_pass: f64) -> Result<StateSpace, LtiError> {
 mod tests {
     use super::*;
     use nalgebra::Complex;
+
+    /// Behind the seismometer, the estimate reads the acceleration back: H(s)/s times the
+    /// estimate is the low-pass alone, at every frequency.
+    #[test]
+    fn the_acceleration_estimates_undo_their_sensors() {
+        let (a, b, w) = (TWO_PI * 0.01, TWO_PI * 100.0, TWO_PI * 500.0);
+        let seismometer = acceleration_from_seismometer(0.01, 100.0, 500.0).unwrap().to_state_space().unwrap();
+        let displacement = acceleration_from_displacement(500.0).unwrap().to_state_space().unwrap();
+        // From 0.03 Hz: below, evaluating s^2 w^2 / (s + w)^2 loses (w / 2 pi f)^2 eps to rounding.
+        for f in [0.03, 1.0, 10.0, 100.0, 1000.0] {
+            let s = Complex::new(0.0, TWO_PI * f);
+            let low_pass = (w / (s + w)).powi(4);
+            // The sensor: band-passed velocity per acceleration, H(s) / s.
+            let sensor = b / ((s + a) * (s + b));
+            let read = seismometer.frequency_response(TWO_PI * f).unwrap()[(0, 0)] * sensor;
+            assert!((read - low_pass).norm() < 1e-7 * low_pass.norm(), "{f}: {read} against {low_pass}");
+            let read = displacement.frequency_response(TWO_PI * f).unwrap()[(0, 0)] / (s * s);
+            assert!((read - low_pass).norm() < 1e-7 * low_pass.norm(), "{f}: {read} against {low_pass}");
+        }
+        assert!(acceleration_from_displacement(0.0).is_err());
+        assert!(acceleration_from_seismometer(10.0, 1.0, 500.0).is_err());
+    }
 
     #[test]
     fn seismometer_matches_its_transfer_function() {

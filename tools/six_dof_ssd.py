@@ -1,4 +1,4 @@
-"""Writes ssp/ActuatorModeCB.ssd (and, once its controller exists, ssp/SensorModeCB.ssd): the
+"""Writes ssp/ActuatorModeCB.ssd and ssp/SensorModeCB.ssd: the
 six-DoF loops on MvmsCB have dozens of connections, so they are generated from the lists
 below rather than typed. Run from the repository root: python3 tools/six_dof_ssd.py"""
 
@@ -98,6 +98,52 @@ def actuator_mode():
     return text + FOOTER.format(stop=1000, step=0.001)
 
 
+def sensor_mode():
+    text = HEADER.format(
+        name="SensorModeCB",
+        comment="Sensor (measurement) mode of docs/models.md 4.3 on the full Craig-Bampton plant: an IUT wrench of six"
+                " independent random components at the top-plate centre; the six interferometers and the VIBISIO's"
+                " seismometers into the six-DoF MPLAT controller, whose six coil forces hold the MPLAT and whose"
+                " f_iut_est_* / m_iut_est_* measure the wrench. The VIBISIO rests on its isolator (its coils idle)."
+                " The estimate differentiates the interferometers' 1 nm noise twice: read it through a low-pass.",
+        description="MVMS MPLAT zero-displacement control and IUT wrench measurement in six DoF on the full CB plant")
+    elements = []
+    for k, name in enumerate(IUT):
+        elements.append(component(f"iut_{AXES[k]}", "IutDisturbance", [("f_iut", "output", "N" if k < 3 else "N.m")],
+                                  {"f_min": -0.05, "f_max": 0.05, "sample_time": 0.01, "seed": 11 + k}))
+    plant_connectors = [(name, "input", "N" if k < 3 else "N.m") for k, name in enumerate(IUT)]
+    plant_connectors += [(f"f_c_{label}", "input", "N") for label in MP]
+    plant_connectors += [(f"v_{c}", "output", "m/s") for c in CHANNELS[:9]]
+    plant_connectors += [(f"d_interferometer{k}", "output", "m") for k in range(1, 7)]
+    plant_connectors += [(f"f_act_{label}", "output", "N") for label in MP]
+    elements.append(component("plant", "MvmsCB", plant_connectors, {"actuators": 1, "f_sat": 0.0}))
+    for k in range(1, 7):
+        elements.append(component(f"interferometer{k}", "Interferometer",
+                                  [("d", "input", "m"), ("d_meas", "output", "m")], {"seed": 20 + k}))
+    elements.append(component("seismometers", "SeismometerArray",
+                              [(f"v_{c}", "input", "m/s") for c in CHANNELS[:9]] + [(f"volt_{c}", "output", "V") for c in CHANNELS[:9]]))
+    estimates = ["f_iut_est_x", "f_iut_est_y", "f_iut_est_z", "m_iut_est_x", "m_iut_est_y", "m_iut_est_z"]
+    elements.append(component("mplat", "MplatController",
+                              [(f"d_meas{k}", "input", "m") for k in range(1, 7)]
+                              + [(f"volt_{c}", "input", "V") for c in CHANNELS[:9]]
+                              + [(f"f_c_{label}", "output", "N") for label in MP]
+                              + [(e, "output", "N" if k < 3 else "N.m") for k, e in enumerate(estimates)]))
+    text += "".join(elements) + "    </ssd:Elements>\n    <ssd:Connections>\n"
+    for k, name in enumerate(IUT):
+        text += connection(f"iut_{AXES[k]}", "f_iut", "plant", name)
+    for k in range(1, 7):
+        text += connection("plant", f"d_interferometer{k}", f"interferometer{k}", "d")
+        text += connection(f"interferometer{k}", "d_meas", "mplat", f"d_meas{k}")
+    for c in CHANNELS[:9]:
+        text += connection("plant", f"v_{c}", "seismometers", f"v_{c}")
+        text += connection("seismometers", f"volt_{c}", "mplat", f"volt_{c}")
+    for label in MP:
+        text += connection("mplat", f"f_c_{label}", "plant", f"f_c_{label}")
+    return text + FOOTER.format(stop=100, step=0.0001)
+
+
 if __name__ == "__main__":
     with open("ssp/ActuatorModeCB.ssd", "w") as f:
         f.write(actuator_mode())
+    with open("ssp/SensorModeCB.ssd", "w") as f:
+        f.write(sensor_mode())

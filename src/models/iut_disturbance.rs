@@ -1,6 +1,6 @@
 //! `IutDisturbance`: the force of the item under test on the MPLAT: independent uniform
-//! samples in [f_min, f_max] held over a sample time [3.75], a harmonic unbalance force, or
-//! their sum.
+//! samples in [f_min, f_max] held over a sample time [3.75], a harmonic unbalance force, a
+//! multisine (the test signal of a frequency-response measurement), or their sum.
 
 use super::source::{Source, SourceModel};
 use crate::model::{
@@ -10,7 +10,7 @@ use crate::noise::{sample_index, SampleStream};
 
 pub const SPEC: ModelSpec = ModelSpec {
     identifier: "IutDisturbance",
-    description: "IUT force: seeded uniform random samples in [f_min, f_max] held over sample_time, a harmonic unbalance amplitude sin(2 pi frequency t + phase), or both",
+    description: "IUT force: seeded uniform random samples in [f_min, f_max] held over sample_time, a harmonic unbalance amplitude sin(2 pi frequency t + phase), a multisine of `sines` sines of sine_amplitude at f_k = f_first (f_last/f_first)^(k/(sines-1)) with Schroeder phases -pi k (k+1) / sines, or their sum",
     variables,
     create,
     default_stop_time: 100.0,
@@ -34,11 +34,16 @@ crate::variables! {
         .min(0.0)
         .max(1e6),
     PHASE = Variable::parameter("phase", Kind::Real(Unit::RADIAN), 0.0, "Phase of the harmonic force at t = 0"),
+    MULTISINE = Variable::parameter("multisine", Kind::Boolean, 0.0, "Include the multisine"),
+    SINES = Variable::parameter("sines", Kind::Integer, 8.0, "Number of sines in the multisine").min(1.0).max(1000.0),
+    F_FIRST = Variable::parameter("f_first", Kind::Real(Unit::HERTZ), 0.03, "Frequency of the multisine's first sine").min(0.0).max(1e6),
+    F_LAST = Variable::parameter("f_last", Kind::Real(Unit::HERTZ), 10.0, "Frequency of the multisine's last sine (log-spaced from f_first)").min(0.0).max(1e6),
+    SINE_AMPLITUDE = Variable::parameter("sine_amplitude", NEWTON, 0.01, "Amplitude of each sine of the multisine").tunable(),
     F_IUT = Variable::output("f_iut", NEWTON, "Force of the item under test"),
 }
 
 fn create(_: Resources) -> Result<Box<dyn Model>, ModelError> {
-    Ok(Source::boxed(IutDisturbance { random: None, harmonic: None }))
+    Ok(Source::boxed(IutDisturbance { random: None, harmonic: None, multisine: Vec::new() }))
 }
 
 struct RandomPart {
@@ -56,6 +61,29 @@ struct HarmonicPart {
 struct IutDisturbance {
     random: Option<RandomPart>,
     harmonic: Option<HarmonicPart>,
+    /// The multisine's sines, empty when it is off.
+    multisine: Vec<HarmonicPart>,
+}
+
+/// The multisine's sines: log-spaced frequencies, and Schroeder's phases -pi k (k + 1) / n,
+/// which keep the sum's peak near sqrt(2 n) amplitudes rather than n.
+fn multisine(values: &Values) -> Result<Vec<HarmonicPart>, ModelError> {
+    let n = values.get_int(vr::SINES);
+    if n < 1 {
+        return Err(ModelError::InvalidParameter { name: "sines", value: f64::from(n), reason: "must be at least 1" });
+    }
+    let (first, last) = (require_positive("f_first", values.get(vr::F_FIRST))?, require_positive("f_last", values.get(vr::F_LAST))?);
+    if n > 1 && last <= first {
+        return Err(ModelError::Configuration(format!("f_last = {last} Hz must be above f_first = {first} Hz for {n} sines")));
+    }
+    Ok((0..n)
+        .map(|k| {
+            let k = f64::from(k);
+            let n = f64::from(n);
+            let f = if n > 1.0 { first * (last / first).powf(k / (n - 1.0)) } else { first };
+            HarmonicPart { angular_frequency: 2.0 * std::f64::consts::PI * f, phase: -std::f64::consts::PI * k * (k + 1.0) / n }
+        })
+        .collect())
 }
 
 impl SourceModel for IutDisturbance {
@@ -84,6 +112,7 @@ impl SourceModel for IutDisturbance {
         } else {
             None
         };
+        self.multisine = if values.get(vr::MULTISINE) != 0.0 { multisine(values)? } else { Vec::new() };
         Ok(())
     }
 
@@ -94,6 +123,10 @@ impl SourceModel for IutDisturbance {
         }
         if let Some(h) = &self.harmonic {
             force += values.get(vr::AMPLITUDE) * (h.angular_frequency * time + h.phase).sin();
+        }
+        let amplitude = values.get(vr::SINE_AMPLITUDE);
+        for sine in &self.multisine {
+            force += amplitude * (sine.angular_frequency * time + sine.phase).sin();
         }
         values.set(vr::F_IUT, force);
     }

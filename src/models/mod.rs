@@ -32,6 +32,7 @@ catalogue![
     hinf_controller,
     seismometer_array,
     vibisio_controller,
+    mplat_controller,
 ];
 
 /// The geometry file of the Craig-Bampton plant (io/geometry.rs) under data/, which the six-DoF

@@ -1,0 +1,200 @@
+//! `MplatController`: the MPLAT's zero-displacement control in six DoF and the IUT wrench it
+//! measures (docs/models.md 4.3). From the six interferometers it forms the MPLAT's six motions
+//! relative to the VIBISIO at the top-plate centre; per DoF an H-infinity design of `mvms hinf`
+//! on that axis (resources/hinf_mplat_<axis>.json, each normalised to a 67.1 kg MPLAT) gives
+//! an acceleration command, the MPLAT's mass matrix makes it a wrench, and the wrench goes to
+//! the six MPLAT coils, each saturated at its own limit. The IUT wrench is the MPLAT's mass
+//! matrix times its absolute acceleration (the VIBISIO's, from seismometers 1 to 3, plus the
+//! relative one, from the interferometers) minus the wrench the coils apply (docs/models.md
+//! 4.2). The geometry comes from resources/mvms_cb.geometry.json.
+
+use nalgebra::{DMatrix, DVector};
+
+use super::hinf_controller::read_controller;
+use super::linear::{configuration, Linear, LinearModel};
+use super::seismometer_array::VOLT_NAMES;
+use super::vibisio_controller::{read_geometry, required, WRENCH_NAMES};
+use super::GEOMETRY_RESOURCE;
+use crate::control::saturate;
+use crate::lti::{sum_of_paths, Path, StateSpace};
+use crate::model::{Kind, Model, ModelError, ModelSpec, Resources, Unit, Values, Variable};
+use crate::structure::ports::{with_actuator_labels, ACTUATOR_LABELS};
+
+pub const SPEC: ModelSpec = ModelSpec {
+    identifier: "MplatController",
+    description: "MPLAT controller in six DoF: the six interferometers to the MPLAT's motions relative to the VIBISIO at the top-plate centre, an H-infinity design per DoF (resources/hinf_mplat_<axis>.json, `mvms hinf` on the axis's 2DoF equivalent) as an acceleration command, the MPLAT's mass matrix, the six MPLAT coil forces each saturated at its own limit; and the IUT wrench measured: the MPLAT's mass matrix times its acceleration (seismometers 1-3 plus the interferometers) minus the coils' wrench; geometry from resources/mvms_cb.geometry.json",
+    variables,
+    create,
+    default_stop_time: 10.0,
+    resource_files: &[
+        GEOMETRY_RESOURCE,
+        "hinf_mplat_x.json",
+        "hinf_mplat_y.json",
+        "hinf_mplat_z.json",
+        "hinf_mplat_rx.json",
+        "hinf_mplat_ry.json",
+        "hinf_mplat_rz.json",
+    ],
+};
+
+/// `[$prefix + label]` for the six MPLAT actuators.
+macro_rules! mplat_prefixed {
+    ($prefix:literal, $v1:literal, $v2:literal, $v3:literal, $v4:literal, $v5:literal, $v6:literal, $a:literal, $b:literal, $c:literal, $d:literal, $e:literal, $f:literal) => {
+        [concat!($prefix, $a), concat!($prefix, $b), concat!($prefix, $c), concat!($prefix, $d), concat!($prefix, $e), concat!($prefix, $f)]
+    };
+}
+
+pub const FORCE_NAMES: [&str; 6] = with_actuator_labels!(mplat_prefixed, "f_c_");
+const LIMIT_NAMES: [&str; 6] = with_actuator_labels!(mplat_prefixed, "f_sat_");
+const D_MEAS_NAMES: [&str; 6] = ["d_meas1", "d_meas2", "d_meas3", "d_meas4", "d_meas5", "d_meas6"];
+const ESTIMATE_NAMES: [&str; 6] = ["f_iut_est_x", "f_iut_est_y", "f_iut_est_z", "m_iut_est_x", "m_iut_est_y", "m_iut_est_z"];
+const AXES: [&str; 6] = ["x", "y", "z", "rx", "ry", "rz"];
+/// Seismometers 1 to 3, on the VIBISIO.
+const VIBISIO_CHANNELS: usize = 9;
+const INPUTS: usize = 6 + VIBISIO_CHANNELS;
+
+fn wrench_kind(dof: usize) -> Kind {
+    Kind::Real(if dof < 3 { Unit::NEWTON } else { Unit::NEWTON_METRE })
+}
+
+
+const HERTZ: Kind = Kind::Real(Unit::HERTZ);
+
+crate::variables! {
+    DESIGN_MASS = Variable::parameter("design_mass", Kind::Real(Unit::KILOGRAM), 67.1, "The MPLAT mass the per-axis designs are normalised to: a design's force over it is the axis's acceleration command").min(1e-9),
+    SENSITIVITY = Variable::parameter("sensitivity", Kind::Real(Unit::VOLT_SECOND_PER_METRE), 2000.0, "Velocity sensitivity of the seismometers (volts per m/s)").min(1e-9),
+    F_LOW = Variable::parameter("f_low", HERTZ, 0.01, "Lower corner of the seismometers' band-pass, which the estimate undoes").min(1e-6).max(1.0),
+    F_HIGH = Variable::parameter("f_high", HERTZ, 100.0, "Upper corner of the seismometers' band-pass, which the estimate undoes").min(2.0).max(1e5),
+    F_ESTIMATE = Variable::parameter("f_estimate", HERTZ, 500.0, "Corner of the four-pole low-pass behind the estimate's differentiations (its phase at f is 4 atan(f / f_estimate)); keep 2 pi f_estimate h below about 0.3 for a communication step h").min(1e-6),
+    LIMITS[6] = |j| Variable::parameter(LIMIT_NAMES[j], Kind::Real(Unit::NEWTON), 3.0, "Saturation of this actuator's force; 0 disables it").min(0.0).tunable(),
+    D_MEAS[6] = |k| Variable::input(D_MEAS_NAMES[k], Kind::Real(Unit::METRE), 0.0, "Measured displacement of this interferometer (Interferometer)"),
+    /// Seismometers 1-3 on the VIBISIO, x, y, z each.
+    VOLTS[VIBISIO_CHANNELS] = |k| Variable::input(VOLT_NAMES[k], Kind::Real(Unit::VOLT), 0.0, "Seismometer channel voltage (SeismometerArray)"),
+    FORCES[6] = |j| Variable::output(FORCE_NAMES[j], Kind::Real(Unit::NEWTON), "Force command of the MPLAT actuator, saturated at its limit"),
+    WRENCH[6] = |d| Variable::output(WRENCH_NAMES[d], wrench_kind(d), "Wrench demanded of the MPLAT at the top-plate centre, before the saturation"),
+    ESTIMATE[6] = |d| Variable::output(ESTIMATE_NAMES[d], wrench_kind(d), "IUT wrench measured at the top-plate centre: M (a_VIBISIO + d'') minus the coils' wrench"),
+    SATURATED = Variable::output("saturated", Kind::Boolean, "Whether any actuator's demand exceeds its limit"),
+}
+
+fn create(resources: Resources) -> Result<Box<dyn Model>, ModelError> {
+    let folder = resources.0;
+    let (file, path) = read_geometry(resources)?;
+    let g = &file.geometry;
+    let seismometers = required(&g.seismometers, "seismometer mapping", (6, 9), &path)?;
+    let interferometers = required(&g.interferometers, "interferometer mapping", (6, 6), &path)?;
+    let actuators = required(&g.mplat_actuators, "MPLAT actuator mapping", (6, 6), &path)?;
+    if let Some(m) = &g.mplat_actuators {
+        if m.outputs.iter().map(String::as_str).ne(ACTUATOR_LABELS[6..].iter().copied()) {
+            return Err(ModelError::Resource { path, reason: format!("the MPLAT actuators are {:?}, not {:?}", m.outputs, &ACTUATOR_LABELS[6..]) });
+        }
+    }
+    let mass = file.mplat_mass.clone().ok_or_else(|| ModelError::Resource {
+        path: path.clone(),
+        reason: "the geometry has no mplat_mass, which the wrench and its estimate need (give the DOF map of `mvms export-plant` an mplat_mass)".into(),
+    })?;
+    // The coils' wrench from their forces: the actuator mapping is square and, for any usable
+    // layout, well conditioned (docs/models.md 2.10).
+    let wrench_of_forces = actuators.clone().try_inverse().ok_or_else(|| ModelError::Resource {
+        path: path.clone(),
+        reason: "the MPLAT actuator mapping is singular".into(),
+    })?;
+    let folder = folder.ok_or_else(|| ModelError::Resource { path: path.clone(), reason: "no resource location".into() })?;
+    let mut designs = Vec::with_capacity(6);
+    for axis in AXES {
+        let controller = read_controller(folder, &format!("hinf_mplat_{axis}.json"))?;
+        if controller.inputs() != 1 || controller.outputs() != 1 {
+            return Err(ModelError::Resource {
+                path: folder.join(format!("hinf_mplat_{axis}.json")).display().to_string(),
+                reason: format!("a {}x{} controller; each axis takes one measurement to one force", controller.outputs(), controller.inputs()),
+            });
+        }
+        designs.push(controller);
+    }
+    Ok(Linear::boxed(MplatController { seismometers, interferometers, actuators, wrench_of_forces, mass, designs }))
+}
+
+struct MplatController {
+    /// The VIBISIO's six motions from the nine channels of seismometers 1 to 3.
+    seismometers: DMatrix<f64>,
+    /// The MPLAT's six motions relative to the VIBISIO from the six interferometers.
+    interferometers: DMatrix<f64>,
+    /// The six coil forces of a wrench at the top-plate centre, and its inverse.
+    actuators: DMatrix<f64>,
+    wrench_of_forces: DMatrix<f64>,
+    /// The MPLAT's rigid-body mass matrix at the top-plate centre, with the IUT.
+    mass: DMatrix<f64>,
+    /// K_d(s) per DoF, x to rz.
+    designs: Vec<StateSpace>,
+}
+
+impl LinearModel for MplatController {
+    /// Inputs: the six interferometers, then the nine VIBISIO channels. Outputs: each DoF's
+    /// K_d(s) d_d, then the six components of M (a_VIBISIO + d'').
+    fn build(&mut self, values: &Values) -> Result<StateSpace, ModelError> {
+        let corner = values.get(vr::F_ESTIMATE);
+        let seismometer =
+            crate::sensors::acceleration_from_seismometer(values.get(vr::F_LOW), values.get(vr::F_HIGH), corner)
+                .and_then(|tf| tf.to_state_space())
+                .map_err(configuration)?;
+        let relative = crate::sensors::acceleration_from_displacement(corner)
+            .and_then(|tf| tf.to_state_space())
+            .map_err(configuration)?;
+        let sensitivity = values.get(vr::SENSITIVITY);
+        let mass_seismometers = &self.mass * &self.seismometers / sensitivity;
+        let mass_interferometers = &self.mass * &self.interferometers;
+        let mut paths = Vec::with_capacity(18);
+        for (d, design) in self.designs.iter().enumerate() {
+            let mut weights = vec![0.0; INPUTS];
+            for (j, w) in weights.iter_mut().take(6).enumerate() {
+                *w = self.interferometers[(d, j)];
+            }
+            paths.push(Path { system: design.clone(), weights, output: d });
+        }
+        for d in 0..6 {
+            // docs/models.md 4.2: M a_VIBISIO (the filters are the same on every channel, so they act after
+            // the mixing) and M d''.
+            let mut weights = vec![0.0; INPUTS];
+            for j in 0..VIBISIO_CHANNELS {
+                weights[6 + j] = mass_seismometers[(d, j)];
+            }
+            paths.push(Path { system: seismometer.clone(), weights, output: 6 + d });
+            let mut weights = vec![0.0; INPUTS];
+            for j in 0..6 {
+                weights[j] = mass_interferometers[(d, j)];
+            }
+            paths.push(Path { system: relative.clone(), weights, output: 6 + d });
+        }
+        sum_of_paths(&paths, INPUTS, 12).map_err(configuration)
+    }
+
+    fn hold_inputs(&self, values: &Values, u: &mut [f64]) {
+        for (k, slot) in u.iter_mut().enumerate() {
+            *slot = if k < 6 { values.get(vr::D_MEAS + k as u32) } else { values.get(vr::VOLTS + (k - 6) as u32) };
+        }
+    }
+
+    fn publish(&self, y: &[f64], _time: f64, values: &mut Values) {
+        // Each design holds a 67.1 kg MPLAT: its force over that mass is the DoF's
+        // acceleration command, and the mass matrix turns the six into a wrench
+        // (docs/models.md 4.3), which decouples the DoFs the mass matrix couples.
+        let design_mass = values.get(vr::DESIGN_MASS);
+        let command = DVector::from_iterator(6, y[..6].iter().map(|f| f / design_mass));
+        let wrench = &self.mass * command;
+        let mut forces = DVector::zeros(6);
+        let mut saturated = false;
+        for j in 0..6 {
+            let demand = (self.actuators.row(j) * &wrench)[(0, 0)];
+            let applied = saturate(demand, values.get(vr::LIMITS + j as u32));
+            saturated |= applied != demand;
+            forces[j] = applied;
+            values.set(vr::FORCES + j as u32, applied);
+        }
+        let applied = &self.wrench_of_forces * forces;
+        for d in 0..6 {
+            values.set(vr::WRENCH + d as u32, wrench[d]);
+            // docs/models.md 4.2: what the MPLAT's inertia needs, less what the coils give, is the IUT's.
+            values.set(vr::ESTIMATE + d as u32, y[6 + d] - applied[d]);
+        }
+        values.set(vr::SATURATED, if saturated { 1.0 } else { 0.0 });
+    }
+}
