@@ -1,8 +1,9 @@
-//! `cargo bench --bench six_dof`: the six-DoF actuator-mode loop on the full plant
-//! (fmu/ActuatorModeCB.ssp: 3 ground sources, MvmsCB, SeismometerArray, VibisioController) over
-//! 1000 s at h = 1e-4 s through `mvms simulate`'s master, its real-time factor, and the share
-//! of it spent stepping `MvmsCB` (the plant alone in the same master, in the same force mode,
-//! over the same steps); beside libcosim on the same .ssp over 10 s, scaled to 1000 s.
+//! `cargo bench --bench six_dof`: the two six-DoF loops on the full plant over 1000 s at
+//! h = 1e-4 s through `mvms simulate`'s master: fmu/ActuatorModeCB.ssp (3 ground sources,
+//! MvmsCB, SeismometerArray, VibisioController) and fmu/SensorModeCB.ssp (6 IUT sources, MvmsCB,
+//! 6 Interferometers, SeismometerArray, MplatController). For each: its real-time factor, the
+//! share of it spent stepping `MvmsCB` (the plant alone in the same master, in the same force
+//! mode, over the same steps), and libcosim on the same .ssp over 10 s, scaled to 1000 s.
 //! Prints figures; asserts nothing about time.
 
 use std::process::Command;
@@ -42,17 +43,6 @@ fn seconds(system: &System, record: (&str, &str), settings: &[&str]) -> f64 {
 
 fn main() {
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
-    let loop_path = root.join("fmu/ActuatorModeCB.ssp");
-    let system = System::read(&loop_path).expect("fmu/ActuatorModeCB.ssp (cargo build --release first)");
-    let steps = (STOP / STEP).round();
-    println!("ActuatorModeCB (6 FMUs: 3 GroundNoise, MvmsCB in force mode, SeismometerArray, VibisioController), {STOP} s at h = {STEP} s");
-    let whole = seconds(&system, ("plant", "a_top_plate_z"), &[]);
-    println!(
-        "  mvms simulate: {whole:.2} s wall, {:.0}x real time, {:.2} us per step",
-        STOP / whole,
-        whole / steps * 1e6
-    );
-
     // The plant alone: a structure of MvmsCB only, in force mode, in the same master.
     let folder = tempfile::tempdir().expect("a temporary folder");
     std::fs::create_dir_all(folder.path().join("resources")).expect("resources/");
@@ -61,11 +51,39 @@ fn main() {
     std::fs::write(&ssd, PLANT_ALONE).expect("the .ssd");
     let plant = System::read(&ssd).expect("the plant-alone structure");
     let alone = seconds(&plant, ("plant", "a_top_plate_z"), &["plant.actuators=1", "plant.f_sat=0"]);
-    println!("  MvmsCB alone: {alone:.2} s, {:.0} % of the loop's wall time", 100.0 * alone / whole);
+    let steps = (STOP / STEP).round();
+    for (name, contents, record) in [
+        (
+            "ActuatorModeCB",
+            "6 FMUs: 3 GroundNoise, MvmsCB in force mode, SeismometerArray, VibisioController",
+            ("plant", "a_top_plate_z"),
+        ),
+        (
+            "SensorModeCB",
+            "15 FMUs: 6 IutDisturbance, MvmsCB in force mode, 6 Interferometer, SeismometerArray, MplatController",
+            ("mplat", "f_iut_est_z"),
+        ),
+    ] {
+        let path = root.join(format!("fmu/{name}.ssp"));
+        let system =
+            System::read(&path).unwrap_or_else(|e| panic!("{}: {e} (cargo build --release first)", path.display()));
+        println!("{name} ({contents}), {STOP} s at h = {STEP} s");
+        let whole = seconds(&system, record, &[]);
+        println!(
+            "  mvms simulate: {whole:.2} s wall, {:.0}x real time, {:.2} us per step",
+            STOP / whole,
+            whole / steps * 1e6
+        );
+        println!("  MvmsCB alone: {alone:.2} s, {:.0} % of the loop's wall time", 100.0 * alone / whole);
+        peer(root, name, record, whole);
+    }
+}
 
+/// libcosim on the same .ssp over 10 s (benches/six_dof_peer.py), beside `whole`.
+fn peer(root: &std::path::Path, name: &str, record: (&str, &str), whole: f64) {
     let python = root.join("target/venv/bin/python");
     let script = root.join("benches/six_dof_peer.py");
-    match Command::new(&python).arg(&script).output() {
+    match Command::new(&python).arg(&script).args([name, record.0, record.1]).output() {
         Ok(out) if out.status.success() => {
             let text = String::from_utf8_lossy(&out.stdout);
             if let Some(libcosim) = text.split_whitespace().next().and_then(|s| s.parse::<f64>().ok()) {
