@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="HinfController" guid="{00f25833-66c5-5716-939e-1ff5729860ed}" description="MPLAT controller f_c = sat(K(s) d_meas), K read from resources/hinf_controller.json (state space or transfer function; replace the file, or run `mvms hinf --fmu`, to use another design). The shipped K is the project's H-infinity design for Mvms2Dof in sensor mode (`mvms hinf` with its default weights); design = 2 takes resources/hinf_controller_condensed_cb.json instead, the project's design for MvmsCondensedCB" generationTool="mvms-fmu 0.1.0" version="0.1.0" license="Apache-2.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="HinfController" guid="{12d377f4-36e1-5f53-9ffc-f1c3a58065cf}" description="MPLAT controller f_c = sat(K(s) d_meas), K read from resources/hinf_controller.json (state space or transfer function; replace the file, or run `mvms hinf --fmu`, to use another design). The shipped K is the project's H-infinity design for Mvms2Dof in sensor mode (`mvms hinf` with its default weights); design = 2 takes resources/hinf_controller_condensed_cb.json instead, the project's design for MvmsCondensedCB" generationTool="mvms-fmu 0.1.0" version="0.1.0" license="Apache-2.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="HinfController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="Hz">
@@ -44,29 +44,29 @@
     <ScalarVariable name="saturated" valueReference="4" description="Whether the demand exceeds the saturation" causality="output" variability="discrete" initial="calculated">
       <Boolean/>
     </ScalarVariable>
-    <ScalarVariable name="m_mplat" valueReference="5" description="Mass of the MPLAT with the IUT, for the force estimate" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="design" valueReference="5" description="Which controller file: 1 resources/hinf_controller.json (the design for Mvms2Dof, or what `mvms hinf --fmu` put there), 2 resources/hinf_controller_condensed_cb.json (the project's design for MvmsCondensedCB)" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="1" max="2" start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="m_mplat" valueReference="6" description="Mass of the MPLAT with the IUT, for the force estimate" causality="parameter" variability="fixed" initial="exact">
       <Real unit="kg" min="0" start="67.1"/>
     </ScalarVariable>
-    <ScalarVariable name="sensitivity" valueReference="6" description="Velocity sensitivity of the VIBISIO seismometer read at volt" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="sensitivity" valueReference="7" description="Velocity sensitivity of the VIBISIO seismometer read at volt" causality="parameter" variability="fixed" initial="exact">
       <Real unit="V.s/m" min="0.000000001" start="2000"/>
     </ScalarVariable>
-    <ScalarVariable name="f_low" valueReference="7" description="Lower corner of the VIBISIO seismometer's band-pass, which the estimate undoes" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="f_low" valueReference="8" description="Lower corner of the VIBISIO seismometer's band-pass, which the estimate undoes" causality="parameter" variability="fixed" initial="exact">
       <Real unit="Hz" min="0.000001" max="1" start="0.01"/>
     </ScalarVariable>
-    <ScalarVariable name="f_high" valueReference="8" description="Upper corner of the VIBISIO seismometer's band-pass, which the estimate undoes" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="f_high" valueReference="9" description="Upper corner of the VIBISIO seismometer's band-pass, which the estimate undoes" causality="parameter" variability="fixed" initial="exact">
       <Real unit="Hz" min="2" max="100000" start="100"/>
     </ScalarVariable>
-    <ScalarVariable name="f_estimate" valueReference="9" description="Corner of the four-pole low-pass behind the estimate's differentiations (its phase at f is 4 atan(f / f_estimate)); keep 2 pi f_estimate h below about 0.3 for a communication step h" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="f_estimate" valueReference="10" description="Corner of the four-pole low-pass behind the estimate's differentiations (its phase at f is 4 atan(f / f_estimate)); keep 2 pi f_estimate h below about 0.3 for a communication step h" causality="parameter" variability="fixed" initial="exact">
       <Real unit="Hz" min="0.000001" start="500"/>
     </ScalarVariable>
-    <ScalarVariable name="volt" valueReference="10" description="Voltage of the seismometer on the VIBISIO along this axis (Seismometer)" causality="input" variability="continuous">
+    <ScalarVariable name="volt" valueReference="11" description="Voltage of the seismometer on the VIBISIO along this axis (Seismometer)" causality="input" variability="continuous">
       <Real unit="V" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="f_iut_est" valueReference="11" description="IUT force measured: m_mplat (a_VIBISIO + d_meas'') - f_c" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="f_iut_est" valueReference="12" description="IUT force measured: m_mplat (a_VIBISIO + d_meas'') - f_c" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
-    </ScalarVariable>
-    <ScalarVariable name="design" valueReference="12" description="Which controller file: 1 resources/hinf_controller.json (the design for Mvms2Dof, or what `mvms hinf --fmu` put there), 2 resources/hinf_controller_condensed_cb.json (the project's design for MvmsCondensedCB)" causality="parameter" variability="fixed" initial="exact">
-      <Integer min="1" max="2" start="1"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
@@ -74,13 +74,13 @@
       <Unknown index="3" dependencies=""/>
       <Unknown index="4" dependencies=""/>
       <Unknown index="5" dependencies=""/>
-      <Unknown index="12" dependencies=""/>
+      <Unknown index="13" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="3"/>
       <Unknown index="4"/>
       <Unknown index="5"/>
-      <Unknown index="12"/>
+      <Unknown index="13"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

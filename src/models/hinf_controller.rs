@@ -34,6 +34,8 @@ crate::variables! {
     F_C = Variable::output("f_c", NEWTON, "MPLAT actuator force command, saturated"),
     F_DEMAND = Variable::output("f_demand", NEWTON, "Force demanded before the saturation"),
     SATURATED = Variable::output("saturated", Kind::Boolean, "Whether the demand exceeds the saturation"),
+    DESIGN = Variable::parameter("design", Kind::Integer, 1.0, "Which controller file: 1 resources/hinf_controller.json (the design for Mvms2Dof, or what `mvms hinf --fmu` put there), 2 resources/hinf_controller_condensed_cb.json (the project's design for MvmsCondensedCB)").min(1.0).max(2.0),
+    // Added after the first release's variables, so that their value references stay.
     M_MPLAT = Variable::parameter("m_mplat", Kind::Real(Unit::KILOGRAM), 67.1, "Mass of the MPLAT with the IUT, for the force estimate").min(0.0),
     SENSITIVITY = Variable::parameter("sensitivity", Kind::Real(Unit::VOLT_SECOND_PER_METRE), 2000.0, "Velocity sensitivity of the VIBISIO seismometer read at volt").min(1e-9),
     F_LOW = Variable::parameter("f_low", HERTZ, 0.01, "Lower corner of the VIBISIO seismometer's band-pass, which the estimate undoes").min(1e-6).max(1.0),
@@ -41,7 +43,6 @@ crate::variables! {
     F_ESTIMATE = Variable::parameter("f_estimate", HERTZ, 500.0, "Corner of the four-pole low-pass behind the estimate's differentiations (its phase at f is 4 atan(f / f_estimate)); keep 2 pi f_estimate h below about 0.3 for a communication step h").min(1e-6),
     VOLT = Variable::input("volt", Kind::Real(Unit::VOLT), 0.0, "Voltage of the seismometer on the VIBISIO along this axis (Seismometer)"),
     F_IUT_EST = Variable::output("f_iut_est", NEWTON, "IUT force measured: m_mplat (a_VIBISIO + d_meas'') - f_c"),
-    DESIGN = Variable::parameter("design", Kind::Integer, 1.0, "Which controller file: 1 resources/hinf_controller.json (the design for Mvms2Dof, or what `mvms hinf --fmu` put there), 2 resources/hinf_controller_condensed_cb.json (the project's design for MvmsCondensedCB)").min(1.0).max(2.0),
 }
 
 /// Reads and checks one controller file of a resource folder: a strictly proper K(s) (the

@@ -34,12 +34,13 @@ crate::variables! {
         .min(0.0)
         .max(1e6),
     PHASE = Variable::parameter("phase", Kind::Real(Unit::RADIAN), 0.0, "Phase of the harmonic force at t = 0"),
+    F_IUT = Variable::output("f_iut", NEWTON, "Force of the item under test"),
+    // Added after the first release's variables, so that their value references stay.
     MULTISINE = Variable::parameter("multisine", Kind::Boolean, 0.0, "Include the multisine"),
     SINES = Variable::parameter("sines", Kind::Integer, 8.0, "Number of sines in the multisine").min(1.0).max(1000.0),
     F_FIRST = Variable::parameter("f_first", Kind::Real(Unit::HERTZ), 0.03, "Frequency of the multisine's first sine").min(0.0).max(1e6),
     F_LAST = Variable::parameter("f_last", Kind::Real(Unit::HERTZ), 10.0, "Frequency of the multisine's last sine (log-spaced from f_first)").min(0.0).max(1e6),
     SINE_AMPLITUDE = Variable::parameter("sine_amplitude", NEWTON, 0.01, "Amplitude of each sine of the multisine").tunable(),
-    F_IUT = Variable::output("f_iut", NEWTON, "Force of the item under test"),
 }
 
 fn create(_: Resources) -> Result<Box<dyn Model>, ModelError> {
