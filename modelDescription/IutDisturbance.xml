@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="IutDisturbance" guid="{d295a4ab-4792-5df3-aee7-8184bf7bff63}" description="IUT force: seeded uniform random samples in [f_min, f_max] held over sample_time, a harmonic unbalance amplitude sin(2 pi frequency t + phase), a multisine of `sines` sines of sine_amplitude at f_k = f_first (f_last/f_first)^(k/(sines-1)) with Schroeder phases -pi k (k+1) / sines, or their sum" generationTool="mvms-fmu 0.1.0" version="0.1.0" license="Apache-2.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="IutDisturbance" guid="{58676eb5-14d2-52f9-999b-1ba41cc1b16d}" description="IUT force: seeded uniform random samples in [f_min, f_max] held over sample_time, a harmonic unbalance amplitude sin(2 pi frequency t + phase), a multisine of `sines` sines of sine_amplitude at f_k = f_first (f_last/f_first)^(k/(sines-1)) with Schroeder phases -pi k (k+1) / sines, or their sum" generationTool="mvms-fmu 0.1.0" version="0.1.0" license="Apache-2.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="IutDisturbance" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="Hz">
@@ -60,10 +60,10 @@
       <Integer min="1" max="1000" start="8"/>
     </ScalarVariable>
     <ScalarVariable name="f_first" valueReference="12" description="Frequency of the multisine's first sine" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="Hz" min="0" max="1000000" start="0.03"/>
+      <Real unit="Hz" min="0.000001" max="1000000" start="0.03"/>
     </ScalarVariable>
-    <ScalarVariable name="f_last" valueReference="13" description="Frequency of the multisine's last sine (log-spaced from f_first)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="Hz" min="0" max="1000000" start="10"/>
+    <ScalarVariable name="f_last" valueReference="13" description="Frequency of the multisine's last sine (log-spaced from f_first, above it when sines &gt; 1)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="Hz" min="0.000001" max="1000000" start="10"/>
     </ScalarVariable>
     <ScalarVariable name="sine_amplitude" valueReference="14" description="Amplitude of each sine of the multisine" causality="parameter" variability="tunable" initial="exact">
       <Real unit="N" start="0.01"/>

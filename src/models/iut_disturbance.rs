@@ -38,8 +38,8 @@ crate::variables! {
     // Added after the first release's variables, so that their value references stay.
     MULTISINE = Variable::parameter("multisine", Kind::Boolean, 0.0, "Include the multisine"),
     SINES = Variable::parameter("sines", Kind::Integer, 8.0, "Number of sines in the multisine").min(1.0).max(1000.0),
-    F_FIRST = Variable::parameter("f_first", Kind::Real(Unit::HERTZ), 0.03, "Frequency of the multisine's first sine").min(0.0).max(1e6),
-    F_LAST = Variable::parameter("f_last", Kind::Real(Unit::HERTZ), 10.0, "Frequency of the multisine's last sine (log-spaced from f_first)").min(0.0).max(1e6),
+    F_FIRST = Variable::parameter("f_first", Kind::Real(Unit::HERTZ), 0.03, "Frequency of the multisine's first sine").min(1e-6).max(1e6),
+    F_LAST = Variable::parameter("f_last", Kind::Real(Unit::HERTZ), 10.0, "Frequency of the multisine's last sine (log-spaced from f_first, above it when sines > 1)").min(1e-6).max(1e6),
     SINE_AMPLITUDE = Variable::parameter("sine_amplitude", NEWTON, 0.01, "Amplitude of each sine of the multisine").tunable(),
 }
 
@@ -67,7 +67,7 @@ struct IutDisturbance {
 }
 
 /// The multisine's sines: log-spaced frequencies, and Schroeder's phases -pi k (k + 1) / n,
-/// which keep the sum's peak near sqrt(2 n) amplitudes rather than n.
+/// which keep the sum's peak well below the n amplitudes of sines started in phase.
 fn multisine(values: &Values) -> Result<Vec<HarmonicPart>, ModelError> {
     let n = values.get_int(vr::SINES);
     if n < 1 {

@@ -288,3 +288,29 @@ def test_iut_disturbance_random_harmonic_and_both():
                                          "phase": 0.3}, 1e-3, 2000, "f_iut")
     random_part = run_source("IutDisturbance", {}, 1e-3, 2000, "f_iut")
     assert np.allclose(both, random_part + harmonic, rtol=0, atol=1e-15)
+
+
+def test_iut_disturbance_multisine_is_its_formula_and_refuses_an_empty_band():
+    """The multisine of the FMU's description: `sines` sines of sine_amplitude at
+    f_k = f_first (f_last / f_first)^(k / (n - 1)), phases -pi k (k + 1) / n, summed; an FFT of
+    10 s at 1 ms finds each of its lines with the amplitude given, and only those."""
+    n, first, last, amplitude = 5, 1.0, 16.0, 0.003
+    t = np.arange(10_000) * 1e-3
+    y = run_source("IutDisturbance", {"random": False, "multisine": True, "sines": n, "f_first": first,
+                                      "f_last": last, "sine_amplitude": amplitude}, 1e-3, t.size, "f_iut")
+    k = np.arange(n)
+    frequencies = first * (last / first) ** (k / (n - 1))   # 1, 2, 4, 8, 16 Hz: whole periods in 10 s
+    expected = sum(amplitude * np.sin(TWO_PI * f * t - np.pi * j * (j + 1) / n) for j, f in zip(k, frequencies))
+    assert np.allclose(y, expected, rtol=0, atol=1e-12)
+    spectrum = np.abs(np.fft.rfft(y)) * 2 / t.size
+    lines = np.round(frequencies * 10).astype(int)
+    assert np.allclose(spectrum[lines], amplitude, rtol=1e-9)
+    assert np.delete(spectrum, lines).max() < 1e-9
+    s = Slave("IutDisturbance", initialise=False)
+    s.fmu.setupExperiment(startTime=0.0)
+    s.fmu.enterInitializationMode()
+    s.set({"random": False, "multisine": True, "sines": 3, "f_first": 2.0, "f_last": 1.0})
+    with pytest.raises(Exception):
+        s.fmu.exitInitializationMode()
+    errors = s.logbook.errors()
+    assert any("f_last = 1 Hz must be above f_first = 2 Hz" in m for m in errors), errors
