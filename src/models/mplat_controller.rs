@@ -8,7 +8,7 @@
 //! relative one, from the interferometers) minus the wrench the coils apply (docs/models.md
 //! 4.2). The geometry comes from resources/mvms_cb.geometry.json.
 
-use nalgebra::{DMatrix, DVector};
+use nalgebra::{DMatrix, Matrix6, Vector6};
 
 use super::hinf_controller::read_controller;
 use super::linear::{configuration, Linear, LinearModel};
@@ -110,7 +110,16 @@ fn create(resources: Resources) -> Result<Box<dyn Model>, ModelError> {
         }
         designs.push(controller);
     }
-    Ok(Linear::boxed(MplatController { seismometers, interferometers, actuators, wrench_of_forces, mass, designs }))
+    // The shapes are checked above (`required`, and the mass's own read), so these are 6 x 6.
+    let six = |m: &DMatrix<f64>| Matrix6::from_iterator(m.iter().copied());
+    Ok(Linear::boxed(MplatController {
+        seismometers,
+        interferometers,
+        actuators: six(&actuators),
+        wrench_of_forces: six(&wrench_of_forces),
+        mass: six(&mass),
+        designs,
+    }))
 }
 
 struct MplatController {
@@ -119,10 +128,10 @@ struct MplatController {
     /// The MPLAT's six motions relative to the VIBISIO from the six interferometers.
     interferometers: DMatrix<f64>,
     /// The six coil forces of a wrench at the top-plate centre, and its inverse.
-    actuators: DMatrix<f64>,
-    wrench_of_forces: DMatrix<f64>,
+    actuators: Matrix6<f64>,
+    wrench_of_forces: Matrix6<f64>,
     /// The MPLAT's rigid-body mass matrix at the top-plate centre, with the IUT.
-    mass: DMatrix<f64>,
+    mass: Matrix6<f64>,
     /// K_d(s) per DoF, x to rz.
     designs: Vec<StateSpace>,
 }
@@ -140,8 +149,8 @@ impl LinearModel for MplatController {
             .and_then(|tf| tf.to_state_space())
             .map_err(configuration)?;
         let sensitivity = values.get(vr::SENSITIVITY);
-        let mass_seismometers = &self.mass * &self.seismometers / sensitivity;
-        let mass_interferometers = &self.mass * &self.interferometers;
+        let mass_seismometers = self.mass * &self.seismometers / sensitivity;
+        let mass_interferometers = self.mass * &self.interferometers;
         let mut paths = Vec::with_capacity(18);
         for (d, design) in self.designs.iter().enumerate() {
             let mut weights = vec![0.0; INPUTS];
@@ -178,18 +187,19 @@ impl LinearModel for MplatController {
         // acceleration command, and the mass matrix turns the six into a wrench
         // (docs/models.md 4.3), which decouples the DoFs the mass matrix couples.
         let design_mass = values.get(vr::DESIGN_MASS);
-        let command = DVector::from_iterator(6, y[..6].iter().map(|f| f / design_mass));
-        let wrench = &self.mass * command;
-        let mut forces = DVector::zeros(6);
+        // Fixed-size: no allocation on the step.
+        let command = Vector6::from_iterator(y[..6].iter().map(|f| f / design_mass));
+        let wrench = self.mass * command;
+        let demands = self.actuators * wrench;
+        let mut forces = Vector6::zeros();
         let mut saturated = false;
-        for j in 0..6 {
-            let demand = (self.actuators.row(j) * &wrench)[(0, 0)];
+        for (j, &demand) in demands.iter().enumerate() {
             let applied = saturate(demand, values.get(vr::LIMITS + j as u32));
             saturated |= applied != demand;
             forces[j] = applied;
             values.set(vr::FORCES + j as u32, applied);
         }
-        let applied = &self.wrench_of_forces * forces;
+        let applied = self.wrench_of_forces * forces;
         for d in 0..6 {
             values.set(vr::WRENCH + d as u32, wrench[d]);
             // docs/models.md 4.2: what the MPLAT's inertia needs, less what the coils give, is the IUT's.

@@ -133,15 +133,13 @@ def test_the_lateral_and_rocking_peaks_are_reduced(tmp_path, axis, rocking):
     assert not failures, failures
 
 
-def test_the_actuator_mode_cb_loop_gives_the_same_histories_in_libcosim_fmpy_and_mvms_simulate(tmp_path):
-    structure = SystemStructure("ActuatorModeCB")
-    step, stop = 1e-3, 2.0
-    record = [("plant", "a_vibisio_z"), ("plant", "a_top_plate_x"), ("plant", "a_vibisio_ry"),
-              ("vibisio", "f_c_ACT_VB_L_-X-Y"), ("vibisio", "f_c_ACT_VB_H_+X")]
+def check_same_histories(tmp_path, name, step, stop, record):
+    """libcosim, the FMPy master and `mvms simulate` on fmu/<name>.ssp: bit-identical histories."""
+    structure = SystemStructure(name)
     times, libcosim, _ = run_libcosim(structure, step, stop, record)
     _, fmpy = FmpyMaster(structure).run(step, stop, record)
     fmpy = np.column_stack([fmpy[key] for key in record])
-    ours = simulate(FMU_DIR / "ActuatorModeCB.ssp", tmp_path / "ours.csv", "--stop", stop, "--step", step,
+    ours = simulate(FMU_DIR / f"{name}.ssp", tmp_path / "ours.csv", "--stop", stop, "--step", step,
                     *[a for c, v in record for a in ("--record", f"{c}.{v}")])
     m = len(times)
     for j, (c, v) in enumerate(record):
@@ -149,6 +147,12 @@ def test_the_actuator_mode_cb_loop_gives_the_same_histories_in_libcosim_fmpy_and
         assert np.any(ours[key] != 0.0), key
         assert np.array_equal(ours[key][:m], libcosim[(c, v)]), key
         assert np.array_equal(ours[key], fmpy[:, j]), key
+
+
+def test_the_actuator_mode_cb_loop_gives_the_same_histories_in_libcosim_fmpy_and_mvms_simulate(tmp_path):
+    check_same_histories(tmp_path, "ActuatorModeCB", 1e-3, 2.0,
+                         [("plant", "a_vibisio_z"), ("plant", "a_top_plate_x"), ("plant", "a_vibisio_ry"),
+                          ("vibisio", "f_c_ACT_VB_L_-X-Y"), ("vibisio", "f_c_ACT_VB_H_+X")])
 
 
 def test_the_seismometer_array_is_twelve_band_passes_on_the_velocity():
@@ -311,18 +315,6 @@ def test_the_cb_sensor_mode_measures_the_iut_wrench_in_six_components(tmp_path):
 
 
 def test_the_sensor_mode_cb_loop_gives_the_same_histories_in_libcosim_fmpy_and_mvms_simulate(tmp_path):
-    structure = SystemStructure("SensorModeCB")
-    step, stop = 1e-4, 0.2
-    record = [("plant", "d_interferometer1"), ("plant", "d_interferometer5"), ("mplat", "f_c_ACT_MP_L_+X"),
-              ("mplat", "f_c_ACT_MP_H_+X+Y"), ("mplat", "f_iut_est_z"), ("mplat", "m_iut_est_y")]
-    times, libcosim, _ = run_libcosim(structure, step, stop, record)
-    _, fmpy = FmpyMaster(structure).run(step, stop, record)
-    fmpy = np.column_stack([fmpy[key] for key in record])
-    ours = simulate(FMU_DIR / "SensorModeCB.ssp", tmp_path / "ours.csv", "--stop", stop, "--step", step,
-                    *[a for c, v in record for a in ("--record", f"{c}.{v}")])
-    m = len(times)
-    for j, (c, v) in enumerate(record):
-        key = f"{c}.{v}"
-        assert np.any(ours[key] != 0.0), key
-        assert np.array_equal(ours[key][:m], libcosim[(c, v)]), key
-        assert np.array_equal(ours[key], fmpy[:, j]), key
+    check_same_histories(tmp_path, "SensorModeCB", 1e-4, 0.2,
+                         [("plant", "d_interferometer1"), ("plant", "d_interferometer5"), ("mplat", "f_c_ACT_MP_L_+X"),
+                          ("mplat", "f_c_ACT_MP_H_+X+Y"), ("mplat", "f_iut_est_z"), ("mplat", "m_iut_est_y")])
