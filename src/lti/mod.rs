@@ -5,6 +5,8 @@ mod modal;
 
 pub use modal::{ModalBlock, ModalDiscrete, ModalError, ModalForm};
 
+use std::ops::Range;
+
 use nalgebra::{Complex, DMatrix, DVector};
 
 /// The largest 1-norm of [[A, B], [0, 0]] h whose exponential is formed (see
@@ -119,11 +121,11 @@ impl StateSpace {
         if exponential.iter().any(|x| !x.is_finite()) {
             return Err(LtiError::Exponential(step));
         }
-        Ok(DiscreteStateSpace {
-            ad: exponential.view((0, 0), (n, n)).into_owned(),
-            bd: exponential.view((0, n), (n, m)).into_owned(),
-            step,
-        })
+        let ad = exponential.view((0, 0), (n, n)).into_owned();
+        let blocks = diagonal_blocks(&self.a)
+            .filter(|blocks| zero_outside(&ad, blocks))
+            .unwrap_or_else(|| std::iter::once(0..n).collect());
+        Ok(DiscreteStateSpace { ad, bd: exponential.view((0, n), (n, m)).into_owned(), blocks, step })
     }
 
     /// The complex gain matrix C (j omega I - A)^-1 B + D at `omega` rad/s.
@@ -145,6 +147,10 @@ impl StateSpace {
 pub struct DiscreteStateSpace {
     ad: DMatrix<f64>,
     bd: DMatrix<f64>,
+    /// The diagonal blocks of Ad (one, 0..n, unless A is block diagonal): a bank of filters
+    /// (`sum_of_paths`) steps each filter on its own, at a cost of the sum of n_k^2 rather
+    /// than n^2.
+    blocks: Vec<Range<usize>>,
     step: f64,
 }
 
@@ -159,13 +165,62 @@ impl DiscreteStateSpace {
         self.step
     }
 
-    /// x <- Ad x + Bd u, without allocating (`scratch` has the length of x).
+    /// The ranges of states that Ad couples only among themselves, in order.
+    pub fn blocks(&self) -> &[Range<usize>] {
+        &self.blocks
+    }
+
+    /// x <- Ad x + Bd u, without allocating (`scratch` has the length of x). Ad x block by
+    /// block: the entries left out are exact zeros, so each row sums the same products in the
+    /// same order as the dense product would, and Bd u is added after, as it was.
     #[inline]
     pub fn advance(&self, x: &mut DVector<f64>, u: &DVector<f64>, scratch: &mut DVector<f64>) {
-        scratch.gemv(1.0, &self.ad, x, 0.0);
+        for block in &self.blocks {
+            let (at, n) = (block.start, block.len());
+            scratch.rows_mut(at, n).gemv(1.0, &self.ad.view((at, at), (n, n)), &x.rows(at, n), 0.0);
+        }
         scratch.gemv(1.0, &self.bd, u, 1.0);
         x.copy_from(scratch);
     }
+}
+
+/// Consecutive ranges of 0..n such that A has no entry coupling two of them (a state couples
+/// to another through a[(i, j)] or a[(j, i)]); `None` for a single range. Uncoupled blocks
+/// are gathered up to [`GATHERED_STATES`] states: below that, a product's own overhead costs
+/// more than the zeros it skips.
+fn diagonal_blocks(a: &DMatrix<f64>) -> Option<Vec<Range<usize>>> {
+    let n = a.nrows();
+    let mut blocks: Vec<Range<usize>> = Vec::new();
+    let (mut start, mut end) = (0, 0);
+    for i in 0..n {
+        // The farthest state i couples to, either way.
+        let reach = (i..n).rev().find(|&j| a[(i, j)] != 0.0 || a[(j, i)] != 0.0).unwrap_or(i);
+        end = end.max(reach + 1);
+        if end == i + 1 {
+            match blocks.last_mut() {
+                Some(last) if end - last.start <= GATHERED_STATES => last.end = end,
+                _ => blocks.push(start..end),
+            }
+            start = end;
+        }
+    }
+    (blocks.len() > 1).then_some(blocks)
+}
+
+/// The size up to which [`diagonal_blocks`] gathers uncoupled blocks into one range (measured
+/// on the six-DoF controllers: banks of 4- and 8-state filters).
+const GATHERED_STATES: usize = 16;
+
+/// Whether every entry of `m` outside the diagonal blocks is zero. The exponential of a block
+/// diagonal A is block diagonal, and the Pade approximant keeps the zeros exact; this is the
+/// check that it did, so that skipping them changes nothing.
+fn zero_outside(m: &DMatrix<f64>, blocks: &[Range<usize>]) -> bool {
+    blocks.iter().all(|rows| {
+        blocks
+            .iter()
+            .filter(|cols| *cols != rows)
+            .all(|cols| m.view((rows.start, cols.start), (rows.len(), cols.len())).iter().all(|&x| x == 0.0))
+    })
 }
 
 /// A continuous system with its discretisations for the step sizes seen lately, so that a
@@ -577,5 +632,49 @@ mod tests {
         .unwrap();
         assert_eq!(lag.discretize_zoh(1e50).unwrap_err(), LtiError::Exponential(1e50));
         assert!(lag.discretize_zoh(1e6).is_ok());
+    }
+
+    /// A bank of filters steps block by block, with the same bits as the dense product of the
+    /// whole Ad and Bd: the entries skipped are exact zeros.
+    #[test]
+    fn a_bank_of_filters_steps_block_by_block_with_the_dense_bits() {
+        // (s + p)^n, the numerator one degree lower: three uncoupled filters of 10, 3 and 12
+        // states, which the blocks keep apart (10 + 3 within GATHERED_STATES, then 12).
+        let filter = |p: f64, n: usize| {
+            let mut den = vec![1.0];
+            for _ in 0..n {
+                den = (0..=den.len())
+                    .map(|k| den.get(k).copied().unwrap_or(0.0) + p * if k > 0 { den[k - 1] } else { 0.0 })
+                    .collect();
+            }
+            let num: Vec<f64> = (0..n).map(|k| 1.0 + k as f64).collect();
+            TransferFunction::new(num, den).unwrap().to_state_space().unwrap()
+        };
+        let paths = [
+            Path { system: filter(2.0, 10), weights: vec![1.0, -0.5, 0.0], output: 0 },
+            Path { system: filter(0.5, 3), weights: vec![0.0, 1.0, 2.0], output: 1 },
+            Path { system: filter(3.0, 12), weights: vec![0.3, 0.0, -1.0], output: 0 },
+        ];
+        let system = sum_of_paths(&paths, 3, 2).unwrap();
+        let discrete = system.discretize_zoh(1e-2).unwrap();
+        assert_eq!(discrete.blocks(), &[0..13, 13..25]);
+        let (mut x, mut reference, mut scratch) = (DVector::zeros(25), DVector::<f64>::zeros(25), DVector::zeros(25));
+        for k in 0..500 {
+            let t = k as f64 * 1e-2;
+            let u = DVector::from_vec(vec![(3.0 * t).sin(), (0.7 * t).cos(), if k % 7 < 3 { 1.0 } else { -0.25 }]);
+            discrete.advance(&mut x, &u, &mut scratch);
+            // The dense step as it was before the blocks.
+            let mut dense = DVector::zeros(25);
+            dense.gemv(1.0, discrete.ad(), &reference, 0.0);
+            dense.gemv(1.0, discrete.bd(), &u, 1.0);
+            reference = dense;
+            assert_eq!(x.as_slice(), reference.as_slice(), "step {k}");
+        }
+        // One entry that couples the last filter to the first makes one block.
+        let mut coupled = system.a().clone();
+        coupled[(20, 2)] = 0.1;
+        let coupled = StateSpace::new(coupled, system.b().clone(), system.c().clone(), system.d().clone()).unwrap();
+        let blocks = coupled.discretize_zoh(1e-2).unwrap().blocks().to_vec();
+        assert_eq!((blocks.len(), blocks[0].clone()), (1, 0..25));
     }
 }
