@@ -201,8 +201,10 @@ fn shipped_condensed_controller_is_todays_design_and_holds_the_whole_plant() {
 /// Issue 15: the design can keep every mode of the condensed plant. The (A4) check used to
 /// refuse it: the Hamiltonian's slow eigenvalues (the interferometer's 1 mHz high-pass) fell
 /// within 1e3 eps ||H|| of the imaginary axis; the Riccati solver now retries after balancing.
-/// The closed loop on the whole plant must be stable and stay below gamma; the delay margins of
-/// both designs on the whole plant are printed for comparison.
+/// The closed loop on the whole plant must be stable and stay below gamma, and the gamma search
+/// must agree with the controller it builds (docs/models.md 4.1: the filter's eigenvalues next to
+/// the origin made it end at 27.7 against an achieved 8.7e-3); the delay margins of both designs
+/// on the whole plant are printed for comparison.
 #[test]
 fn a_design_on_every_mode_of_the_condensed_plant_holds_the_whole_plant() {
     use mvms::control::analysis::{hinf_norm, loop_margins, poles};
@@ -221,6 +223,19 @@ fn a_design_on_every_mode_of_the_condensed_plant_holds_the_whole_plant() {
     let (norm, _) = hinf_norm(&full.synthesis.closed_loop, 1e-6).unwrap();
     let gamma = full.synthesis.gamma;
     assert!(norm <= gamma * 1.001, "closed-loop norm {norm} above gamma {gamma}");
+    // The search must agree with the controller it builds: no gamma refused that the
+    // controller beats, and an optimum no higher than what the controller achieves (before
+    // the regularisation of docs/models.md 4.1 it was 27.7 against a norm of 8.7e-3).
+    assert!(full.synthesis.refused_on_rounding().is_empty(), "{:?}", full.synthesis.trace);
+    // (The optimum is the top of the bisection's last bracket, so it may sit above the
+    // achieved norm by the tolerance.)
+    let bound = norm * (1.0 + 2.0 * options.tolerance);
+    assert!(
+        full.synthesis.gamma_optimal <= bound,
+        "optimum {} above the achieved {norm}",
+        full.synthesis.gamma_optimal
+    );
+    assert_eq!(full.regularised, Some(mvms::control::mplat::REGULARISED_ZERO));
     let delay = |controller: &mvms::control::mplat::MplatDesign| {
         loop_margins(&controller.loop_gain(&whole, &weights).unwrap(), 1e-4, 1e5).unwrap().delay_margin
     };
@@ -229,9 +244,11 @@ fn a_design_on_every_mode_of_the_condensed_plant_holds_the_whole_plant() {
     let (short_norm, _) = hinf_norm(&short.synthesis.closed_loop, 1e-6).unwrap();
     assert!(norm <= 1.1 * short_norm, "{norm} against {short_norm}");
     println!(
-        "on the whole plant: the design on every mode has closed-loop norm {norm:.4e} (gamma {gamma:.4e}, optimum {:.4e}) and delay margin {:?} s; the design on the modes below 200 Hz {:?} s",
+        "on the whole plant: the design on every mode has closed-loop norm {norm:.4e} (gamma {gamma:.4e}, optimum {:.4e}) and delay margin {:?} s; the design on the modes below 200 Hz (not regularised: {}) {:?} s",
         full.synthesis.gamma_optimal,
         delay(&full),
+        short.regularised.is_none(),
         delay(&short)
     );
+    assert!(short.regularised.is_none(), "the truncated design's search was consistent, so it keeps its bits");
 }

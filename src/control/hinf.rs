@@ -146,8 +146,19 @@ pub struct HinfDesign {
     pub gamma_optimal: f64,
     /// F_l(P, K), from w to z.
     pub closed_loop: StateSpace,
+    /// ||F_l(P, K)||_inf, as the verification computed it (at most gamma).
+    pub norm: f64,
     /// Every gamma the search tried, with the reason it was refused (None: feasible).
     pub trace: Vec<(f64, Option<String>)>,
+}
+
+impl HinfDesign {
+    /// The gammas the search refused although this controller achieves less: the controller
+    /// proves each of them feasible, so the Riccati tests refused them on rounding, and the
+    /// bisection's optimum is not to be trusted. Empty for a consistent search.
+    pub fn refused_on_rounding(&self) -> Vec<f64> {
+        self.trace.iter().filter(|(gamma, why)| why.is_some() && *gamma > self.norm).map(|(gamma, _)| *gamma).collect()
+    }
 }
 
 #[derive(Debug, Clone)]
@@ -745,7 +756,7 @@ impl Problem {
                 lower_lft(self.plant.system(), &controller).map_err(|e| HinfError::Numerical(e.to_string()))?;
             match hinf_norm(&closed_loop, 1e-7) {
                 Ok((norm, _)) if norm <= gamma * (1.0 + VERIFICATION_MARGIN) => {
-                    return Ok(HinfDesign { controller, gamma, gamma_optimal: high, closed_loop, trace });
+                    return Ok(HinfDesign { controller, gamma, gamma_optimal: high, closed_loop, norm, trace });
                 }
                 Ok((norm, _)) => last_failure = format!("the closed loop reaches {norm:e} at gamma = {gamma:e}"),
                 Err(why) => last_failure = format!("at gamma = {gamma:e}: {why}"),

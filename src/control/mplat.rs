@@ -19,7 +19,7 @@
 
 use nalgebra::DMatrix;
 
-use super::analysis::{lower_lft, series};
+use super::analysis::{hinf_norm, lower_lft, series, spectral_abscissa};
 use super::hinf::{GeneralizedPlant, HinfDesign, HinfError, HinfOptions, Problem};
 use crate::lti::{StateSpace, TransferFunction};
 use crate::structure::equivalent::EquivalentModel;
@@ -244,12 +244,24 @@ impl SensorModePlant {
 /// The generalised plant P of the MPLAT problem, displacements in micrometres: inputs
 /// [w1 (f_iut / disturbance_scale), w2 (noise), f_c], outputs [z_d, z_f, v (um)].
 pub fn generalized_plant(plant: &SensorModePlant, weights: &MplatWeights) -> Result<GeneralizedPlant, MplatError> {
+    generalized_plant_with_zero(plant, weights, 0.0)
+}
+
+/// [`generalized_plant`] with the interferometer's zero at s = -`zero` rad/s instead of 0:
+/// H_int(s) = (s + zero) / (s + h) (see [`design`]).
+fn generalized_plant_with_zero(
+    plant: &SensorModePlant,
+    weights: &MplatWeights,
+    zero: f64,
+) -> Result<GeneralizedPlant, MplatError> {
     weights.validate()?;
     let s = plant.system();
     let to_ss = |tf: TransferFunction| tf.to_state_space().map_err(|e| MplatError::Plant(e.to_string()));
     // W_d acts on d in micrometres: its gain is divided by MICRO.
     let performance = to_ss(weights.performance_weight())?;
-    let interferometer = to_ss(weights.interferometer())?;
+    let mut sensor = weights.interferometer();
+    sensor.numerator[1] = zero;
+    let interferometer = to_ss(sensor)?;
     let (n, nw, nh) = (s.states(), performance.states(), interferometer.states());
     let total = n + nh + nw;
     // d_um = MICRO (C x + D [f_iut, f_c]).
@@ -294,10 +306,14 @@ pub fn generalized_plant(plant: &SensorModePlant, weights: &MplatWeights) -> Res
 pub struct MplatDesign {
     /// f_c = K(s) d_meas, d_meas in metres, f_c in newtons (the `HinfController` convention).
     pub controller: StateSpace,
-    /// The synthesis result on the generalised plant (micrometre units).
+    /// The synthesis result on the generalised plant (micrometre units). Its closed loop and
+    /// norm are always on the true generalised plant; its gammas are the searched problem's.
     pub synthesis: HinfDesign,
-    /// The generalised plant it was designed on.
+    /// The generalised plant, with the true interferometer.
     pub generalized: GeneralizedPlant,
+    /// `Some(REGULARISED_ZERO)` if the synthesis ran with the interferometer's zero moved off
+    /// the origin, because the first search refused gammas on rounding (see [`design`]).
+    pub regularised: Option<f64>,
 }
 
 impl MplatDesign {
@@ -343,16 +359,52 @@ impl MplatDesign {
 
 /// Designs the MPLAT controller: the optimal gamma to `options.tolerance`, the controller at
 /// gamma_optimal * `options.suboptimality`, converted to metres in and newtons out.
+///
+/// The interferometer is blind at DC (H_int(0) = 0), so the filter Riccati equation has a pair
+/// of eigenvalues next to the origin, about 1e-9 rad/s on the shipped weights. When the plant's
+/// fastest modes make the Hamiltonian's norm large (every mode of the condensed plant: 1e4
+/// rad/s), rounding puts that pair within the imaginary-axis tolerance at some gammas and not
+/// at others, and the bisection ends far above the optimum. The search itself shows it: the
+/// controller it builds achieves less than gammas it refused (`refused_on_rounding`). Only
+/// then is the design redone with the interferometer's zero moved from s = 0 to
+/// -[`REGULARISED_ZERO`] h, which separates the pair from the axis and changes the model only
+/// below about 1e-6 Hz, four decades under the performance band (docs/models.md 4.1). The
+/// controller is then checked on the true generalised plant, and kept only if it holds it
+/// better than the first.
 pub fn design(
     plant: &SensorModePlant,
     weights: &MplatWeights,
     options: &HinfOptions,
 ) -> Result<MplatDesign, MplatError> {
     let generalized = generalized_plant(plant, weights)?;
-    let synthesis = Problem::new(&generalized)?.synthesize(options)?;
+    let mut synthesis = Problem::new(&generalized)?.synthesize(options)?;
+    let mut regularised = None;
+    if !synthesis.refused_on_rounding().is_empty() {
+        let moved = generalized_plant_with_zero(plant, weights, REGULARISED_ZERO * TWO_PI * weights.high_pass_hz)?;
+        if let Ok(second) = Problem::new(&moved).and_then(|p| p.synthesize(options)) {
+            // Its closed loop on the true generalised plant: stable, and below the first's norm.
+            let closed_loop = lower_lft(generalized.system(), &second.controller);
+            let holds = closed_loop.as_ref().ok().and_then(|c| {
+                let stable = spectral_abscissa(c.a()).is_ok_and(|a| a < 0.0);
+                hinf_norm(c, 1e-7).ok().filter(|_| stable).map(|(norm, _)| norm)
+            });
+            if let (Some(norm), Ok(closed_loop)) = (holds, closed_loop) {
+                if norm < synthesis.norm {
+                    regularised = Some(REGULARISED_ZERO);
+                    synthesis = HinfDesign { closed_loop, norm, ..second };
+                }
+            }
+        }
+    }
     let k = &synthesis.controller;
     // The design's measurement is in micrometres: K_SI(d) = K(MICRO d).
     let controller = StateSpace::new(k.a().clone(), k.b() * MICRO, k.c().clone(), k.d() * MICRO)
         .map_err(|e| MplatError::Plant(e.to_string()))?;
-    Ok(MplatDesign { controller, synthesis, generalized })
+    Ok(MplatDesign { controller, synthesis, generalized, regularised })
 }
+
+/// Where [`design`] moves the interferometer's zero when the search refused gammas on
+/// rounding, as a fraction of the high-pass corner h: -1e-3 h is -6.3e-6 rad/s for the 1 mHz
+/// interferometer, 1e3 times the rounding of the Hamiltonian's eigenvalues on the whole
+/// condensed plant (1e-8).
+pub const REGULARISED_ZERO: f64 = 1e-3;

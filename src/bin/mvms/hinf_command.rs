@@ -209,6 +209,11 @@ fn report(plant: &SensorModePlant, weights: &MplatWeights, result: &MplatDesign)
         synthesis.gamma,
         synthesis.trace.len()
     );
+    if let Some(zero) = result.regularised {
+        println!(
+            "the first search refused gammas that its own controller beats (the filter Riccati equation's eigenvalues next to the origin, from the interferometer's blindness at DC, within rounding of the imaginary axis); designed again with the interferometer's zero at -{zero:e} h instead of 0, and checked on the true plant (docs/models.md 4.1)"
+        );
+    }
     let (norm, peak) = mvms::control::analysis::hinf_norm(&synthesis.closed_loop, 1e-9)?;
     println!(
         "closed-loop H-infinity norm {norm:.6e} at {:.4} Hz (below gamma: {})",
