@@ -408,3 +408,73 @@ def test_export_plant_reduces_a_full_model_as_the_shipped_plant_was_reduced(tmp_
     error = np.max(np.abs(ours - shipped), axis=0) / np.max(np.abs(shipped), axis=0)
     print(f"\nexport-plant --cut-off 500 on the full model against the shipped MvmsCB: {dict(zip(shipped_names, np.round(error, 6)))}")
     assert np.all(error[1:] < 1e-5) and error[0] < 0.05, dict(zip(shipped_names, error))
+
+
+def test_export_plant_repackages_the_six_dof_controllers_with_the_users_geometry(tmp_path):
+    """A user's plant whose seismometers sit elsewhere: the reference CB plant's matrices from
+    `mvms reference-plants --matrices`, with a DOF map that puts three tri-axial "seismometers"
+    on nine single rows of the VIBISIO (the six MPLAT actuator bodies and three interferometer
+    heads, so those actuators and interferometers leave the map). export-plant must repackage
+    VibisioController with the geometry of that plant, from its stiffness. In ActuatorModeCB,
+    200 s of ground noise at 1 ms through `mvms simulate`, the exported plant with the
+    repackaged controller must give the shipped loop's histories (the VIBISIO is rigid in the
+    loop's band, so the nine other sensors see the same rigid motion), and the shipped
+    controller, whose mapping is for the shipped seismometers, must not. The map without any
+    seismometers gets no controller, says why, and removes the one of the earlier export."""
+    cb = tmp_path / "cb"
+    done = subprocess.run([str(MVMS), "reference-plants", "--output", str(tmp_path / "data"), "--matrices", str(cb)],
+                          capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr
+    text = (cb / "dof_map.toml").read_text()
+    header, *actuators = text.split("[[actuator]]")
+    kept, bodies = [], []
+    for block in actuators:
+        label = block.split('label = "')[1].split('"')[0]
+        if "_MP_" in label:
+            bodies.append(int(block.split("body = ")[1].split()[0]))
+        else:
+            kept.append("[[actuator]]" + block)
+    line = next(l for l in header.splitlines() if l.startswith("interferometer = "))
+    heads = [pair[0] for pair in json.loads(line.split("=", 1)[1])]
+    header = header.replace(line + "\n", "")
+    seismometers = [bodies[0:3], bodies[3:6], heads[0:3]]
+    (tmp_path / "map.toml").write_text(f"seismometer = {seismometers}\n" + header + "".join(kept))
+    out = tmp_path / "out"
+    export = lambda dof_map: subprocess.run([str(MVMS), "export-plant", "--stiffness", str(cb / "stiffness.mtx"), "--mass",
+                                             str(cb / "mass.mtx"), "--dof-map", str(dof_map), "--output", str(out)],
+                                            capture_output=True, text=True)
+    done = export(tmp_path / "map.toml")
+    assert done.returncode == 0, done.stderr
+    assert f"{out / 'VibisioController.fmu'}: VibisioController with this plant's geometry" in done.stdout, done.stdout
+    assert "MplatController not repackaged" in done.stdout and "no interferometer mapping" in done.stdout, done.stdout
+    assert not (out / "MplatController.fmu").exists()
+    assert validate_fmu(str(out / "VibisioController.fmu")) == []
+    folder = extract(str(out / "VibisioController.fmu"))
+    try:
+        assert open(f"{folder}/resources/mvms_cb.geometry.json", "rb").read() == (out / "geometry.json").read_bytes()
+    finally:
+        cleanup(folder)
+
+    recorded = ["plant.a_top_plate_z", "plant.a_top_plate_x", "vibisio.f_c_ACT_VB_L_+X", "vibisio.f_c_ACT_VB_H_-X+Y"]
+    def run(name, replacements):
+        csv = tmp_path / f"{name}.csv"
+        arguments = [str(MVMS), "simulate", str(FMU_DIR / "ActuatorModeCB.ssp"), "--stop", "200", "--step", "1e-3", "--quiet",
+                     "--output", str(csv)]
+        arguments += [a for r in recorded for a in ("--record", r)]
+        arguments += [a for r in replacements for a in ("--replace", r)]
+        done = subprocess.run(arguments, capture_output=True, text=True)
+        assert done.returncode == 0, done.stderr
+        return np.loadtxt(csv, delimiter=",", skiprows=1)[:, 1:]
+    shipped = run("shipped", [])
+    user = run("user", [f"plant={out / 'MvmsCB.fmu'}", f"vibisio={out / 'VibisioController.fmu'}"])
+    unadapted = run("unadapted", [f"plant={out / 'MvmsCB.fmu'}"])
+    spread = lambda a: np.std(a - shipped, axis=0) / np.std(shipped, axis=0)
+    print(f"\nexported plant and repackaged controller against the shipped loop: {dict(zip(recorded, spread(user).round(7)))}; "
+          f"with the shipped controller: {dict(zip(recorded, spread(unadapted).round(3)))}")
+    assert np.all(spread(user) < 1e-3), spread(user)
+    assert np.all(spread(unadapted) > 0.1), spread(unadapted)
+
+    done = export(cb / "dof_map.toml")
+    assert done.returncode == 0, done.stderr
+    assert f"VibisioController not repackaged: it would refuse this geometry: resource {out / 'geometry.json'}: the geometry has no seismometer mapping" in done.stdout, done.stdout
+    assert not (out / "VibisioController.fmu").exists() and (out / "geometry.json").exists()

@@ -178,10 +178,13 @@ pub struct ExportPlantArgs {
     /// fixed-interface modes up to this frequency, Hz.
     #[arg(long)]
     cut_off: Option<f64>,
-    /// The MvmsCB.fmu to repackage (default: fmu/MvmsCB.fmu of this build).
+    /// The MvmsCB.fmu to repackage (default: fmu/MvmsCB.fmu of this build). The
+    /// VibisioController.fmu and MplatController.fmu beside it are repackaged with the plant's
+    /// geometry, when it has what each needs.
     #[arg(long)]
     template: Option<PathBuf>,
-    /// Directory to write MvmsCB.fmu and plant.mvmsplant (the plant file it carries).
+    /// Directory to write MvmsCB.fmu and plant.mvmsplant (the plant file it carries), and
+    /// geometry.json with the six-DoF controllers that carry it.
     #[arg(long)]
     output: PathBuf,
 }
@@ -484,7 +487,11 @@ pub fn export_plant(args: &ExportPlantArgs) -> Result<(), String> {
         &[(resource.as_str(), &data.to_bytes()), ("modelDescription.xml", xml.as_bytes())],
     )?;
     println!("{}: {}; {} ports", fmu.display(), data.description, data.ports.len());
-    write_user_geometry(&data, &map, &args.output)?;
+    if let Some(geometry) = write_user_geometry(&data, &map, &args.output)? {
+        for identifier in ["VibisioController", "MplatController"] {
+            export_controller(identifier, &template, &geometry, &args.output)?;
+        }
+    }
     if !absent.is_empty() {
         println!("not in the DOF map, so these read 0 (or do nothing): {}", absent.join(", "));
     }
@@ -493,14 +500,16 @@ pub fn export_plant(args: &ExportPlantArgs) -> Result<(), String> {
 }
 
 /// The geometry of a user's plant from its stiffness and ports (docs/models.md 2.10), with the
-/// masses the DOF map gives; a plant that is not free gets none, and the command says why.
+/// masses the DOF map gives, written to geometry.json; its bytes, for the controllers. A plant
+/// that is not free gets none, and the command says why.
 fn write_user_geometry(
     data: &mvms::io::plant_data::PlantData,
     map: &DofMap,
     output: &std::path::Path,
-) -> Result<(), String> {
+) -> Result<Option<Vec<u8>>, String> {
     use mvms::io::geometry::GeometryFile;
     let mass = |m: &Option<[[f64; 6]; 6]>| m.map(|m| nalgebra::DMatrix::from_fn(6, 6, |i, j| m[i][j]));
+    let path = output.join("geometry.json");
     match mvms::structure::geometry::Geometry::of(data) {
         Ok(geometry) => {
             let file = GeometryFile {
@@ -509,17 +518,79 @@ fn write_user_geometry(
                 vibisio_mass: mass(&map.vibisio_mass),
                 mplat_mass: mass(&map.mplat_mass),
             };
-            let path = output.join("geometry.json");
             file.write(&path).map_err(|e| format!("{}: {e}", path.display()))?;
             print_geometry(&path, &file.geometry);
+            std::fs::read(&path).map(Some).map_err(|e| format!("{}: {e}", path.display()))
         }
         Err(e) => {
-            // A geometry.json of an earlier export would not describe this plant.
-            let stale = output.join("geometry.json");
-            if stale.exists() {
-                std::fs::remove_file(&stale).map_err(|e| format!("{}: {e}", stale.display()))?;
+            // A geometry.json or controllers of an earlier export would not describe this plant.
+            for stale in ["geometry.json", "VibisioController.fmu", "MplatController.fmu"] {
+                remove_stale(&output.join(stale))?;
             }
             println!("no geometry.json (the six-DoF controllers need it): {e}");
+            Ok(None)
+        }
+    }
+}
+
+fn remove_stale(path: &std::path::Path) -> Result<(), String> {
+    if path.exists() {
+        std::fs::remove_file(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    }
+    Ok(())
+}
+
+/// `identifier`.fmu (VibisioController or MplatController, beside the MvmsCB template)
+/// repackaged with this plant's geometry, so that the six-DoF loops run on the user's plant as
+/// they do on the reference one. The controller is created and initialised on the new geometry
+/// first, as fmi2Instantiate and fmi2ExitInitializationMode would: a geometry that lacks what
+/// it needs (a plant without seismometers has no seismometer mapping, a DOF map without
+/// mplat_mass no MPLAT mass) is reported, and no controller is written for it.
+fn export_controller(
+    identifier: &str,
+    template: &std::path::Path,
+    geometry: &[u8],
+    output: &std::path::Path,
+) -> Result<(), String> {
+    use mvms::model::{Resources, Values};
+    let fmu = output.join(format!("{identifier}.fmu"));
+    let source = template.with_file_name(format!("{identifier}.fmu"));
+    if !source.exists() {
+        remove_stale(&fmu)?;
+        println!("no {identifier}.fmu beside {}: not repackaged with this geometry", template.display());
+        return Ok(());
+    }
+    let folder = tempfile_folder()?;
+    let checked = (|| {
+        let spec =
+            mvms::models::find_by_identifier(identifier).ok_or_else(|| format!("this build has no {identifier}"))?;
+        for resource in spec.resource_files {
+            let text = super::repackage::read_entry(&source, &format!("resources/{resource}"))?;
+            std::fs::write(folder.join(resource), text).map_err(|e| e.to_string())?;
+        }
+        std::fs::write(folder.join(mvms::models::GEOMETRY_RESOURCE), geometry).map_err(|e| e.to_string())?;
+        let mut model = (spec.create)(Resources(Some(&folder))).map_err(|e| e.to_string())?;
+        let mut values = Values::from_start(&(spec.variables)());
+        model.start_values(&mut values);
+        model.initialize(&mut values, 0.0).map_err(|e| e.to_string())
+    })();
+    let _ = std::fs::remove_dir_all(&folder);
+    match checked {
+        Ok(()) => {
+            let resource = format!("resources/{}", mvms::models::GEOMETRY_RESOURCE);
+            super::repackage::repackage(&source, &fmu, &[(resource.as_str(), geometry)])?;
+            println!("{}: {identifier} with this plant's geometry", fmu.display());
+        }
+        Err(why) => {
+            remove_stale(&fmu)?;
+            // Name the files the user has, not the check's temporary copies.
+            let why = why
+                .replace(
+                    &folder.join(mvms::models::GEOMETRY_RESOURCE).display().to_string(),
+                    &output.join("geometry.json").display().to_string(),
+                )
+                .replace(&folder.display().to_string(), &format!("{}: resources", source.display()));
+            println!("{identifier} not repackaged: it would refuse this geometry: {why}");
         }
     }
     Ok(())
