@@ -363,7 +363,10 @@ pub fn run(args: HinfArgs) -> Result<(), String> {
         if abscissa >= 0.0 {
             return Err("the controller does not stabilise the whole plant: keep more modes in the design".into());
         }
-        performance(&whole, &weights, &result)?;
+        // A design that kept every mode was analysed on the whole plant above already.
+        if whole.system().states() != plant.system().states() {
+            performance(&whole, &weights, &result)?;
+        }
     }
     let description = format!(
         "H-infinity MPLAT controller designed by `mvms hinf` ({}): {plant_text}. Weights: Target gain {:e} m/N with corners {}, {}, {} Hz and band from {} Hz, control effort {:e}, sensor noise {:e} m, IUT force {} N, interferometer high-pass {} Hz. gamma optimum {:.6e}, controller for {:.6e}. f_c = K(s) d_meas.",
