@@ -14,7 +14,7 @@
 //! the rows of the moving end (the MPLAT mirror; the coil) and -1 on those of the other; its
 //! positive part is that end.
 
-use nalgebra::DMatrix;
+use nalgebra::{DMatrix, DVector};
 
 use crate::structure::plant_data::PlantData;
 use crate::structure::ports::{ACTUATOR_LABELS, DOF_NAMES, INTERFEROMETER_PORTS, SEISMOMETER_PORTS, TOP_PLATE_PORTS};
@@ -151,30 +151,70 @@ impl Geometry {
     /// plant, whose isolators are 1e9 times softer than its steel): ample for control, and
     /// the reason the reference plant's geometry is built from its coordinates instead.
     pub fn of(data: &PlantData) -> Result<Geometry, GeometryError> {
-        Self::from_rigid_motions(data, &rigid_motions(data)?)
+        Self::of_with_ends(data, &[])
+    }
+
+    /// [`Geometry::of`] for a plant some of whose actuators or interferometers are given by
+    /// their nodes and an axis: such a port's vector mixes signs, so its coil (actuator) or
+    /// mirror (interferometer) end cannot be told from the signs, and `ends` gives it by name.
+    pub fn of_with_ends(data: &PlantData, ends: &[(String, DVector<f64>)]) -> Result<Geometry, GeometryError> {
+        Self::from_rigid_motions_with_ends(data, &rigid_motions(data)?, ends)
     }
 
     /// The mappings for given rigid motions of the plant's DoFs (columns: unit motions of the
     /// top-plate centre in x, y, z, rx, ry, rz), such as the reference model's, built from its
     /// node coordinates.
     pub fn from_rigid_motions(data: &PlantData, rigid: &DMatrix<f64>) -> Result<Geometry, GeometryError> {
-        let sensor =
-            |names: &[&str], part: fn(f64) -> f64, what: &'static str| -> Result<Option<Mapping>, GeometryError> {
-                let Ok(columns) = ports(data, names, part) else { return Ok(None) };
-                let kinematics = columns.transpose() * rigid;
-                let (matrix, condition) = left_inverse(&kinematics, what)?;
-                Ok(Some(Mapping { inputs: strings(names), outputs: strings(&DOF_NAMES), matrix, condition }))
-            };
+        Self::from_rigid_motions_with_ends(data, rigid, &[])
+    }
+
+    fn from_rigid_motions_with_ends(
+        data: &PlantData,
+        rigid: &DMatrix<f64>,
+        ends: &[(String, DVector<f64>)],
+    ) -> Result<Geometry, GeometryError> {
+        // The driven end of each port: the coil of an actuator, the mirror of an interferometer
+        // (docs/models.md 2.10). A port of single rows has it as its positive entries.
+        let driven = |names: &[&str]| -> Result<DMatrix<f64>, GeometryError> {
+            let mut matrix = ports(data, names, positive)?;
+            for (k, name) in names.iter().enumerate() {
+                if let Some((_, end)) = ends.iter().find(|(n, _)| n == name) {
+                    if end.len() != data.dofs() {
+                        return Err(GeometryError::MissingPort(format!(
+                            "{name} (its end has {} rows, the plant {})",
+                            end.len(),
+                            data.dofs()
+                        )));
+                    }
+                    matrix.set_column(k, end);
+                }
+            }
+            Ok(matrix)
+        };
+        let sensor = |names: &[&str],
+                      columns: Result<DMatrix<f64>, GeometryError>,
+                      what: &'static str|
+         -> Result<Option<Mapping>, GeometryError> {
+            let Ok(columns) = columns else { return Ok(None) };
+            let kinematics = columns.transpose() * rigid;
+            let (matrix, condition) = left_inverse(&kinematics, what)?;
+            Ok(Some(Mapping { inputs: strings(names), outputs: strings(&DOF_NAMES), matrix, condition }))
+        };
         let actuators = |names: &[&str], what: &'static str| -> Result<Option<Mapping>, GeometryError> {
-            let Ok(coils) = ports(data, names, positive) else { return Ok(None) };
+            let Ok(coils) = driven(names) else { return Ok(None) };
             // Column j: the wrench at the top-plate centre of a unit force of coil j.
             let wrenches = rigid.transpose() * coils;
             let (matrix, condition) = left_inverse(&wrenches, what)?;
             Ok(Some(Mapping { inputs: strings(&DOF_NAMES), outputs: strings(names), matrix, condition }))
         };
+        let seismometers = &SEISMOMETER_PORTS[..9];
         Ok(Geometry {
-            seismometers: sensor(&SEISMOMETER_PORTS[..9], whole, "the seismometer kinematics")?,
-            interferometers: sensor(&INTERFEROMETER_PORTS, positive, "the interferometer kinematics")?,
+            seismometers: sensor(seismometers, ports(data, seismometers, whole), "the seismometer kinematics")?,
+            interferometers: sensor(
+                &INTERFEROMETER_PORTS,
+                driven(&INTERFEROMETER_PORTS),
+                "the interferometer kinematics",
+            )?,
             vibisio_actuators: actuators(&ACTUATOR_LABELS[..6], "the VIBISIO actuator layout")?,
             mplat_actuators: actuators(&ACTUATOR_LABELS[6..], "the MPLAT actuator layout")?,
         })

@@ -478,3 +478,63 @@ def test_export_plant_repackages_the_six_dof_controllers_with_the_users_geometry
     assert done.returncode == 0, done.stderr
     assert f"VibisioController not repackaged: it would refuse this geometry: resource {out / 'geometry.json'}: the geometry has no seismometer mapping" in done.stdout, done.stdout
     assert not (out / "VibisioController.fmu").exists() and (out / "geometry.json").exists()
+
+
+def test_a_full_fe_model_exports_to_the_shipped_six_dof_plant_geometry_and_controllers(tmp_path):
+    """`mvms reference` writes the full FE model (2,163 DoFs) with a DOF map that names every
+    port at its node, the skewed lateral actuators and beams with their axes. export-plant
+    --cut-off 500 on it must give, from the matrices alone (the stiffness route of
+    docs/models.md 2.10), the geometry the shipped plant has from the node coordinates: to the
+    rounding of the isolator modes (1e-6) for the seismometers and the VIBISIO actuators, to
+    1e-9 for the rest. With the exported plant and controllers, the two six-DoF loops must give
+    the shipped loops' histories: ActuatorModeCB over 200 s at 1 ms, SensorModeCB over 10 s at
+    1e-4 s in the band below 10 Hz (the two reductions keep different modes above 500 Hz). A
+    map entry whose ends are nodes but which gives no axis is refused, naming it."""
+    model = tmp_path / "model"
+    done = subprocess.run([str(MVMS), "reference", "--cells", "8", "--output", str(model)], capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr
+    out = tmp_path / "out"
+    export = lambda dof_map: subprocess.run([str(MVMS), "export-plant", "--stiffness", str(model / "stiffness.mtx"), "--mass",
+                                             str(model / "mass.mtx"), "--dof-map", str(dof_map), "--cut-off", "500",
+                                             "--output", str(out)], capture_output=True, text=True)
+    text = (model / "dof_map.toml").read_text()
+    lines = text.splitlines()
+    first_axis = next(k for k, l in enumerate(lines) if l.startswith("axis = "))
+    (tmp_path / "no_axis.toml").write_text("\n".join(lines[:first_axis] + lines[first_axis + 1:]) + "\n")
+    done = export(tmp_path / "no_axis.toml")
+    assert done.returncode != 0 and "no_axis.toml" in done.stderr and "actuator ACT_VB_L_-X-Y" in done.stderr \
+        and "needs an axis" in done.stderr and not out.exists(), done.stderr
+    done = export(model / "dof_map.toml")
+    assert done.returncode == 0, done.stderr
+    for identifier in ("VibisioController", "MplatController"):
+        assert f"{out / identifier}.fmu: {identifier} with this plant's geometry" in done.stdout, done.stdout
+    ours, shipped = json.loads((out / "geometry.json").read_text()), json.loads((DATA / "mvms_cb.geometry.json").read_text())
+    report = {}
+    for key, tolerance in (("seismometers", 2e-6), ("vibisio_actuators", 2e-6), ("interferometers", 1e-9), ("mplat_actuators", 1e-9)):
+        a, b = np.array(ours[key]["matrix"]), np.array(shipped[key]["matrix"])
+        report[key] = np.max(np.abs(a - b)) / np.max(np.abs(b))
+        assert report[key] < tolerance, (key, report[key])
+    for key in ("vibisio_mass", "mplat_mass"):
+        assert np.allclose(ours[key], shipped[key], rtol=1e-12, atol=1e-12 * np.max(np.abs(shipped[key])))
+
+    def run(system, stop, step, recorded, replacements):
+        csv = tmp_path / f"run{len(list(tmp_path.glob('run*.csv')))}.csv"
+        arguments = [str(MVMS), "simulate", str(FMU_DIR / system), "--stop", str(stop), "--step", str(step), "--quiet", "--output", str(csv)]
+        arguments += [a for r in recorded for a in ("--record", r)] + [a for r in replacements for a in ("--replace", r)]
+        done = subprocess.run(arguments, capture_output=True, text=True)
+        assert done.returncode == 0, done.stderr
+        return np.loadtxt(csv, delimiter=",", skiprows=1)[:, 1:]
+    spread = lambda a, b: np.std(a - b, axis=0) / np.std(b, axis=0)
+    recorded = ["plant.a_top_plate_z", "plant.a_top_plate_x", "vibisio.f_c_ACT_VB_L_+X", "vibisio.f_c_ACT_VB_H_-X+Y"]
+    actuator = spread(run("ActuatorModeCB.ssp", 200, 1e-3, recorded, [f"plant={out / 'MvmsCB.fmu'}", f"vibisio={out / 'VibisioController.fmu'}"]),
+                      run("ActuatorModeCB.ssp", 200, 1e-3, recorded, []))
+    recorded = ["mplat.f_iut_est_z", "mplat.f_iut_est_x", "mplat.m_iut_est_y", "mplat.f_c_ACT_MP_L_+X", "plant.d_interferometer1"]
+    ours = run("SensorModeCB.ssp", 10, 1e-4, recorded, [f"plant={out / 'MvmsCB.fmu'}", f"mplat={out / 'MplatController.fmu'}"])
+    theirs = run("SensorModeCB.ssp", 10, 1e-4, recorded, [])
+    band = signal.butter(4, 10.0, fs=1e4, output="sos")
+    settled = slice(20_000, None)
+    sensor = spread(signal.sosfiltfilt(band, ours, axis=0)[settled], signal.sosfiltfilt(band, theirs, axis=0)[settled])
+    print(f"\nfull FE model through export-plant: geometry against the shipped one {report}; ActuatorModeCB histories "
+          f"{actuator.round(8)}; SensorModeCB below 10 Hz {sensor.round(8)}")
+    assert np.all(actuator < 1e-4), actuator
+    assert np.all(sensor < 1e-3), sensor

@@ -194,8 +194,69 @@ pub struct ExportPlantArgs {
 #[serde(deny_unknown_fields)]
 struct ActuatorRows {
     label: String,
-    coil: usize,
-    body: usize,
+    coil: Point,
+    body: Point,
+    /// The actuator's axis, when coil and body are given as x, y, z rows.
+    #[serde(default)]
+    axis: Option<[f64; 3]>,
+}
+
+/// One end of an actuator or of an interferometer's beam: a single row along the axis, or the
+/// x, y, z rows of its node (then the entry gives the axis).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Deserialize)]
+#[serde(untagged)]
+enum Point {
+    Row(usize),
+    Node([usize; 3]),
+}
+
+impl Point {
+    fn rows(&self) -> Vec<usize> {
+        match *self {
+            Point::Row(r) => vec![r],
+            Point::Node(rows) => rows.to_vec(),
+        }
+    }
+}
+
+/// An interferometer: [head, mirror] rows along the beam, or the heads' and mirrors' nodes with
+/// the beam's axis.
+#[derive(Debug, Clone, Copy, serde::Deserialize)]
+#[serde(untagged)]
+enum Beam {
+    Rows([usize; 2]),
+    Nodes { head: [usize; 3], mirror: [usize; 3], axis: [f64; 3] },
+}
+
+impl Beam {
+    fn ends(&self) -> (Point, Point, Option<[f64; 3]>) {
+        match *self {
+            Beam::Rows([head, mirror]) => (Point::Row(head), Point::Row(mirror), None),
+            Beam::Nodes { head, mirror, axis } => (Point::Node(head), Point::Node(mirror), Some(axis)),
+        }
+    }
+}
+
+/// The unit axis of an entry whose ends are nodes, or why the entry is inconsistent.
+fn entry_axis(what: &str, ends: [Point; 2], axis: Option<[f64; 3]>) -> Result<Option<nalgebra::Vector3<f64>>, String> {
+    match (ends, axis) {
+        ([Point::Row(_), Point::Row(_)], None) => Ok(None),
+        ([Point::Row(_), Point::Row(_)], Some(_)) => {
+            Err(format!("{what}: an axis is given, but its ends are single rows (already along the axis); give each end's x, y, z rows, or no axis"))
+        }
+        ([Point::Node(_), Point::Node(_)], Some(axis)) => {
+            let v = nalgebra::Vector3::from(axis);
+            let norm = v.norm();
+            if !(norm.is_finite() && norm > 0.0) {
+                return Err(format!("{what}: axis {axis:?} has no direction"));
+            }
+            Ok(Some(v / norm))
+        }
+        ([Point::Node(_), Point::Node(_)], None) => {
+            Err(format!("{what}: its ends are x, y, z rows, so it needs an axis = [x, y, z]"))
+        }
+        _ => Err(format!("{what}: one end is a single row and the other x, y, z rows; give both the same way")),
+    }
 }
 
 /// The DOF map file; rows are 1-based, as in the matrices' own numbering.
@@ -215,9 +276,10 @@ struct DofMap {
     /// x, y, z of each seismometer (at most four).
     #[serde(default)]
     seismometer: Vec<[usize; 3]>,
-    /// (head, mirror) of each interferometer (at most six), along the beam.
+    /// (head, mirror) of each interferometer (at most six): rows along the beam, or nodes with
+    /// the beam's axis.
     #[serde(default)]
-    interferometer: Vec<[usize; 2]>,
+    interferometer: Vec<Beam>,
     /// Inclusive ranges [first, last] of modal rows.
     #[serde(default)]
     modal: Vec<[usize; 2]>,
@@ -235,8 +297,8 @@ impl DofMap {
     fn rows(&self) -> Vec<(String, usize)> {
         let mut rows = Vec::new();
         for a in &self.actuator {
-            rows.push((format!("actuator {} coil", a.label), a.coil));
-            rows.push((format!("actuator {} body", a.label), a.body));
+            rows.extend(a.coil.rows().into_iter().map(|r| (format!("actuator {} coil", a.label), r)));
+            rows.extend(a.body.rows().into_iter().map(|r| (format!("actuator {} body", a.label), r)));
         }
         for (k, foot) in self.feet.iter().enumerate() {
             rows.extend(foot.iter().map(|&r| (format!("foot {}", k + 1), r)));
@@ -246,8 +308,9 @@ impl DofMap {
         for (k, s) in self.seismometer.iter().enumerate() {
             rows.extend(s.iter().map(|&r| (format!("seismometer {}", k + 1), r)));
         }
-        for (k, i) in self.interferometer.iter().enumerate() {
-            rows.extend(i.iter().map(|&r| (format!("interferometer {}", k + 1), r)));
+        for (k, beam) in self.interferometer.iter().enumerate() {
+            let (head, mirror, _) = beam.ends();
+            rows.extend(head.rows().into_iter().chain(mirror.rows()).map(|r| (format!("interferometer {}", k + 1), r)));
         }
         for range in &self.modal {
             rows.push(("modal range start".to_string(), range[0]));
@@ -263,12 +326,17 @@ impl DofMap {
     /// point, and a modal range runs forwards.
     fn check_roles(&self) -> Result<(), String> {
         for a in &self.actuator {
-            if a.coil == a.body {
+            if let Some(row) = a.coil.rows().into_iter().find(|r| a.body.rows().contains(r)) {
                 return Err(format!(
-                    "actuator {}: coil and body are both row {}; an actuator pushes between two rows",
-                    a.label, a.coil
+                    "actuator {}: coil and body are both row {row}; an actuator pushes between two points",
+                    a.label
                 ));
             }
+            entry_axis(&format!("actuator {}", a.label), [a.coil, a.body], a.axis)?;
+        }
+        for (k, beam) in self.interferometer.iter().enumerate() {
+            let (head, mirror, axis) = beam.ends();
+            entry_axis(&format!("interferometer {}", k + 1), [head, mirror], axis)?;
         }
         for range in &self.modal {
             if range[0] > range[1] {
@@ -417,9 +485,27 @@ pub fn export_plant(args: &ExportPlantArgs) -> Result<(), String> {
         }
         ports.push(Port { name: name.to_string(), vector: vector.unwrap_or_else(|| DVector::zeros(size)) });
     };
+    // A point's displacement along the entry's axis (a single row is along it already).
+    let along = |point: Point, axis: Option<nalgebra::Vector3<f64>>| match (point, axis) {
+        (Point::Node(rows), Some(axis)) => {
+            (0..3).map(|i| unit(rows[i]) * axis[i]).fold(DVector::zeros(size), |sum, v| sum + v)
+        }
+        (point, _) => unit(point.rows()[0]),
+    };
+    // check_roles has checked every entry's axis, so these are the checked ones.
+    let axis_of = |what: &str, ends: [Point; 2], axis: Option<[f64; 3]>| entry_axis(what, ends, axis).ok().flatten();
+    // The coil or mirror end of each entry given by nodes: its port mixes signs (geometry.rs).
+    let mut ends = Vec::new();
     for label in ACTUATOR_LABELS {
         let rows = map.actuator.iter().find(|a| a.label == label);
-        port(label, rows.map(|a| unit(a.coil) - unit(a.body)), &mut absent);
+        let vector = rows.map(|a| {
+            let axis = axis_of(label, [a.coil, a.body], a.axis);
+            if axis.is_some() {
+                ends.push((label.to_string(), along(a.coil, axis)));
+            }
+            along(a.coil, axis) - along(a.body, axis)
+        });
+        port(label, vector, &mut absent);
     }
     for (d, name) in TOP_PLATE_PORTS.iter().enumerate() {
         port(name, Some(unit(map.top_plate[d])), &mut absent);
@@ -431,7 +517,15 @@ pub fn export_plant(args: &ExportPlantArgs) -> Result<(), String> {
         port(name, map.seismometer.get(k / 3).map(|s| unit(s[k % 3])), &mut absent);
     }
     for (k, name) in INTERFEROMETER_PORTS.iter().enumerate() {
-        port(name, map.interferometer.get(k).map(|[head, mirror]| unit(*mirror) - unit(*head)), &mut absent);
+        let vector = map.interferometer.get(k).map(|beam| {
+            let (head, mirror, axis) = beam.ends();
+            let axis = axis_of(name, [head, mirror], axis);
+            if axis.is_some() {
+                ends.push((name.to_string(), along(mirror, axis)));
+            }
+            along(mirror, axis) - along(head, axis)
+        });
+        port(name, vector, &mut absent);
     }
     let ground = ["x", "y", "z"]
         .iter()
@@ -487,7 +581,7 @@ pub fn export_plant(args: &ExportPlantArgs) -> Result<(), String> {
         &[(resource.as_str(), &data.to_bytes()), ("modelDescription.xml", xml.as_bytes())],
     )?;
     println!("{}: {}; {} ports", fmu.display(), data.description, data.ports.len());
-    if let Some(geometry) = write_user_geometry(&data, &map, &args.output)? {
+    if let Some(geometry) = write_user_geometry(&data, &map, &ends, &args.output)? {
         for identifier in ["VibisioController", "MplatController"] {
             export_controller(identifier, &template, &geometry, &args.output)?;
         }
@@ -505,12 +599,13 @@ pub fn export_plant(args: &ExportPlantArgs) -> Result<(), String> {
 fn write_user_geometry(
     data: &mvms::io::plant_data::PlantData,
     map: &DofMap,
+    ends: &[(String, nalgebra::DVector<f64>)],
     output: &std::path::Path,
 ) -> Result<Option<Vec<u8>>, String> {
     use mvms::io::geometry::GeometryFile;
     let mass = |m: &Option<[[f64; 6]; 6]>| m.map(|m| nalgebra::DMatrix::from_fn(6, 6, |i, j| m[i][j]));
     let path = output.join("geometry.json");
-    match mvms::structure::geometry::Geometry::of(data) {
+    match mvms::structure::geometry::Geometry::of_with_ends(data, ends) {
         Ok(geometry) => {
             let file = GeometryFile {
                 description: format!("geometry of {}", data.description),

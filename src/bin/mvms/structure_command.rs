@@ -25,7 +25,8 @@ pub struct ReferenceArgs {
     /// appear in the interface file (for a reduction and the large-mass method).
     #[arg(long)]
     fixed_feet: bool,
-    /// Directory to write stiffness.mtx, mass.mtx, influence.mtx, interface.txt and dofs.csv.
+    /// Directory to write stiffness.mtx, mass.mtx, influence.mtx, interface.txt, dofs.csv and
+    /// dof_map.toml (every port at its node, for `mvms export-plant --cut-off`; with free feet).
     #[arg(long)]
     output: PathBuf,
 }
@@ -145,6 +146,7 @@ pub fn reference(args: ReferenceArgs) -> Result<(), String> {
             }
         }
         write(&args.output.join("interface.txt"), &text)?;
+        write(&args.output.join("dof_map.toml"), &full_dof_map(&reference, &assembled)?)?;
     }
     println!(
         "reference model, {} cells: {} DoFs, {} stiffness and {} mass entries, feet {}; built in {:.2} s; written to {}",
@@ -301,4 +303,58 @@ pub fn modes(args: ModesArgs) -> Result<(), String> {
         }
     }
     Ok(())
+}
+
+/// The DOF map of the full model for `mvms export-plant` (README, "Exporting a plant"): every
+/// port at its node, the skewed actuators and beams with their axes, the seismometers' nodes,
+/// and the two bodies' rigid-body masses, so that `export-plant --cut-off` makes the whole
+/// six-DoF plant, with its geometry and controllers, from the matrices alone.
+fn full_dof_map(
+    reference: &ReferenceModel,
+    assembled: &mvms::structure::assembly::Assembled,
+) -> Result<String, String> {
+    use mvms::structure::reference::Part;
+    let node = |n: usize| {
+        ReferenceModel::translations(assembled, n)
+            .map(|rows| format!("[{}, {}, {}]", rows[0] + 1, rows[1] + 1, rows[2] + 1))
+            .ok_or_else(|| format!("node {n} has no free translations"))
+    };
+    let rows = |n: usize| -> Result<String, String> {
+        let rows: Option<Vec<String>> = (0..6).map(|d| assembled.row(n, d).map(|r| (r + 1).to_string())).collect();
+        rows.map(|r| format!("[{}]", r.join(", "))).ok_or_else(|| format!("node {n} lacks a DoF"))
+    };
+    let axis = |a: &Vector3<f64>| format!("[{:?}, {:?}, {:?}]", a.x, a.y, a.z);
+    let mut map = String::from("# DOF map of the full reference model (1-based rows of stiffness.mtx and mass.mtx), for `mvms export-plant --cut-off`\n");
+    map.push_str("description = \"MVMS reference model, full\"\n");
+    let feet: Result<Vec<String>, String> = reference.feet.iter().map(|&f| node(f)).collect();
+    let _ = writeln!(map, "feet = [{}]", feet?.join(", "));
+    let _ = writeln!(map, "top_plate = {}", rows(reference.mplat_centre)?);
+    let _ = writeln!(map, "vibisio = {}", rows(reference.vibisio_centre)?);
+    let seismometers: Result<Vec<String>, String> = reference.seismometers.iter().map(|&n| node(n)).collect();
+    let _ = writeln!(map, "seismometer = [{}]", seismometers?.join(", "));
+    let mut beams = Vec::new();
+    for i in &reference.interferometers {
+        beams.push(format!("{{ head = {}, mirror = {}, axis = {} }}", node(i.head)?, node(i.mirror)?, axis(&i.axis)));
+    }
+    let _ = writeln!(map, "interferometer = [{}]", beams.join(", "));
+    for (key, part) in [("vibisio_mass", Part::Vibisio), ("mplat_mass", Part::Mplat)] {
+        let mass = reference.rigid_mass_at_top_plate(part).map_err(|e| e.to_string())?;
+        let mass = (&mass + mass.transpose()) * 0.5;
+        let rows: Vec<String> = mass
+            .row_iter()
+            .map(|r| format!("[{}]", r.iter().map(|x| format!("{x:?}")).collect::<Vec<_>>().join(", ")))
+            .collect();
+        let _ = writeln!(map, "{key} = [{}]", rows.join(", "));
+    }
+    for a in &reference.actuators {
+        let _ = writeln!(
+            map,
+            "\n[[actuator]]\nlabel = \"{}\"\ncoil = {}\nbody = {}\naxis = {}",
+            a.label,
+            node(a.coil)?,
+            node(a.body)?,
+            axis(&a.axis)
+        );
+    }
+    Ok(map)
 }
