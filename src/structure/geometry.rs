@@ -175,17 +175,18 @@ impl Geometry {
     ) -> Result<Geometry, GeometryError> {
         // The driven end of each port: the coil of an actuator, the mirror of an interferometer
         // (docs/models.md 2.10). A port of single rows has it as its positive entries.
+        // Ends of another plant's size are the caller's mistake, not a port the plant lacks.
+        if let Some((name, end)) = ends.iter().find(|(_, end)| end.len() != data.dofs()) {
+            return Err(GeometryError::MissingPort(format!(
+                "{name} (its end has {} rows, the plant {})",
+                end.len(),
+                data.dofs()
+            )));
+        }
         let driven = |names: &[&str]| -> Result<DMatrix<f64>, GeometryError> {
             let mut matrix = ports(data, names, positive)?;
             for (k, name) in names.iter().enumerate() {
                 if let Some((_, end)) = ends.iter().find(|(n, _)| n == name) {
-                    if end.len() != data.dofs() {
-                        return Err(GeometryError::MissingPort(format!(
-                            "{name} (its end has {} rows, the plant {})",
-                            end.len(),
-                            data.dofs()
-                        )));
-                    }
                     matrix.set_column(k, end);
                 }
             }

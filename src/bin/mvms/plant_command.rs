@@ -131,14 +131,10 @@ fn write_matrices(
     }
     for (key, mass) in [("vibisio_mass", &geometry.vibisio_mass), ("mplat_mass", &geometry.mplat_mass)] {
         if let Some(mass) = mass {
-            let rows: Vec<String> = mass
-                .row_iter()
-                .map(|r| format!("[{}]", r.iter().map(|x| format!("{x:?}")).collect::<Vec<_>>().join(", ")))
-                .collect();
             let _ = writeln!(
                 map,
-                "\n# rigid-body mass matrix for motions of the top-plate centre (x, y, z, rx, ry, rz)\n{key} = [{}]",
-                rows.join(", ")
+                "\n# rigid-body mass matrix for motions of the top-plate centre (x, y, z, rx, ry, rz)\n{key} = {}",
+                toml_matrix(mass)
             );
         }
     }
@@ -187,6 +183,15 @@ pub struct ExportPlantArgs {
     /// geometry.json with the six-DoF controllers that carry it.
     #[arg(long)]
     output: PathBuf,
+}
+
+/// A matrix as a TOML array of its rows, each number written to read back to the same bits.
+pub fn toml_matrix(m: &nalgebra::DMatrix<f64>) -> String {
+    let rows: Vec<String> = m
+        .row_iter()
+        .map(|r| format!("[{}]", r.iter().map(|x| format!("{x:?}")).collect::<Vec<_>>().join(", ")))
+        .collect();
+    format!("[{}]", rows.join(", "))
 }
 
 /// One actuator of the DOF map.

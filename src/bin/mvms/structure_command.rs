@@ -340,11 +340,7 @@ fn full_dof_map(
     for (key, part) in [("vibisio_mass", Part::Vibisio), ("mplat_mass", Part::Mplat)] {
         let mass = reference.rigid_mass_at_top_plate(part).map_err(|e| e.to_string())?;
         let mass = (&mass + mass.transpose()) * 0.5;
-        let rows: Vec<String> = mass
-            .row_iter()
-            .map(|r| format!("[{}]", r.iter().map(|x| format!("{x:?}")).collect::<Vec<_>>().join(", ")))
-            .collect();
-        let _ = writeln!(map, "{key} = [{}]", rows.join(", "));
+        let _ = writeln!(map, "{key} = {}", super::plant_command::toml_matrix(&mass));
     }
     for a in &reference.actuators {
         let _ = writeln!(
