@@ -72,6 +72,9 @@ class Slave:
         self.path = str(path) if path else fmu_path(identifier)
         self.description = read_model_description(self.path)
         self.variables = {v.name: v for v in self.description.modelVariables}
+        # A folder this Slave extracted is its own and goes with it (free); one handed in is the
+        # caller's. An extracted FMU is 5 MB, and a test run makes hundreds of them.
+        self.owns_unzip_dir = unzip_dir is None
         self.unzip_dir = unzip_dir or extract(self.path)
         self.logbook = Logbook()
         self.fmu = FMU2Slave(
@@ -132,6 +135,9 @@ class Slave:
 
     def free(self):
         self.fmu.freeInstance()
+        if self.owns_unzip_dir:
+            self.fmu.freeLibrary()
+            cleanup(self.unzip_dir)
 
 
 def call_status(function, *args):

@@ -147,12 +147,12 @@ def test_controller_fmu_runs_a_controller_written_by_python_control(tmp_path):
     assert_close(y[:, 0], zoh_response(controller, u, step)[:, 0])
 
 
-def test_shipped_controller_is_the_h_infinity_design_and_stabilises_the_plant():
+def test_shipped_controller_is_the_h_infinity_design_and_stabilises_the_plant(tmp_path):
     """The shipped K, put around the sensor-mode plant by python-control: the closed loop is
     stable with the design's Rayleigh damping and with the FMU's default viscous damping, and
     the loop holds d far below its open-loop value in the band."""
     from reference import STUDY, relative_mck
-    directory = extract(fmu_path("HinfController"))
+    directory = extract(fmu_path("HinfController"), unzipdir=str(tmp_path / "hinf"))
     doc = json.loads((pathlib.Path(directory) / "resources" / "hinf_controller.json").read_text())
     assert "H-infinity" in doc["description"] and "mvms hinf" in doc["description"]
     s = Slave("HinfController", unzip_dir=directory)

@@ -8,10 +8,11 @@ import sys
 
 import numpy as np
 import pytest
+from fmpy import extract
 from fmpy.fmi2 import fmi2FMUstate, fmi2Real, fmi2ValueReference
 from fmpy.validation import validate_fmu
 
-from harness import FMU_DIR, Slave, call_status
+from harness import FMU_DIR, Slave, call_status, fmu_path
 from reference import OUTPUTS, STUDY, dlsim, fmu_parameters
 
 ERROR = 3
@@ -126,8 +127,8 @@ def test_non_finite_and_non_physical_values_are_refused_without_corrupting_the_i
     s.free()
 
 
-def test_a_wrong_guid_is_refused_with_a_reason():
-    s = Slave("Mvms2Dof", initialise=False)
+def test_a_wrong_guid_is_refused_with_a_reason(tmp_path):
+    s = Slave("Mvms2Dof", initialise=False, unzip_dir=extract(fmu_path("Mvms2Dof"), unzipdir=str(tmp_path / "fmu")))
     s.free()
     from fmpy.fmi2 import FMU2Slave
     bogus = FMU2Slave(guid="{00000000-0000-0000-0000-000000000000}", unzipDirectory=s.unzip_dir,
