@@ -1,9 +1,10 @@
 //! `cargo bench --bench six_dof`: the two six-DoF loops on the full plant over 1000 s at
 //! h = 1e-4 s through `mvms simulate`'s master: fmu/ActuatorModeCB.ssp (3 ground sources,
 //! MvmsCB, SeismometerArray, VibisioController) and fmu/SensorModeCB.ssp (6 IUT sources, MvmsCB,
-//! 6 Interferometers, SeismometerArray, MplatController). For each: its real-time factor, the
-//! share of it spent stepping `MvmsCB` (the plant alone in the same master, in the same force
-//! mode, over the same steps), and libcosim on the same .ssp over 10 s, scaled to 1000 s.
+//! 6 Interferometers, SeismometerArray, MplatController, VibisioController). For each: its
+//! real-time factor, the share of it spent stepping `MvmsCB` (the plant alone in the same
+//! master, in the same force mode, over the same steps), and libcosim on the same .ssp over
+//! 10 s, scaled to 1000 s.
 //! Prints figures; asserts nothing about time.
 
 use std::process::Command;
@@ -60,7 +61,7 @@ fn main() {
         ),
         (
             "SensorModeCB",
-            "15 FMUs: 6 IutDisturbance, MvmsCB in force mode, 6 Interferometer, SeismometerArray, MplatController",
+            "16 FMUs: 6 IutDisturbance, MvmsCB in force mode, 6 Interferometer, SeismometerArray, MplatController, VibisioController",
             ("mplat", "f_iut_est_z"),
         ),
     ] {

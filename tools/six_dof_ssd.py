@@ -104,7 +104,9 @@ def sensor_mode():
         comment="Sensor (measurement) mode of docs/models.md 4.3 on the full Craig-Bampton plant: an IUT wrench of six"
                 " independent random components at the top-plate centre; the six interferometers and the VIBISIO's"
                 " seismometers into the six-DoF MPLAT controller, whose six coil forces hold the MPLAT and whose"
-                " f_iut_est_* / m_iut_est_* measure the wrench. The VIBISIO rests on its isolator (its coils idle)."
+                " f_iut_est_* / m_iut_est_* measure the wrench. The VIBISIO's own loop (the actuator mode's sky-hook"
+                " per DoF) runs too: it damps the isolator's modes, which the estimate would otherwise read"
+                " (docs/models.md 4.3)."
                 " The estimate differentiates the interferometers' 1 nm noise twice: read it through a low-pass.",
         description="MVMS MPLAT zero-displacement control and IUT wrench measurement in six DoF on the full CB plant")
     elements = []
@@ -112,16 +114,18 @@ def sensor_mode():
         elements.append(component(f"iut_{AXES[k]}", "IutDisturbance", [("f_iut", "output", "N" if k < 3 else "N.m")],
                                   {"f_min": -0.05, "f_max": 0.05, "sample_time": 0.01, "seed": 11 + k}))
     plant_connectors = [(name, "input", "N" if k < 3 else "N.m") for k, name in enumerate(IUT)]
-    plant_connectors += [(f"f_c_{label}", "input", "N") for label in MP]
-    plant_connectors += [(f"v_{c}", "output", "m/s") for c in CHANNELS[:9]]
+    plant_connectors += [(f"f_c_{label}", "input", "N") for label in MP + VB]
+    plant_connectors += [(f"v_{c}", "output", "m/s") for c in CHANNELS]
     plant_connectors += [(f"d_interferometer{k}", "output", "m") for k in range(1, 7)]
-    plant_connectors += [(f"f_act_{label}", "output", "N") for label in MP]
+    plant_connectors += [(f"f_act_{label}", "output", "N") for label in MP + VB]
     elements.append(component("plant", "MvmsCB", plant_connectors, {"actuators": 1, "f_sat": 0.0}))
     for k in range(1, 7):
         elements.append(component(f"interferometer{k}", "Interferometer",
                                   [("d", "input", "m"), ("d_meas", "output", "m")], {"seed": 20 + k}))
     elements.append(component("seismometers", "SeismometerArray",
-                              [(f"v_{c}", "input", "m/s") for c in CHANNELS[:9]] + [(f"volt_{c}", "output", "V") for c in CHANNELS[:9]]))
+                              [(f"v_{c}", "input", "m/s") for c in CHANNELS] + [(f"volt_{c}", "output", "V") for c in CHANNELS]))
+    elements.append(component("vibisio", "VibisioController",
+                              [(f"volt_{c}", "input", "V") for c in CHANNELS] + [(f"f_c_{label}", "output", "N") for label in VB]))
     estimates = ["f_iut_est_x", "f_iut_est_y", "f_iut_est_z", "m_iut_est_x", "m_iut_est_y", "m_iut_est_z"]
     elements.append(component("mplat", "MplatController",
                               [(f"d_meas{k}", "input", "m") for k in range(1, 7)]
@@ -134,11 +138,15 @@ def sensor_mode():
     for k in range(1, 7):
         text += connection("plant", f"d_interferometer{k}", f"interferometer{k}", "d")
         text += connection(f"interferometer{k}", "d_meas", "mplat", f"d_meas{k}")
-    for c in CHANNELS[:9]:
+    for c in CHANNELS:
         text += connection("plant", f"v_{c}", "seismometers", f"v_{c}")
+        text += connection("seismometers", f"volt_{c}", "vibisio", f"volt_{c}")
+    for c in CHANNELS[:9]:
         text += connection("seismometers", f"volt_{c}", "mplat", f"volt_{c}")
     for label in MP:
         text += connection("mplat", f"f_c_{label}", "plant", f"f_c_{label}")
+    for label in VB:
+        text += connection("vibisio", f"f_c_{label}", "plant", f"f_c_{label}")
     return text + FOOTER.format(stop=100, step=0.0001)
 
 

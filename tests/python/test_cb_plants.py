@@ -529,7 +529,8 @@ def test_a_full_fe_model_exports_to_the_shipped_six_dof_plant_geometry_and_contr
     actuator = spread(run("ActuatorModeCB.ssp", 200, 1e-3, recorded, [f"plant={out / 'MvmsCB.fmu'}", f"vibisio={out / 'VibisioController.fmu'}"]),
                       run("ActuatorModeCB.ssp", 200, 1e-3, recorded, []))
     recorded = ["mplat.f_iut_est_z", "mplat.f_iut_est_x", "mplat.m_iut_est_y", "mplat.f_c_ACT_MP_L_+X", "plant.d_interferometer1"]
-    ours = run("SensorModeCB.ssp", 10, 1e-4, recorded, [f"plant={out / 'MvmsCB.fmu'}", f"mplat={out / 'MplatController.fmu'}"])
+    ours = run("SensorModeCB.ssp", 10, 1e-4, recorded, [f"plant={out / 'MvmsCB.fmu'}", f"mplat={out / 'MplatController.fmu'}",
+                                                        f"vibisio={out / 'VibisioController.fmu'}"])
     theirs = run("SensorModeCB.ssp", 10, 1e-4, recorded, [])
     band = signal.butter(4, 10.0, fs=1e4, output="sos")
     settled = slice(20_000, None)

@@ -252,7 +252,8 @@ def test_the_2dof_sensor_mode_measures_the_iut_force_from_0_03_to_10_hz(tmp_path
 #: Per DoF, what the test holds the estimate to: its gain within this many dB of the applied
 #: wrench, and the other components below this many dB. The issue asks 1 dB and -30 dB;
 #: where the loop misses that, the limit is what it reaches, with a margin (docs/models.md 4.3).
-GAIN_LIMITS = {"x": (2.5, 0.0), "y": (2.5, 0.0), "z": (1.0, -6.0), "rx": (1.0, -30.0), "ry": (1.0, -30.0), "rz": (2.5, -30.0)}
+GAIN_LIMITS = {"x": (1.5, -3.0), "y": (1.5, -3.0), "z": (1.0, -8.0), "rx": (1.0, -30.0), "ry": (1.0, -30.0), "rz": (1.0, -30.0)}
+VIBISIO_WRENCH = ["f_x", "f_y", "f_z", "m_x", "m_y", "m_z"]
 ESTIMATES = ["f_iut_est_x", "f_iut_est_y", "f_iut_est_z", "m_iut_est_x", "m_iut_est_y", "m_iut_est_z"]
 
 
@@ -262,7 +263,8 @@ def test_the_cb_sensor_mode_measures_the_iut_wrench_in_six_components(tmp_path):
     log-spaced ones), on top of the random disturbance. Each estimated component within 10
     degrees of the applied one at its frequencies and within GAIN_LIMITS (the issue's 1 dB and
     -30 dB where the loop reaches them), and each DoF's rms MPLAT displacement 100 times below
-    the open loop's."""
+    the open loop's. The VIBISIO's own loop runs meanwhile, and none of its coils is asked for
+    more than its 1 N."""
     grid = np.geomspace(BAND[0], BAND[1], 48)
     arguments = ["--stop", 600, "--record-interval", 0.005]
     for c, axis in enumerate(DOFS):
@@ -271,6 +273,7 @@ def test_the_cb_sensor_mode_measures_the_iut_wrench_in_six_components(tmp_path):
                       "--record", f"iut_{axis}.f_iut", "--record", f"mplat.{ESTIMATES[c]}"]
     for k in range(1, 7):
         arguments += ["--record", f"plant.d_interferometer{k}"]
+    arguments += [a for w in VIBISIO_WRENCH for a in ("--record", f"vibisio.{w}")]
     closed = simulate(FMU_DIR / "SensorModeCB.ssp", tmp_path / "closed.csv", *arguments)
     # Open loop: the designs' forces over a 1e15 kg MPLAT, at the structure's own 1 ms step.
     opened = simulate(FMU_DIR / "SensorModeCB.ssp", tmp_path / "open.csv", *arguments,
@@ -280,7 +283,12 @@ def test_the_cb_sensor_mode_measures_the_iut_wrench_in_six_components(tmp_path):
     applied = phasors(t[keep], [closed[f"iut_{a}.f_iut"][keep] for a in DOFS], grid)
     estimated = phasors(t[keep], [closed[f"mplat.{e}"][keep] for e in ESTIMATES], grid)
     with open(ROOT / "data" / "mvms_cb.geometry.json") as f:
-        interferometers = np.array(json.load(f)["interferometers"]["matrix"])
+        geometry = json.load(f)
+    interferometers = np.array(geometry["interferometers"]["matrix"])
+    # The VIBISIO coils' demands before their saturation, from the wrench the controller asks.
+    demands = np.column_stack([closed[f"vibisio.{w}"] for w in VIBISIO_WRENCH]) @ np.array(geometry["vibisio_actuators"]["matrix"]).T
+    print(f"VIBISIO coils: largest demand {np.abs(demands).max():.3f} N")
+    assert np.abs(demands).max() < 1.0
 
     def motions(history):
         d = np.column_stack([history[f"plant.d_interferometer{k}"] for k in range(1, 7)]) @ interferometers.T
@@ -302,8 +310,8 @@ def test_the_cb_sensor_mode_measures_the_iut_wrench_in_six_components(tmp_path):
               f"cross-talk {cross:.1f} dB (worst from {DOFS[others[np.argmax(leak)] % 6]}), "
               f"rms displacement {rms_open[c]:.3g} -> {rms_closed[c]:.3g} ({reduction:.0f}x)")
         print("   ", " ".join(f"{f:.3g} Hz {g:+.2f} dB {p:+.1f}" for f, g, p in zip(grid[own], gain, phase)))
-        # Met: the issue's 1 dB in z, rx, ry; x, y and rz read 1.7 to 2.1 dB off near their
-        # modes, and the translations read the rocking moments at -3 to -9 dB (docs/models.md 4.3).
+        # Met: the issue's 1 dB in z, rx, ry and rz; x and y read up to 1.1 and 1.3 dB high, and
+        # the translations read the rocking moments at -4 to -10 dB (docs/models.md 4.3).
         limit, cross_limit = GAIN_LIMITS[axis]
         if not (np.all(np.abs(gain) < limit) and np.all(np.abs(phase) < 10.0)):
             failures.append(f"{axis}: the estimate's band")
