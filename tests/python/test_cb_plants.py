@@ -4,6 +4,7 @@ plant files' own matrices with NumPy (plant_file.py)."""
 
 import ctypes
 import json
+import re
 import subprocess
 import time
 
@@ -425,7 +426,10 @@ def test_export_plant_repackages_the_six_dof_controllers_with_the_users_geometry
     done = subprocess.run([str(MVMS), "reference-plants", "--output", str(tmp_path / "data"), "--matrices", str(cb)],
                           capture_output=True, text=True)
     assert done.returncode == 0, done.stderr
-    text = (cb / "dof_map.toml").read_text()
+    # The map without its own seismometers (reference-plants writes them as recovered readings).
+    text = re.sub(r"# x, y, z of each seismometer[^\n]*\nseismometer = \[\n.*?\n\]\n", "", (cb / "dof_map.toml").read_text(), flags=re.S)
+    assert "seismometer =" not in text
+    (tmp_path / "no_seismometers.toml").write_text(text)
     header, *actuators = text.split("[[actuator]]")
     kept, bodies = [], []
     for block in actuators:
@@ -474,10 +478,67 @@ def test_export_plant_repackages_the_six_dof_controllers_with_the_users_geometry
     assert np.all(spread(user) < 1e-3), spread(user)
     assert np.all(spread(unadapted) > 0.1), spread(unadapted)
 
-    done = export(cb / "dof_map.toml")
+    done = export(tmp_path / "no_seismometers.toml")
     assert done.returncode == 0, done.stderr
     assert f"VibisioController not repackaged: it would refuse this geometry: resource {out / 'geometry.json'}: the geometry has no seismometer mapping" in done.stdout, done.stdout
     assert not (out / "VibisioController.fmu").exists() and (out / "geometry.json").exists()
+
+
+def test_the_reference_plants_own_map_exports_the_shipped_plant_bit_for_bit_with_both_controllers(tmp_path):
+    """`mvms reference-plants --matrices` writes the CB plant's matrices and a DOF map whose
+    seismometers and VIBISIO centre, no DoFs of the reduced plant, are the weighted sums of rows
+    that recover them. export-plant on that map must give the shipped plant file's matrices and
+    every port bit for bit, and repackage both six-DoF controllers, whose geometry (from the
+    stiffness) agrees with the shipped one (from the node coordinates) to the isolator modes'
+    rounding; SensorModeCB with the three exported FMUs gives the shipped loop's histories. A
+    recovered reading with a weight too few is refused, naming the seismometer."""
+    cb = tmp_path / "cb"
+    done = subprocess.run([str(MVMS), "reference-plants", "--output", str(tmp_path / "data"), "--matrices", str(cb)],
+                          capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr
+    out = tmp_path / "out"
+    export = lambda dof_map, output=out: subprocess.run(
+        [str(MVMS), "export-plant", "--stiffness", str(cb / "stiffness.mtx"), "--mass", str(cb / "mass.mtx"),
+         "--dof-map", str(dof_map), "--output", str(output)], capture_output=True, text=True)
+    done = export(cb / "dof_map.toml")
+    assert done.returncode == 0, done.stderr
+    ours, shipped = Plant(out / "plant.mvmsplant"), Plant(DATA / "mvms_cb.plant")
+    assert np.array_equal(ours.stiffness, shipped.stiffness) and np.array_equal(ours.mass, shipped.mass)
+    assert ours.ground == shipped.ground and ours.modal == shipped.modal
+    assert set(ours.ports) == set(shipped.ports)
+    assert [name for name in shipped.ports if not np.array_equal(ours.ports[name], shipped.ports[name])] == []
+    assert "not in the DOF map" not in done.stdout, done.stdout
+    for identifier in ("VibisioController", "MplatController"):
+        assert f"{out / identifier}.fmu: {identifier} with this plant's geometry" in done.stdout, done.stdout
+        assert validate_fmu(str(out / f"{identifier}.fmu")) == []
+    geometry, reference = json.loads((out / "geometry.json").read_text()), json.loads((DATA / "mvms_cb.geometry.json").read_text())
+    for key in ("seismometers", "interferometers", "vibisio_actuators", "mplat_actuators"):
+        a, b = np.array(geometry[key]["matrix"]), np.array(reference[key]["matrix"])
+        assert np.max(np.abs(a - b)) < 2e-6 * np.max(np.abs(b)), key
+
+    recorded = ["mplat.f_iut_est_x", "mplat.m_iut_est_z", "mplat.f_c_ACT_MP_H_-X", "vibisio.f_c_ACT_VB_L_+X", "plant.d_interferometer2"]
+    def run(name, replacements):
+        csv = tmp_path / f"{name}.csv"
+        arguments = [str(MVMS), "simulate", str(FMU_DIR / "SensorModeCB.ssp"), "--stop", "5", "--quiet", "--output", str(csv)]
+        arguments += [a for r in recorded for a in ("--record", r)] + [a for r in replacements for a in ("--replace", r)]
+        done = subprocess.run(arguments, capture_output=True, text=True)
+        assert done.returncode == 0, done.stderr
+        return np.loadtxt(csv, delimiter=",", skiprows=1)[:, 1:]
+    theirs = run("shipped", [])
+    mine = run("exported", [f"{c}={out / f}" for c, f in (("plant", "MvmsCB.fmu"), ("mplat", "MplatController.fmu"),
+                                                         ("vibisio", "VibisioController.fmu"))])
+    spread = np.std(mine - theirs, axis=0) / np.std(theirs, axis=0)
+    print(f"\nreference-plants' own map through export-plant: SensorModeCB histories against the shipped loop {spread}")
+    assert np.all(spread < 1e-5), spread
+
+    lines = (cb / "dof_map.toml").read_text().split("\n")
+    k = next(k for k, line in enumerate(lines) if line.startswith("seismometer = ")) + 2
+    # Seismometer 1's x reading loses its first weight.
+    lines[k] = re.sub(r"weights = \[[^,]*, ", "weights = [", lines[k], count=1)
+    (tmp_path / "short.toml").write_text("\n".join(lines))
+    done = export(tmp_path / "short.toml", tmp_path / "short")
+    assert done.returncode != 0 and "short.toml" in done.stderr and "seismometer 1" in done.stderr \
+        and "as many weights as rows" in done.stderr and not (tmp_path / "short").exists(), done.stderr
 
 
 def test_a_full_fe_model_exports_to_the_shipped_six_dof_plant_geometry_and_controllers(tmp_path):

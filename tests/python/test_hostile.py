@@ -275,7 +275,8 @@ def test_a_failed_export_leaves_the_good_fmu_that_was_there(reference_matrices, 
                            "--template", str(FMU_DIR / "Mvms2Dof.fmu")], capture_output=True, text=True)
     assert done.returncode == 1 and "is not an MvmsCB FMU" in done.stderr, done.stderr
     assert (output / "MvmsCB.fmu").read_bytes() == good
-    assert sorted(p.name for p in output.iterdir()) == ["MvmsCB.fmu", "geometry.json", "plant.mvmsplant"]
+    assert sorted(p.name for p in output.iterdir()) == ["MplatController.fmu", "MvmsCB.fmu", "VibisioController.fmu",
+                                                        "geometry.json", "plant.mvmsplant"]
 
 
 def test_a_controller_above_the_documented_size_is_refused_at_instantiation(tmp_path):

@@ -21,8 +21,9 @@ pub struct ReferencePlantsArgs {
     #[arg(long)]
     output: PathBuf,
     /// Also write the Craig-Bampton plant's matrices (stiffness.mtx, mass.mtx) and its DOF
-    /// map (dof_map.toml) here: the input `mvms export-plant` takes. Ports that are not single
-    /// rows (the seismometers and the VIBISIO centre, recovered through T_CB) are left out.
+    /// map (dof_map.toml) here: the input `mvms export-plant` takes. The seismometers and the
+    /// VIBISIO centre, which are no DoFs of the reduced plant, are written as the weighted
+    /// sums of its rows that recover them (T_CB's rows).
     #[arg(long)]
     matrices: Option<PathBuf>,
 }
@@ -72,14 +73,16 @@ fn print_geometry(path: &std::path::Path, geometry: &mvms::structure::geometry::
     println!("{}: {}", path.display(), listed.join(", "));
 }
 
-/// Writes K, M as Matrix Market and the DOF map of the ports that are single rows, with the
-/// bodies' masses of the geometry.
+/// Writes K, M as Matrix Market and the DOF map of every port, with the bodies' masses of the
+/// geometry.
 fn write_matrices(
     data: &mvms::io::plant_data::PlantData,
     geometry: &mvms::io::geometry::GeometryFile,
     folder: &std::path::Path,
 ) -> Result<(), String> {
-    use mvms::structure::ports::{ACTUATOR_LABELS, INTERFEROMETER_PORTS, TOP_PLATE_PORTS};
+    use mvms::structure::ports::{
+        ACTUATOR_LABELS, INTERFEROMETER_PORTS, SEISMOMETER_PORTS, TOP_PLATE_PORTS, VIBISIO_PORTS,
+    };
     use std::fmt::Write as _;
     std::fs::create_dir_all(folder).map_err(|e| format!("{}: {e}", folder.display()))?;
     for (name, matrix) in [("stiffness.mtx", &data.stiffness), ("mass.mtx", &data.mass)] {
@@ -120,6 +123,39 @@ fn write_matrices(
         map,
         "# each interferometer's head (VIBISIO) and mirror (MPLAT) rows along its beam\ninterferometer = [{}]",
         beams.join(", ")
+    );
+    // A port that is one row at +1 is that row; any other is the weighted sum of rows that
+    // recovers it, written with every digit so that the export gets the same port bit for bit.
+    let reading = |name: &str| -> Result<String, String> {
+        let vector = port(name)?;
+        let terms: Vec<(usize, f64)> =
+            vector.iter().enumerate().filter(|(_, &x)| x != 0.0).map(|(r, &x)| (r + 1, x)).collect();
+        Ok(match terms.as_slice() {
+            [(row, w)] if *w == 1.0 => row.to_string(),
+            _ => format!(
+                "{{ rows = [{}], weights = [{}] }}",
+                terms.iter().map(|(r, _)| r.to_string()).collect::<Vec<_>>().join(", "),
+                terms.iter().map(|(_, w)| format!("{w:?}")).collect::<Vec<_>>().join(", ")
+            ),
+        })
+    };
+    let readings = |names: &[&str]| -> Result<String, String> {
+        Ok(names.iter().map(|n| reading(n)).collect::<Result<Vec<_>, _>>()?.join(",\n    "))
+    };
+    let _ = writeln!(
+        map,
+        "# x, y, z, rx, ry, rz of the VIBISIO's centre: no DoFs of the reduced plant, so the sums of its rows\n\
+         # that recover them\nvibisio = [\n    {},\n]",
+        readings(&VIBISIO_PORTS)?
+    );
+    let seismometers: Vec<String> = SEISMOMETER_PORTS
+        .chunks(3)
+        .map(|axes| Ok(format!("  [\n    {},\n  ]", readings(axes)?)))
+        .collect::<Result<_, String>>()?;
+    let _ = writeln!(
+        map,
+        "# x, y, z of each seismometer, recovered the same way\nseismometer = [\n{},\n]",
+        seismometers.join(",\n")
     );
     if let (Some(first), Some(last)) = (data.modal.first(), data.modal.last()) {
         let _ = writeln!(
@@ -242,6 +278,52 @@ impl Beam {
     }
 }
 
+/// What a sensor of the DOF map reads along one axis: a row, or a weighted sum of rows. The sum
+/// is for a point the matrices do not hold as a DoF of its own, read from those they do, as a
+/// Craig-Bampton reduction recovers an interior node from the interface DoFs and the modal
+/// coordinates (or a Nastran output transformation matrix does).
+#[derive(Debug, Clone, PartialEq, serde::Deserialize)]
+#[serde(untagged)]
+enum Reading {
+    Row(usize),
+    Recovered(Recovery),
+}
+
+#[derive(Debug, Clone, PartialEq, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Recovery {
+    rows: Vec<usize>,
+    weights: Vec<f64>,
+}
+
+impl Reading {
+    /// The rows it names, each with its weight.
+    fn terms(&self) -> Vec<(usize, f64)> {
+        match self {
+            Reading::Row(r) => vec![(*r, 1.0)],
+            Reading::Recovered(Recovery { rows, weights }) => {
+                rows.iter().copied().zip(weights.iter().copied()).collect()
+            }
+        }
+    }
+
+    /// Why a weighted sum is malformed, if it is.
+    fn check(&self, what: &str) -> Result<(), String> {
+        let Reading::Recovered(Recovery { rows, weights }) = self else { return Ok(()) };
+        if rows.is_empty() || rows.len() != weights.len() {
+            return Err(format!(
+                "{what}: a recovered reading needs as many weights as rows, and at least one ({} rows, {} weights)",
+                rows.len(),
+                weights.len()
+            ));
+        }
+        if let Some(w) = weights.iter().find(|w| !w.is_finite()) {
+            return Err(format!("{what}: weight {w} is not a number"));
+        }
+        Ok(())
+    }
+}
+
 /// The unit axis of an entry whose ends are nodes, or why the entry is inconsistent.
 fn entry_axis(what: &str, ends: [Point; 2], axis: Option<[f64; 3]>) -> Result<Option<nalgebra::Vector3<f64>>, String> {
     match (ends, axis) {
@@ -277,10 +359,10 @@ struct DofMap {
     /// x, y, z, rx, ry, rz of the top-plate centre.
     top_plate: [usize; 6],
     #[serde(default)]
-    vibisio: Option<[usize; 6]>,
+    vibisio: Option<[Reading; 6]>,
     /// x, y, z of each seismometer (at most four).
     #[serde(default)]
-    seismometer: Vec<[usize; 3]>,
+    seismometer: Vec<[Reading; 3]>,
     /// (head, mirror) of each interferometer (at most six): rows along the beam, or nodes with
     /// the beam's axis.
     #[serde(default)]
@@ -309,9 +391,16 @@ impl DofMap {
             rows.extend(foot.iter().map(|&r| (format!("foot {}", k + 1), r)));
         }
         rows.extend(self.top_plate.iter().map(|&r| ("top_plate".to_string(), r)));
-        rows.extend(self.vibisio.iter().flatten().map(|&r| ("vibisio".to_string(), r)));
-        for (k, s) in self.seismometer.iter().enumerate() {
-            rows.extend(s.iter().map(|&r| (format!("seismometer {}", k + 1), r)));
+        for (what, readings) in self.readings() {
+            for reading in readings {
+                // A recovered reading names rows of every kind (the feet, modal coordinates): it
+                // is no point of its own, so check_roles leaves its rows alone.
+                let what = match reading {
+                    Reading::Row(_) => what.clone(),
+                    Reading::Recovered(_) => format!("{RECOVERED}{what}"),
+                };
+                rows.extend(reading.terms().into_iter().map(|(r, _)| (what.clone(), r)));
+            }
         }
         for (k, beam) in self.interferometer.iter().enumerate() {
             let (head, mirror, _) = beam.ends();
@@ -325,7 +414,22 @@ impl DofMap {
     }
 }
 
+/// How `DofMap::rows` marks the rows of a recovered reading.
+const RECOVERED: &str = "recovered reading of ";
+
 impl DofMap {
+    /// The sensors' readings, with what each is.
+    fn readings(&self) -> Vec<(String, &[Reading])> {
+        let mut all: Vec<(String, &[Reading])> = Vec::new();
+        if let Some(v) = &self.vibisio {
+            all.push(("vibisio".to_string(), v));
+        }
+        for (k, s) in self.seismometer.iter().enumerate() {
+            all.push((format!("seismometer {}", k + 1), s));
+        }
+        all
+    }
+
     /// The map's rows play one part each where it matters: an actuator pushes between two
     /// different rows, a foot (tied to the ground) is nothing else, a modal row is no physical
     /// point, and a modal range runs forwards.
@@ -343,13 +447,18 @@ impl DofMap {
             let (head, mirror, axis) = beam.ends();
             entry_axis(&format!("interferometer {}", k + 1), [head, mirror], axis)?;
         }
+        for (what, readings) in self.readings() {
+            for reading in readings {
+                reading.check(&what)?;
+            }
+        }
         for range in &self.modal {
             if range[0] > range[1] {
                 return Err(format!("modal range [{}, {}] runs backwards: give [first, last]", range[0], range[1]));
             }
         }
         let named = self.rows();
-        let physical = || named.iter().filter(|(what, _)| !what.starts_with("modal"));
+        let physical = || named.iter().filter(|(what, _)| !what.starts_with("modal") && !what.starts_with(RECOVERED));
         for (k, foot) in self.feet.iter().enumerate() {
             for &row in foot {
                 if let Some((what, _)) = physical().find(|(what, r)| *r == row && !what.starts_with("foot")) {
@@ -515,11 +624,13 @@ pub fn export_plant(args: &ExportPlantArgs) -> Result<(), String> {
     for (d, name) in TOP_PLATE_PORTS.iter().enumerate() {
         port(name, Some(unit(map.top_plate[d])), &mut absent);
     }
+    let read =
+        |reading: &Reading| reading.terms().into_iter().fold(DVector::zeros(size), |sum, (r, w)| sum + unit(r) * w);
     for (d, name) in VIBISIO_PORTS.iter().enumerate() {
-        port(name, map.vibisio.map(|v| unit(v[d])), &mut absent);
+        port(name, map.vibisio.as_ref().map(|v| read(&v[d])), &mut absent);
     }
     for (k, name) in SEISMOMETER_PORTS.iter().enumerate() {
-        port(name, map.seismometer.get(k / 3).map(|s| unit(s[k % 3])), &mut absent);
+        port(name, map.seismometer.get(k / 3).map(|s| read(&s[k % 3])), &mut absent);
     }
     for (k, name) in INTERFEROMETER_PORTS.iter().enumerate() {
         let vector = map.interferometer.get(k).map(|beam| {
