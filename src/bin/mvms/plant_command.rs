@@ -23,7 +23,7 @@ pub struct ReferencePlantsArgs {
     /// Also write the Craig-Bampton plant's matrices (stiffness.mtx, mass.mtx) and its DOF
     /// map (dof_map.toml) here: the input `mvms export-plant` takes. The seismometers and the
     /// VIBISIO centre, which are no DoFs of the reduced plant, are written as the weighted
-    /// sums of its rows that recover them (T_CB's rows).
+    /// sums of its rows that recover them (their rows of the reduction's transformation).
     #[arg(long)]
     matrices: Option<PathBuf>,
 }
