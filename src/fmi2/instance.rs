@@ -156,12 +156,15 @@ impl Instance {
         Ok(fmi2OK)
     }
 
-    /// The variable behind `vr`, checked to be of one of the `expected` kinds.
+    /// The variable behind `vr`, checked to be of one of the `expected` kinds. `expected` (and
+    /// `get`'s `convert`) are generic rather than function pointers so that each fmi2Get/Set
+    /// has its kind check inlined: a master calls these for every connected variable on every
+    /// step, and in the six-DoF sensor loop the indirect calls were a tenth of the time.
     fn variable(
         &self,
         function: &str,
         vr: ValueReference,
-        expected: fn(&Kind) -> bool,
+        expected: impl Fn(&Kind) -> bool,
     ) -> Result<&crate::model::Variable, Refusal> {
         let variable = self.table.get(vr).ok_or_else(|| {
             Refusal::error(format!(
@@ -198,8 +201,8 @@ impl Instance {
         function: &str,
         vrs: &[ValueReference],
         out: &mut [T],
-        expected: fn(&Kind) -> bool,
-        convert: fn(f64) -> T,
+        expected: impl Fn(&Kind) -> bool + Copy,
+        convert: impl Fn(f64) -> T,
     ) -> CallResult {
         self.require(function, Call::Get)?;
         for &vr in vrs {
@@ -218,7 +221,7 @@ impl Instance {
         function: &str,
         vrs: &[ValueReference],
         values: &[f64],
-        expected: fn(&Kind) -> bool,
+        expected: impl Fn(&Kind) -> bool + Copy,
     ) -> CallResult {
         self.require(function, Call::Set)?;
         let stepping = self.phase == Phase::StepComplete;
@@ -415,6 +418,7 @@ impl Instance {
 }
 
 /// Kind filters for the typed getters and setters.
+#[inline]
 pub fn is_real(kind: &Kind) -> bool {
     matches!(kind, Kind::Real(_))
 }

@@ -201,6 +201,7 @@ impl Variable {
     /// max, a whole number for an Integer, an item for a choice, 0 or 1 for a Boolean. The one
     /// check behind every way a value enters an instance (a set call, a restored FMU state, a
     /// plant file's defaults); the message names the variable and the value.
+    #[inline]
     pub fn check(&self, value: f64) -> Result<(), ValueRefused> {
         let refused = |problem| ValueRefused { name: self.name, value, problem };
         if !value.is_finite() {
