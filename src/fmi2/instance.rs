@@ -159,7 +159,8 @@ impl Instance {
     /// The variable behind `vr`, checked to be of one of the `expected` kinds. `expected` (and
     /// `get`'s `convert`) are generic rather than function pointers so that each fmi2Get/Set
     /// has its kind check inlined: a master calls these for every connected variable on every
-    /// step, and in the six-DoF sensor loop the indirect calls were a tenth of the time.
+    /// step, and in the six-DoF sensor loop these per-value checks took about a sixth of the
+    /// time while the check went through a pointer (README, the six-DoF benchmark).
     fn variable(
         &self,
         function: &str,
