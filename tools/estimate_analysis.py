@@ -71,7 +71,7 @@ def responses(skyhook, frequencies):
     return result
 
 
-def estimate(skyhook, acceleration="sensors", calibration=None):
+def estimate(skyhook, acceleration="sensors"):
     """The estimate's response to each unit IUT component, per frequency (6 x 6 each)."""
     out = []
     for w, u, F in responses(skyhook, BAND):
@@ -80,20 +80,18 @@ def estimate(skyhook, acceleration="sensors", calibration=None):
         else:  # the MPLAT's own acceleration at the top-plate centre
             a = -(w**2) * (top_plate.T @ u)
         H = mplat_mass @ a - wrench_of_forces @ F
-        out.append(H if calibration is None else calibration @ H)
+        out.append(H)
     return np.array(out)
 
 
 def fitted(skyhook):
     """The constant 6 x 15 estimate from the rigid-fit VIBISIO acceleration (the nine channels
     through S) and the six coil forces that is best, by least squares, over the band."""
-    columns, targets = [], []
-    for w, u, F in responses(skyhook, BAND):
-        regressors = np.vstack([-(w**2) * (S @ (seismometers.T @ u)), F])
-        columns += [regressors.real, regressors.imag]
-        targets += [np.eye(6), np.zeros((6, 6))]
-    E = np.hstack(targets) @ np.linalg.pinv(np.hstack(columns))
-    return np.array([E @ np.vstack([-(w**2) * (S @ (seismometers.T @ u)), F]) for w, u, F in responses(skyhook, BAND)])
+    regressors = [np.vstack([-(w**2) * (S @ (seismometers.T @ u)), F]) for w, u, F in responses(skyhook, BAND)]
+    columns = np.hstack([part for r in regressors for part in (r.real, r.imag)])
+    targets = np.hstack([part for _ in regressors for part in (np.eye(6), np.zeros((6, 6)))])
+    E = targets @ np.linalg.pinv(columns)
+    return np.array([E @ r for r in regressors])
 
 
 def db(x):
@@ -121,6 +119,6 @@ if __name__ == "__main__":
     # The static calibration: the estimate's response at 1e-4 Hz, inverted.
     w, u, F = responses(SKYHOOK_PER_MASS, [1e-4])[0]
     at_dc = mplat_mass @ (-(w**2) * (S @ (seismometers.T @ u) + I @ (interferometers.T @ u))) - wrench_of_forces @ F
-    report("with the static calibration (the DC response inverted)",
-           estimate(SKYHOOK_PER_MASS, calibration=np.linalg.inv(at_dc.real)))
+    calibration = np.linalg.inv(at_dc.real)
+    report("with the static calibration (the DC response inverted)", np.array([calibration @ h for h in study]))
     report("a constant estimate fitted over the band", fitted(SKYHOOK_PER_MASS))
