@@ -74,6 +74,50 @@ pub fn acceleration_from_displacement(corner_hz: f64) -> Result<TransferFunction
     TransferFunction::new(vec![gain, 0.0, 0.0], den)
 }
 
+/// The fitted wrench estimate's view of a seismometer (docs/models.md 4.3), from its voltage
+/// over the sensitivity: outputs [acceleration, velocity], both behind the estimate's
+/// low-pass. The acceleration is [`acceleration_from_seismometer`]; the velocity undoes the
+/// band-pass down to a high-pass at `f_velocity` instead of at 0 Hz, (s + a)(s + b) / (b (s + c)),
+/// c = 2 pi f_velocity, because undoing it at 0 Hz would integrate the voltage's offset and
+/// drift without bound. Velocity over true velocity is s / (s + c) times the low-pass.
+pub fn seismometer_estimates(f_low: f64, f_high: f64, f_velocity: f64, corner_hz: f64) -> Result<StateSpace, LtiError> {
+    let (a, b) = band(f_low, f_high)?;
+    let c = corner("f_velocity", f_velocity)?;
+    let (gain, low_pass) = estimate_low_pass(corner_hz)?;
+    let g = gain / b;
+    // Over the common denominator (s + w)^4 (s + c).
+    let denominator = multiply(&low_pass, &[1.0, c]);
+    let band_undone = [g, g * (a + b), g * a * b];
+    TransferFunction::bank(&[multiply(&band_undone, &[1.0, c]), band_undone.to_vec()], denominator)
+}
+
+/// The fitted wrench estimate's view of an interferometer (docs/models.md 4.3): outputs
+/// [d, d', d''], each behind the estimate's low-pass w^4 / (s + w)^4, in four shared states.
+pub fn displacement_estimates(corner_hz: f64) -> Result<StateSpace, LtiError> {
+    let (gain, low_pass) = estimate_low_pass(corner_hz)?;
+    TransferFunction::bank(&[vec![gain], vec![gain, 0.0], vec![gain, 0.0, 0.0]], low_pass)
+}
+
+/// The estimate's low-pass w^4 / (s + w)^4 alone, for the forces the fitted estimate reads
+/// (docs/models.md 4.3): they balance the motions' terms, which pass it, and must stay in
+/// phase with them (at 10 Hz the low-pass turns a term by 4.6 degrees, enough to let the
+/// rocking moment into the lateral forces at -27 dB where the two cancel).
+pub fn estimate_low_pass_filter(corner_hz: f64) -> Result<StateSpace, LtiError> {
+    let (gain, low_pass) = estimate_low_pass(corner_hz)?;
+    TransferFunction::new(vec![gain], low_pass)?.to_state_space()
+}
+
+/// The product of two polynomials in descending powers.
+fn multiply(p: &[f64], q: &[f64]) -> Vec<f64> {
+    let mut out = vec![0.0; p.len() + q.len() - 1];
+    for (i, x) in p.iter().enumerate() {
+        for (j, y) in q.iter().enumerate() {
+            out[i + j] += x * y;
+        }
+    }
+    out
+}
+
 /// The interferometer's high-pass H_int(s) = s / (s + h), h = 2 pi f_high_pass [3.74].
 pub fn interferometer(f_high_pass: f64) -> Result<StateSpace, LtiError> {
     let h = corner("f_high_pass", f_high_pass)?;
@@ -84,6 +128,37 @@ pub fn interferometer(f_high_pass: f64) -> Result<StateSpace, LtiError> {
 mod tests {
     use super::*;
     use nalgebra::Complex;
+
+    /// The banks read what their single filters read: behind a seismometer, acceleration as
+    /// the low-pass and velocity as s / (s + c) times it; behind an interferometer, d, d' and
+    /// d'' as the low-pass times 1, s and s^2.
+    #[test]
+    fn the_estimate_banks_undo_their_sensors() {
+        let (a, b, c, w) = (TWO_PI * 0.01, TWO_PI * 100.0, TWO_PI * 0.001, TWO_PI * 500.0);
+        let seismometer = seismometer_estimates(0.01, 100.0, 0.001, 500.0).unwrap();
+        let interferometer = displacement_estimates(500.0).unwrap();
+        assert_eq!((seismometer.states(), seismometer.outputs()), (5, 2));
+        assert_eq!((interferometer.states(), interferometer.outputs()), (4, 3));
+        for f in [0.03, 1.0, 10.0, 100.0] {
+            let s = Complex::new(0.0, TWO_PI * f);
+            let low_pass = (w / (s + w)).powi(4);
+            let sensor = b * s / ((s + a) * (s + b)); // band-passed velocity per velocity
+            let read = seismometer.frequency_response(TWO_PI * f).unwrap();
+            let expected = [low_pass * s, low_pass * s / (s + c)];
+            for (o, e) in expected.iter().enumerate() {
+                let got = read[(o, 0)] * sensor;
+                assert!((got - e).norm() < 1e-7 * e.norm(), "{f} Hz, output {o}: {got} against {e}");
+            }
+            let read = interferometer.frequency_response(TWO_PI * f).unwrap();
+            for (o, e) in [low_pass, low_pass * s, low_pass * s * s].iter().enumerate() {
+                assert!(
+                    (read[(o, 0)] - e).norm() < 1e-7 * e.norm(),
+                    "{f} Hz, output {o}: {} against {e}",
+                    read[(o, 0)]
+                );
+            }
+        }
+    }
 
     /// Behind the seismometer, the estimate reads the acceleration back: H(s)/s times the
     /// estimate is the low-pass alone, at every frequency.

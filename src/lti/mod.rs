@@ -446,6 +446,21 @@ impl TransferFunction {
         Ok(TransferFunction { numerator, denominator })
     }
 
+    /// Several transfer functions over one denominator as one single-input system with an
+    /// output each, in the controllable canonical form (which depends on the denominator only,
+    /// so the outputs share its states): a bank of filters at the cost of one.
+    pub fn bank(numerators: &[Vec<f64>], denominator: Vec<f64>) -> Result<StateSpace, LtiError> {
+        let realised = numerators
+            .iter()
+            .map(|num| TransferFunction::new(num.clone(), denominator.clone())?.to_state_space())
+            .collect::<Result<Vec<_>, _>>()?;
+        let first = realised.first().ok_or_else(|| LtiError::TransferFunction("a bank of no filters".into()))?;
+        let n = first.states();
+        let c = DMatrix::from_fn(realised.len(), n, |o, j| realised[o].c()[(0, j)]);
+        let d = DMatrix::from_fn(realised.len(), 1, |o, _| realised[o].d()[(0, 0)]);
+        StateSpace::new(first.a().clone(), first.b().clone(), c, d)
+    }
+
     /// The controllable canonical realisation.
     pub fn to_state_space(&self) -> Result<StateSpace, LtiError> {
         let lead = self.denominator[0];
@@ -472,8 +487,9 @@ impl TransferFunction {
     }
 }
 
-/// One path of [`sum_of_paths`]: a single-input single-output `system` that reads the weighted
-/// sum `weights . u` of the inputs and adds its output to output `output`.
+/// One path of [`sum_of_paths`]: a single-input `system` that reads the weighted sum
+/// `weights . u` of the inputs and adds its outputs to the outputs from `output` on (a bank of
+/// filters that share their states, such as [`TransferFunction::bank`], fills several).
 #[derive(Debug, Clone)]
 pub struct Path {
     pub system: StateSpace,
@@ -491,7 +507,7 @@ pub fn sum_of_paths(paths: &[Path], inputs: usize, outputs: usize) -> Result<Sta
     let mut at = 0;
     for (k, path) in paths.iter().enumerate() {
         let g = &path.system;
-        if g.inputs() != 1 || g.outputs() != 1 || path.weights.len() != inputs || path.output >= outputs {
+        if g.inputs() != 1 || path.weights.len() != inputs || path.output + g.outputs() > outputs {
             return Err(LtiError::TransferFunction(format!(
                 "path {k}: a {}x{} system with {} weights into output {} of a {inputs}-input, {outputs}-output sum",
                 g.outputs(),
@@ -506,10 +522,14 @@ pub fn sum_of_paths(paths: &[Path], inputs: usize, outputs: usize) -> Result<Sta
             for i in 0..n {
                 b[(at + i, j)] += g.b()[(i, 0)] * w;
             }
-            d[(path.output, j)] += g.d()[(0, 0)] * w;
+            for o in 0..g.outputs() {
+                d[(path.output + o, j)] += g.d()[(o, 0)] * w;
+            }
         }
-        for i in 0..n {
-            c[(path.output, at + i)] = g.c()[(0, i)];
+        for o in 0..g.outputs() {
+            for i in 0..n {
+                c[(path.output + o, at + i)] = g.c()[(o, i)];
+            }
         }
         at += n;
     }
