@@ -168,4 +168,13 @@ fn the_geometry_file_reads_back_bit_for_bit_and_refuses_a_wrong_shape() {
     let broken = text.replacen("\"condition\"", "\"extra\": 1, \"condition\"", 1);
     let error = GeometryFile::parse(&broken, "geometry.json").unwrap_err().to_string();
     assert!(error.contains("geometry.json") && error.contains("extra"), "{error}");
+    // The fitted wrench estimate travels with it, and one with a row too few is refused by name.
+    let estimate = s.file.wrench_estimate.as_ref().expect("the reference plant has every sensor the fit needs");
+    assert_eq!(estimate.mapping.matrix.shape(), (6, 45));
+    let mut short = s.file.clone();
+    if let Some(e) = short.wrench_estimate.as_mut() {
+        e.mapping.matrix = e.mapping.matrix.rows(0, 5).into_owned();
+    }
+    let error = GeometryFile::parse(&short.to_json(), "geometry.json").unwrap_err().to_string();
+    assert!(error.contains("wrench_estimate.matrix is 5x45, it must be 6x45"), "{error}");
 }

@@ -6,12 +6,16 @@
 //! { "format": "mvms-geometry", "version": 1, "description": "...",
 //!   "seismometers": { "inputs": [...], "outputs": [...], "matrix": [[...], ...], "condition": 2.1 },
 //!   "interferometers": {...}, "vibisio_actuators": {...}, "mplat_actuators": {...},
-//!   "vibisio_mass": [[...6], ...6], "mplat_mass": [[...6], ...6] }
+//!   "vibisio_mass": [[...6], ...6], "mplat_mass": [[...6], ...6],
+//!   "wrench_estimate": { "inputs": [...45], "outputs": [...6], "matrix": [[...45], ...6],
+//!     "condition": 545.0, "xi": 0.05, "gain_error_db": 0.01, "leak": 1e-3, "ground_leak": 1e-2 } }
 //! ```
 //! Matrices are lists of rows. A mapping's `matrix` has a row per output and a column per
 //! input; every mapping and both masses are optional (a plant without interferometers has
 //! no `interferometers`). The masses are the rigid-body mass matrices of the VIBISIO and of the
-//! MPLAT with its specimen allowance, for motions of the top-plate centre.
+//! MPLAT with its specimen allowance, for motions of the top-plate centre. The wrench estimate
+//! is the one fitted on the plant (structure/wrench_estimate.rs, docs/models.md 4.3), with its
+//! fit's figures.
 
 use std::path::Path;
 
@@ -19,6 +23,7 @@ use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
 
 use crate::structure::geometry::{Geometry, Mapping};
+use crate::structure::wrench_estimate::WrenchEstimate;
 
 pub const FORMAT: &str = "mvms-geometry";
 pub const VERSION: u32 = 1;
@@ -61,6 +66,21 @@ struct GeometryText {
     vibisio_mass: Option<Vec<Vec<f64>>>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     mplat_mass: Option<Vec<Vec<f64>>>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    wrench_estimate: Option<EstimateText>,
+}
+
+#[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct EstimateText {
+    inputs: Vec<String>,
+    outputs: Vec<String>,
+    matrix: Vec<Vec<f64>>,
+    condition: f64,
+    xi: f64,
+    gain_error_db: f64,
+    leak: f64,
+    ground_leak: f64,
 }
 
 /// The geometry with what the plant file alone cannot give: the bodies' masses.
@@ -70,6 +90,7 @@ pub struct GeometryFile {
     pub geometry: Geometry,
     pub vibisio_mass: Option<DMatrix<f64>>,
     pub mplat_mass: Option<DMatrix<f64>>,
+    pub wrench_estimate: Option<WrenchEstimate>,
 }
 
 fn rows(m: &DMatrix<f64>) -> Vec<Vec<f64>> {
@@ -120,6 +141,19 @@ impl GeometryFile {
             mplat_actuators: g.mplat_actuators.as_ref().map(mapping_text),
             vibisio_mass: self.vibisio_mass.as_ref().map(rows),
             mplat_mass: self.mplat_mass.as_ref().map(rows),
+            wrench_estimate: self.wrench_estimate.as_ref().map(|e| {
+                let m = mapping_text(&e.mapping);
+                EstimateText {
+                    inputs: m.inputs,
+                    outputs: m.outputs,
+                    matrix: m.matrix,
+                    condition: m.condition,
+                    xi: e.xi,
+                    gain_error_db: e.gain_error_db,
+                    leak: e.leak,
+                    ground_leak: e.ground_leak,
+                }
+            }),
         };
         // Serialising plain numbers and strings cannot fail.
         serde_json::to_string_pretty(&text).unwrap_or_default() + "\n"
@@ -156,6 +190,21 @@ impl GeometryFile {
             },
             vibisio_mass: mass(parsed.vibisio_mass, "vibisio_mass").map_err(content)?,
             mplat_mass: mass(parsed.mplat_mass, "mplat_mass").map_err(content)?,
+            wrench_estimate: parsed
+                .wrench_estimate
+                .map(|e| {
+                    let text =
+                        MappingText { inputs: e.inputs, outputs: e.outputs, matrix: e.matrix, condition: e.condition };
+                    mapping(text, "wrench_estimate").map(|mapping| WrenchEstimate {
+                        mapping,
+                        xi: e.xi,
+                        gain_error_db: e.gain_error_db,
+                        leak: e.leak,
+                        ground_leak: e.ground_leak,
+                    })
+                })
+                .transpose()
+                .map_err(content)?,
         })
     }
 

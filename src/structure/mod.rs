@@ -16,6 +16,7 @@ pub mod plant_data;
 pub mod ports;
 pub mod reference;
 pub mod reference_plant;
+pub mod wrench_estimate;
 
 pub use equivalent::{Actuators, Damping, EquivalentModel, Excitation};
 pub use error::StructureError;

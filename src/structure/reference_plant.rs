@@ -171,15 +171,17 @@ pub fn condensed_plant(reference: &ReferenceModel) -> Result<PlantData, Structur
 /// The geometry file of the reference Craig-Bampton plant (docs/models.md 2.10): the mappings
 /// derived from the plant's ports and the rigid motions of the model's node coordinates, and
 /// the VIBISIO's and the MPLAT's rigid-body masses from the reference model's parts (which the
-/// plant file does not record).
+/// plant file does not record), and the IUT wrench estimate fitted on the plant.
 pub fn reference_geometry(reference: &ReferenceModel, plant: &PlantData) -> Result<GeometryFile, StructureError> {
     let geometry = Geometry::from_rigid_motions(plant, &rigid_motions(reference, plant.dofs())?)
         .map_err(|e| StructureError::Interface(e.to_string()))?;
+    let wrench_estimate = super::wrench_estimate::fit(plant, &geometry, super::wrench_estimate::DEFAULT_XI)?;
     Ok(GeometryFile {
         description: format!("geometry of {}", plant.description),
         geometry,
         vibisio_mass: Some(symmetric(&reference.rigid_mass_at_top_plate(Part::Vibisio)?)),
         mplat_mass: Some(symmetric(&reference.rigid_mass_at_top_plate(Part::Mplat)?)),
+        wrench_estimate,
     })
 }
 

@@ -48,28 +48,39 @@ pub fn reference_plants(args: &ReferencePlantsArgs) -> Result<(), String> {
             }
             let path = args.output.join(mvms::models::GEOMETRY_RESOURCE);
             geometry.write(&path).map_err(|e| format!("{}: {e}", path.display()))?;
-            print_geometry(&path, &geometry.geometry);
+            print_geometry(&path, &geometry);
         }
     }
     println!("built in {:.1} s", begin.elapsed().as_secs_f64());
     Ok(())
 }
 
-/// What a geometry file holds, with the condition numbers of the kinematics it inverts.
-fn print_geometry(path: &std::path::Path, geometry: &mvms::structure::geometry::Geometry) {
+/// What a geometry file holds, with the condition numbers of the kinematics it inverts and the
+/// wrench estimate's fit.
+fn print_geometry(path: &std::path::Path, file: &mvms::io::geometry::GeometryFile) {
+    let geometry = &file.geometry;
     let parts = [
         ("seismometers", &geometry.seismometers),
         ("interferometers", &geometry.interferometers),
         ("VIBISIO actuators", &geometry.vibisio_actuators),
         ("MPLAT actuators", &geometry.mplat_actuators),
     ];
-    let listed: Vec<String> = parts
+    let mut listed: Vec<String> = parts
         .iter()
         .map(|(what, m)| match m {
             Some(m) => format!("{what} (condition number {:.2})", m.condition),
             None => format!("no {what}"),
         })
         .collect();
+    let (low, high) = mvms::structure::wrench_estimate::REPORT_BAND;
+    listed.push(match &file.wrench_estimate {
+        Some(e) => format!(
+            "the IUT wrench estimate fitted at xi = {} (condition number {:.0}; from {low} to {high} Hz, \
+             within {:.3} dB, cross-talk {:.1e}, ground {:.1e} per m/s^2)",
+            e.xi, e.mapping.condition, e.gain_error_db, e.leak, e.ground_leak
+        ),
+        None => "no fitted IUT wrench estimate (it needs all four seismometers, the interferometers and both sets of coils): the MPLAT controller uses the rigid-body one".into(),
+    });
     println!("{}: {}", path.display(), listed.join(", "));
 }
 
@@ -723,14 +734,18 @@ fn write_user_geometry(
     let path = output.join("geometry.json");
     match mvms::structure::geometry::Geometry::of_with_ends(data, ends) {
         Ok(geometry) => {
+            let wrench_estimate =
+                mvms::structure::wrench_estimate::fit(data, &geometry, mvms::structure::wrench_estimate::DEFAULT_XI)
+                    .map_err(|e| format!("{}: the IUT wrench estimate: {e}", path.display()))?;
             let file = GeometryFile {
                 description: format!("geometry of {}", data.description),
                 geometry,
                 vibisio_mass: mass(&map.vibisio_mass),
                 mplat_mass: mass(&map.mplat_mass),
+                wrench_estimate,
             };
             file.write(&path).map_err(|e| format!("{}: {e}", path.display()))?;
-            print_geometry(&path, &file.geometry);
+            print_geometry(&path, &file);
             std::fs::read(&path).map(Some).map_err(|e| format!("{}: {e}", path.display()))
         }
         Err(e) => {
