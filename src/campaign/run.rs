@@ -115,6 +115,7 @@ impl<'a> Runner<'a> {
             replacements: case.overrides.replacements.clone(),
             record: Some(campaign.record.clone()),
             record_every: campaign.record_every,
+            record_mean: false,
             quiet: true,
             algorithm: Algorithm::Jacobi,
         };

@@ -102,6 +102,10 @@ pub struct Options {
     pub record: Option<Vec<VariablePath>>,
     /// Record every n-th communication point; 1 (or 0): every one.
     pub record_every: usize,
+    /// Record, at every n-th point, the mean of the n points since the last row instead of the
+    /// point itself: a boxcar anti-alias filter for signals with content above half the record
+    /// rate (a differentiated noise, a staircase), which sampling alone folds into the band.
+    pub record_mean: bool,
     /// Keep the FMUs' OK-level log messages off standard error.
     pub quiet: bool,
     pub algorithm: Algorithm,
@@ -291,7 +295,10 @@ pub struct Simulation {
     step_ns: i64,
     steps: u64,
     record_every: u64,
+    record_mean: bool,
     row: Vec<f64>,
+    /// The sums of the points since the last row, when recording means.
+    sums: Vec<f64>,
 }
 
 fn seconds_to_ns(what: &str, seconds: f64) -> Result<i64, CosimError> {
@@ -357,7 +364,9 @@ impl Simulation {
             step_ns: experiment.step_ns,
             steps: experiment.steps,
             record_every: options.record_every.max(1) as u64,
+            record_mean: options.record_mean,
             row: Vec::new(),
+            sums: Vec::new(),
         };
         // Initial outputs travel along every chain of the structure: each transfer carries them
         // one connection further, through the outputs that depend directly on inputs.
@@ -447,6 +456,31 @@ impl Simulation {
     }
 
     fn sample(&mut self, k: u64, observer: &mut dyn Observer) -> Result<(), CosimError> {
+        self.read_row(k)?;
+        observer.record(self.time(k), &self.row)
+    }
+
+    /// Adds point k to the sums, and at every `record_every`-th point records their mean
+    /// (each point of the interval (t - interval, t] counted once).
+    fn accumulate(&mut self, k: u64, observer: &mut dyn Observer) -> Result<(), CosimError> {
+        self.read_row(k)?;
+        self.sums.resize(self.row.len(), 0.0);
+        for (sum, &value) in self.sums.iter_mut().zip(&self.row) {
+            *sum += value;
+        }
+        if k.is_multiple_of(self.record_every) {
+            let count = self.record_every as f64;
+            for (value, sum) in self.row.iter_mut().zip(self.sums.iter_mut()) {
+                *value = *sum / count;
+                *sum = 0.0;
+            }
+            observer.record(self.time(k), &self.row)?;
+        }
+        Ok(())
+    }
+
+    /// The recorded values at point k into `row`, refusing a value that is not finite.
+    fn read_row(&mut self, k: u64) -> Result<(), CosimError> {
         let time = self.time(k);
         for (channels, instance) in self.recorded.iter_mut().zip(&mut self.instances) {
             channels.read(instance)?;
@@ -465,11 +499,11 @@ impl Simulation {
                 });
             }
         }
-        observer.record(time, &self.row)
+        Ok(())
     }
 
     /// Runs from start to stop, handing the recorded values to `observer` at the start and
-    /// after every `record_every`-th step; `progress` is called with the time after each step.
+    /// after every `record_every`-th step (their means over the interval, with `record_mean`); `progress` is called with the time after each step.
     /// On a failure the observer holds every communication point up to the last good one.
     pub fn run(&mut self, observer: &mut dyn Observer, progress: &mut dyn FnMut(f64)) -> Result<(), CosimError> {
         self.sample(0, observer)?;
@@ -486,7 +520,9 @@ impl Simulation {
                 Algorithm::GaussSeidel => self.gauss_seidel_step(time, step, reached)?,
             }
             // As libcosim's observers: the values right after the step, before any input moves.
-            if k % self.record_every == 0 {
+            if self.record_mean && self.record_every > 1 {
+                self.accumulate(k, observer)?;
+            } else if k % self.record_every == 0 {
                 self.sample(k, observer)?;
             }
             if self.algorithm == Algorithm::Jacobi {

@@ -227,7 +227,8 @@ def test_an_algebraic_loop_is_reported_by_the_names_in_it(tmp_path):
 def test_parameter_sets_and_the_record_interval(tmp_path):
     """--parameter-set applies an .ssv to one component, or one with Component.variable names to
     the system (as --set would), and --record-interval keeps every n-th communication point of
-    the same run."""
+    the same run; with --record-mean, each row is the mean of the n points up to it (the start
+    row stays the start point)."""
     ssv = tmp_path / "gain.ssv"
     ssv.write_text('''<?xml version="1.0" encoding="UTF-8"?>
 <ssv:ParameterSet xmlns:ssv="http://ssp-standard.org/SSP1/SystemStructureParameterValues" version="1.0" name="gain">
@@ -241,7 +242,9 @@ def test_parameter_sets_and_the_record_interval(tmp_path):
     runs = {}
     for name, arguments in [("ssv", ["--parameter-set", f"skyhook={ssv}"]), ("set", ["--set", "skyhook.g=400"]),
                             ("system", ["--parameter-set", str(system_ssv)]),
-                            ("every", ["--set", "skyhook.g=400", "--record-interval", "0.01"]), ("nominal", [])]:
+                            ("every", ["--set", "skyhook.g=400", "--record-interval", "0.01"]),
+                            ("mean", ["--set", "skyhook.g=400", "--record-interval", "0.01", "--record-mean"]),
+                            ("nominal", [])]:
         output = tmp_path / f"{name}.csv"
         simulate(FMU_DIR / "ActuatorMode.ssp", "--stop", 2, "--record", "plant.a1", "--output", output, *arguments)
         runs[name] = read_csv(output)[1]
@@ -249,6 +252,12 @@ def test_parameter_sets_and_the_record_interval(tmp_path):
     assert np.array_equal(runs["system"], runs["set"])
     assert not np.array_equal(runs["ssv"], runs["nominal"])
     assert np.array_equal(runs["every"], runs["set"][::10])
+    every_step, mean = runs["set"][:, 1], runs["mean"][:, 1]
+    means = every_step[1:].reshape(-1, 10).mean(axis=1)
+    assert np.array_equal(runs["mean"][:, 0], runs["every"][:, 0])
+    assert mean[0] == every_step[0] and len(mean) == len(means) + 1
+    assert np.allclose(mean[1:], means, rtol=1e-12, atol=1e-12 * np.abs(every_step).max())
+    assert not np.allclose(mean, runs["every"][:, 1])
 
 
 GAIN = textwrap.dedent("""

@@ -41,6 +41,11 @@ pub struct SimulateArgs {
     /// Record every this many seconds (a whole number of steps; default: every step).
     #[arg(long)]
     record_interval: Option<f64>,
+    /// Record, at each interval's end, the mean over the interval's communication points
+    /// rather than the point itself: a boxcar anti-alias filter for a signal with content above
+    /// half the record rate, such as an estimate that differentiates a sensor's noise.
+    #[arg(long, requires = "record_interval")]
+    record_mean: bool,
     /// The CSV to write: time, then one column per recorded variable.
     #[arg(long)]
     output: Option<PathBuf>,
@@ -98,6 +103,7 @@ pub fn run(args: SimulateArgs) -> Result<(), String> {
         replacements: pairs(&args.replace, "--replace")?,
         record: None,
         record_every: 1,
+        record_mean: args.record_mean,
         quiet: args.quiet,
         algorithm: match args.algorithm {
             AlgorithmArg::Jacobi => Algorithm::Jacobi,
