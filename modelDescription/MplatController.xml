@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="MplatController" guid="{99de1936-7111-566f-b485-123831e13875}" description="MPLAT controller in six DoF: the six interferometers to the MPLAT's motions relative to the VIBISIO at the top-plate centre, an H-infinity design per DoF (resources/hinf_mplat_&lt;axis&gt;.json, `mvms hinf` on the axis's 2DoF equivalent) as an acceleration command, the MPLAT's mass matrix, the six MPLAT coil forces each saturated at its own limit; and the IUT wrench measured: the MPLAT's mass matrix times its acceleration (seismometers 1-3 plus the interferometers) minus the coils' wrench; geometry from resources/mvms_cb.geometry.json" generationTool="mvms-fmu 0.1.0" version="0.1.0" license="Apache-2.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="MplatController" guid="{b5591699-05f7-5d0d-a215-7f930b66a782}" description="MPLAT controller in six DoF: the six interferometers to the MPLAT's motions relative to the VIBISIO at the top-plate centre, an H-infinity design per DoF (resources/hinf_mplat_&lt;axis&gt;.json, `mvms hinf` on the axis's 2DoF equivalent) as an acceleration command, the MPLAT's mass matrix, the six MPLAT coil forces each saturated at its own limit; and the IUT wrench measured: the geometry's wrench estimate fitted on the plant, a constant combination of the four seismometers' motions, the interferometers' and both sets of coil forces (or the rigid-body estimate, the MPLAT's mass matrix times its acceleration minus the coils' wrench); geometry from resources/mvms_cb.geometry.json" generationTool="mvms-fmu 0.1.0" version="0.1.0" license="Apache-2.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="MplatController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="Hz">
@@ -146,26 +146,59 @@
     <ScalarVariable name="m_z" valueReference="37" description="Wrench demanded of the MPLAT at the top-plate centre, before the saturation" causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m"/>
     </ScalarVariable>
-    <ScalarVariable name="f_iut_est_x" valueReference="38" description="IUT wrench measured at the top-plate centre: M (a_VIBISIO + d'') minus the coils' wrench" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="f_iut_est_x" valueReference="38" description="IUT wrench measured at the top-plate centre (docs/models.md 4.3)" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="f_iut_est_y" valueReference="39" description="IUT wrench measured at the top-plate centre: M (a_VIBISIO + d'') minus the coils' wrench" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="f_iut_est_y" valueReference="39" description="IUT wrench measured at the top-plate centre (docs/models.md 4.3)" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="f_iut_est_z" valueReference="40" description="IUT wrench measured at the top-plate centre: M (a_VIBISIO + d'') minus the coils' wrench" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="f_iut_est_z" valueReference="40" description="IUT wrench measured at the top-plate centre (docs/models.md 4.3)" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
-    <ScalarVariable name="m_iut_est_x" valueReference="41" description="IUT wrench measured at the top-plate centre: M (a_VIBISIO + d'') minus the coils' wrench" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="m_iut_est_x" valueReference="41" description="IUT wrench measured at the top-plate centre (docs/models.md 4.3)" causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m"/>
     </ScalarVariable>
-    <ScalarVariable name="m_iut_est_y" valueReference="42" description="IUT wrench measured at the top-plate centre: M (a_VIBISIO + d'') minus the coils' wrench" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="m_iut_est_y" valueReference="42" description="IUT wrench measured at the top-plate centre (docs/models.md 4.3)" causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m"/>
     </ScalarVariable>
-    <ScalarVariable name="m_iut_est_z" valueReference="43" description="IUT wrench measured at the top-plate centre: M (a_VIBISIO + d'') minus the coils' wrench" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="m_iut_est_z" valueReference="43" description="IUT wrench measured at the top-plate centre (docs/models.md 4.3)" causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m"/>
     </ScalarVariable>
     <ScalarVariable name="saturated" valueReference="44" description="Whether any actuator's demand exceeds its limit" causality="output" variability="discrete" initial="calculated">
       <Boolean/>
+    </ScalarVariable>
+    <ScalarVariable name="volt_seismometer4_x" valueReference="45" description="Seismometer channel voltage (SeismometerArray); the fitted estimate reads it" causality="input" variability="continuous">
+      <Real unit="V" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="volt_seismometer4_y" valueReference="46" description="Seismometer channel voltage (SeismometerArray); the fitted estimate reads it" causality="input" variability="continuous">
+      <Real unit="V" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="volt_seismometer4_z" valueReference="47" description="Seismometer channel voltage (SeismometerArray); the fitted estimate reads it" causality="input" variability="continuous">
+      <Real unit="V" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="f_c_ACT_VB_L_-X-Y" valueReference="48" description="Force command of the VIBISIO actuator (VibisioController); the fitted estimate reads it" causality="input" variability="continuous">
+      <Real unit="N" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="f_c_ACT_VB_H_-X-Y" valueReference="49" description="Force command of the VIBISIO actuator (VibisioController); the fitted estimate reads it" causality="input" variability="continuous">
+      <Real unit="N" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="f_c_ACT_VB_L_-X+Y" valueReference="50" description="Force command of the VIBISIO actuator (VibisioController); the fitted estimate reads it" causality="input" variability="continuous">
+      <Real unit="N" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="f_c_ACT_VB_H_-X+Y" valueReference="51" description="Force command of the VIBISIO actuator (VibisioController); the fitted estimate reads it" causality="input" variability="continuous">
+      <Real unit="N" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="f_c_ACT_VB_L_+X" valueReference="52" description="Force command of the VIBISIO actuator (VibisioController); the fitted estimate reads it" causality="input" variability="continuous">
+      <Real unit="N" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="f_c_ACT_VB_H_+X" valueReference="53" description="Force command of the VIBISIO actuator (VibisioController); the fitted estimate reads it" causality="input" variability="continuous">
+      <Real unit="N" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="f_velocity" valueReference="54" description="Corner of the high-pass that the seismometers' velocity estimate keeps in place of the band-pass's lower corner (docs/models.md 4.3)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="Hz" min="0.000001" max="1" start="0.001"/>
+    </ScalarVariable>
+    <ScalarVariable name="rigid_estimate" valueReference="55" description="Measure the IUT wrench with the rigid-body estimate (docs/models.md 4.2) rather than the geometry's fitted one; a geometry without a fitted one always uses it" causality="parameter" variability="fixed" initial="exact">
+      <Boolean start="false"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

@@ -104,7 +104,8 @@ def sensor_mode():
         comment="Sensor (measurement) mode of docs/models.md 4.3 on the full Craig-Bampton plant: an IUT wrench of six"
                 " independent random components at the top-plate centre; the six interferometers and the VIBISIO's"
                 " seismometers into the six-DoF MPLAT controller, whose six coil forces hold the MPLAT and whose"
-                " f_iut_est_* / m_iut_est_* measure the wrench. The VIBISIO's own loop (the actuator mode's sky-hook"
+                " f_iut_est_* / m_iut_est_* measure the wrench (the estimate fitted on the plant, which also reads the"
+                " ground's seismometer and the VIBISIO's coil forces). The VIBISIO's own loop (the actuator mode's sky-hook"
                 " per DoF) runs too: it damps the isolator's modes, which the estimate would otherwise read"
                 " (docs/models.md 4.3)."
                 " The estimate differentiates the interferometers' 1 nm noise twice: read it through a low-pass.",
@@ -129,7 +130,8 @@ def sensor_mode():
     estimates = ["f_iut_est_x", "f_iut_est_y", "f_iut_est_z", "m_iut_est_x", "m_iut_est_y", "m_iut_est_z"]
     elements.append(component("mplat", "MplatController",
                               [(f"d_meas{k}", "input", "m") for k in range(1, 7)]
-                              + [(f"volt_{c}", "input", "V") for c in CHANNELS[:9]]
+                              + [(f"volt_{c}", "input", "V") for c in CHANNELS]
+                              + [(f"f_c_{label}", "input", "N") for label in VB]
                               + [(f"f_c_{label}", "output", "N") for label in MP]
                               + [(e, "output", "N" if k < 3 else "N.m") for k, e in enumerate(estimates)]))
     text += "".join(elements) + "    </ssd:Elements>\n    <ssd:Connections>\n"
@@ -141,12 +143,13 @@ def sensor_mode():
     for c in CHANNELS:
         text += connection("plant", f"v_{c}", "seismometers", f"v_{c}")
         text += connection("seismometers", f"volt_{c}", "vibisio", f"volt_{c}")
-    for c in CHANNELS[:9]:
+    for c in CHANNELS:
         text += connection("seismometers", f"volt_{c}", "mplat", f"volt_{c}")
     for label in MP:
         text += connection("mplat", f"f_c_{label}", "plant", f"f_c_{label}")
     for label in VB:
         text += connection("vibisio", f"f_c_{label}", "plant", f"f_c_{label}")
+        text += connection("vibisio", f"f_c_{label}", "mplat", f"f_c_{label}")
     return text + FOOTER.format(stop=100, step=0.0001)
 
 

@@ -3,26 +3,32 @@
 //! relative to the VIBISIO at the top-plate centre; per DoF an H-infinity design of `mvms hinf`
 //! on that axis (resources/hinf_mplat_<axis>.json, each normalised to a 67.1 kg MPLAT) gives
 //! an acceleration command, the MPLAT's mass matrix makes it a wrench, and the wrench goes to
-//! the six MPLAT coils, each saturated at its own limit. The IUT wrench is the MPLAT's mass
-//! matrix times its absolute acceleration (the VIBISIO's, from seismometers 1 to 3, plus the
-//! relative one, from the interferometers) minus the wrench the coils apply (docs/models.md
-//! 4.2). The geometry comes from resources/mvms_cb.geometry.json.
+//! the six MPLAT coils, each saturated at its own limit.
+//!
+//! The IUT wrench is a constant combination of 45 signals: the VIBISIO's acceleration and
+//! velocity (seismometers 1 to 3), the ground's velocity (seismometer 4), the MPLAT's relative
+//! displacement and its two derivatives (the interferometers), and the forces of both sets of
+//! coils. The combination is the geometry's `wrench_estimate`, fitted on the plant
+//! (structure/wrench_estimate.rs); without one, or with `rigid_estimate`, it is the rigid-body
+//! estimate of docs/models.md 4.2, the MPLAT's mass matrix times its absolute acceleration
+//! minus the coils' wrench. The geometry comes from resources/mvms_cb.geometry.json.
 
 use nalgebra::{DMatrix, Matrix6, Vector6};
 
 use super::hinf_controller::read_controller;
 use super::linear::{configuration, Linear, LinearModel};
 use super::seismometer_array::VOLT_NAMES;
-use super::vibisio_controller::{read_geometry, required, WRENCH_NAMES};
+use super::vibisio_controller::{read_geometry, required, FORCE_NAMES as VIBISIO_FORCE_NAMES, WRENCH_NAMES};
 use super::GEOMETRY_RESOURCE;
 use crate::control::saturate;
 use crate::lti::{sum_of_paths, Path, StateSpace};
 use crate::model::{Kind, Model, ModelError, ModelSpec, Resources, Unit, Values, Variable};
 use crate::structure::ports::{with_actuator_labels, ACTUATOR_LABELS};
+use crate::structure::wrench_estimate::{column, signals, SIGNAL_COUNT};
 
 pub const SPEC: ModelSpec = ModelSpec {
     identifier: "MplatController",
-    description: "MPLAT controller in six DoF: the six interferometers to the MPLAT's motions relative to the VIBISIO at the top-plate centre, an H-infinity design per DoF (resources/hinf_mplat_<axis>.json, `mvms hinf` on the axis's 2DoF equivalent) as an acceleration command, the MPLAT's mass matrix, the six MPLAT coil forces each saturated at its own limit; and the IUT wrench measured: the MPLAT's mass matrix times its acceleration (seismometers 1-3 plus the interferometers) minus the coils' wrench; geometry from resources/mvms_cb.geometry.json",
+    description: "MPLAT controller in six DoF: the six interferometers to the MPLAT's motions relative to the VIBISIO at the top-plate centre, an H-infinity design per DoF (resources/hinf_mplat_<axis>.json, `mvms hinf` on the axis's 2DoF equivalent) as an acceleration command, the MPLAT's mass matrix, the six MPLAT coil forces each saturated at its own limit; and the IUT wrench measured: the geometry's wrench estimate fitted on the plant, a constant combination of the four seismometers' motions, the interferometers' and both sets of coil forces (or the rigid-body estimate, the MPLAT's mass matrix times its acceleration minus the coils' wrench); geometry from resources/mvms_cb.geometry.json",
     variables,
     create,
     default_stop_time: 10.0,
@@ -49,9 +55,14 @@ const LIMIT_NAMES: [&str; 6] = with_actuator_labels!(mplat_prefixed, "f_sat_");
 const D_MEAS_NAMES: [&str; 6] = ["d_meas1", "d_meas2", "d_meas3", "d_meas4", "d_meas5", "d_meas6"];
 const ESTIMATE_NAMES: [&str; 6] = ["f_iut_est_x", "f_iut_est_y", "f_iut_est_z", "m_iut_est_x", "m_iut_est_y", "m_iut_est_z"];
 const AXES: [&str; 6] = ["x", "y", "z", "rx", "ry", "rz"];
-/// Seismometers 1 to 3, on the VIBISIO.
+/// Seismometers 1 to 3, on the VIBISIO, then seismometer 4 on the base.
 const VIBISIO_CHANNELS: usize = 9;
-const INPUTS: usize = 6 + VIBISIO_CHANNELS;
+const GROUND_CHANNELS: usize = 3;
+/// The inputs of the stepped system: the interferometers, the twelve channels, then the
+/// MPLAT's coil forces (its own last commands, which the plant applies over the step) and the
+/// VIBISIO's.
+const CHANNELS_END: usize = 6 + VIBISIO_CHANNELS + GROUND_CHANNELS;
+const INPUTS: usize = CHANNELS_END + 12;
 
 fn wrench_kind(dof: usize) -> Kind {
     Kind::Real(if dof < 3 { Unit::NEWTON } else { Unit::NEWTON_METRE })
@@ -72,8 +83,13 @@ crate::variables! {
     VOLTS[VIBISIO_CHANNELS] = |k| Variable::input(VOLT_NAMES[k], Kind::Real(Unit::VOLT), 0.0, "Seismometer channel voltage (SeismometerArray)"),
     FORCES[6] = |j| Variable::output(FORCE_NAMES[j], Kind::Real(Unit::NEWTON), "Force command of the MPLAT actuator, saturated at its limit"),
     WRENCH[6] = |d| Variable::output(WRENCH_NAMES[d], wrench_kind(d), "Wrench demanded of the MPLAT at the top-plate centre, before the saturation"),
-    ESTIMATE[6] = |d| Variable::output(ESTIMATE_NAMES[d], wrench_kind(d), "IUT wrench measured at the top-plate centre: M (a_VIBISIO + d'') minus the coils' wrench"),
+    ESTIMATE[6] = |d| Variable::output(ESTIMATE_NAMES[d], wrench_kind(d), "IUT wrench measured at the top-plate centre (docs/models.md 4.3)"),
     SATURATED = Variable::output("saturated", Kind::Boolean, "Whether any actuator's demand exceeds its limit"),
+    /// Seismometer 4, on the base: the ground's motion, which the fitted estimate reads.
+    GROUND_VOLTS[GROUND_CHANNELS] = |k| Variable::input(VOLT_NAMES[VIBISIO_CHANNELS + k], Kind::Real(Unit::VOLT), 0.0, "Seismometer channel voltage (SeismometerArray); the fitted estimate reads it"),
+    VIBISIO_FORCES[6] = |j| Variable::input(VIBISIO_FORCE_NAMES[j], Kind::Real(Unit::NEWTON), 0.0, "Force command of the VIBISIO actuator (VibisioController); the fitted estimate reads it"),
+    F_VELOCITY = Variable::parameter("f_velocity", HERTZ, 0.001, "Corner of the high-pass that the seismometers' velocity estimate keeps in place of the band-pass's lower corner (docs/models.md 4.3)").min(1e-6).max(1.0),
+    RIGID_ESTIMATE = Variable::parameter("rigid_estimate", Kind::Boolean, 0.0, "Measure the IUT wrench with the rigid-body estimate (docs/models.md 4.2) rather than the geometry's fitted one; a geometry without a fitted one always uses it"),
 }
 
 fn create(resources: Resources) -> Result<Box<dyn Model>, ModelError> {
@@ -112,14 +128,49 @@ fn create(resources: Resources) -> Result<Box<dyn Model>, ModelError> {
     }
     // The shapes are checked above (`required`, and the mass's own read), so these are 6 x 6.
     let six = |m: &DMatrix<f64>| Matrix6::from_iterator(m.iter().copied());
+    let mass = six(&mass);
+    let wrench_of_forces = six(&wrench_of_forces);
+    let fitted = match &file.wrench_estimate {
+        Some(e) => {
+            let m = &e.mapping;
+            if m.inputs.iter().map(String::as_str).ne(signals()) || m.matrix.shape() != (6, SIGNAL_COUNT) {
+                return Err(ModelError::Resource {
+                    path,
+                    reason: format!(
+                        "the wrench estimate reads {} signals ({:?}...), this controller gives the {SIGNAL_COUNT} of docs/models.md 4.3",
+                        m.inputs.len(),
+                        m.inputs.iter().take(3).collect::<Vec<_>>()
+                    ),
+                });
+            }
+            Some(m.matrix.clone())
+        }
+        None => None,
+    };
     Ok(Linear::boxed(MplatController {
         seismometers,
         interferometers,
         actuators: six(&actuators),
-        wrench_of_forces: six(&wrench_of_forces),
-        mass: six(&mass),
+        mass,
+        fitted,
+        rigid: rigid_estimate(&mass, &wrench_of_forces),
+        estimate: DMatrix::zeros(6, SIGNAL_COUNT),
         designs,
     }))
+}
+
+/// The rigid-body estimate of docs/models.md 4.2 over the fitted estimate's signals:
+/// M (a_VIBISIO + d'') minus the wrench of the MPLAT's coil forces.
+fn rigid_estimate(mass: &Matrix6<f64>, wrench_of_forces: &Matrix6<f64>) -> DMatrix<f64> {
+    let mut e = DMatrix::zeros(6, SIGNAL_COUNT);
+    for d in 0..6 {
+        for j in 0..6 {
+            e[(d, column::ACCELERATION + j)] = mass[(d, j)];
+            e[(d, column::RELATIVE_ACCELERATION + j)] = mass[(d, j)];
+            e[(d, column::MPLAT_FORCES + j)] = -wrench_of_forces[(d, j)];
+        }
+    }
+    e
 }
 
 struct MplatController {
@@ -127,31 +178,40 @@ struct MplatController {
     seismometers: DMatrix<f64>,
     /// The MPLAT's six motions relative to the VIBISIO from the six interferometers.
     interferometers: DMatrix<f64>,
-    /// The six coil forces of a wrench at the top-plate centre, and its inverse.
+    /// The six coil forces of a wrench at the top-plate centre.
     actuators: Matrix6<f64>,
-    wrench_of_forces: Matrix6<f64>,
     /// The MPLAT's rigid-body mass matrix at the top-plate centre, with the IUT.
     mass: Matrix6<f64>,
+    /// The IUT wrench over the signals of docs/models.md 4.3: the geometry's fitted estimate,
+    /// the rigid-body one, and the one in use (set by `build`).
+    fitted: Option<DMatrix<f64>>,
+    rigid: DMatrix<f64>,
+    estimate: DMatrix<f64>,
     /// K_d(s) per DoF, x to rz.
     designs: Vec<StateSpace>,
 }
 
 impl LinearModel for MplatController {
-    /// Inputs: the six interferometers, then the nine VIBISIO channels. Outputs: each DoF's
-    /// K_d(s) d_d, then the six components of M (a_VIBISIO + d'').
+    /// Inputs: the six interferometers, the nine VIBISIO channels and the three ground ones,
+    /// the twelve coil forces. Outputs: each DoF's K_d(s) d_d, then the estimate.
     fn build(&mut self, values: &Values) -> Result<StateSpace, ModelError> {
+        self.estimate = match (&self.fitted, values.get(vr::RIGID_ESTIMATE) != 0.0) {
+            (Some(fitted), false) => fitted.clone(),
+            _ => self.rigid.clone(),
+        };
         let corner = values.get(vr::F_ESTIMATE);
-        let seismometer =
-            crate::sensors::acceleration_from_seismometer(values.get(vr::F_LOW), values.get(vr::F_HIGH), corner)
-                .and_then(|tf| tf.to_state_space())
-                .map_err(configuration)?;
-        let relative = crate::sensors::acceleration_from_displacement(corner)
-            .and_then(|tf| tf.to_state_space())
-            .map_err(configuration)?;
+        // Every channel's [acceleration, velocity] and every relative DoF's [d, d', d''] in
+        // shared states (docs/models.md 4.3).
+        let seismometer = crate::sensors::seismometer_estimates(
+            values.get(vr::F_LOW),
+            values.get(vr::F_HIGH),
+            values.get(vr::F_VELOCITY),
+            corner,
+        )
+        .map_err(configuration)?;
+        let relative = crate::sensors::displacement_estimates(corner).map_err(configuration)?;
         let sensitivity = values.get(vr::SENSITIVITY);
-        let mass_seismometers = self.mass * &self.seismometers / sensitivity;
-        let mass_interferometers = self.mass * &self.interferometers;
-        let mut paths = Vec::with_capacity(18);
+        let mut paths = Vec::with_capacity(21);
         for (d, design) in self.designs.iter().enumerate() {
             let mut weights = vec![0.0; INPUTS];
             for (j, w) in weights.iter_mut().take(6).enumerate() {
@@ -159,26 +219,72 @@ impl LinearModel for MplatController {
             }
             paths.push(Path { system: design.clone(), weights, output: d });
         }
+        // The signal each output of the banks is, from output 6 on (None: not used).
+        let mut signal_of = Vec::with_capacity(39);
         for d in 0..6 {
-            // docs/models.md 4.2: M a_VIBISIO (the filters are the same on every channel, so they act after
-            // the mixing) and M d''.
+            // The filters are the same on every channel, so they act after the mixing.
             let mut weights = vec![0.0; INPUTS];
             for j in 0..VIBISIO_CHANNELS {
-                weights[6 + j] = mass_seismometers[(d, j)];
+                weights[6 + j] = self.seismometers[(d, j)] / sensitivity;
             }
-            paths.push(Path { system: seismometer.clone(), weights, output: 6 + d });
-            let mut weights = vec![0.0; INPUTS];
-            for j in 0..6 {
-                weights[j] = mass_interferometers[(d, j)];
-            }
-            paths.push(Path { system: relative.clone(), weights, output: 6 + d });
+            paths.push(Path { system: seismometer.clone(), weights, output: 6 + signal_of.len() });
+            signal_of.extend([Some(column::ACCELERATION + d), Some(column::VELOCITY + d)]);
         }
-        sum_of_paths(&paths, INPUTS, 12).map_err(configuration)
+        for g in 0..GROUND_CHANNELS {
+            let mut weights = vec![0.0; INPUTS];
+            weights[6 + VIBISIO_CHANNELS + g] = 1.0 / sensitivity;
+            paths.push(Path { system: seismometer.clone(), weights, output: 6 + signal_of.len() });
+            signal_of.extend([None, Some(column::GROUND_VELOCITY + g)]);
+        }
+        for d in 0..6 {
+            let mut weights = vec![0.0; INPUTS];
+            for (j, w) in weights.iter_mut().take(6).enumerate() {
+                *w = self.interferometers[(d, j)];
+            }
+            paths.push(Path { system: relative.clone(), weights, output: 6 + signal_of.len() });
+            signal_of.extend([
+                Some(column::RELATIVE_DISPLACEMENT + d),
+                Some(column::RELATIVE_VELOCITY + d),
+                Some(column::RELATIVE_ACCELERATION + d),
+            ]);
+        }
+        // The coil forces' part, behind the motions' low-pass, one filter per component.
+        let forces = crate::sensors::estimate_low_pass_filter(corner).map_err(configuration)?;
+        let force_output = 6 + signal_of.len();
+        for d in 0..6 {
+            let mut weights = vec![0.0; INPUTS];
+            for j in 0..12 {
+                weights[CHANNELS_END + j] = self.estimate[(d, column::MPLAT_FORCES + j)];
+            }
+            paths.push(Path { system: forces.clone(), weights, output: force_output + d });
+        }
+        let banks = sum_of_paths(&paths, INPUTS, force_output + 6).map_err(configuration)?;
+        // The designs' outputs, then the estimate's motion part: its matrix over the banks'.
+        let mut mixing = DMatrix::zeros(12, banks.outputs());
+        for d in 0..6 {
+            mixing[(d, d)] = 1.0;
+            for (k, signal) in signal_of.iter().enumerate() {
+                if let Some(j) = *signal {
+                    mixing[(6 + d, 6 + k)] = self.estimate[(d, j)];
+                }
+            }
+            mixing[(6 + d, force_output + d)] = 1.0;
+        }
+        StateSpace::new(banks.a().clone(), banks.b().clone(), &mixing * banks.c(), &mixing * banks.d())
+            .map_err(configuration)
     }
 
     fn hold_inputs(&self, values: &Values, u: &mut [f64]) {
         for (k, slot) in u.iter_mut().enumerate() {
-            *slot = if k < 6 { values.get(vr::D_MEAS + k as u32) } else { values.get(vr::VOLTS + (k - 6) as u32) };
+            let k = k as u32;
+            *slot = match k {
+                0..6 => values.get(vr::D_MEAS + k),
+                6..15 => values.get(vr::VOLTS + (k - 6)),
+                15..18 => values.get(vr::GROUND_VOLTS + (k - 15)),
+                // The forces this controller published last, which the plant holds over the step.
+                18..24 => values.get(vr::FORCES + (k - 18)),
+                _ => values.get(vr::VIBISIO_FORCES + (k - 24)),
+            };
         }
     }
 
@@ -199,11 +305,9 @@ impl LinearModel for MplatController {
             forces[j] = applied;
             values.set(vr::FORCES + j as u32, applied);
         }
-        let applied = self.wrench_of_forces * forces;
         for d in 0..6 {
             values.set(vr::WRENCH + d as u32, wrench[d]);
-            // docs/models.md 4.2: what the MPLAT's inertia needs, less what the coils give, is the IUT's.
-            values.set(vr::ESTIMATE + d as u32, y[6 + d] - applied[d]);
+            values.set(vr::ESTIMATE + d as u32, y[6 + d]);
         }
         values.set(vr::SATURATED, if saturated { 1.0 } else { 0.0 });
     }

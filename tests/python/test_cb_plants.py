@@ -339,6 +339,29 @@ def test_a_damaged_plant_resource_is_refused_at_instantiation():
         cleanup(folder)
 
 
+def test_a_wrench_estimate_over_other_signals_is_refused_at_instantiation():
+    """MplatController forms the 45 signals of docs/models.md 4.3 in their order: a geometry
+    whose fitted estimate reads others (here two swapped) would mix them silently, so it is
+    refused, and the log says why."""
+    folder = extract(str(FMU_DIR / "MplatController.fmu"))
+    try:
+        resource = f"{folder}/resources/mvms_cb.geometry.json"
+        geometry = json.loads(open(resource).read())
+        names = geometry["wrench_estimate"]["inputs"]
+        names[0], names[1] = names[1], names[0]
+        open(resource, "w").write(json.dumps(geometry))
+        logbook = Logbook()
+        description = read_model_description(str(FMU_DIR / "MplatController.fmu"))
+        fmu = FMU2Slave(guid=description.guid, unzipDirectory=str(folder), modelIdentifier="MplatController",
+                        instanceName="swapped")
+        with pytest.raises(Exception):
+            fmu.instantiate(callbacks=logbook.callbacks)
+        assert any("mvms_cb.geometry.json" in m and "wrench estimate reads" in m for _, _, m in logbook.messages), \
+            logbook.messages
+    finally:
+        cleanup(folder)
+
+
 def test_the_condensed_design_holds_the_mplat_of_the_condensed_plant_in_sensor_mode():
     """ssp/SensorMode.ssd with its plant swapped for MvmsCondensedCB and HinfController on its
     second design (design = 2, the project's design for the condensed plant), through the FMPy

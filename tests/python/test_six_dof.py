@@ -249,24 +249,88 @@ def test_the_2dof_sensor_mode_measures_the_iut_force_from_0_03_to_10_hz(tmp_path
     assert np.abs(db(np.abs(principle / applied))).max() > 3.0
 
 
-#: Per DoF, what the test holds the estimate to: its gain within this many dB of the applied
-#: wrench, and the other components below this many dB. The issue asks 1 dB and -30 dB;
-#: where the loop misses that, the limit is what it reaches, with a margin (docs/models.md 4.3).
-GAIN_LIMITS = {"x": (1.5, -3.0), "y": (1.5, -3.0), "z": (1.0, -8.0), "rx": (1.0, -30.0), "ry": (1.0, -30.0), "rz": (1.0, -30.0)}
+#: What the test holds each estimated component to (the issue's): within 1 dB and 10 degrees of
+#: the applied wrench over the band, and every other component read below -30 dB.
+GAIN_LIMIT, PHASE_LIMIT, CROSS_LIMIT = 1.0, 10.0, -30.0
 VIBISIO_WRENCH = ["f_x", "f_y", "f_z", "m_x", "m_y", "m_z"]
 ESTIMATES = ["f_iut_est_x", "f_iut_est_y", "f_iut_est_z", "m_iut_est_x", "m_iut_est_y", "m_iut_est_z"]
+
+
+def test_the_fitted_wrench_estimate_reads_the_plants_own_response(tmp_path):
+    """The geometry's wrench estimate (docs/models.md 4.3) against the plant's frequency response
+    computed here with NumPy (plant_file.assembled: the same plant file, ground tied on large
+    masses, 5 % on every mode), not by the code that fitted it. Over 0.03-10 Hz: a unit IUT
+    component reads as itself within 0.05 dB and 0.5 degrees; a unit of another component or
+    of any coil force reads below -45 dB; a unit ground acceleration below 0.05 N or N m.
+    The rigid-body estimate of 4.2, on the same response, misses the band by more than 1 dB
+    laterally: the reason for the fit."""
+    from plant_file import Plant, assembled
+    plant = Plant(ROOT / "data" / "mvms_cb.plant")
+    geometry = json.loads((ROOT / "data" / "mvms_cb.geometry.json").read_text())
+    fitted = geometry["wrench_estimate"]
+    assert fitted["outputs"] == DOFS and len(fitted["inputs"]) == 45 and fitted["xi"] == 0.05
+    E = np.array(fitted["matrix"])
+    T, M, K, C, ground = assembled(plant, xi=fitted["xi"])
+
+    def ports(names):
+        return np.array([T.T @ plant.ports[name] for name in names]).T
+
+    coils = ports([f"ACT_VB_{s}" for s in ["L_-X-Y", "H_-X-Y", "L_-X+Y", "H_-X+Y", "L_+X", "H_+X"]])
+    assert np.allclose(coils, ports(geometry["vibisio_actuators"]["outputs"]))
+    mplat_coils = ports(geometry["mplat_actuators"]["outputs"])
+    seismometers = ports(geometry["seismometers"]["inputs"])
+    ground_seismometer = ports(["seismometer4.x", "seismometer4.y", "seismometer4.z"])
+    interferometers = ports(geometry["interferometers"]["inputs"])
+    S, I = np.array(geometry["seismometers"]["matrix"]), np.array(geometry["interferometers"]["matrix"])
+    # Loads: the IUT's six components, the MPLAT's coils, the VIBISIO's, the ground's accelerations.
+    drive = np.zeros((M.shape[0], 3))
+    for g, name in enumerate(["x", "y", "z"]):
+        row, m0 = ground[name]
+        drive[row, g] = m0
+    loads = np.hstack([ports([f"top_plate.{d}" for d in DOFS]), mplat_coils, coils, drive])
+    mplat_mass = np.array(geometry["mplat_mass"])
+    wrench_of_forces = np.linalg.inv(np.array(geometry["mplat_actuators"]["matrix"]))
+    worst = {"gain": 0.0, "phase": 0.0, "leak": 0.0, "ground": 0.0, "rigid": 0.0}
+    for f in np.geomspace(*BAND, 41):
+        s = 2j * np.pi * f
+        u = np.linalg.solve(K + s**2 * M + s * C, loads)
+        vibisio, relative = S @ (seismometers.T @ u), I @ (interferometers.T @ u)
+        forces = np.zeros((12, loads.shape[1]))
+        forces[:, 6:18] = np.eye(12)
+        signals = np.vstack([s**2 * vibisio, s * vibisio, s * (ground_seismometer.T @ u),
+                             s**2 * relative, s * relative, relative, forces])
+        read = E @ signals
+        own = np.diag(read[:, :6])
+        worst["gain"] = max(worst["gain"], np.abs(db(own)).max())
+        worst["phase"] = max(worst["phase"], np.abs(np.angle(own, deg=True)).max())
+        worst["leak"] = max(worst["leak"], np.abs(read[:, :18] - np.hstack([np.eye(6), np.zeros((6, 12))])).max())
+        worst["ground"] = max(worst["ground"], np.abs(read[:, 18:]).max())
+        # The rigid-body estimate with the MPLAT held (its coils balance the load, d = 0).
+        bordered = np.block([[K + s**2 * M + s * C, -mplat_coils], [interferometers.T, np.zeros((6, 6))]])
+        held = np.linalg.solve(bordered, np.vstack([loads[:, :6], np.zeros((6, 6))]))
+        rigid = mplat_mass @ (s**2 * S @ (seismometers.T @ held[:-6])) - wrench_of_forces @ held[-6:]
+        worst["rigid"] = max(worst["rigid"], np.abs(db(np.diag(rigid))).max())
+    print({k: f"{v:.3g}" for k, v in worst.items()})
+    assert worst["gain"] < 0.05 and worst["phase"] < 0.5
+    assert worst["leak"] < 10 ** (-45 / 20)
+    assert worst["ground"] < 0.05
+    assert worst["rigid"] > 1.0
 
 
 def test_the_cb_sensor_mode_measures_the_iut_wrench_in_six_components(tmp_path):
     """Issue 15, delivery 3 on MvmsCB: an IUT wrench whose six components are multisines of
     eight sines each between 0.03 and 10 Hz, at frequencies of their own (every sixth of 48
-    log-spaced ones), on top of the random disturbance. Each estimated component within 10
-    degrees of the applied one at its frequencies and within GAIN_LIMITS (the issue's 1 dB and
-    -30 dB where the loop reaches them), and each DoF's rms MPLAT displacement 100 times below
-    the open loop's. The VIBISIO's own loop runs meanwhile, and none of its coils is asked for
-    more than its 1 N."""
+    log-spaced ones), on top of the random disturbance. Each estimated component within 1 dB
+    and 10 degrees of the applied one at its frequencies, every other component read below
+    -30 dB, and each DoF's rms MPLAT displacement 100 times below the open loop's. The VIBISIO's
+    own loop runs meanwhile, and none of its coils is asked for more than its 1 N.
+
+    Both the estimate and the applied wrench are recorded as means over each 5 ms (a boxcar
+    anti-alias filter, as a data acquisition would): the estimate differentiates the
+    interferometers' noise twice and the random disturbance is a staircase, and sampled alone
+    both fold into the band at -28 dB (docs/models.md 4.3)."""
     grid = np.geomspace(BAND[0], BAND[1], 48)
-    arguments = ["--stop", 600, "--record-interval", 0.005]
+    arguments = ["--stop", 600, "--record-interval", 0.005, "--record-mean"]
     for c, axis in enumerate(DOFS):
         arguments += ["--set", f"iut_{axis}.multisine=true", "--set", f"iut_{axis}.f_first={float(grid[c])!r}",
                       "--set", f"iut_{axis}.f_last={float(grid[42 + c])!r}", "--set", f"iut_{axis}.sines=8",
@@ -310,12 +374,9 @@ def test_the_cb_sensor_mode_measures_the_iut_wrench_in_six_components(tmp_path):
               f"cross-talk {cross:.1f} dB (worst from {DOFS[others[np.argmax(leak)] % 6]}), "
               f"rms displacement {rms_open[c]:.3g} -> {rms_closed[c]:.3g} ({reduction:.0f}x)")
         print("   ", " ".join(f"{f:.3g} Hz {g:+.2f} dB {p:+.1f}" for f, g, p in zip(grid[own], gain, phase)))
-        # Met: the issue's 1 dB in z, rx, ry and rz; x and y read up to 1.1 and 1.3 dB high, and
-        # the translations read the rocking moments at -4 to -10 dB (docs/models.md 4.3).
-        limit, cross_limit = GAIN_LIMITS[axis]
-        if not (np.all(np.abs(gain) < limit) and np.all(np.abs(phase) < 10.0)):
+        if not (np.all(np.abs(gain) < GAIN_LIMIT) and np.all(np.abs(phase) < PHASE_LIMIT)):
             failures.append(f"{axis}: the estimate's band")
-        if cross >= cross_limit:
+        if cross >= CROSS_LIMIT:
             failures.append(f"{axis}: cross-talk {cross:.1f} dB")
         if reduction < 100.0:
             failures.append(f"{axis}: displacement reduced {reduction:.0f}x")
