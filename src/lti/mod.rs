@@ -125,7 +125,14 @@ impl StateSpace {
         let blocks = diagonal_blocks(&self.a)
             .filter(|blocks| zero_outside(&ad, blocks))
             .unwrap_or_else(|| std::iter::once(0..n).collect());
-        Ok(DiscreteStateSpace { ad, bd: exponential.view((0, n), (n, m)).into_owned(), blocks, step })
+        let bd = exponential.view((0, n), (n, m)).into_owned();
+        let block_inputs = blocks
+            .iter()
+            .map(|rows| {
+                (0..m).filter(|&j| bd.view((rows.start, j), (rows.len(), 1)).iter().any(|&x| x != 0.0)).collect()
+            })
+            .collect();
+        Ok(DiscreteStateSpace { ad, bd, blocks, block_inputs, step })
     }
 
     /// The complex gain matrix C (j omega I - A)^-1 B + D at `omega` rad/s.
@@ -151,6 +158,10 @@ pub struct DiscreteStateSpace {
     /// (`sum_of_paths`) steps each filter on its own, at a cost of the sum of n_k^2 rather
     /// than n^2.
     blocks: Vec<Range<usize>>,
+    /// Per block, the inputs whose columns of Bd are not zero on its rows: a filter of a bank
+    /// reads a few of the inputs, and skipping the others' exact zeros halves Bd u for the
+    /// six-DoF MPLAT controller.
+    block_inputs: Vec<Vec<usize>>,
     step: f64,
 }
 
@@ -170,16 +181,20 @@ impl DiscreteStateSpace {
         &self.blocks
     }
 
-    /// x <- Ad x + Bd u, without allocating (`scratch` has the length of x). Ad x block by
-    /// block: the entries left out are exact zeros, so each row sums the same products in the
-    /// same order as the dense product would, and Bd u is added after, as it was.
+    /// x <- Ad x + Bd u, without allocating (`scratch` has the length of x). Block by block,
+    /// Ad x then Bd u column by column over the inputs the block reads: the entries left out
+    /// are exact zeros, so each row sums the same products in the same order as the dense
+    /// products would (a skipped 0 u_j adds a zero, which changes no sum but the sign of a zero).
     #[inline]
     pub fn advance(&self, x: &mut DVector<f64>, u: &DVector<f64>, scratch: &mut DVector<f64>) {
-        for block in &self.blocks {
+        for (block, inputs) in self.blocks.iter().zip(&self.block_inputs) {
             let (at, n) = (block.start, block.len());
-            scratch.rows_mut(at, n).gemv(1.0, &self.ad.view((at, at), (n, n)), &x.rows(at, n), 0.0);
+            let mut rows = scratch.rows_mut(at, n);
+            rows.gemv(1.0, &self.ad.view((at, at), (n, n)), &x.rows(at, n), 0.0);
+            for &j in inputs {
+                rows.axpy(u[j], &self.bd.column(j).rows(at, n), 1.0);
+            }
         }
-        scratch.gemv(1.0, &self.bd, u, 1.0);
         x.copy_from(scratch);
     }
 }
@@ -231,6 +246,19 @@ pub struct ZohCache {
     /// Most recently used first; keyed by the exact bits of the step.
     entries: Vec<DiscreteStateSpace>,
     capacity: usize,
+    /// Per output, the columns of C and of D from its first to its last entry that is not
+    /// zero: a bank's outputs each read the states of a few filters.
+    spans: Vec<(Range<usize>, Range<usize>)>,
+}
+
+/// The columns of each row of `m` from its first entry that is not zero to its last.
+fn row_spans(m: &DMatrix<f64>) -> Vec<Range<usize>> {
+    m.row_iter()
+        .map(|row| match (row.iter().position(|&x| x != 0.0), row.iter().rposition(|&x| x != 0.0)) {
+            (Some(first), Some(last)) => first..last + 1,
+            _ => 0..0,
+        })
+        .collect()
 }
 
 impl ZohCache {
@@ -239,7 +267,8 @@ impl ZohCache {
     pub const DEFAULT_CAPACITY: usize = 8;
 
     pub fn new(system: StateSpace) -> Self {
-        ZohCache { system, entries: Vec::new(), capacity: Self::DEFAULT_CAPACITY }
+        let spans = row_spans(&system.c).into_iter().zip(row_spans(&system.d)).collect();
+        ZohCache { system, entries: Vec::new(), capacity: Self::DEFAULT_CAPACITY, spans }
     }
 
     pub fn system(&self) -> &StateSpace {
@@ -274,11 +303,21 @@ impl ZohCache {
     }
 
     /// y <- C x + D u of the continuous system (the same at every step size), without
-    /// allocating.
+    /// allocating. Each output sums over its spans only, in the dense products' order: the
+    /// entries left out are exact zeros.
     #[inline]
     pub fn output(&self, x: &DVector<f64>, u: &DVector<f64>, y: &mut DVector<f64>) {
-        y.gemv(1.0, &self.system.c, x, 0.0);
-        y.gemv(1.0, &self.system.d, u, 1.0);
+        let (c, d) = (&self.system.c, &self.system.d);
+        for (i, (states, inputs)) in self.spans.iter().enumerate() {
+            let mut sum = 0.0;
+            for k in states.clone() {
+                sum += c[(i, k)] * x[k];
+            }
+            for j in inputs.clone() {
+                sum += d[(i, j)] * u[j];
+            }
+            y[i] = sum;
+        }
     }
 }
 
@@ -654,8 +693,9 @@ mod tests {
         assert!(lag.discretize_zoh(1e6).is_ok());
     }
 
-    /// A bank of filters steps block by block, with the same bits as the dense product of the
-    /// whole Ad and Bd: the entries skipped are exact zeros.
+    /// A bank of filters steps block by block, and reads its outputs over their spans, with the
+    /// same bits as the dense products of the whole Ad, Bd, C and D: the entries skipped are
+    /// exact zeros.
     #[test]
     fn a_bank_of_filters_steps_block_by_block_with_the_dense_bits() {
         // (s + p)^n, the numerator one degree lower: three uncoupled filters of 10, 3 and 12
@@ -679,6 +719,8 @@ mod tests {
         let discrete = system.discretize_zoh(1e-2).unwrap();
         assert_eq!(discrete.blocks(), &[0..13, 13..25]);
         let (mut x, mut reference, mut scratch) = (DVector::zeros(25), DVector::<f64>::zeros(25), DVector::zeros(25));
+        let cache = ZohCache::new(system.clone());
+        let (mut y, mut dense_y) = (DVector::zeros(2), DVector::zeros(2));
         for k in 0..500 {
             let t = k as f64 * 1e-2;
             let u = DVector::from_vec(vec![(3.0 * t).sin(), (0.7 * t).cos(), if k % 7 < 3 { 1.0 } else { -0.25 }]);
@@ -689,6 +731,11 @@ mod tests {
             dense.gemv(1.0, discrete.bd(), &u, 1.0);
             reference = dense;
             assert_eq!(x.as_slice(), reference.as_slice(), "step {k}");
+            // The outputs over their spans, against the dense C x + D u.
+            cache.output(&x, &u, &mut y);
+            dense_y.gemv(1.0, system.c(), &x, 0.0);
+            dense_y.gemv(1.0, system.d(), &u, 1.0);
+            assert_eq!(y.as_slice(), dense_y.as_slice(), "output at step {k}");
         }
         // One entry that couples the last filter to the first makes one block.
         let mut coupled = system.a().clone();
