@@ -275,16 +275,18 @@ impl LinearModel for MplatController {
     }
 
     fn hold_inputs(&self, values: &Values, u: &mut [f64]) {
-        for (k, slot) in u.iter_mut().enumerate() {
-            let k = k as u32;
-            *slot = match k {
-                0..6 => values.get(vr::D_MEAS + k),
-                6..15 => values.get(vr::VOLTS + (k - 6)),
-                15..18 => values.get(vr::GROUND_VOLTS + (k - 15)),
-                // The forces this controller published last, which the plant holds over the step.
-                18..24 => values.get(vr::FORCES + (k - 18)),
-                _ => values.get(vr::VIBISIO_FORCES + (k - 24)),
-            };
+        // In the order of INPUTS; the MPLAT's forces are the ones this controller published
+        // last, which the plant holds over the step.
+        let groups = [
+            (vr::D_MEAS, 6),
+            (vr::VOLTS, VIBISIO_CHANNELS),
+            (vr::GROUND_VOLTS, GROUND_CHANNELS),
+            (vr::FORCES, 6),
+            (vr::VIBISIO_FORCES, 6),
+        ];
+        let references = groups.iter().flat_map(|&(first, count)| (0..count as u32).map(move |k| first + k));
+        for (slot, reference) in u.iter_mut().zip(references) {
+            *slot = values.get(reference);
         }
     }
 
