@@ -45,40 +45,17 @@ const GROUND_SPRING: f64 = 1.0;
 const RANK_TOLERANCE: f64 = 1e-10;
 
 /// The signals the estimate combines, in its columns' order: 33 motions, then the coil forces.
+/// By rows: the VIBISIO's acceleration at the top-plate centre and its velocity; the ground's
+/// velocity (seismometer 4); the MPLAT's acceleration, velocity and displacement relative to
+/// the VIBISIO.
+#[rustfmt::skip]
 pub const MOTION_SIGNALS: [&str; 33] = [
-    "a_x",
-    "a_y",
-    "a_z",
-    "a_rx",
-    "a_ry",
-    "a_rz", // the VIBISIO's acceleration at the top-plate centre
-    "v_x",
-    "v_y",
-    "v_z",
-    "v_rx",
-    "v_ry",
-    "v_rz", // its velocity
-    "v_ground_x",
-    "v_ground_y",
-    "v_ground_z", // the ground's velocity, seismometer 4
-    "d2_x",
-    "d2_y",
-    "d2_z",
-    "d2_rx",
-    "d2_ry",
-    "d2_rz", // the MPLAT's acceleration relative to the VIBISIO
-    "d1_x",
-    "d1_y",
-    "d1_z",
-    "d1_rx",
-    "d1_ry",
-    "d1_rz", // its relative velocity
-    "d_x",
-    "d_y",
-    "d_z",
-    "d_rx",
-    "d_ry",
-    "d_rz", // its relative displacement
+    "a_x", "a_y", "a_z", "a_rx", "a_ry", "a_rz",
+    "v_x", "v_y", "v_z", "v_rx", "v_ry", "v_rz",
+    "v_ground_x", "v_ground_y", "v_ground_z",
+    "d2_x", "d2_y", "d2_z", "d2_rx", "d2_ry", "d2_rz",
+    "d1_x", "d1_y", "d1_z", "d1_rx", "d1_ry", "d1_rz",
+    "d_x", "d_y", "d_z", "d_rx", "d_ry", "d_rz",
 ];
 
 /// `[$prefix + label]` for the MPLAT's six actuators, then the VIBISIO's.
