@@ -503,8 +503,8 @@ impl Simulation {
     }
 
     /// Runs from start to stop, handing the recorded values to `observer` at the start and
-    /// after every `record_every`-th step (their means over the interval, with `record_mean`); `progress` is called with the time after each step.
-    /// On a failure the observer holds every communication point up to the last good one.
+    /// after every `record_every`-th step (their means over the interval, with `record_mean`);
+    /// `progress` is called with the time after each step. On a failure the observer holds every communication point up to the last good one.
     pub fn run(&mut self, observer: &mut dyn Observer, progress: &mut dyn FnMut(f64)) -> Result<(), CosimError> {
         self.sample(0, observer)?;
         self.transfer(Some(self.time(0)))?;

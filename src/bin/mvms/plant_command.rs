@@ -734,9 +734,19 @@ fn write_user_geometry(
     let path = output.join("geometry.json");
     match mvms::structure::geometry::Geometry::of_with_ends(data, ends) {
         Ok(geometry) => {
-            let wrench_estimate =
-                mvms::structure::wrench_estimate::fit(data, &geometry, mvms::structure::wrench_estimate::DEFAULT_XI)
-                    .map_err(|e| format!("{}: the IUT wrench estimate: {e}", path.display()))?;
+            // The fitted estimate is optional: without it the MPLAT controller measures with the
+            // rigid-body estimate, so a plant it cannot be fitted on still gets its controllers.
+            let wrench_estimate = match mvms::structure::wrench_estimate::fit(
+                data,
+                &geometry,
+                mvms::structure::wrench_estimate::DEFAULT_XI,
+            ) {
+                Ok(estimate) => estimate,
+                Err(e) => {
+                    println!("{}: no fitted IUT wrench estimate: {e}", path.display());
+                    None
+                }
+            };
             let file = GeometryFile {
                 description: format!("geometry of {}", data.description),
                 geometry,
