@@ -100,8 +100,8 @@ pub fn displacement_estimates(corner_hz: f64) -> Result<StateSpace, LtiError> {
 
 /// The estimate's low-pass w^4 / (s + w)^4 alone, for the forces the fitted estimate reads
 /// (docs/models.md 4.3): they balance the motions' terms, which pass it, and must stay in
-/// phase with them (at 10 Hz the low-pass turns a term by 4.6 degrees, enough to let the
-/// rocking moment into the lateral forces at -27 dB where the two cancel).
+/// phase with them (at 8.8 Hz the low-pass turns a term by 4 degrees, enough to let the
+/// rocking moment into the lateral forces at -29 dB where the two cancel).
 pub fn estimate_low_pass_filter(corner_hz: f64) -> Result<StateSpace, LtiError> {
     let (gain, low_pass) = estimate_low_pass(corner_hz)?;
     TransferFunction::new(vec![gain], low_pass)?.to_state_space()
