@@ -154,7 +154,6 @@ fn create(resources: Resources) -> Result<Box<dyn Model>, ModelError> {
         mass,
         fitted,
         rigid: rigid_estimate(&mass, &wrench_of_forces),
-        estimate: DMatrix::zeros(6, SIGNAL_COUNT),
         designs,
     }))
 }
@@ -182,11 +181,10 @@ struct MplatController {
     actuators: Matrix6<f64>,
     /// The MPLAT's rigid-body mass matrix at the top-plate centre, with the IUT.
     mass: Matrix6<f64>,
-    /// The IUT wrench over the signals of docs/models.md 4.3: the geometry's fitted estimate,
-    /// the rigid-body one, and the one in use (set by `build`).
+    /// The IUT wrench over the signals of docs/models.md 4.3: the geometry's fitted estimate and
+    /// the rigid-body one (`build` takes one of them).
     fitted: Option<DMatrix<f64>>,
     rigid: DMatrix<f64>,
-    estimate: DMatrix<f64>,
     /// K_d(s) per DoF, x to rz.
     designs: Vec<StateSpace>,
 }
@@ -195,9 +193,9 @@ impl LinearModel for MplatController {
     /// Inputs: the six interferometers, the nine VIBISIO channels and the three ground ones,
     /// the twelve coil forces. Outputs: each DoF's K_d(s) d_d, then the estimate.
     fn build(&mut self, values: &Values) -> Result<StateSpace, ModelError> {
-        self.estimate = match (&self.fitted, values.get(vr::RIGID_ESTIMATE) != 0.0) {
-            (Some(fitted), false) => fitted.clone(),
-            _ => self.rigid.clone(),
+        let estimate = match (&self.fitted, values.get(vr::RIGID_ESTIMATE) != 0.0) {
+            (Some(fitted), false) => fitted,
+            _ => &self.rigid,
         };
         let corner = values.get(vr::F_ESTIMATE);
         // Every channel's [acceleration, velocity] and every relative DoF's [d, d', d''] in
@@ -254,7 +252,7 @@ impl LinearModel for MplatController {
         for d in 0..6 {
             let mut weights = vec![0.0; INPUTS];
             for j in 0..12 {
-                weights[CHANNELS_END + j] = self.estimate[(d, column::MPLAT_FORCES + j)];
+                weights[CHANNELS_END + j] = estimate[(d, column::MPLAT_FORCES + j)];
             }
             paths.push(Path { system: forces.clone(), weights, output: force_output + d });
         }
@@ -265,7 +263,7 @@ impl LinearModel for MplatController {
             mixing[(d, d)] = 1.0;
             for (k, signal) in signal_of.iter().enumerate() {
                 if let Some(j) = *signal {
-                    mixing[(6 + d, 6 + k)] = self.estimate[(d, j)];
+                    mixing[(6 + d, 6 + k)] = estimate[(d, j)];
                 }
             }
             mixing[(6 + d, force_output + d)] = 1.0;
