@@ -212,8 +212,28 @@ fn run(cli: Cli) -> Result<(), String> {
     Ok(())
 }
 
+/// On SIGINT or SIGTERM, the run's unpacked FMUs and half-written outputs go before the
+/// process exits (130, as a shell reports an interrupted command); a database transaction
+/// under way is rolled back by SQLite's log. Folders that a killed run left behind are removed
+/// by the next run that unpacks FMUs (docs/simulate.md, "Unpacked FMUs").
+fn handle_signals() {
+    let installed = ctrlc::set_handler(|| {
+        mvms::cosim::scratch::remove_everything();
+        eprintln!("mvms: interrupted; the run's temporary files were removed");
+        std::process::exit(130);
+    });
+    if let Err(e) = installed {
+        eprintln!("mvms: warning: cannot handle signals ({e}); an interrupted run may leave temporary files");
+    }
+}
+
 fn main() -> ExitCode {
-    match run(Cli::parse()) {
+    let cli = Cli::parse();
+    if matches!(cli.command, Command::Simulate(_) | Command::Campaign(_)) {
+        handle_signals();
+        mvms::cosim::scratch::sweep_abandoned();
+    }
+    match run(cli) {
         Ok(()) => ExitCode::SUCCESS,
         Err(message) => {
             eprintln!("mvms: {message}");

@@ -10,12 +10,13 @@ use std::ffi::{c_char, CStr, CString};
 use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex};
 
+use super::scratch::ScratchFolder;
 use super::xml::{self, Element};
-use super::CosimError;
+use super::{archive, CosimError};
 use crate::fmi2::types::*;
 
 /// What a variable holds. Strings are read from the description but never connected or set.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum ValueType {
     Real,
     Integer,
@@ -68,6 +69,8 @@ pub struct ModelDescription {
     pub variables: Vec<ScalarVariable>,
     /// The items (name, value) of each Enumeration type.
     pub enumerations: HashMap<String, Vec<(String, i32)>>,
+    /// The position of each variable in `variables`, by name (names are unique).
+    by_name: HashMap<String, usize>,
 }
 
 impl ModelDescription {
@@ -100,6 +103,7 @@ impl ModelDescription {
             }
         }
         let mut variables = Vec::new();
+        let mut by_name = HashMap::new();
         for v in root.child("ModelVariables").into_iter().flat_map(|m| m.children_named("ScalarVariable")) {
             let value_reference = required(v, "valueReference")?;
             let value_reference = value_reference.parse().map_err(|_| {
@@ -119,8 +123,18 @@ impl ModelDescription {
                 }
                 None => return Err(format!("byte {}: a ScalarVariable without a type element", v.offset)),
             };
+            let name = required(v, "name")?;
+            if let Some(&first) = by_name.get(&name) {
+                let first: &ScalarVariable = &variables[first];
+                return Err(format!(
+                    "byte {}: a second variable is named {name:?} (value references {} and {value_reference}); \
+                     names must be unique",
+                    v.offset, first.value_reference
+                ));
+            }
+            by_name.insert(name.clone(), variables.len());
             variables.push(ScalarVariable {
-                name: required(v, "name")?,
+                name,
                 value_reference,
                 causality: v.attribute("causality").unwrap_or("local").to_owned(),
                 variability: v.attribute("variability").unwrap_or("continuous").to_owned(),
@@ -141,18 +155,33 @@ impl ModelDescription {
                 variables[output].depends_on = Some(list.split_whitespace().map(position).collect::<Result<_, _>>()?);
             }
         }
+        let model_identifier = required(co_simulation, "modelIdentifier")?;
+        // The identifier names the binary that is loaded: a path in it would load a library
+        // from outside the FMU.
+        if !super::archive::is_plain_file_name(&model_identifier) {
+            return Err(format!(
+                "byte {}: modelIdentifier {model_identifier:?} is not a plain file name",
+                co_simulation.offset
+            ));
+        }
         Ok(ModelDescription {
             model_name: required(&root, "modelName")?,
             guid: required(&root, "guid")?,
-            model_identifier: required(co_simulation, "modelIdentifier")?,
+            model_identifier,
             instantiate_once: co_simulation.attribute("canBeInstantiatedOnlyOncePerProcess") == Some("true"),
             variables,
             enumerations,
+            by_name,
         })
     }
 
     pub fn variable(&self, name: &str) -> Option<&ScalarVariable> {
-        self.variables.iter().find(|v| v.name == name)
+        self.position(name).map(|k| &self.variables[k])
+    }
+
+    /// The position of the variable `name` in `variables`.
+    pub fn position(&self, name: &str) -> Option<usize> {
+        self.by_name.get(name).copied()
     }
 
     /// The items of an Enumeration variable's type.
@@ -186,54 +215,29 @@ pub struct Fmu {
     api: Api,
     // Field order matters: the library is unloaded before its folder is removed.
     _library: libloading::Library,
-    folder: tempfile::TempDir,
+    folder: ScratchFolder,
     instances: Mutex<usize>,
 }
-
-/// The largest FMU archive entry unpacked, a guard against a zip bomb.
-const MAX_ENTRY_BYTES: u64 = 2 << 30;
 
 /// The modelDescription.xml of an FMU file, read without unpacking or loading anything else
 /// (what a campaign checks its names against).
 pub fn read_description(path: &Path) -> Result<ModelDescription, CosimError> {
     let fail = |reason: String| CosimError::Fmu { path: path.to_path_buf(), reason };
-    let file = std::fs::File::open(path).map_err(|e| fail(format!("cannot open it: {e}")))?;
-    let mut archive = zip::ZipArchive::new(file).map_err(|e| fail(format!("not a readable zip archive: {e}")))?;
-    let entry = archive.by_name("modelDescription.xml").map_err(|e| fail(format!("modelDescription.xml: {e}")))?;
-    if entry.size() > MAX_ENTRY_BYTES {
-        return Err(fail(format!(
-            "modelDescription.xml unpacks to {} bytes, more than the {MAX_ENTRY_BYTES} read",
-            entry.size()
-        )));
-    }
-    let mut text = String::new();
-    std::io::Read::read_to_string(&mut std::io::Read::take(entry, MAX_ENTRY_BYTES), &mut text)
-        .map_err(|e| fail(format!("modelDescription.xml: {e}")))?;
+    let bytes =
+        archive::read_entry(path, "modelDescription.xml", archive::MAX_TEXT_BYTES, archive::FMU).map_err(fail)?;
+    let text = String::from_utf8(bytes).map_err(|_| fail("modelDescription.xml is not UTF-8 text".into()))?;
     ModelDescription::parse(&text).map_err(|e| fail(format!("modelDescription.xml: {e}")))
 }
 
 impl Fmu {
     pub fn load(path: &Path) -> Result<Arc<Fmu>, CosimError> {
         let fail = |reason: String| CosimError::Fmu { path: path.to_path_buf(), reason };
-        let file = std::fs::File::open(path).map_err(|e| fail(format!("cannot open it: {e}")))?;
-        let mut archive = zip::ZipArchive::new(file).map_err(|e| fail(format!("not a readable zip archive: {e}")))?;
-        for i in 0..archive.len() {
-            let entry = archive.by_index(i).map_err(|e| fail(e.to_string()))?;
-            if entry.size() > MAX_ENTRY_BYTES {
-                return Err(fail(format!(
-                    "{} unpacks to {} bytes, more than the {MAX_ENTRY_BYTES} read",
-                    entry.name(),
-                    entry.size()
-                )));
-            }
-        }
-        let folder = tempfile::Builder::new()
-            .prefix("mvms-fmu-")
-            .tempdir()
-            .map_err(|e| fail(format!("cannot make a temporary folder: {e}")))?;
-        // `extract` refuses entries whose names would leave the folder.
-        archive.extract(folder.path()).map_err(|e| fail(format!("cannot unpack it: {e}")))?;
-        let text = std::fs::read_to_string(folder.path().join("modelDescription.xml"))
+        // The description first: an FMU that cannot run is refused before it is unpacked.
+        read_description(path)?;
+        let folder =
+            ScratchFolder::new("mvms-fmu-").map_err(|e| fail(format!("cannot make a temporary folder: {e}")))?;
+        archive::unpack(path, folder.path(), archive::FMU).map_err(fail)?;
+        let text = crate::io::bounded::read_text(&folder.path().join("modelDescription.xml"), archive::MAX_TEXT_BYTES)
             .map_err(|e| fail(format!("modelDescription.xml: {e}")))?;
         let description = ModelDescription::parse(&text).map_err(|e| fail(format!("modelDescription.xml: {e}")))?;
         let binary = folder.path().join("binaries").join(platform_folder()).join(format!(

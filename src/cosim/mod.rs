@@ -7,7 +7,9 @@
 //! transfers. Time is counted in integer nanoseconds, as libcosim counts it, so the instants
 //! passed to the FMUs are libcosim's to the bit.
 
+pub mod archive;
 pub mod fmu;
+pub mod scratch;
 pub mod ssd;
 pub mod xml;
 
@@ -131,7 +133,9 @@ pub struct System {
     pub structure: SystemStructure,
     /// The FMU file of each component, in the order of `structure.components`.
     pub sources: Vec<PathBuf>,
-    _unpacked: Option<tempfile::TempDir>,
+    /// The .ssv files the SSD's parameter bindings read.
+    pub parameter_files: Vec<PathBuf>,
+    _unpacked: Option<scratch::ScratchFolder>,
 }
 
 impl System {
@@ -139,27 +143,57 @@ impl System {
         let fail = |reason: String| CosimError::System { path: path.to_path_buf(), reason };
         let is_ssp = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("ssp"));
         let (folder, unpacked) = if is_ssp {
-            let file = std::fs::File::open(path).map_err(|e| fail(format!("cannot open it: {e}")))?;
-            let mut archive =
-                zip::ZipArchive::new(file).map_err(|e| fail(format!("not a readable SSP (zip) archive: {e}")))?;
-            let folder = tempfile::Builder::new()
-                .prefix("mvms-ssp-")
-                .tempdir()
+            let folder = scratch::ScratchFolder::new("mvms-ssp-")
                 .map_err(|e| fail(format!("cannot make a temporary folder: {e}")))?;
-            archive.extract(folder.path()).map_err(|e| fail(format!("cannot unpack it: {e}")))?;
+            archive::unpack(path, folder.path(), archive::SSP).map_err(fail)?;
             (folder.path().to_path_buf(), Some(folder))
         } else {
             (path.parent().unwrap_or(Path::new(".")).to_path_buf(), None)
         };
         let ssd_path = if is_ssp { folder.join("SystemStructure.ssd") } else { path.to_path_buf() };
-        let text = std::fs::read_to_string(&ssd_path).map_err(|e| {
-            fail(if is_ssp { format!("SystemStructure.ssd: {e}") } else { format!("cannot read it: {e}") })
-        })?;
-        let read = |p: &Path| std::fs::read_to_string(p).map_err(|e| e.to_string());
+        let text = ssd::read_text(&ssd_path)
+            .map_err(|e| fail(if is_ssp { format!("SystemStructure.ssd: {e}") } else { e }))?;
         let shown = if is_ssp { path.join("SystemStructure.ssd") } else { path.to_path_buf() };
+        // The parameter sets the SSD binds, remembered as they are read.
+        let bound = std::cell::RefCell::new(Vec::new());
+        let read = |p: &Path| {
+            bound.borrow_mut().push(p.to_path_buf());
+            ssd::read_text(p)
+        };
         let structure = SystemStructure::parse(&text, &shown, &folder, &read)?;
         let sources = structure.components.iter().map(|c| folder.join(&c.source)).collect();
-        Ok(System { path: path.to_path_buf(), structure, sources, _unpacked: unpacked })
+        let parameter_files = bound.into_inner();
+        Ok(System { path: path.to_path_buf(), structure, sources, parameter_files, _unpacked: unpacked })
+    }
+
+    /// Every file the system reads: its own file, the FMUs of its components and the parameter
+    /// sets they bind (for an .ssp, the archive alone), as paths that exist.
+    pub fn input_files(&self) -> Vec<PathBuf> {
+        let mut files = vec![self.path.clone()];
+        if self._unpacked.is_none() {
+            files.extend(self.sources.iter().cloned());
+            files.extend(self.parameter_files.iter().cloned());
+        }
+        files
+    }
+}
+
+/// Whether `a` and `b` name the same existing file (through links, `..` or another spelling).
+pub fn same_file(a: &Path, b: &Path) -> bool {
+    match (std::fs::canonicalize(a), std::fs::canonicalize(b)) {
+        (Ok(a), Ok(b)) => a == b,
+        _ => false,
+    }
+}
+
+/// Refuses an output file that would overwrite one of `inputs`.
+pub fn refuse_overwriting(output: &Path, option: &str, inputs: &[PathBuf]) -> Result<(), CosimError> {
+    match inputs.iter().find(|input| same_file(output, input)) {
+        Some(input) => Err(CosimError::Output {
+            path: output.to_path_buf(),
+            reason: format!("{option} names {}, which this run reads; write the output elsewhere", input.display()),
+        }),
+        None => Ok(()),
     }
 }
 
@@ -172,6 +206,8 @@ struct Channels {
     boolean: (Vec<u32>, Vec<i32>),
     /// For messages: the name of each Real, in order.
     real_names: Vec<String>,
+    /// The slot of each value reference already added, by type.
+    slots: HashMap<(ValueType, u32), usize>,
 }
 
 impl Channels {
@@ -182,9 +218,10 @@ impl Channels {
             ValueType::Boolean => (&mut self.boolean.0, ValueType::Boolean),
             _ => (&mut self.integer.0, ValueType::Integer),
         };
-        if let Some(i) = list.iter().position(|&r| r == v.value_reference) {
+        if let Some(&i) = self.slots.get(&(kind, v.value_reference)) {
             return (kind, i);
         }
+        self.slots.insert((kind, v.value_reference), list.len());
         list.push(v.value_reference);
         match kind {
             ValueType::Real => {
@@ -322,14 +359,16 @@ impl Simulation {
         let structure = &system.structure;
         let experiment = Experiment::of(system, options)?;
         let names: Vec<String> = structure.components.iter().map(|c| c.name.clone()).collect();
+        // The SSD reader refused two components of one name.
+        let index: HashMap<&str, usize> = names.iter().enumerate().map(|(k, n)| (n.as_str(), k)).collect();
         let mut sources = system.sources.clone();
         for (component, path) in &options.replacements {
-            sources[index_of(&names, component, "--replace")?] = path.clone();
+            sources[index_of(&names, &index, component, "--replace")?] = path.clone();
         }
         let mut instances = instantiate(&names, &sources, options.quiet, cache)?;
-        let lookup = Lookup { names: &names, fmus: instances.iter().map(|i| i.fmu.clone()).collect() };
+        let lookup = Lookup { names: &names, index: &index, fmus: instances.iter().map(|i| i.fmu.clone()).collect() };
         let wiring = Wiring::of(&lookup, structure)?;
-        let graph = Graph::of(&lookup.fmus, &names, structure)?;
+        let graph = Graph::of(&lookup, structure)?;
         let (recorded_names, recorded, record_slots) = recording(&lookup, structure, options)?;
         for instance in &mut instances {
             instance.setup_experiment(experiment.start, None)?;
@@ -340,9 +379,10 @@ impl Simulation {
         let count = names.len();
         let mut routes_from = vec![Vec::new(); count];
         let mut targets_of: Vec<Vec<usize>> = vec![Vec::new(); count];
+        let mut linked = std::collections::HashSet::new();
         for (r, route) in wiring.routes.iter().enumerate() {
             routes_from[route.from.0].push(r);
-            if !targets_of[route.from.0].contains(&route.to.0) {
+            if linked.insert((route.from.0, route.to.0)) {
                 targets_of[route.from.0].push(route.to.0);
             }
         }
@@ -368,11 +408,7 @@ impl Simulation {
             row: Vec::new(),
             sums: Vec::new(),
         };
-        // Initial outputs travel along every chain of the structure: each transfer carries them
-        // one connection further, through the outputs that depend directly on inputs.
-        for _ in 0..simulation.initial_transfers {
-            simulation.transfer(None)?;
-        }
+        simulation.propagate_initial_outputs()?;
         for instance in &mut simulation.instances {
             instance.exit_initialization_mode()?;
         }
@@ -412,16 +448,62 @@ impl Simulation {
         Ok(())
     }
 
-    fn route(&mut self, r: usize) {
+    /// Carries connection r's output to its input; returns whether the input's value changed.
+    fn route(&mut self, r: usize) -> bool {
         let route = &self.routes[r];
         let x = self.outputs[route.from.0].value(route.from.1);
         let target = &mut self.inputs[route.to.0];
         let (kind, i) = route.to.1;
         match kind {
-            ValueType::Real => target.real.1[i] = route.factor * x + route.offset,
-            ValueType::Boolean => target.boolean.1[i] = x as i32,
-            _ => target.integer.1[i] = x as i32,
+            ValueType::Real => {
+                let y = route.factor * x + route.offset;
+                let changed = target.real.1[i].to_bits() != y.to_bits();
+                target.real.1[i] = y;
+                changed
+            }
+            ValueType::Boolean => std::mem::replace(&mut target.boolean.1[i], x as i32) != x as i32,
+            _ => std::mem::replace(&mut target.integer.1[i], x as i32) != x as i32,
         }
+    }
+
+    /// Initial outputs travel along every chain of the structure, through the outputs that
+    /// depend directly on inputs: a first transfer of every connection, then rounds in which
+    /// only the components whose inputs changed are read again and only their connections
+    /// carry on, until nothing changes (at most the longest chain of direct feedthrough). The
+    /// values reached are those of as many full transfers, at a cost linear in what changes:
+    /// a component whose inputs did not change since it was read gives the same outputs.
+    fn propagate_initial_outputs(&mut self) -> Result<(), CosimError> {
+        let count = self.instances.len();
+        let mut dirty: Vec<usize> = (0..count).collect();
+        let mut written = vec![false; count];
+        for round in 0..self.initial_transfers {
+            if dirty.is_empty() {
+                break;
+            }
+            for &k in &dirty {
+                self.read_outputs(k, None)?;
+            }
+            let mut targets = Vec::new();
+            for &k in &dirty {
+                for j in 0..self.routes_from[k].len() {
+                    let r = self.routes_from[k][j];
+                    let changed = self.route(r);
+                    let to = self.routes[r].to.0;
+                    // The first round writes every input, whatever the buffer held before.
+                    if (changed || round == 0) && !written[to] {
+                        written[to] = true;
+                        targets.push(to);
+                    }
+                }
+            }
+            targets.sort_unstable();
+            for &t in &targets {
+                self.inputs[t].write(&mut self.instances[t])?;
+                written[t] = false;
+            }
+            dirty = targets;
+        }
+        Ok(())
     }
 
     /// Reads every connected output, checks it, and sets every connected input.
@@ -575,9 +657,13 @@ impl Experiment {
     }
 }
 
-fn index_of(names: &[String], name: &str, what: &str) -> Result<usize, CosimError> {
-    names.iter().position(|n| n == name).ok_or_else(|| {
-        CosimError::Wiring(format!("{what}: the system has no component {name} (it has {})", names.join(", ")))
+fn index_of(names: &[String], index: &HashMap<&str, usize>, name: &str, what: &str) -> Result<usize, CosimError> {
+    index.get(name).copied().ok_or_else(|| {
+        // A system of thousands of components is named by its first few.
+        let shown: Vec<&str> = names.iter().take(12).map(String::as_str).collect();
+        let more =
+            if names.len() > shown.len() { format!(" and {} more", names.len() - shown.len()) } else { String::new() };
+        CosimError::Wiring(format!("{what}: the system has no component {name} (it has {}{more})", shown.join(", ")))
     })
 }
 
@@ -619,12 +705,13 @@ impl FmuCache {
 /// Finds components and their variables, with messages that name them.
 struct Lookup<'a> {
     names: &'a [String],
+    index: &'a HashMap<&'a str, usize>,
     fmus: Vec<Arc<Fmu>>,
 }
 
 impl Lookup<'_> {
     fn component(&self, name: &str, what: &str) -> Result<usize, CosimError> {
-        index_of(self.names, name, what)
+        index_of(self.names, self.index, name, what)
     }
 
     fn variable(&self, component: usize, name: &str) -> Result<ScalarVariable, CosimError> {
@@ -705,15 +792,19 @@ fn recording(
         Some(list) => list.clone(),
         None => {
             let mut all = Vec::new();
+            let mut seen = std::collections::HashSet::new();
             for c in &structure.connections {
-                let p = VariablePath { component: c.start_element.clone(), variable: c.start_connector.clone() };
-                if !all.contains(&p) {
-                    all.push(p);
+                if seen.insert((c.start_element.as_str(), c.start_connector.as_str())) {
+                    all.push(VariablePath { component: c.start_element.clone(), variable: c.start_connector.clone() });
                 }
             }
             all
         }
     };
+    let mut asked = std::collections::HashSet::new();
+    if let Some(twice) = wanted.iter().find(|p| !asked.insert(*p)) {
+        return Err(CosimError::Wiring(format!("--record {twice} is asked for twice")));
+    }
     let mut recorded: Vec<Channels> = (0..lookup.names.len()).map(|_| Channels::default()).collect();
     let mut slots = Vec::with_capacity(wanted.len());
     for p in &wanted {
@@ -775,6 +866,89 @@ fn assign_values(
     Ok(())
 }
 
+/// A variable of one component: (component, position in its FMU's description).
+type Node = (usize, usize);
+
+/// Which outputs of an FMU depend directly on which inputs (its ModelStructure, by input).
+struct Feedthrough {
+    /// Outputs whose dependencies the FMU does not list: they may depend on every input.
+    from_every_input: Vec<usize>,
+    by_input: HashMap<usize, Vec<usize>>,
+}
+
+impl Feedthrough {
+    fn of(description: &fmu::ModelDescription) -> Feedthrough {
+        let mut feedthrough = Feedthrough { from_every_input: Vec::new(), by_input: HashMap::new() };
+        for (output, v) in description.variables.iter().enumerate().filter(|(_, v)| v.causality == "output") {
+            match &v.depends_on {
+                None => feedthrough.from_every_input.push(output),
+                Some(inputs) => {
+                    for &input in inputs {
+                        feedthrough.by_input.entry(input).or_default().push(output);
+                    }
+                }
+            }
+        }
+        feedthrough
+    }
+}
+
+/// The longest path through the graph, counted in edges between components (an edge inside
+/// one component counts nothing), by an explicit-stack depth-first search: a system of a
+/// hundred thousand components in a chain must not overflow the call stack. A node met again
+/// on the current path closes a cycle, returned as Err with its nodes in order.
+fn longest_path(edges: &HashMap<Node, Vec<Node>>, starts: &[Node]) -> Result<usize, Vec<Node>> {
+    enum Mark {
+        OnPath,
+        Done(usize),
+    }
+    let through = |a: Node, b: Node| usize::from(a.0 != b.0);
+    let mut marks: HashMap<Node, Mark> = HashMap::new();
+    let mut longest = 0;
+    for &start in starts {
+        if marks.contains_key(&start) {
+            continue;
+        }
+        // Each frame: the node, the next of its edges to follow, the longest path found from it.
+        let mut stack: Vec<(Node, usize, usize)> = vec![(start, 0, 0)];
+        marks.insert(start, Mark::OnPath);
+        while let Some(&(node, next, best)) = stack.last() {
+            let out = edges.get(&node).map(Vec::as_slice).unwrap_or(&[]);
+            if let Some(&child) = out.get(next) {
+                if let Some(top) = stack.last_mut() {
+                    top.1 += 1;
+                }
+                match marks.get(&child) {
+                    Some(Mark::OnPath) => {
+                        let at = stack.iter().position(|frame| frame.0 == child).unwrap_or(0);
+                        let mut cycle: Vec<Node> = stack[at..].iter().map(|frame| frame.0).collect();
+                        cycle.push(child);
+                        return Err(cycle);
+                    }
+                    Some(Mark::Done(length)) => {
+                        let length = through(node, child) + length;
+                        if let Some(top) = stack.last_mut() {
+                            top.2 = top.2.max(length);
+                        }
+                    }
+                    None => {
+                        marks.insert(child, Mark::OnPath);
+                        stack.push((child, 0, 0));
+                    }
+                }
+            } else {
+                stack.pop();
+                marks.insert(node, Mark::Done(best));
+                longest = longest.max(best);
+                if let Some(parent) = stack.last_mut() {
+                    parent.2 = parent.2.max(through(parent.0, node) + best);
+                }
+            }
+        }
+    }
+    Ok(longest)
+}
+
 /// The dependencies of a system: between components (who drives whom) and between variables
 /// (connections, and each FMU's direct feedthrough from its ModelStructure).
 struct Graph {
@@ -784,82 +958,52 @@ struct Graph {
 }
 
 impl Graph {
-    fn of(fmus: &[Arc<Fmu>], names: &[String], structure: &SystemStructure) -> Result<Graph, CosimError> {
+    fn of(lookup: &Lookup, structure: &SystemStructure) -> Result<Graph, CosimError> {
+        let (fmus, names) = (&lookup.fmus, lookup.names);
         let count = names.len();
         let mut drives = vec![Vec::new(); count];
         // Variable nodes (component, position in its description), and their edges.
-        let mut edges: HashMap<(usize, usize), Vec<(usize, usize)>> = HashMap::new();
-        let position = |k: usize, name: &str| fmus[k].description.variables.iter().position(|v| v.name == name);
+        let mut edges: HashMap<Node, Vec<Node>> = HashMap::new();
+        let mut connected_inputs: Vec<Node> = Vec::new();
         for c in &structure.connections {
-            let (Some(from), Some(to)) =
-                (names.iter().position(|n| *n == c.start_element), names.iter().position(|n| *n == c.end_element))
+            let (Some(&from), Some(&to)) =
+                (lookup.index.get(c.start_element.as_str()), lookup.index.get(c.end_element.as_str()))
             else {
                 continue;
             };
-            if !drives[from].contains(&to) {
-                drives[from].push(to);
-            }
-            if let (Some(output), Some(input)) = (position(from, &c.start_connector), position(to, &c.end_connector)) {
+            drives[from].push(to);
+            let (output, input) =
+                (fmus[from].description.position(&c.start_connector), fmus[to].description.position(&c.end_connector));
+            if let (Some(output), Some(input)) = (output, input) {
                 edges.entry((from, output)).or_default().push((to, input));
+                connected_inputs.push((to, input));
             }
         }
         for list in &mut drives {
             list.sort_unstable();
+            list.dedup();
         }
-        // Inside each FMU: a connected input reaches the outputs that depend on it directly.
-        let connected_inputs: Vec<(usize, usize)> = edges.values().flatten().copied().collect();
+        // Inside each FMU: a connected input reaches the outputs that depend on it directly,
+        // from each FMU's ModelStructure read once into an index by input.
+        let mut feedthrough: HashMap<*const Fmu, Feedthrough> = HashMap::new();
         for &(k, input) in &connected_inputs {
-            for (output, v) in fmus[k].description.variables.iter().enumerate() {
-                let depends = v.causality == "output" && v.depends_on.as_ref().is_none_or(|list| list.contains(&input));
-                if depends {
-                    edges.entry((k, input)).or_default().push((k, output));
-                }
-            }
+            let of_fmu =
+                feedthrough.entry(Arc::as_ptr(&fmus[k])).or_insert_with(|| Feedthrough::of(&fmus[k].description));
+            let mut reached: Vec<usize> = of_fmu.from_every_input.clone();
+            reached.extend(of_fmu.by_input.get(&input).into_iter().flatten());
+            reached.sort_unstable();
+            edges.entry((k, input)).or_default().extend(reached.into_iter().map(|output| (k, output)));
         }
-        // Depth-first search: a node met again on the current path closes an algebraic loop;
-        // otherwise the longest path, counted in connections, sets the initial transfers.
-        let name = |(k, v): (usize, usize)| format!("{}.{}", names[k], fmus[k].description.variables[v].name);
-        let mut longest: HashMap<(usize, usize), usize> = HashMap::new();
-        let mut path: Vec<(usize, usize)> = Vec::new();
-        fn visit(
-            node: (usize, usize),
-            edges: &HashMap<(usize, usize), Vec<(usize, usize)>>,
-            longest: &mut HashMap<(usize, usize), usize>,
-            path: &mut Vec<(usize, usize)>,
-        ) -> Result<usize, Vec<(usize, usize)>> {
-            if let Some(at) = path.iter().position(|&n| n == node) {
-                let mut cycle = path[at..].to_vec();
-                cycle.push(node);
-                return Err(cycle);
-            }
-            if let Some(&known) = longest.get(&node) {
-                return Ok(known);
-            }
-            path.push(node);
-            let mut best = 0;
-            for &next in edges.get(&node).map(Vec::as_slice).unwrap_or(&[]) {
-                let through_connection = usize::from(next.0 != node.0);
-                best = best.max(through_connection + visit(next, edges, longest, path)?);
-            }
-            path.pop();
-            longest.insert(node, best);
-            Ok(best)
-        }
-        let mut starts: Vec<(usize, usize)> = edges.keys().copied().collect();
+        let name = |(k, v): Node| format!("{}.{}", names[k], fmus[k].description.variables[v].name);
+        let mut starts: Vec<Node> = edges.keys().copied().collect();
         starts.sort_unstable();
-        let mut chain = 0;
-        for start in starts {
-            match visit(start, &edges, &mut longest, &mut path) {
-                Ok(length) => chain = chain.max(length),
-                Err(cycle) => {
-                    let names: Vec<String> = cycle.into_iter().map(name).collect();
-                    return Err(CosimError::Wiring(format!(
-                        "algebraic loop: {} (each output depends directly on the input before it; a fixed-step master cannot solve it)",
-                        names.join(" -> ")
-                    )));
-                }
-            }
-        }
+        let chain = longest_path(&edges, &starts).map_err(|cycle| {
+            let names: Vec<String> = cycle.into_iter().map(name).collect();
+            CosimError::Wiring(format!(
+                "algebraic loop: {} (each output depends directly on the input before it; a fixed-step master cannot solve it)",
+                names.join(" -> ")
+            ))
+        })?;
         Ok(Graph { drives, longest_feedthrough_chain: chain })
     }
 
@@ -867,6 +1011,7 @@ impl Graph {
     /// component free, the one declared first among those waiting is taken next, which opens
     /// the loop there. Ties go to the order of declaration.
     fn stepping_order(&self) -> Vec<usize> {
+        use std::cmp::Reverse;
         let count = self.drives.len();
         let mut waiting_on = vec![0usize; count];
         for list in &self.drives {
@@ -874,17 +1019,33 @@ impl Graph {
                 waiting_on[to] += 1;
             }
         }
+        // The free components by declaration (a heap of the smallest index), and a cursor over
+        // the declaration order for the component that opens a loop.
+        let mut free: std::collections::BinaryHeap<Reverse<usize>> =
+            (0..count).filter(|&k| waiting_on[k] == 0).map(Reverse).collect();
         let mut done = vec![false; count];
+        let mut first_waiting = 0;
         let mut order = Vec::with_capacity(count);
         while order.len() < count {
-            let next = (0..count)
-                .find(|&k| !done[k] && waiting_on[k] == 0)
-                .or_else(|| (0..count).find(|&k| !done[k]))
-                .expect("a component is left while the order is short");
+            let next = loop {
+                match free.pop() {
+                    Some(Reverse(k)) if !done[k] => break k,
+                    Some(_) => continue,
+                    None => {
+                        while done[first_waiting] {
+                            first_waiting += 1;
+                        }
+                        break first_waiting;
+                    }
+                }
+            };
             done[next] = true;
             order.push(next);
             for &to in &self.drives[next] {
                 waiting_on[to] = waiting_on[to].saturating_sub(1);
+                if waiting_on[to] == 0 && !done[to] {
+                    free.push(Reverse(to));
+                }
             }
         }
         order
@@ -898,51 +1059,78 @@ enum Parsed<'a> {
     Text(&'a str),
 }
 
-fn apply(instance: &mut Instance, v: &ScalarVariable, value: &Parsed) -> Result<(), CosimError> {
-    let target = format!("{}.{}", instance.name, v.name);
+/// A value for one variable, of the variable's type.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Value {
+    Real(f64),
+    /// An Integer's or an Enumeration's value.
+    Integer(i32),
+    Boolean(bool),
+}
+
+/// `text` read as a value of `v` (a variable of `description`), as `--set` and a campaign's
+/// values give it: a finite number for a Real, a whole number for an Integer, an item's name or
+/// number for an Enumeration, true/false/1/0 for a Boolean. `target` names the variable in the
+/// message. The campaign's checks call this too, so that what `check` accepts, a run can set.
+pub fn parse_value(
+    description: &fmu::ModelDescription,
+    v: &ScalarVariable,
+    target: &str,
+    text: &str,
+) -> Result<Value, CosimError> {
     if !matches!(v.causality.as_str(), "parameter" | "input") {
         return Err(CosimError::Wiring(format!("{target} is {}: only parameters and inputs can be set", v.causality)));
     }
-    let wrong =
-        |given: &str| CosimError::Wiring(format!("{target} is {}; {given} does not fit it", v.value_type.name()));
-    let number = |text: &str| text.trim().parse::<f64>().ok().filter(|x| x.is_finite());
-    let vr = [v.value_reference];
+    let wrong = || CosimError::Wiring(format!("{target} is {}; \"{text}\" does not fit it", v.value_type.name()));
     match v.value_type {
-        ValueType::Real => {
-            let x = match value {
-                Parsed::Typed(ParameterValue::Real(x)) => *x,
-                Parsed::Typed(ParameterValue::Integer(i)) => f64::from(*i),
-                Parsed::Text(text) => number(text).ok_or_else(|| wrong(&format!("\"{text}\"")))?,
-                Parsed::Typed(other) => return Err(wrong(&format!("{other:?}"))),
-            };
-            instance.set_real(&vr, &[x])
-        }
+        ValueType::Real => text.trim().parse::<f64>().ok().filter(|x| x.is_finite()).map(Value::Real).ok_or_else(wrong),
         ValueType::Integer | ValueType::Enumeration => {
-            let i = match value {
-                Parsed::Typed(ParameterValue::Integer(i)) => *i,
-                Parsed::Typed(ParameterValue::Enumeration(name)) => {
-                    integer_value(instance.fmu.description.items_of(v), v, &target, name)?
-                }
-                Parsed::Text(text) => integer_value(instance.fmu.description.items_of(v), v, &target, text)?,
-                Parsed::Typed(other) => return Err(wrong(&format!("{other:?}"))),
-            };
-            instance.set_integer(&vr, &[i])
+            integer_value(description.items_of(v), v, target, text).map(Value::Integer)
         }
-        ValueType::Boolean => {
-            let b = match value {
-                Parsed::Typed(ParameterValue::Boolean(b)) => *b,
-                Parsed::Text(text) => match text.trim() {
-                    "true" | "1" => true,
-                    "false" | "0" => false,
-                    _ => return Err(wrong(&format!("\"{text}\""))),
-                },
-                Parsed::Typed(other) => return Err(wrong(&format!("{other:?}"))),
-            };
-            instance.set_boolean(&vr, &[b as i32])
-        }
+        ValueType::Boolean => match text.trim() {
+            "true" | "1" => Ok(Value::Boolean(true)),
+            "false" | "0" => Ok(Value::Boolean(false)),
+            _ => Err(wrong()),
+        },
         ValueType::String => {
             Err(CosimError::Wiring(format!("{target}: String variables cannot be set by this master")))
         }
+    }
+}
+
+fn apply(instance: &mut Instance, v: &ScalarVariable, value: &Parsed) -> Result<(), CosimError> {
+    let target = format!("{}.{}", instance.name, v.name);
+    let wrong =
+        |given: &str| CosimError::Wiring(format!("{target} is {}; {given} does not fit it", v.value_type.name()));
+    let typed = match value {
+        Parsed::Text(text) => parse_value(&instance.fmu.description, v, &target, text)?,
+        Parsed::Typed(given) => {
+            if !matches!(v.causality.as_str(), "parameter" | "input") {
+                return Err(CosimError::Wiring(format!(
+                    "{target} is {}: only parameters and inputs can be set",
+                    v.causality
+                )));
+            }
+            match (v.value_type, given) {
+                (ValueType::Real, ParameterValue::Real(x)) => Value::Real(*x),
+                (ValueType::Real, ParameterValue::Integer(i)) => Value::Real(f64::from(*i)),
+                (ValueType::Integer | ValueType::Enumeration, ParameterValue::Integer(i)) => Value::Integer(*i),
+                (ValueType::Integer | ValueType::Enumeration, ParameterValue::Enumeration(name)) => {
+                    Value::Integer(integer_value(instance.fmu.description.items_of(v), v, &target, name)?)
+                }
+                (ValueType::Boolean, ParameterValue::Boolean(b)) => Value::Boolean(*b),
+                (ValueType::String, _) => {
+                    return Err(CosimError::Wiring(format!("{target}: String variables cannot be set by this master")))
+                }
+                (_, other) => return Err(wrong(&format!("{other:?}"))),
+            }
+        }
+    };
+    let vr = [v.value_reference];
+    match typed {
+        Value::Real(x) => instance.set_real(&vr, &[x]),
+        Value::Integer(i) => instance.set_integer(&vr, &[i]),
+        Value::Boolean(b) => instance.set_boolean(&vr, &[b as i32]),
     }
     .map_err(|e| match e {
         CosimError::Refused { component, function, time, message } => {
@@ -971,12 +1159,18 @@ fn integer_value(items: &[(String, i32)], v: &ScalarVariable, target: &str, text
 }
 
 /// Writes the recorded values as CSV: `time`, then one column per variable named
-/// `Component.variable`; every number in the shortest form that reads back to the same bits.
-/// The file is written as FILE.partial and renamed when finished, also after a failure (then
-/// it holds every communication point up to the last good one).
+/// `Component.variable` (quoted, and guarded against spreadsheet formulas, as `io::csv` does);
+/// every number in the shortest form that reads back to the same bits.
+///
+/// The file is written under a temporary name of its own beside the target and renamed when
+/// finished, also after a failed run (then it holds every communication point up to the last
+/// good one), so that two runs with the same output never cross their data and a reader never
+/// sees half a file. A target that is a device or a pipe (`/dev/stdout`, a FIFO) is written to
+/// directly instead of being replaced.
 pub struct CsvWriter {
     path: PathBuf,
-    partial: PathBuf,
+    /// The temporary file, until it takes the target's name; `None` for a device or a pipe.
+    partial: Option<PathBuf>,
     out: std::io::BufWriter<std::fs::File>,
     line: String,
 }
@@ -984,17 +1178,18 @@ pub struct CsvWriter {
 impl CsvWriter {
     pub fn create(path: &Path, names: &[VariablePath]) -> Result<Self, CosimError> {
         let fail = |e: std::io::Error| CosimError::Output { path: path.to_path_buf(), reason: e.to_string() };
-        let mut partial = path.as_os_str().to_owned();
-        partial.push(".partial");
-        let partial = PathBuf::from(partial);
-        let file = std::fs::File::create(&partial).map_err(fail)?;
+        let (partial, file) = if crate::io::atomic::is_special(path) {
+            (None, std::fs::OpenOptions::new().write(true).open(path).map_err(fail)?)
+        } else {
+            let (partial, file) = crate::io::atomic::temporary_beside(path).map_err(fail)?;
+            scratch::track(&partial);
+            (Some(partial), file)
+        };
         let mut writer =
             CsvWriter { path: path.to_path_buf(), partial, out: std::io::BufWriter::new(file), line: String::new() };
-        writer.line.push_str("time");
-        for name in names {
-            writer.line.push(',');
-            writer.line.push_str(&name.to_string());
-        }
+        let header: Vec<String> =
+            std::iter::once("time".to_string()).chain(names.iter().map(|n| n.to_string())).collect();
+        writer.line = crate::io::csv::line(&header);
         writer.write_line()?;
         Ok(writer)
     }
@@ -1015,8 +1210,24 @@ impl CsvWriter {
         let fail =
             |e: std::io::Error, path: &Path| CosimError::Output { path: path.to_path_buf(), reason: e.to_string() };
         self.out.flush().map_err(|e| fail(e, &self.path))?;
+        let Some(partial) = self.partial.take() else { return Ok(()) };
         self.out.get_ref().sync_all().map_err(|e| fail(e, &self.path))?;
-        std::fs::rename(&self.partial, &self.path).map_err(|e| fail(e, &self.path))
+        let renamed = std::fs::rename(&partial, &self.path).map_err(|e| fail(e, &self.path));
+        if renamed.is_err() {
+            let _ = std::fs::remove_file(&partial);
+        }
+        scratch::untrack(&partial);
+        renamed
+    }
+}
+
+impl Drop for CsvWriter {
+    /// A writer dropped without `finish` (a failed header, a panic) leaves no temporary file.
+    fn drop(&mut self) {
+        if let Some(partial) = self.partial.take() {
+            let _ = std::fs::remove_file(&partial);
+            scratch::untrack(&partial);
+        }
     }
 }
 
@@ -1074,6 +1285,71 @@ mod tests {
         assert!(fmu::ModelDescription::parse(&me).unwrap_err().contains("Model Exchange"));
         let fmi3 = DESCRIPTION.replace(r#"fmiVersion="2.0""#, r#"fmiVersion="3.0""#);
         assert!(fmu::ModelDescription::parse(&fmi3).unwrap_err().contains("FMI 2.0"));
+    }
+
+    #[test]
+    fn a_million_node_chain_is_walked_without_recursion_and_a_cycle_is_named() {
+        // A chain that crosses a component at every edge: its longest path is its length.
+        let n = 1_000_000;
+        let edges: HashMap<Node, Vec<Node>> = (0..n).map(|k| ((k, 0), vec![(k + 1, 0)])).collect();
+        assert_eq!(longest_path(&edges, &[(0, 0)]), Ok(n));
+        // Edges inside one component count nothing.
+        let inside: HashMap<Node, Vec<Node>> = HashMap::from([((0, 0), vec![(0, 1)]), ((0, 1), vec![(1, 0)])]);
+        assert_eq!(longest_path(&inside, &[(0, 0)]), Ok(1));
+        let mut cyclic = edges.clone();
+        cyclic.insert((n, 0), vec![(n - 2, 0)]);
+        assert_eq!(longest_path(&cyclic, &[(0, 0)]), Err(vec![(n - 2, 0), (n - 1, 0), (n, 0), (n - 2, 0)]));
+    }
+
+    /// The documented rule of the stepping order, as plainly as it can be written: the first
+    /// free component by declaration, else the first not yet taken.
+    fn order_by_the_rule(drives: &[Vec<usize>]) -> Vec<usize> {
+        let count = drives.len();
+        let mut waiting_on = vec![0usize; count];
+        for list in drives {
+            for &to in list {
+                waiting_on[to] += 1;
+            }
+        }
+        let mut done = vec![false; count];
+        let mut order = Vec::new();
+        while order.len() < count {
+            let next = (0..count)
+                .find(|&k| !done[k] && waiting_on[k] == 0)
+                .or_else(|| (0..count).find(|&k| !done[k]))
+                .unwrap();
+            done[next] = true;
+            order.push(next);
+            for &to in &drives[next] {
+                waiting_on[to] = waiting_on[to].saturating_sub(1);
+            }
+        }
+        order
+    }
+
+    #[test]
+    fn the_stepping_order_follows_its_rule_on_graphs_with_loops() {
+        // Pseudo-random graphs (a fixed linear congruential sequence), loops included.
+        let mut state: u64 = 12345;
+        let mut next = |m: usize| {
+            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (state >> 33) as usize % m
+        };
+        for _ in 0..200 {
+            let count = 1 + next(12);
+            let mut drives = vec![Vec::new(); count];
+            for _ in 0..next(3 * count + 1) {
+                let (from, to) = (next(count), next(count));
+                if from != to && !drives[from].contains(&to) {
+                    drives[from].push(to);
+                }
+            }
+            for list in &mut drives {
+                list.sort_unstable();
+            }
+            let graph = Graph { drives: drives.clone(), longest_feedthrough_chain: 0 };
+            assert_eq!(graph.stepping_order(), order_by_the_rule(&drives), "{drives:?}");
+        }
     }
 
     #[test]

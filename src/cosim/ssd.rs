@@ -58,6 +58,8 @@ struct Reader<'a> {
     path: &'a Path,
     /// Where .ssv files named by a ParameterBinding's source are read from.
     folder: &'a Path,
+    /// What a source must stay inside, in messages: "SSP archive" or "SSD's folder".
+    inside: &'a str,
     read_file: &'a dyn Fn(&Path) -> Result<String, String>,
 }
 
@@ -107,14 +109,24 @@ impl Reader<'_> {
             }
         }
         let system = system.ok_or_else(|| self.error(root, "the SSD has no <ssd:System>"))?;
-        let mut components = Vec::new();
+        let mut components: Vec<Component> = Vec::new();
+        let mut named: std::collections::HashMap<String, u64> = std::collections::HashMap::new();
         let mut connections = Vec::new();
         for child in &system.children {
             match child.name.as_str() {
                 "Elements" => {
                     for element in &child.children {
                         match element.name.as_str() {
-                            "Component" => components.push(self.component(element)?),
+                            "Component" => {
+                                let component = self.component(element)?;
+                                if let Some(first) = named.insert(component.name.clone(), element.offset) {
+                                    return Err(self.error(element, format!(
+                                        "a second component is named {} (the first at byte {first}); names must be unique",
+                                        component.name
+                                    )));
+                                }
+                                components.push(component);
+                            }
                             "System" => return Err(self.error(element, "nested systems (an <ssd:System> among the elements) are not supported by mvms simulate")),
                             _ => return Err(self.unsupported(element, "the system's elements")),
                         }
@@ -165,6 +177,15 @@ impl Reader<'_> {
     fn component(&self, e: &Element) -> Result<Component, SsdError> {
         let name = self.required(e, "name")?.to_owned();
         let source = self.required(e, "source")?.to_owned();
+        if !super::archive::stays_inside(&source) {
+            return Err(self.error(
+                e,
+                format!(
+                    "component {name}: source=\"{source}\" leaves the {}; a source is a path inside it, without `..`",
+                    self.inside
+                ),
+            ));
+        }
         match e.attribute("type") {
             None | Some("application/x-fmu-sharedlibrary") => {}
             Some(other) => return Err(self.error(e, format!("component {name} has type \"{other}\"; mvms simulate runs FMUs only (application/x-fmu-sharedlibrary)"))),
@@ -202,6 +223,12 @@ impl Reader<'_> {
         match (binding.attribute("source"), binding.child("ParameterValues")) {
             (Some(_), Some(_)) => Err(self.error(binding, "a parameter binding gives both a source and inline values")),
             (Some(source), None) => {
+                if !super::archive::stays_inside(source) {
+                    return Err(self.error(binding, format!(
+                        "a parameter binding's source=\"{source}\" leaves the {}; a source is a path inside it, without `..`",
+                        self.inside
+                    )));
+                }
                 let path = self.folder.join(source);
                 let text =
                     (self.read_file)(&path).map_err(|reason| self.error(binding, format!("{source}: {reason}")))?;
@@ -210,7 +237,7 @@ impl Reader<'_> {
                     offset: e.offset,
                     reason: e.reason,
                 })?;
-                let ssv = Reader { path: &path, folder: self.folder, read_file: self.read_file };
+                let ssv = Reader { path: &path, folder: self.folder, inside: self.inside, read_file: self.read_file };
                 ssv.parameter_set(&root)
             }
             (None, Some(values)) => match values.child("ParameterSet") {
@@ -227,6 +254,7 @@ impl Reader<'_> {
             return Err(self.error(set, format!("<{}> is not an <ssv:ParameterSet>", set.name)));
         }
         let mut values = Vec::new();
+        let mut named: std::collections::HashMap<String, u64> = std::collections::HashMap::new();
         for child in &set.children {
             match child.name.as_str() {
                 "Parameters" => {
@@ -234,7 +262,13 @@ impl Reader<'_> {
                         if parameter.name != "Parameter" {
                             return Err(self.unsupported(parameter, "a parameter set"));
                         }
-                        values.push(self.parameter(parameter)?);
+                        let (name, value) = self.parameter(parameter)?;
+                        if let Some(first) = named.insert(name.clone(), parameter.offset) {
+                            return Err(self.error(parameter, format!(
+                                "parameter {name} is given a second time (first at byte {first}); each parameter is given once"
+                            )));
+                        }
+                        values.push((name, value));
                     }
                 }
                 "Annotations" => {}
@@ -304,21 +338,33 @@ impl SystemStructure {
     ) -> Result<Self, SsdError> {
         let root =
             xml::parse(text).map_err(|e| SsdError { path: path.to_path_buf(), offset: e.offset, reason: e.reason })?;
-        Reader { path, folder, read_file }.system(&root)
+        let inside = if path.parent().is_some_and(|p| p.extension().is_some_and(|e| e.eq_ignore_ascii_case("ssp"))) {
+            "SSP archive"
+        } else {
+            "SSD's folder"
+        };
+        Reader { path, folder, inside, read_file }.system(&root)
     }
+}
+
+/// Reads a system's text file (an .ssd or .ssv): a regular file, at most
+/// [`super::archive::MAX_TEXT_BYTES`].
+pub fn read_text(path: &Path) -> Result<String, String> {
+    crate::io::bounded::read_text(path, super::archive::MAX_TEXT_BYTES).map_err(|e| e.to_string())
 }
 
 /// Reads an .ssv file (a parameter set) on its own, for `--parameter-set`.
 pub fn read_parameter_set(path: &Path) -> Result<Vec<(String, ParameterValue)>, SsdError> {
-    let text = std::fs::read_to_string(path).map_err(|e| SsdError {
-        path: path.to_path_buf(),
-        offset: 0,
-        reason: format!("cannot read it: {e}"),
-    })?;
+    let text = read_text(path).map_err(|reason| SsdError { path: path.to_path_buf(), offset: 0, reason })?;
+    parse_parameter_set(&text, path)
+}
+
+/// Reads an .ssv file's text; `path` names it in messages.
+pub fn parse_parameter_set(text: &str, path: &Path) -> Result<Vec<(String, ParameterValue)>, SsdError> {
     let root =
-        xml::parse(&text).map_err(|e| SsdError { path: path.to_path_buf(), offset: e.offset, reason: e.reason })?;
-    let read = |p: &Path| std::fs::read_to_string(p).map_err(|e| e.to_string());
-    Reader { path, folder: path.parent().unwrap_or(Path::new(".")), read_file: &read }.parameter_set(&root)
+        xml::parse(text).map_err(|e| SsdError { path: path.to_path_buf(), offset: e.offset, reason: e.reason })?;
+    let folder = path.parent().unwrap_or(Path::new("."));
+    Reader { path, folder, inside: "parameter set's folder", read_file: &read_text }.parameter_set(&root)
 }
 
 #[cfg(test)]
@@ -405,5 +451,35 @@ mod tests {
             "stopTime=\"NaN\" is not a finite number",
         );
         refused(r#"<ssd:Units/>"#, "<Units> in the SystemStructureDescription");
+    }
+
+    #[test]
+    fn names_must_be_unique_and_sources_stay_inside() {
+        let refused = |body: &str, words: &str| {
+            let e = parse(body).unwrap_err().to_string();
+            assert!(e.contains(words), "{e}");
+        };
+        refused(
+            r#"<ssd:System name="s"><ssd:Elements><ssd:Component name="a" source="A.fmu"/><ssd:Component name="a" source="B.fmu"/></ssd:Elements></ssd:System>"#,
+            "a second component is named a",
+        );
+        for source in ["../A.fmu", "/abs/A.fmu", "file:///A.fmu", "x/../../A.fmu", "C:/A.fmu"] {
+            refused(
+                &format!(
+                    r#"<ssd:System name="s"><ssd:Elements><ssd:Component name="a" source="{source}"/></ssd:Elements></ssd:System>"#
+                ),
+                &format!("source=\"{source}\" leaves the SSD's folder"),
+            );
+        }
+        refused(
+            r#"<ssd:System name="s"><ssd:Elements><ssd:Component name="c" source="c.fmu"><ssd:ParameterBindings><ssd:ParameterBinding source="../p.ssv"/></ssd:ParameterBindings></ssd:Component></ssd:Elements></ssd:System>"#,
+            "a parameter binding's source=\"../p.ssv\" leaves",
+        );
+        refused(
+            r#"<ssd:System name="s"><ssd:Elements><ssd:Component name="c" source="c.fmu"><ssd:ParameterBindings><ssd:ParameterBinding><ssd:ParameterValues><ssv:ParameterSet version="1.0" name="x"><ssv:Parameters>
+                 <ssv:Parameter name="g"><ssv:Real value="1"/></ssv:Parameter><ssv:Parameter name="g"><ssv:Real value="2"/></ssv:Parameter>
+               </ssv:Parameters></ssv:ParameterSet></ssd:ParameterValues></ssd:ParameterBinding></ssd:ParameterBindings></ssd:Component></ssd:Elements></ssd:System>"#,
+            "parameter g is given a second time",
+        );
     }
 }

@@ -8,6 +8,10 @@ use quick_xml::Reader;
 /// The largest XML file read: a modelDescription.xml of the largest FMUs is below 1 MB.
 pub const MAX_XML_BYTES: usize = 64 << 20;
 
+/// The deepest nesting of elements read: SSP and FMI files nest fewer than ten deep, and a tree
+/// of millions of levels would overflow the stack when it is dropped.
+pub const MAX_DEPTH: usize = 64;
+
 /// One element: its local name, its attributes in document order, its child elements, and
 /// the byte offset of its start tag (for messages).
 #[derive(Debug, Clone, PartialEq)]
@@ -66,6 +70,12 @@ pub fn parse(text: &str) -> Result<Element, XmlError> {
             reader.read_event().map_err(|e| XmlError { offset: reader.error_position(), reason: e.to_string() })?;
         let closed = match event {
             Event::Start(start) => {
+                if open.len() >= MAX_DEPTH {
+                    return Err(XmlError {
+                        offset,
+                        reason: format!("elements nest deeper than the {MAX_DEPTH} levels read"),
+                    });
+                }
                 open.push(element(&start, offset)?);
                 None
             }

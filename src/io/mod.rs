@@ -12,4 +12,6 @@ pub mod plant;
 pub mod plant_data;
 
 pub mod atomic;
+pub mod bounded;
+pub mod csv;
 pub use atomic::write_atomically;

@@ -122,6 +122,12 @@ pub fn run(args: SimulateArgs) -> Result<(), String> {
         }
         options.record_every = every.round() as usize;
     }
+    if let Some(output) = &args.output {
+        let mut inputs = system.input_files();
+        inputs.extend(options.parameter_sets.iter().map(|(_, p)| p.clone()));
+        inputs.extend(options.replacements.iter().map(|(_, p)| p.clone()));
+        mvms::cosim::refuse_overwriting(output, "--output", &inputs).map_err(text)?;
+    }
     let mut simulation = Simulation::new(&system, &options).map_err(text)?;
     if options.algorithm == Algorithm::GaussSeidel {
         eprintln!("stepping order: {}", simulation.order().join(", "));
