@@ -53,7 +53,7 @@ def run_campaign(campaign, output, client, mvms=None, restart=False, report=Fals
     prefix = f"mvms-{plan['digest']}"
 
     def ingest(lines):
-        _mvms(mvms, "ingest", output, "--digest", plan["digest"], stdin=lines)
+        _mvms(mvms, "ingest", campaign, "--output", output, stdin=lines)
         return sum(1 for line in lines.splitlines() if line.strip())
 
     written = 0

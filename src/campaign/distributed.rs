@@ -12,7 +12,7 @@ use std::path::Path;
 
 use super::expand::BASELINE_ID;
 use super::file::Campaign;
-use super::run::{bisect, open_store, Baseline, Runner};
+use super::run::{bisect, most_evaluations, open_store, Baseline, Runner};
 use super::store::{CaseRecord, SearchRecord, Store};
 use super::CampaignError;
 use crate::cosim::{FmuCache, System};
@@ -104,17 +104,31 @@ pub fn run_search(campaign: &Campaign, s: usize, baseline: Option<&Baseline>) ->
     Ok(messages)
 }
 
-/// Writes what workers sent into the store of `folder`, which must hold the campaign of
-/// `digest`. A case or search already there (a task that ran twice after a worker was lost)
-/// is skipped. Returns how many were written.
-pub fn ingest(folder: &Path, digest: &str, messages: &[Message]) -> Result<usize, CampaignError> {
-    let store = Store::open_existing(folder)?;
+/// Writes what workers sent into the store of `folder`, which must hold `campaign`. Every
+/// record is checked against the campaign's plan before anything is written: a case id the
+/// plan has, of the kind and with the label and factor values the plan gives it, the metrics,
+/// verdicts and curves the campaign defines with finite numbers and curves of matching lengths;
+/// a search the campaign has, within its bracket and its most evaluations. A record that fails
+/// the check refuses the whole input, naming the line. A case or search already there (a task
+/// that ran twice after a worker was lost) is skipped. Returns how many were written.
+pub fn ingest(campaign: &Campaign, folder: &Path, messages: &[Message]) -> Result<usize, CampaignError> {
+    let store = Store::open_existing_locked(folder)?;
     let held = store.campaign_value("digest")?.unwrap_or_default();
-    if held != digest {
+    if held != campaign.digest {
         return Err(CampaignError::Store {
             path: store.path().to_path_buf(),
-            reason: format!("holds the campaign of digest {held}, not {digest}"),
+            reason: format!(
+                "holds the campaign of digest {held}, not {} ({})",
+                campaign.digest,
+                campaign.path.display()
+            ),
         });
+    }
+    for (k, message) in messages.iter().enumerate() {
+        check_record(campaign, message).map_err(|reason| CampaignError::Store {
+            path: store.path().to_path_buf(),
+            reason: format!("record {} is not one of the campaign's plan: {reason}; nothing was written", k + 1),
+        })?;
     }
     let finished = store.finished()?;
     let mut written = 0;
@@ -132,4 +146,134 @@ pub fn ingest(folder: &Path, digest: &str, messages: &[Message]) -> Result<usize
         }
     }
     Ok(written)
+}
+
+/// Whether a worker's record is one the campaign's plan can give (see [`ingest`]).
+pub fn check_record(campaign: &Campaign, message: &Message) -> Result<(), String> {
+    match message {
+        Message::Case(record) => check_case(campaign, record),
+        Message::Search(record) => {
+            let (s, search) = campaign
+                .searches
+                .iter()
+                .enumerate()
+                .find(|(_, search)| search.name == record.name)
+                .ok_or_else(|| format!("the campaign has no search {:?}", record.name))?;
+            if record.parameter != search.parameter.to_string() {
+                return Err(format!("search {} sets {}, not {}", search.name, search.parameter, record.parameter));
+            }
+            if record.evaluations > most_evaluations(campaign, s) {
+                return Err(format!(
+                    "search {} makes at most {} evaluations, not {}",
+                    search.name,
+                    most_evaluations(campaign, s),
+                    record.evaluations
+                ));
+            }
+            if let Ok((boundary, failing)) = record.outcome {
+                let inside = |x: f64| x.is_finite() && search.low <= x && x <= search.high;
+                if !(inside(boundary) && inside(failing)) {
+                    return Err(format!(
+                        "search {}: {boundary} and {failing} are not both in its bracket [{}, {}]",
+                        search.name, search.low, search.high
+                    ));
+                }
+            }
+            Ok(())
+        }
+    }
+}
+
+fn check_case(campaign: &Campaign, record: &CaseRecord) -> Result<(), String> {
+    let id = record.id;
+    let expected = if id == BASELINE_ID {
+        campaign.baseline_case().ok_or_else(|| "case 0 is the baseline, and the campaign has none".to_string())?
+    } else if (1..=campaign.case_count() as i64).contains(&id) {
+        campaign.case(id).ok_or_else(|| format!("the campaign has no case {id}"))?
+    } else {
+        let (s, k) = ((id / 1_000_000 - 1) as usize, (id % 1_000_000) as usize);
+        if id < 1_000_000 || s >= campaign.searches.len() || k >= most_evaluations(campaign, s) {
+            return Err(format!(
+                "case {id} is neither the baseline, a grid case (1 to {}) nor a search's evaluation",
+                campaign.case_count()
+            ));
+        }
+        // A search's evaluation: the value is the bisection's, which only the run knows; it
+        // must lie in the bracket.
+        let search = &campaign.searches[s];
+        let [(name, value)] = record.columns.as_slice() else {
+            return Err(format!("case {id} is an evaluation of search {} and sets one value", search.name));
+        };
+        let x = value.parse::<f64>().ok().filter(|x| x.is_finite() && search.low <= *x && *x <= search.high);
+        if *name != search.parameter.to_string() || x.is_none() {
+            return Err(format!(
+                "case {id} is an evaluation of search {}: {name} = {value} is not {} in [{}, {}]",
+                search.name, search.parameter, search.low, search.high
+            ));
+        }
+        let expected = campaign.search_case(s, k, x.unwrap_or_default());
+        if record.kind != expected.kind.name() {
+            return Err(format!("case {id} is a {}, not a {}", expected.kind.name(), record.kind));
+        }
+        return check_results(campaign, record);
+    };
+    if record.kind != expected.kind.name() {
+        return Err(format!("case {id} is a {}, not a {}", expected.kind.name(), record.kind));
+    }
+    if record.label != expected.label || record.columns != expected.columns {
+        return Err(format!(
+            "case {id} is {:?} with {:?}; the record says {:?} with {:?}",
+            expected.label, expected.columns, record.label, record.columns
+        ));
+    }
+    check_results(campaign, record)
+}
+
+fn check_results(campaign: &Campaign, record: &CaseRecord) -> Result<(), String> {
+    let id = record.id;
+    if !(record.wall_seconds.is_finite() && record.wall_seconds >= 0.0) {
+        return Err(format!("case {id}: a wall time of {} s", record.wall_seconds));
+    }
+    let Ok(results) = &record.outcome else { return Ok(()) };
+    let metrics: Vec<&str> = campaign.metrics.iter().map(|m| m.name.as_str()).collect();
+    let given: Vec<&str> = results.metrics.keys().map(String::as_str).collect();
+    let mut wanted = metrics.clone();
+    wanted.sort_unstable();
+    if given != wanted {
+        return Err(format!("case {id} gives the metrics {given:?}; the campaign's are {wanted:?}"));
+    }
+    if let Some((name, (raw, value))) = results.metrics.iter().find(|(_, (r, v))| !(r.is_finite() && v.is_finite())) {
+        return Err(format!("case {id}: metric {name} = {raw} ({value}) is not finite"));
+    }
+    let mut requirements: Vec<&str> = campaign.requirements.iter().map(|r| r.name.as_str()).collect();
+    requirements.sort_unstable();
+    let verdicts: Vec<&str> = results.verdicts.keys().map(String::as_str).collect();
+    if verdicts != requirements {
+        return Err(format!(
+            "case {id} gives the verdicts {verdicts:?}; the campaign's requirements are {requirements:?}"
+        ));
+    }
+    if let Some((name, v)) = results.verdicts.iter().find(|(_, v)| !v.margin.is_finite()) {
+        return Err(format!("case {id}: requirement {name} has a margin of {}", v.margin));
+    }
+    for (name, curve) in &results.curves {
+        let transmissibility = campaign
+            .metrics
+            .iter()
+            .any(|m| &m.name == name && matches!(m.kind, super::file::MetricKind::Transmissibility { .. }));
+        if !transmissibility {
+            return Err(format!("case {id}: a curve of {name}, which is no transmissibility of the campaign"));
+        }
+        if curve.frequency.len() != curve.magnitude_db.len() {
+            return Err(format!(
+                "case {id}: the curve of {name} has {} frequencies and {} magnitudes",
+                curve.frequency.len(),
+                curve.magnitude_db.len()
+            ));
+        }
+        if let Some(f) = curve.frequency.iter().find(|f| !f.is_finite()) {
+            return Err(format!("case {id}: the curve of {name} has a frequency of {f} Hz"));
+        }
+    }
+    Ok(())
 }

@@ -63,19 +63,44 @@ pub fn random_value(
     sample: usize,
     samples: usize,
 ) -> f64 {
-    let stream = SampleStream::new((campaign_seed ^ fnv1a(factor.as_bytes()) ^ 0x5eed) as i64);
-    let u = match sampling {
-        Sampling::MonteCarlo => stream.uniform(sample as i64),
-        Sampling::LatinHypercube => {
-            // Each of the `samples` strata of [0, 1) holds one sample: a Fisher-Yates
-            // permutation (drawn from the same stream, after the offsets) assigns strata.
-            let mut strata: Vec<usize> = (0..samples).collect();
-            for j in (1..samples).rev() {
-                let pick = (stream.uniform((samples + j) as i64) * (j + 1) as f64) as usize;
-                strata.swap(j, pick.min(j));
-            }
-            (strata[sample] as f64 + stream.uniform(sample as i64)) / samples as f64
-        }
+    let strata = match sampling {
+        Sampling::MonteCarlo => Vec::new(),
+        Sampling::LatinHypercube => latin_strata(campaign_seed, factor, samples),
+    };
+    random_value_in(campaign_seed, factor, distribution, &strata, sample)
+}
+
+fn stream_of(campaign_seed: u64, factor: &str) -> SampleStream {
+    SampleStream::new((campaign_seed ^ fnv1a(factor.as_bytes()) ^ 0x5eed) as i64)
+}
+
+/// The stratum of each of the `samples` samples of a Latin-hypercube factor: each of the
+/// `samples` strata of [0, 1) holds one sample, assigned by a Fisher-Yates permutation drawn
+/// from the factor's stream after the samples' own offsets. Drawn once per campaign.
+pub fn latin_strata(campaign_seed: u64, factor: &str, samples: usize) -> Vec<usize> {
+    let stream = stream_of(campaign_seed, factor);
+    let mut strata: Vec<usize> = (0..samples).collect();
+    for j in (1..samples).rev() {
+        let pick = (stream.uniform((samples + j) as i64) * (j + 1) as f64) as usize;
+        strata.swap(j, pick.min(j));
+    }
+    strata
+}
+
+/// The value of a random factor in `sample`: Monte Carlo when `strata` is empty, else within
+/// the sample's stratum of [`latin_strata`].
+pub fn random_value_in(
+    campaign_seed: u64,
+    factor: &str,
+    distribution: Distribution,
+    strata: &[usize],
+    sample: usize,
+) -> f64 {
+    let stream = stream_of(campaign_seed, factor);
+    let u = if strata.is_empty() {
+        stream.uniform(sample as i64)
+    } else {
+        (strata[sample] as f64 + stream.uniform(sample as i64)) / strata.len() as f64
     };
     quantile(distribution, u)
 }
@@ -117,6 +142,18 @@ fn file_name(path: &std::path::Path) -> String {
 }
 
 impl Factor {
+    /// The columns the factor sets in each case: its parameters, the swapped component's
+    /// `Component.fmu`, and a table's label column.
+    pub fn columns(&self) -> Vec<String> {
+        match self {
+            Factor::Levels { name, parameters, labels, .. } => {
+                labels.iter().map(|_| name.clone()).chain(parameters.iter().map(|p| p.to_string())).collect()
+            }
+            Factor::Swap { component, .. } => vec![format!("{component}.fmu")],
+            Factor::Seeds { parameter, .. } | Factor::Random { parameter, .. } => vec![parameter.to_string()],
+        }
+    }
+
     /// How many levels the factor contributes to the grid (a random factor varies with the
     /// sample instead: one).
     pub fn level_count(&self) -> usize {
@@ -178,7 +215,8 @@ impl Campaign {
                     label.push(format!("{parameter}={seed}"));
                 }
                 Factor::Random { name, parameter, distribution } => {
-                    let x = random_value(self.seed, name, *distribution, self.sampling, sample, self.samples);
+                    let strata = self.strata.get(name).map(Vec::as_slice).unwrap_or(&[]);
+                    let x = random_value_in(self.seed, name, *distribution, strata, sample);
                     let text = format!("{x:?}");
                     values.push((parameter.clone(), text.clone()));
                     columns.push((parameter.to_string(), text.clone()));

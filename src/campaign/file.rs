@@ -10,6 +10,12 @@ use toml::Spanned;
 use super::CampaignError;
 use crate::cosim::VariablePath;
 
+/// The longest transmissibility segment: 2^24 samples (a Hann window and FFT of 256 MiB each).
+pub const MAX_SEGMENT: usize = 1 << 24;
+
+/// The largest campaign file read: a scenario table of thousands of rows is below 1 MB.
+pub const MAX_FILE_BYTES: u64 = 16 << 20;
+
 /// A campaign as read from its file, every name checked against the system's FMUs.
 #[derive(Debug, Clone)]
 pub struct Campaign {
@@ -37,6 +43,9 @@ pub struct Campaign {
     pub metrics: Vec<Metric>,
     pub requirements: Vec<Requirement>,
     pub searches: Vec<Search>,
+    /// The Latin-hypercube strata of each random factor (by name), drawn once: a case then
+    /// costs nothing more than its own sample.
+    pub strata: BTreeMap<String, Vec<usize>>,
 }
 
 /// Parameter values (as text, parsed by the variable's type when the FMU is known, as
@@ -286,7 +295,31 @@ pub trait Catalogue {
     fn recordable(&self, component: &str, variable: &str) -> Option<Result<(), String>>;
     /// Can `fmu` stand in for the component? Err: why not.
     fn swappable(&self, component: &str, fmu: &Path) -> Option<Result<(), String>>;
+    /// The type of a settable variable, where the catalogue knows it.
+    fn kind(&self, _component: &str, _fmu: Option<&Path>, _variable: &str) -> Option<ValueKind> {
+        None
+    }
+    /// Whether `value` can be set on the variable as a run sets it (Err: why not); a catalogue
+    /// that does not know the types accepts every value.
+    fn accepts(&self, _component: &str, _fmu: Option<&Path>, _variable: &str, _value: &str) -> Result<(), String> {
+        Ok(())
+    }
 }
+
+/// The type of a settable variable, as far as the checks of factors need it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ValueKind {
+    Real,
+    /// An Integer or an Enumeration.
+    Integer,
+    Boolean,
+    Other,
+}
+
+/// The most cases a campaign may have (grid cases, each random sample counted): a million
+/// cases is weeks of the six-DoF loops on one machine, and the plan of a distributed run lists
+/// every case id. Counted with overflow checks before anything is created.
+pub const MAX_CASES: u64 = 1_000_000;
 
 /// Turns byte offsets into `file: line N`.
 struct Lines<'a> {
@@ -313,10 +346,10 @@ fn value_text(value: &toml::Value) -> Option<String> {
 
 impl Campaign {
     pub fn read(path: &Path) -> Result<Campaign, CampaignError> {
-        let text = std::fs::read_to_string(path).map_err(|e| CampaignError::File {
+        let text = crate::io::bounded::read_text(path, MAX_FILE_BYTES).map_err(|e| CampaignError::File {
             path: path.to_path_buf(),
             line: 0,
-            reason: format!("cannot read it: {e}"),
+            reason: e.to_string(),
         })?;
         Campaign::parse(path, text, &|system: &Path| super::SystemCatalogue::load(system))
     }
@@ -388,10 +421,29 @@ impl Campaign {
         let baseline = raw.baseline.as_ref().map(|b| checker.overrides(&b.set, &b.replace)).transpose()?;
 
         let mut factors = Vec::new();
+        // Each column a factor sets (a parameter, a swapped component, a table's label), and the
+        // factor that sets it: two factors on one column would set it twice in every case.
+        let mut columns: BTreeMap<String, String> = BTreeMap::new();
         for (k, factor) in raw.factor.iter().enumerate() {
             let factor = checker.factor(factor, k)?;
             if factors.iter().any(|f: &Factor| f.name() == factor.name()) {
                 return Err(lines.fail(raw.factor[k].span(), format!("a second factor is named {}", factor.name())));
+            }
+            for column in factor.columns() {
+                if let Some(first) = columns.insert(column.clone(), factor.name().to_string()) {
+                    let what = if first == factor.name() {
+                        "sets it twice".to_string()
+                    } else {
+                        format!("sets it, and so does factor {first}")
+                    };
+                    return Err(lines.fail(
+                        raw.factor[k].span(),
+                        format!(
+                            "factor {} {what}: {column} (each parameter, component or label is one factor's)",
+                            factor.name()
+                        ),
+                    ));
+                }
             }
             factors.push(factor);
         }
@@ -420,9 +472,32 @@ impl Campaign {
             }
         };
 
+        // The count in u128, which the product of any factors of usize levels fits unless it
+        // exceeds 3.4e38; either way it is checked before anything is created.
+        let count =
+            factors.iter().try_fold(samples as u128, |count, factor| count.checked_mul(factor.level_count() as u128));
+        if count.is_none_or(|c| c > u128::from(MAX_CASES)) {
+            let levels: Vec<String> = factors.iter().map(|f| f.level_count().to_string()).collect();
+            let count = count.map_or("more than 3.4e38".to_string(), |c| c.to_string());
+            let at = raw.factor.last().map_or(0..0, |f| f.span());
+            return Err(lines.fail(
+                at,
+                format!(
+                    "the campaign has {count} cases ({} levels, {samples} samples), more than the {MAX_CASES} a campaign may have",
+                    if levels.is_empty() { "no".to_string() } else { levels.join(" x ") }
+                ),
+            ));
+        }
+
+        let recorded_samples = match (stop, step) {
+            (Some(stop), Some(step)) => {
+                Some(((stop - start.unwrap_or(0.0)) / step / record_every as f64).floor() + 1.0)
+            }
+            _ => None,
+        };
         let mut metrics: Vec<Metric> = Vec::new();
         for m in &raw.metric {
-            let metric = checker.metric(m, &record)?;
+            let metric = checker.metric(m, &record, recorded_samples)?;
             if metric.relative && baseline.is_none() {
                 return Err(
                     lines.fail(m.span(), format!("metric {} is relative, but there is no [baseline]", metric.name))
@@ -450,6 +525,14 @@ impl Campaign {
             searches.push(search);
         }
 
+        let mut strata = BTreeMap::new();
+        if sampling == Sampling::LatinHypercube {
+            for factor in &factors {
+                if let Factor::Random { name, .. } = factor {
+                    strata.insert(name.clone(), super::expand::latin_strata(raw.seed, name, samples));
+                }
+            }
+        }
         let digest = format!("{:016x}", crate::io::plant_data::fnv1a(text.as_bytes()));
         Ok(Campaign {
             path: path.to_path_buf(),
@@ -470,6 +553,7 @@ impl Campaign {
             metrics,
             requirements,
             searches,
+            strata,
             text,
         })
     }
@@ -505,6 +589,41 @@ impl<C: Catalogue> Checker<'_, C> {
         Ok(path)
     }
 
+    /// A parameter whose values a factor draws or a search bisects: it must take them.
+    fn parameter_of_kind(
+        &self,
+        text: &Spanned<String>,
+        swapped: Option<&Path>,
+        wanted: ValueKind,
+        what: &str,
+    ) -> Result<VariablePath, CampaignError> {
+        let path = self.parameter(text, swapped)?;
+        match self.catalogue.kind(&path.component, swapped, &path.variable) {
+            Some(kind) if kind != wanted => Err(self.lines.fail(
+                text.span(),
+                format!(
+                    "{what} sets {path}, which is {kind:?}; it needs a{} {wanted:?} parameter",
+                    if wanted == ValueKind::Integer { "n" } else { "" }
+                ),
+            )),
+            _ => Ok(path),
+        }
+    }
+
+    /// A value for `path`, checked as a run will set it.
+    fn value_for(
+        &self,
+        path: &VariablePath,
+        swapped: Option<&Path>,
+        value: &Spanned<toml::Value>,
+    ) -> Result<String, CampaignError> {
+        let text = self.value(value)?;
+        self.catalogue
+            .accepts(&path.component, swapped, &path.variable, &text)
+            .map_err(|reason| self.lines.fail(value.span(), reason))?;
+        Ok(text)
+    }
+
     fn value(&self, value: &Spanned<toml::Value>) -> Result<String, CampaignError> {
         let text = value_text(value.get_ref())
             .ok_or_else(|| self.lines.fail(value.span(), "a value must be a number, a Boolean or an item name"))?;
@@ -538,7 +657,9 @@ impl<C: Catalogue> Checker<'_, C> {
         }
         for (target, value) in set {
             let swapped = self.swapped_fmu(&overrides, target);
-            overrides.values.push((self.parameter(target, swapped.as_deref())?, self.value(value)?));
+            let path = self.parameter(target, swapped.as_deref())?;
+            let text = self.value_for(&path, swapped.as_deref(), value)?;
+            overrides.values.push((path, text));
         }
         Ok(overrides)
     }
@@ -584,13 +705,13 @@ impl<C: Catalogue> Checker<'_, C> {
             if count == 0 || f.values.is_some() || f.distribution.is_some() {
                 return Err(fail("a seeds factor has seeds >= 1 and neither values nor a distribution".into()));
             }
-            let parameter_path = self.parameter(parameter, None)?;
+            let parameter_path = self.parameter_of_kind(parameter, None, ValueKind::Integer, "a seeds factor")?;
             return Ok(Factor::Seeds { name: name_of(parameter.get_ref().clone()), parameter: parameter_path, count });
         }
         if let Some(kind) = &f.distribution {
             let parameter =
                 f.parameter.as_ref().ok_or_else(|| fail("a random factor needs the parameter it sets".into()))?;
-            let parameter_path = self.parameter(parameter, None)?;
+            let parameter_path = self.parameter_of_kind(parameter, None, ValueKind::Real, "a random factor")?;
             let need = |value: Option<f64>, what: &str| {
                 value.filter(|v| v.is_finite()).ok_or_else(|| {
                     self.lines.fail(kind.span(), format!("distribution {} needs a finite {what}", kind.get_ref()))
@@ -604,6 +725,12 @@ impl<C: Catalogue> Checker<'_, C> {
                             .lines
                             .fail(kind.span(), format!("uniform from {low} to {high}: low must be below high")));
                     }
+                    if !(high - low).is_finite() {
+                        return Err(self.lines.fail(
+                            kind.span(),
+                            format!("uniform from {low} to {high}: its width is beyond the largest number"),
+                        ));
+                    }
                     Distribution::Uniform { low, high }
                 }
                 "normal" => {
@@ -613,12 +740,25 @@ impl<C: Catalogue> Checker<'_, C> {
                             .lines
                             .fail(kind.span(), format!("normal deviation {deviation} must be positive")));
                     }
+                    // The quantile reaches 8.2 deviations at the smallest sample.
+                    if !(mean.abs() + 9.0 * deviation).is_finite() {
+                        return Err(self.lines.fail(
+                            kind.span(),
+                            format!("normal of mean {mean} and deviation {deviation}: its tails are beyond the largest number"),
+                        ));
+                    }
                     Distribution::Normal { mean, deviation }
                 }
                 "relative" => {
                     let (nominal, percent) = (need(f.nominal, "nominal")?, need(f.percent, "percent")?);
                     if !(percent > 0.0 && percent < 100.0) {
                         return Err(self.lines.fail(kind.span(), format!("percent {percent} must lie in (0, 100)")));
+                    }
+                    if !(nominal.abs() * 2.0).is_finite() {
+                        return Err(self.lines.fail(
+                            kind.span(),
+                            format!("relative to {nominal}: its upper end is beyond the largest number"),
+                        ));
                     }
                     Distribution::Relative { nominal, percent }
                 }
@@ -662,7 +802,10 @@ impl<C: Catalogue> Checker<'_, C> {
         };
         if let Some(parameter) = &f.parameter {
             let path = self.parameter(parameter, None)?;
-            let levels = values.iter().map(|v| Ok(vec![self.value(v)?])).collect::<Result<Vec<_>, CampaignError>>()?;
+            let levels = values
+                .iter()
+                .map(|v| Ok(vec![self.value_for(&path, None, v)?]))
+                .collect::<Result<Vec<_>, CampaignError>>()?;
             return Ok(Factor::Levels {
                 name: name_of(parameter.get_ref().clone()),
                 parameters: vec![path],
@@ -686,7 +829,8 @@ impl<C: Catalogue> Checker<'_, C> {
             };
             let texts = items
                 .iter()
-                .map(|v| self.value(&Spanned::new(level.span(), v.clone())))
+                .zip(&parameters)
+                .map(|(v, path)| self.value_for(path, None, &Spanned::new(level.span(), v.clone())))
                 .collect::<Result<Vec<_>, _>>()?;
             levels.push(texts);
         }
@@ -694,7 +838,12 @@ impl<C: Catalogue> Checker<'_, C> {
         Ok(Factor::Levels { name: name_of(joined), parameters, levels, labels })
     }
 
-    fn metric(&self, spanned: &Spanned<RawMetric>, record: &[VariablePath]) -> Result<Metric, CampaignError> {
+    fn metric(
+        &self,
+        spanned: &Spanned<RawMetric>,
+        record: &[VariablePath],
+        recorded_samples: Option<f64>,
+    ) -> Result<Metric, CampaignError> {
         let m = spanned.get_ref();
         let signal = |text: &Option<Spanned<String>>, what: &str| -> Result<VariablePath, CampaignError> {
             let text = text.as_ref().ok_or_else(|| {
@@ -727,6 +876,18 @@ impl<C: Catalogue> Checker<'_, C> {
                         .lines
                         .fail(spanned.span(), format!("metric {}: segment {segment} is too short", m.name)));
                 }
+                // A segment longer than the record would fail every case (and is allocated first).
+                let most = recorded_samples.unwrap_or(MAX_SEGMENT as f64).min(MAX_SEGMENT as f64);
+                if segment as f64 > most {
+                    return Err(self.lines.fail(
+                        spanned.span(),
+                        format!(
+                            "metric {}: segment {segment} is longer than the {most} samples a case records{}",
+                            m.name,
+                            if recorded_samples.is_some() { "" } else { " at the most" }
+                        ),
+                    ));
+                }
                 MetricKind::Transmissibility {
                     input: signal(&m.input, "input")?,
                     output: signal(&m.output, "output")?,
@@ -744,6 +905,14 @@ impl<C: Catalogue> Checker<'_, C> {
                 ))
             }
         };
+        for (name, bound) in [("from", m.from), ("to", m.to)] {
+            if bound.is_some_and(|t| !t.is_finite()) {
+                return Err(self.lines.fail(
+                    spanned.span(),
+                    format!("metric {}: {name} = {} s is not a finite time", m.name, bound.unwrap_or_default()),
+                ));
+            }
+        }
         if let (Some(from), Some(to)) = (m.from, m.to) {
             if from >= to || from.is_nan() || to.is_nan() {
                 return Err(self
@@ -804,7 +973,7 @@ impl<C: Catalogue> Checker<'_, C> {
         let s = spanned.get_ref();
         let overrides = self.overrides(&s.set, &s.replace)?;
         let swapped = self.swapped_fmu(&overrides, &s.parameter);
-        let parameter = self.parameter(&s.parameter, swapped.as_deref())?;
+        let parameter = self.parameter_of_kind(&s.parameter, swapped.as_deref(), ValueKind::Real, "a search")?;
         let [low, high] = *s.bracket.get_ref();
         if !(low.is_finite() && high.is_finite() && low < high) {
             return Err(self.lines.fail(

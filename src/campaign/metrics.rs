@@ -108,7 +108,14 @@ pub fn value(metric: &Metric, raw: f64, baseline: &BTreeMap<String, f64>) -> Res
     } else {
         0.0
     };
-    Ok(raw - reference + metric.offset)
+    let value = raw - reference + metric.offset;
+    if !value.is_finite() {
+        return Err(format!(
+            "metric {}: {raw} less the baseline's {reference} plus {} is not finite",
+            metric.name, metric.offset
+        ));
+    }
+    Ok(value)
 }
 
 /// The requirement's verdict on a case's metric values; `baseline_values`: the baseline case's.
@@ -128,6 +135,9 @@ pub fn judge(
         Bound::AtMost => limit - value,
         Bound::AtLeast => value - limit,
     };
+    if !margin.is_finite() {
+        return Err(format!("requirement {}: the margin of {value} against {limit} is not finite", requirement.name));
+    }
     Ok(Verdict { pass: margin >= 0.0, margin })
 }
 

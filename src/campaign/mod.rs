@@ -106,6 +106,30 @@ impl file::Catalogue for SystemCatalogue {
         .map(|r| r.and_then(|inner| inner))
     }
 
+    fn kind(&self, component: &str, fmu: Option<&Path>, variable: &str) -> Option<file::ValueKind> {
+        use crate::cosim::fmu::ValueType;
+        self.with_description(component, fmu, |d| {
+            d.variable(variable).map(|v| match v.value_type {
+                ValueType::Real => file::ValueKind::Real,
+                ValueType::Integer | ValueType::Enumeration => file::ValueKind::Integer,
+                ValueType::Boolean => file::ValueKind::Boolean,
+                ValueType::String => file::ValueKind::Other,
+            })
+        })?
+        .ok()
+        .flatten()
+    }
+
+    fn accepts(&self, component: &str, fmu: Option<&Path>, variable: &str, value: &str) -> Result<(), String> {
+        let target = format!("{component}.{variable}");
+        match self.with_description(component, fmu, |d| {
+            d.variable(variable).map(|v| crate::cosim::parse_value(d, v, &target, value).map(drop))
+        }) {
+            Some(Ok(Some(Err(e)))) => Err(e.to_string()),
+            _ => Ok(()),
+        }
+    }
+
     fn recordable(&self, component: &str, variable: &str) -> Option<Result<(), String>> {
         self.with_description(component, None, |d| {
             d.variable(variable).map(drop).ok_or_else(|| format!("{} has no variable {variable}", d.model_name))

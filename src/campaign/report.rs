@@ -74,14 +74,27 @@ fn mean(values: &[f64]) -> Option<f64> {
     (!values.is_empty()).then(|| values.iter().sum::<f64>() / values.len() as f64)
 }
 
-/// The range of `values`, widened a little (and made non-empty) for an axis.
+/// The largest magnitude an axis reaches: beyond it, an axis's width (and the arithmetic of
+/// its ticks) would overflow, and a plot of such numbers says nothing more.
+const AXIS_LIMIT: f64 = 1e300;
+
+/// The range of the finite `values`, widened a little (and made non-empty) for an axis, within
+/// +-[`AXIS_LIMIT`] so that its width is a finite number whatever the store holds.
 fn axis(values: impl Iterator<Item = f64>) -> std::ops::Range<f64> {
-    let (low, high) = values.fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), v| (l.min(v), h.max(v)));
+    let (low, high) = values
+        .filter(|v| v.is_finite())
+        .map(|v| v.clamp(-AXIS_LIMIT, AXIS_LIMIT))
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), v| (l.min(v), h.max(v)));
     if !low.is_finite() {
         return 0.0..1.0;
     }
     let pad = if high > low { 0.05 * (high - low) } else { 0.5 * low.abs().max(1.0) };
     (low - pad)..(high + pad)
+}
+
+/// A point that can be drawn: both coordinates finite, within the axes' limit.
+fn drawable((x, y): (f64, f64)) -> bool {
+    x.is_finite() && y.is_finite() && x.abs() <= AXIS_LIMIT && y.abs() <= AXIS_LIMIT
 }
 
 fn write(path: &Path, bytes: &[u8]) -> Result<(), CampaignError> {
@@ -99,7 +112,9 @@ fn metric_plot(path: &Path, factor: &Swept, metric: &str, grid: &[&StoredCase]) 
     for case in grid {
         let (Some(level), Some(results)) = (level_of(case, &factor.name), &case.results) else { continue };
         if let (Ok(x), Some((_, y))) = (level.parse::<f64>(), results.metrics.get(metric)) {
-            points.push((x, *y));
+            if drawable((x, *y)) {
+                points.push((x, *y));
+            }
         }
     }
     let mut means: Vec<(f64, f64)> = factor
@@ -161,7 +176,7 @@ fn curve_plot(path: &Path, factor: &Swept, metric: &str, grid: &[&StoredCase]) -
             .enumerate()
             .filter(|(_, &f)| f > 0.0)
             .map(|(k, &f)| (f, curves.iter().map(|c| c.magnitude_db[k]).sum::<f64>() / curves.len() as f64))
-            .filter(|(_, db)| db.is_finite())
+            .filter(|&point| drawable(point))
             .collect();
         lines.push((level.clone(), line));
     }
@@ -170,6 +185,11 @@ fn curve_plot(path: &Path, factor: &Swept, metric: &str, grid: &[&StoredCase]) -
     }
     let all = || lines.iter().flat_map(|(_, l)| l.iter());
     let (f_low, f_high) = all().fold((f64::INFINITY, 0.0f64), |(l, h), p| (l.min(p.0), h.max(p.0)));
+    if !(f_low.is_finite() && f_low > 0.0) {
+        return Ok(false);
+    }
+    // A logarithmic axis of one frequency would have no width: a decade around it.
+    let (f_low, f_high) = if f_high > f_low { (f_low, f_high) } else { (f_low / 10.0, f_low * 10.0) };
     let mut svg = String::new();
     {
         let fail = plot_error(path);

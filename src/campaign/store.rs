@@ -92,14 +92,77 @@ pub struct SearchRecord {
 pub struct Store {
     path: PathBuf,
     connection: Connection,
+    /// Held by a store that writes: the folder is this process's until the store is dropped.
+    _lock: Option<FolderLock>,
+}
+
+/// The exclusive lock of a results folder (DIR/results.lock, holding the owner's process id):
+/// one process at a time writes a folder's database, so that a second run, a restart of another
+/// campaign file or an ingest cannot mix two campaigns in one store. The operating system
+/// releases it when the process ends, however it ends.
+#[derive(Debug)]
+pub struct FolderLock {
+    _file: std::fs::File,
+}
+
+impl FolderLock {
+    pub fn take(folder: &Path) -> Result<FolderLock, CampaignError> {
+        use std::io::{Read, Seek, Write};
+        let path = folder.join("results.lock");
+        let fail = |reason: String| CampaignError::Store { path: folder.to_path_buf(), reason };
+        std::fs::create_dir_all(folder).map_err(|e| fail(format!("cannot make the folder: {e}")))?;
+        let mut file = std::fs::OpenOptions::new()
+            .read(true)
+            .write(true)
+            .create(true)
+            .truncate(false)
+            .open(&path)
+            .map_err(|e| fail(format!("cannot open its lock {}: {e}", path.display())))?;
+        match file.try_lock() {
+            Ok(()) => {
+                let _ = file.set_len(0);
+                let _ = file.rewind();
+                let _ = write!(file, "{}", std::process::id());
+                let _ = file.flush();
+                Ok(FolderLock { _file: file })
+            }
+            Err(std::fs::TryLockError::WouldBlock) => {
+                let mut owner = String::new();
+                let _ = file.read_to_string(&mut owner);
+                let owner = owner.trim();
+                let owner = if owner.is_empty() { "another process".to_string() } else { format!("process {owner}") };
+                Err(fail(format!(
+                    "is in use by {owner} (a campaign run, plan or ingest writing its results); wait for it to end, or use another folder"
+                )))
+            }
+            Err(std::fs::TryLockError::Error(e)) => Err(fail(format!("cannot lock {}: {e}", path.display()))),
+        }
+    }
 }
 
 fn blob(values: &[f64]) -> Vec<u8> {
     values.iter().flat_map(|v| v.to_le_bytes()).collect()
 }
 
-fn floats(bytes: &[u8]) -> Vec<f64> {
-    bytes.chunks_exact(8).map(|c| f64::from_le_bytes(c.try_into().unwrap_or([0; 8]))).collect()
+/// The doubles of a stored array; a blob that is not a whole number of them is refused.
+fn floats(bytes: &[u8]) -> Result<Vec<f64>, String> {
+    if !bytes.len().is_multiple_of(8) {
+        return Err(format!("holds {} bytes, not a whole number of 8-byte numbers", bytes.len()));
+    }
+    Ok(bytes.chunks_exact(8).map(|c| f64::from_le_bytes([c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7]])).collect())
+}
+
+/// A stored curve, checked: as many magnitudes as frequencies, every frequency finite.
+fn curve_of(frequency: &[u8], magnitude: &[u8]) -> Result<Curve, String> {
+    let frequency = floats(frequency).map_err(|e| format!("its frequencies: {e}"))?;
+    let magnitude_db = floats(magnitude).map_err(|e| format!("its magnitudes: {e}"))?;
+    if frequency.len() != magnitude_db.len() {
+        return Err(format!("{} frequencies but {} magnitudes", frequency.len(), magnitude_db.len()));
+    }
+    if let Some(f) = frequency.iter().find(|f| !f.is_finite()) {
+        return Err(format!("a frequency of {f} Hz"));
+    }
+    Ok(Curve { frequency, magnitude_db })
 }
 
 impl Store {
@@ -112,9 +175,9 @@ impl Store {
     pub fn open(folder: &Path, digest: &str, text: &str, restart: bool) -> Result<Store, CampaignError> {
         let path = folder.join("results.db");
         let fail = |reason: String| CampaignError::Store { path: path.clone(), reason };
-        std::fs::create_dir_all(folder).map_err(|e| fail(format!("cannot make its folder: {e}")))?;
+        let lock = FolderLock::take(folder)?;
         let connection = Connection::open(&path).map_err(|e| fail(e.to_string()))?;
-        let store = Store { path: path.clone(), connection };
+        let store = Store { path: path.clone(), connection, _lock: Some(lock) };
         store
             .connection
             .execute_batch("PRAGMA journal_mode = WAL; PRAGMA synchronous = FULL; PRAGMA foreign_keys = ON;")
@@ -255,7 +318,11 @@ impl Store {
             .map_err(|e| self.fail(e))?
         {
             let (name, frequency, magnitude) = row.map_err(|e| self.fail(e))?;
-            results.curves.insert(name, Curve { frequency: floats(&frequency), magnitude_db: floats(&magnitude) });
+            let curve = curve_of(&frequency, &magnitude).map_err(|reason| CampaignError::Store {
+                path: self.path.clone(),
+                reason: format!("case {id}: the curve of metric {name}: {reason}"),
+            })?;
+            results.curves.insert(name, curve);
         }
         Ok(results)
     }
@@ -413,7 +480,24 @@ impl Store {
         // Read-write: a reader of a write-ahead-logged database may have to make its index file.
         let connection = Connection::open_with_flags(&path, rusqlite::OpenFlags::SQLITE_OPEN_READ_WRITE)
             .map_err(|e| CampaignError::Store { path: path.clone(), reason: e.to_string() })?;
-        Ok(Store { path, connection })
+        Ok(Store { path, connection, _lock: None })
+    }
+
+    /// Opens an existing results database for writing (`ingest`), holding the folder's lock.
+    pub fn open_existing_locked(folder: &Path) -> Result<Store, CampaignError> {
+        if !folder.join("results.db").is_file() {
+            return Store::open_existing(folder);
+        }
+        let lock = FolderLock::take(folder)?;
+        let mut store = Store::open_existing(folder)?;
+        store._lock = Some(lock);
+        Ok(store)
+    }
+
+    /// The files of the store, which no output may overwrite: the database, its write-ahead log
+    /// and index, and the lock.
+    pub fn files(folder: &Path) -> Vec<PathBuf> {
+        ["results.db", "results.db-wal", "results.db-shm", "results.lock"].iter().map(|n| folder.join(n)).collect()
     }
 }
 

@@ -1,7 +1,11 @@
 //! `mvms campaign check | run | report | export`: a thin layer over `mvms::campaign`.
 
 use std::io::IsTerminal;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
+
+/// The most a distributed runner's records may be on standard input at once: a batch of a
+/// thousand cases with their curves is a few megabytes.
+const MAX_INGEST_BYTES: u64 = 256 << 20;
 
 use indicatif::{ProgressBar, ProgressStyle};
 
@@ -75,12 +79,13 @@ pub enum CampaignCommand {
     },
     /// For a distributed runner: print the baseline's results from DIR/results.db as JSON.
     Baseline { dir: PathBuf },
-    /// For a distributed runner: write the JSON lines on standard input into DIR/results.db.
+    /// For a distributed runner: write the JSON lines on standard input into DIR/results.db,
+    /// each record checked against the campaign file's plan first.
     Ingest {
-        dir: PathBuf,
-        /// The campaign file's digest (from `campaign plan`), which the database must hold.
+        /// The campaign file, whose results DIR holds.
+        file: PathBuf,
         #[arg(long)]
-        digest: String,
+        output: PathBuf,
     },
     /// Write the results as one table, one row per case: its factors (Component.variable),
     /// metrics, verdicts and margins.
@@ -177,10 +182,11 @@ pub fn run(command: CampaignCommand) -> Result<(), String> {
             println!("{}", json(&Baseline::from_store(&store).map_err(text)?)?);
             Ok(())
         }
-        CampaignCommand::Ingest { dir, digest } => {
-            let mut input = String::new();
-            std::io::Read::read_to_string(&mut std::io::stdin(), &mut input)
+        CampaignCommand::Ingest { file, output } => {
+            let campaign = Campaign::read(&file).map_err(text)?;
+            let bytes = mvms::io::bounded::read_at_most(std::io::stdin(), MAX_INGEST_BYTES)
                 .map_err(|e| format!("standard input: {e}"))?;
+            let input = String::from_utf8(bytes).map_err(|_| "standard input: not UTF-8 text".to_string())?;
             let messages = input
                 .lines()
                 .enumerate()
@@ -190,8 +196,8 @@ pub fn run(command: CampaignCommand) -> Result<(), String> {
                         .map_err(|e| format!("standard input: line {}: not a case or search record: {e}", k + 1))
                 })
                 .collect::<Result<Vec<_>, _>>()?;
-            let written = distributed::ingest(&dir, &digest, &messages).map_err(text)?;
-            eprintln!("{}: {written} of {} records written", dir.join("results.db").display(), messages.len());
+            let written = distributed::ingest(&campaign, &output, &messages).map_err(text)?;
+            eprintln!("{}: {written} of {} records written", output.join("results.db").display(), messages.len());
             Ok(())
         }
         CampaignCommand::Report { dir } => {
@@ -200,29 +206,24 @@ pub fn run(command: CampaignCommand) -> Result<(), String> {
             Ok(())
         }
         CampaignCommand::Export { dir, csv } => {
+            if let Some(path) = csv.as_deref().filter(|p| *p != "-") {
+                mvms::cosim::refuse_overwriting(Path::new(path), "--csv", &Store::files(&dir))
+                    .map_err(|e| e.to_string())?;
+            }
             let store = Store::open_existing(&dir).map_err(text)?;
             let (header, rows) = store.table().map_err(text)?;
             let mut out = String::new();
             for line in std::iter::once(&header).chain(&rows) {
-                let fields: Vec<String> = line.iter().map(|f| csv_field(f)).collect();
-                out.push_str(&fields.join(","));
+                out.push_str(&mvms::io::csv::line(line));
                 out.push('\n');
             }
             match csv.as_deref() {
                 None | Some("-") => print!("{out}"),
-                Some(path) => mvms::io::write_atomically(std::path::Path::new(path), out.as_bytes())
-                    .map_err(|e| format!("{path}: {e}"))?,
+                Some(path) => {
+                    mvms::io::write_atomically(Path::new(path), out.as_bytes()).map_err(|e| format!("{path}: {e}"))?
+                }
             }
             Ok(())
         }
-    }
-}
-
-/// A field quoted as RFC 4180 asks when it holds a comma, a quote or a line break.
-fn csv_field(field: &str) -> String {
-    if field.contains([',', '"', '\n', '\r']) {
-        format!("\"{}\"", field.replace('"', "\"\""))
-    } else {
-        field.to_string()
     }
 }
