@@ -6,7 +6,7 @@
 use std::collections::BTreeSet;
 use std::path::Path;
 
-use mvms::campaign::file::{Catalogue, Distribution, Sampling};
+use mvms::campaign::file::{Catalogue, Distribution, Sampling, ValueKind, MAX_CASES};
 use mvms::campaign::{Campaign, CampaignError};
 use proptest::prelude::*;
 
@@ -28,6 +28,9 @@ impl Catalogue for OneComponent {
     }
     fn swappable(&self, component: &str, _fmu: &Path) -> Option<Result<(), String>> {
         (component == "c").then_some(Ok(()))
+    }
+    fn kind(&self, _component: &str, _fmu: Option<&Path>, variable: &str) -> Option<ValueKind> {
+        Some(if variable == "seed" { ValueKind::Integer } else { ValueKind::Real })
     }
 }
 
@@ -154,6 +157,83 @@ fn malformed_campaign_files_are_refused_with_the_line_and_the_reason() {
     for (body, line, reason) in cases {
         let message = refusal(body);
         assert!(message.contains(&format!("campaign.toml: line {line}: ")), "{body}\n=> {message}");
+        assert!(message.contains(reason), "{body}\n=> {message}");
+    }
+}
+
+#[test]
+fn case_counts_are_checked_without_overflow_before_any_case_is_built() {
+    let message = refusal("[[factor]]\nparameter = \"c.seed\"\nseeds = 4294967296\n");
+    assert!(
+        message.contains(&format!("4294967296 cases (4294967296 levels, 1 samples), more than the {MAX_CASES}")),
+        "{message}"
+    );
+    let message = refusal(
+        "[[factor]]\nparameter = \"c.p\"\ndistribution = \"uniform\"\nlow = 0.0\nhigh = 1.0\n[random]\nsamples = 9223372036854775807\n\
+         [[factor]]\nparameter = \"c.seed\"\nseeds = 9223372036854775807\n",
+    );
+    // (2^63 - 1)^2, which a 64-bit count wraps.
+    assert!(message.contains("85070591730234615847396907784232501249 cases"), "{message}");
+    // At the cap itself a campaign is accepted, and its last case is built alone.
+    let c = parse(&format!("[[factor]]\nparameter = \"c.seed\"\nseeds = {MAX_CASES}\n")).unwrap();
+    assert_eq!(c.case_count() as u64, MAX_CASES);
+    assert!(c.case(MAX_CASES as i64).is_some());
+}
+
+#[test]
+fn a_latin_hypercube_campaign_draws_its_strata_once_and_each_case_keeps_its_stratum() {
+    let n = 2000;
+    let c = parse(&format!(
+        "[[factor]]\nparameter = \"c.p\"\ndistribution = \"uniform\"\nlow = 0.0\nhigh = 1.0\n\
+         [random]\nsamples = {n}\nmethod = \"latin-hypercube\"\n"
+    ))
+    .unwrap();
+    let mut strata = vec![0; n];
+    for id in 1..=n as i64 {
+        let x: f64 = value_of(&c.case(id).unwrap(), "c.p").parse().unwrap();
+        // The same value as the sample drawn on its own.
+        let alone = mvms::campaign::expand::random_value(
+            11,
+            "c.p",
+            Distribution::Uniform { low: 0.0, high: 1.0 },
+            Sampling::LatinHypercube,
+            id as usize - 1,
+            n,
+        );
+        assert_eq!(x, alone);
+        strata[((x * n as f64) as usize).min(n - 1)] += 1;
+    }
+    assert!(strata.iter().all(|&k| k == 1));
+}
+
+#[test]
+fn what_a_run_cannot_do_is_refused_by_the_check() {
+    for (body, reason) in [
+        (
+            "[[factor]]\nparameter = \"c.p\"\nvalues = [1.0]\n[[factor]]\nname = \"again\"\nparameter = \"c.p\"\nvalues = [2.0]\n",
+            "factor again sets it, and so does factor c.p: c.p",
+        ),
+        (
+            "[[factor]]\nparameters = [\"c.p\", \"c.p\"]\nvalues = [[1.0, 2.0]]\n",
+            "sets it twice: c.p",
+        ),
+        ("[[factor]]\nparameter = \"c.p\"\nvalues = [1.0]\nlabels = [\"one\"]\n", "sets it twice: c.p"),
+        (
+            "[[factor]]\nparameter = \"c.seed\"\ndistribution = \"relative\"\nnominal = 3.0\npercent = 10.0\n[random]\nsamples = 2\n",
+            "a random factor sets c.seed, which is Integer; it needs a Real parameter",
+        ),
+        ("[[factor]]\nparameter = \"c.p\"\nseeds = 2\n", "a seeds factor sets c.p, which is Real; it needs an Integer parameter"),
+        (
+            "[[factor]]\nparameter = \"c.p\"\ndistribution = \"uniform\"\nlow = -1e308\nhigh = 1e308\n[random]\nsamples = 2\n",
+            "its width is beyond the largest number",
+        ),
+        ("[[metric]]\nname = \"m\"\nkind = \"rms\"\nsignal = \"c.y\"\nfrom = nan\n", "from = NaN s is not a finite time"),
+        (
+            "stop = 1.0\nstep = 0.01\n[[metric]]\nname = \"m\"\nkind = \"transmissibility\"\ninput = \"c.y\"\noutput = \"c.y\"\nsegment = 128\nat = 1.0\n",
+            "segment 128 is longer than the 101 samples a case records",
+        ),
+    ] {
+        let message = refusal(body);
         assert!(message.contains(reason), "{body}\n=> {message}");
     }
 }

@@ -6,6 +6,10 @@ use std::io::Write;
 
 use mvms::io::{dmig, mat5, matrix::MAX_INFLATED_BYTES, plant_data::PlantData};
 
+/// The properties of the fuzz targets of the master's and the campaign's readers.
+#[path = "../fuzz/fuzz_targets/master_inputs.rs"]
+mod master_inputs;
+
 /// The 128-byte header of a little-endian Level 5 MAT-file.
 fn mat_header() -> Vec<u8> {
     let mut header = vec![b' '; 116];
@@ -205,6 +209,11 @@ fn every_input_that_crashed_a_fuzz_target_is_now_an_error_or_ok() {
             "plant" => drop(PlantData::from_bytes(&bytes)),
             "mtx" => drop(mvms::io::matrix_market::parse(&text, &name)),
             "controller" => drop(mvms::io::controller::ControllerFile::parse(&text, &name)),
+            "ssd" => master_inputs::ssd(&text),
+            "ssv" => master_inputs::ssv(&text),
+            "md" => master_inputs::model_description(&text),
+            "campaign" => master_inputs::campaign(&text),
+            "ingest" => master_inputs::ingest(&text),
             other => panic!("{name}: no reader named {other}"),
         }
         seen += 1;
