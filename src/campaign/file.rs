@@ -304,6 +304,12 @@ pub trait Catalogue {
     fn accepts(&self, _component: &str, _fmu: Option<&Path>, _variable: &str, _value: &str) -> Result<(), String> {
         Ok(())
     }
+    /// The system's own default experiment: start, stop and step, s, where it gives them;
+    /// `None` where the catalogue does not know the system's (then the checks that need them
+    /// are left to the run).
+    fn experiment(&self) -> Option<[Option<f64>; 3]> {
+        None
+    }
 }
 
 /// The type of a settable variable, as far as the checks of factors need it.
@@ -489,12 +495,27 @@ impl Campaign {
             ));
         }
 
-        let recorded_samples = match (stop, step) {
-            (Some(stop), Some(step)) => {
-                Some(((stop - start.unwrap_or(0.0)) / step / record_every as f64).floor() + 1.0)
+        // The experiment every case runs, as the master will take it: the campaign's values,
+        // else the system's. What the master would refuse in every case is refused here.
+        let known = catalogue.experiment();
+        let [own_start, own_stop, own_step] = known.unwrap_or([None; 3]);
+        let run_start = start.or(own_start).unwrap_or(0.0);
+        let at = raw.stop.as_ref().or(raw.step.as_ref()).map_or(0..0, |v| v.span());
+        let steps = match (stop.or(own_stop), step.or(own_step)) {
+            (Some(stop), Some(step)) => Some(
+                crate::cosim::Experiment::count(run_start, stop, step)
+                    .map_err(|e| lines.fail(at.clone(), e.to_string()))?
+                    .2,
+            ),
+            _ if known.is_none() => None,
+            (None, _) => {
+                return Err(lines.fail(at, "no stop time: give stop (the system's DefaultExperiment gives none)"))
             }
-            _ => None,
+            (_, None) => {
+                return Err(lines.fail(at, "no step: give step (the system has no FixedStepAlgorithm annotation)"))
+            }
         };
+        let recorded_samples = steps.map(|steps| (steps / record_every as u64) as f64 + 1.0);
         let mut metrics: Vec<Metric> = Vec::new();
         for m in &raw.metric {
             let metric = checker.metric(m, &record, recorded_samples)?;

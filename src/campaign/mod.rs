@@ -52,6 +52,8 @@ pub struct SystemCatalogue {
     others: std::sync::Mutex<HashMap<PathBuf, Result<ModelDescription, String>>>,
     /// (file, GUID, model name) of the system's own FMUs.
     pub fmus: Vec<(String, String, String)>,
+    /// The system's default experiment: start, stop and step, s.
+    experiment: [Option<f64>; 3],
 }
 
 impl SystemCatalogue {
@@ -73,7 +75,9 @@ impl SystemCatalogue {
             connected.entry(c.start_element.clone()).or_default().push(c.start_connector.clone());
             connected.entry(c.end_element.clone()).or_default().push(c.end_connector.clone());
         }
-        Ok(SystemCatalogue { components, connected, others: Default::default(), fmus })
+        let s = &system.structure;
+        let experiment = [s.start_time, s.stop_time, s.step_size];
+        Ok(SystemCatalogue { components, connected, others: Default::default(), fmus, experiment })
     }
 
     fn with_description<T>(
@@ -131,10 +135,17 @@ impl file::Catalogue for SystemCatalogue {
     }
 
     fn recordable(&self, component: &str, variable: &str) -> Option<Result<(), String>> {
-        self.with_description(component, None, |d| {
-            d.variable(variable).map(drop).ok_or_else(|| format!("{} has no variable {variable}", d.model_name))
+        use crate::cosim::fmu::ValueType;
+        self.with_description(component, None, |d| match d.variable(variable) {
+            None => Err(format!("{} has no variable {variable}", d.model_name)),
+            Some(v) if v.value_type == ValueType::String => Err("is a String, which the master does not record".into()),
+            Some(_) => Ok(()),
         })
         .map(|r| r.and_then(|inner| inner))
+    }
+
+    fn experiment(&self) -> Option<[Option<f64>; 3]> {
+        Some(self.experiment)
     }
 
     fn swappable(&self, component: &str, fmu: &Path) -> Option<Result<(), String>> {

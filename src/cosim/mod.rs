@@ -617,7 +617,7 @@ impl Simulation {
 }
 
 /// Start, step and number of steps, in libcosim's integer nanoseconds.
-struct Experiment {
+pub struct Experiment {
     start: f64,
     start_ns: i64,
     step_ns: i64,
@@ -640,6 +640,13 @@ impl Experiment {
                 system.path.display()
             ))
         })?;
+        let (start_ns, step_ns, steps) = Experiment::count(start, stop, step)?;
+        Ok(Experiment { start, start_ns, step_ns, steps })
+    }
+
+    /// The start and the step in nanoseconds, and the number of steps from start to stop, as
+    /// the master counts them (what a campaign's check asks too).
+    pub fn count(start: f64, stop: f64, step: f64) -> Result<(i64, i64, u64), CosimError> {
         let (start_ns, stop_ns, step_ns) =
             (seconds_to_ns("start", start)?, seconds_to_ns("stop", stop)?, seconds_to_ns("step", step)?);
         if step_ns <= 0 {
@@ -653,7 +660,7 @@ impl Experiment {
                 "from {start} s to {stop} s is not a whole number of steps of {step} s"
             )));
         }
-        Ok(Experiment { start, start_ns, step_ns, steps: ((stop_ns - start_ns) / step_ns) as u64 })
+        Ok((start_ns, step_ns, ((stop_ns - start_ns) / step_ns) as u64))
     }
 }
 

@@ -600,6 +600,18 @@ def test_check_refuses_what_a_run_cannot_do(tmp_path, body, words):
     refused_by_check_and_run(tmp_path, campaign(tmp_path, body), words)
 
 
+def test_check_refuses_an_experiment_that_no_case_can_run(tmp_path):
+    path = campaign(tmp_path, "")
+    path.write_text(path.read_text().replace("stop = 0.05", "stop = 0.0505"))
+    refused_by_check_and_run(tmp_path, path, "is not a whole number of steps of 0.001 s")
+    # Without a stop of its own, the campaign takes the system's: an .ssd without one is refused.
+    copy_fmu(tmp_path, "GroundNoise")
+    text = ssd(tmp_path, [("g", "GroundNoise.fmu")]).read_text().replace(' stopTime="0.01"', "")
+    (tmp_path / "system.ssd").write_text(text)
+    path.write_text(f'system = "{tmp_path / "system.ssd"}"\nrecord = ["g.a0"]\nseed = 1\n')
+    refused_by_check_and_run(tmp_path, path, "no stop time")
+
+
 # ---- 8. Signals leave nothing behind ---------------------------------------------------------
 
 
