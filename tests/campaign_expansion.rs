@@ -237,3 +237,39 @@ fn what_a_run_cannot_do_is_refused_by_the_check() {
         assert!(message.contains(reason), "{body}\n=> {message}");
     }
 }
+
+#[test]
+fn each_case_is_compared_with_its_groups_baseline_of_its_own_seed() {
+    let c = parse(
+        "[[baseline]]\nname = \"a\"\nset = { \"c.p\" = 0.0 }\nper = [\"c.seed\"]\n\
+         [[baseline]]\nname = \"b\"\nset = { \"c.p\" = 1.0 }\nper = [\"c.seed\"]\n\
+         [[factor]]\nparameter = \"c.q\"\nvalues = [1.0, 2.0, 3.0]\nbaselines = [\"a\", \"b\", \"a\"]\n\
+         [[factor]]\nparameter = \"c.seed\"\nseeds = 4\n",
+    )
+    .unwrap();
+    // Two baselines, four seeds each: ids 0 to -7.
+    assert_eq!(c.baseline_ids(), (0..8).map(|k| -k).collect::<Vec<i64>>());
+    for case in c.cases() {
+        let baseline = c.baseline_case(case.baseline.unwrap()).unwrap();
+        // The baseline of the case's group, run with the case's own seed.
+        let group = if value_of(&case, "c.q") == "2.0" { "b" } else { "a" };
+        assert!(baseline.label.starts_with(&format!("baseline {group}")), "{}", baseline.label);
+        assert_eq!(value_of(&baseline, "c.seed"), value_of(&case, "c.seed"));
+        assert_eq!(c.baseline_of(case.id), case.baseline);
+    }
+    for (body, reason) in [
+        (
+            "[[baseline]]\nname = \"a\"\n[[baseline]]\nname = \"b\"\n[[factor]]\nparameter = \"c.q\"\nvalues = [1.0]\n",
+            "one factor names the baseline of each of its levels",
+        ),
+        (
+            "[[baseline]]\nname = \"a\"\n[[factor]]\nparameter = \"c.q\"\nvalues = [1.0]\nbaselines = [\"z\"]\n",
+            "no baseline is named z",
+        ),
+        ("[[baseline]]\nname = \"a\"\n[[baseline]]\nset = {}\n", "needs a name"),
+        ("[baseline]\nper = [\"nothing\"]\n", "per names no factor nothing"),
+    ] {
+        let message = refusal(body);
+        assert!(message.contains(reason), "{body}\n=> {message}");
+    }
+}

@@ -103,7 +103,9 @@ pub fn campaign(text: &str) {
                 assert!(c.case(id).is_some(), "case {id} of {count}");
             }
         }
-        let _ = c.baseline_case();
+        for case in c.baseline_cases() {
+            assert!(case.id <= 0);
+        }
     }
 }
 

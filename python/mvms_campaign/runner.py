@@ -57,10 +57,14 @@ def run_campaign(campaign, output, client, mvms=None, restart=False, report=Fals
         return sum(1 for line in lines.splitlines() if line.strip())
 
     written = 0
-    if plan["baseline"]:
-        written += ingest(client.submit(run_case, mvms, campaign, 0, None, key=f"{prefix}-baseline", retries=3).result())
-    baseline = _mvms(mvms, "baseline", output).stdout.strip() if plan["has_baseline"] else None
     from distributed import as_completed
+    # The baselines first: every other case is compared with one of them.
+    for future in as_completed([client.submit(run_case, mvms, campaign, case_id, None,
+                                              key=f"{prefix}-baseline{case_id}", retries=3)
+                                for case_id in plan["baselines"]]):
+        written += ingest(future.result())
+    baseline = (_mvms(mvms, "baseline", campaign, "--output", output).stdout.strip()
+                if plan["has_baseline"] else None)
     futures = [client.submit(run_case, mvms, campaign, case_id, baseline, key=f"{prefix}-case-{case_id}", retries=3)
                for case_id in plan["cases"]]
     futures += [client.submit(run_search, mvms, campaign, index, baseline, key=f"{prefix}-search-{index}", retries=3)

@@ -10,9 +10,8 @@
 use std::collections::HashMap;
 use std::path::Path;
 
-use super::expand::BASELINE_ID;
 use super::file::Campaign;
-use super::run::{bisect, most_evaluations, open_store, Baseline, Runner};
+use super::run::{bisect, most_evaluations, open_store, Baselines, Runner};
 use super::store::{CaseRecord, SearchRecord, Store};
 use super::CampaignError;
 use crate::cosim::{FmuCache, System};
@@ -22,10 +21,10 @@ use crate::cosim::{FmuCache, System};
 pub struct Plan {
     /// The campaign file's digest, which `ingest` checks.
     pub digest: String,
-    /// The campaign has a baseline case.
+    /// The campaign has baseline cases.
     pub has_baseline: bool,
-    /// The baseline case has to run first.
-    pub baseline: bool,
+    /// The baseline cases left to run: they run first, since the others are compared with them.
+    pub baselines: Vec<i64>,
     pub cases: Vec<i64>,
     /// Indices of the searches not finished.
     pub searches: Vec<usize>,
@@ -51,38 +50,46 @@ pub fn plan(campaign: &Campaign, output: &Path, restart: bool) -> Result<Plan, C
     }
     Ok(Plan {
         digest: campaign.digest.clone(),
-        has_baseline: campaign.baseline.is_some(),
-        baseline: campaign.baseline.is_some() && !finished.contains_key(&BASELINE_ID),
+        has_baseline: !campaign.baselines.is_empty(),
+        baselines: campaign.baseline_ids().into_iter().filter(|id| !finished.contains_key(id)).collect(),
         cases: (1..=campaign.case_count() as i64).filter(|id| !finished.contains_key(id)).collect(),
         searches,
     })
 }
 
-fn needs_baseline(campaign: &Campaign, baseline: Option<&Baseline>) -> Result<(), CampaignError> {
-    if campaign.baseline.is_some() && baseline.is_none() {
-        return Err(CampaignError::Baseline("this campaign has a baseline: pass its results (--baseline)".into()));
+fn needs_baselines(campaign: &Campaign, baselines: Option<&Baselines>) -> Result<(), CampaignError> {
+    if !campaign.baselines.is_empty() && baselines.is_none() {
+        return Err(CampaignError::Baseline(
+            "this campaign has baselines: pass their results (--baseline, as `campaign baseline` prints them)".into(),
+        ));
     }
     Ok(())
 }
 
-/// Runs case `id` (0: the baseline) where this process is.
-pub fn run_case(campaign: &Campaign, id: i64, baseline: Option<&Baseline>) -> Result<CaseRecord, CampaignError> {
-    let case = if id == BASELINE_ID { campaign.baseline_case() } else { campaign.case(id) };
+/// Runs case `id` (0, -1, ...: a baseline) where this process is.
+pub fn run_case(campaign: &Campaign, id: i64, baselines: Option<&Baselines>) -> Result<CaseRecord, CampaignError> {
+    let case = if id <= 0 { campaign.baseline_case(id) } else { campaign.case(id) };
     let case = case.ok_or_else(|| CampaignError::File {
         path: campaign.path.clone(),
         line: 0,
-        reason: format!("the campaign has no case {id} (its cases are 1 to {})", campaign.case_count()),
+        reason: format!(
+            "the campaign has no case {id} (its cases are 1 to {}, its baselines 0 to -{})",
+            campaign.case_count(),
+            campaign.baseline_ids().len().saturating_sub(1)
+        ),
     })?;
-    if id != BASELINE_ID {
-        needs_baseline(campaign, baseline)?;
+    if id > 0 {
+        needs_baselines(campaign, baselines)?;
     }
     let system = System::read(&campaign.system)?;
     let cache = FmuCache::default();
-    Ok(Runner::new(campaign, &system, &cache, None).run(&case, if id == BASELINE_ID { None } else { baseline }))
+    let own = Baselines::default();
+    let baseline = baselines.unwrap_or(&own).of(&case).map_err(CampaignError::Baseline)?;
+    Ok(Runner::new(campaign, &system, &cache, None).run(&case, baseline))
 }
 
 /// Runs search `s` from its start where this process is: its evaluations, then its result.
-pub fn run_search(campaign: &Campaign, s: usize, baseline: Option<&Baseline>) -> Result<Vec<Message>, CampaignError> {
+pub fn run_search(campaign: &Campaign, s: usize, baselines: Option<&Baselines>) -> Result<Vec<Message>, CampaignError> {
     if s >= campaign.searches.len() {
         return Err(CampaignError::File {
             path: campaign.path.clone(),
@@ -90,13 +97,13 @@ pub fn run_search(campaign: &Campaign, s: usize, baseline: Option<&Baseline>) ->
             reason: format!("the campaign has {} searches; there is no search {s}", campaign.searches.len()),
         });
     }
-    needs_baseline(campaign, baseline)?;
+    needs_baselines(campaign, baselines)?;
     let system = System::read(&campaign.system)?;
     let cache = FmuCache::default();
     let runner = Runner::new(campaign, &system, &cache, None);
     let mut messages = Vec::new();
-    let own = Baseline::default();
-    let record = bisect(&runner, s, baseline.unwrap_or(&own), &HashMap::new(), &mut |case| {
+    let own = Baselines::default();
+    let record = bisect(&runner, s, baselines.unwrap_or(&own), &HashMap::new(), &mut |case| {
         messages.push(Message::Case(case));
         true
     });
@@ -186,8 +193,13 @@ pub fn check_record(campaign: &Campaign, message: &Message) -> Result<(), String
 
 fn check_case(campaign: &Campaign, record: &CaseRecord) -> Result<(), String> {
     let id = record.id;
-    let expected = if id == BASELINE_ID {
-        campaign.baseline_case().ok_or_else(|| "case 0 is the baseline, and the campaign has none".to_string())?
+    let expected = if id <= 0 {
+        campaign.baseline_case(id).ok_or_else(|| {
+            format!(
+                "case {id} would be a baseline, and the campaign has {} baseline cases",
+                campaign.baseline_ids().len()
+            )
+        })?
     } else if (1..=campaign.case_count() as i64).contains(&id) {
         campaign.case(id).ok_or_else(|| format!("the campaign has no case {id}"))?
     } else {

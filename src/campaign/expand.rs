@@ -9,8 +9,8 @@ use crate::cosim::VariablePath;
 use crate::io::plant_data::fnv1a;
 use crate::noise::SampleStream;
 
-/// The id of the baseline case; the grid's cases are 1..=n, a search's evaluations
-/// [`search_case_id`].
+/// The id of the first baseline case (the others are -1, -2, ...: [`Campaign::baseline_ids`]);
+/// the grid's cases are 1..=n, a search's evaluations [`search_case_id`].
 pub const BASELINE_ID: i64 = 0;
 
 /// The id of evaluation `k` of search `s` (k = 0 and 1: the bracket's ends).
@@ -46,6 +46,18 @@ pub struct Case {
     pub columns: Vec<(String, String)>,
     /// Everything the case sets and swaps, the campaign's base first.
     pub overrides: Overrides,
+    /// The id of the baseline case its relative metrics are taken against (none for a
+    /// baseline case, or in a campaign without baselines).
+    pub baseline: Option<i64>,
+}
+
+/// What the levels of some factors set, swap and show.
+#[derive(Default)]
+struct Level {
+    values: Vec<(VariablePath, String)>,
+    replacements: Vec<(String, PathBuf)>,
+    columns: Vec<(String, String)>,
+    label: Vec<String>,
 }
 
 /// Seed `level` of a seeds factor: a non-negative Integer.
@@ -172,8 +184,8 @@ impl Campaign {
         self.factors.iter().map(Factor::level_count).product::<usize>() * self.samples
     }
 
-    /// Grid case `id` (1-based), without building the others.
-    pub fn case(&self, id: i64) -> Option<Case> {
+    /// The picks of grid case `id` (1-based): each factor's level, and the random sample.
+    fn picks(&self, id: i64) -> Option<(Vec<usize>, usize)> {
         let count = self.case_count();
         if id < 1 || id as usize > count {
             return None;
@@ -187,52 +199,66 @@ impl Campaign {
             picks[k] = rest % factor.level_count();
             rest /= factor.level_count();
         }
-        let (mut values, mut replacements, mut columns, mut label) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
-        for (factor, &pick) in self.factors.iter().zip(&picks) {
-            match factor {
-                Factor::Levels { name, parameters, levels, labels } => {
-                    if let Some(labels) = labels {
-                        columns.push((name.clone(), labels[pick].clone()));
-                        label.push(format!("{name}={}", labels[pick]));
+        Some((picks, sample))
+    }
+
+    /// What level `pick` of factor `factor` (sample `sample` for a random one) sets, swaps and
+    /// shows, added to `level`.
+    fn add_level(&self, factor: &Factor, pick: usize, sample: usize, level: &mut Level) {
+        match factor {
+            Factor::Levels { name, parameters, levels, labels } => {
+                if let Some(labels) = labels {
+                    level.columns.push((name.clone(), labels[pick].clone()));
+                    level.label.push(format!("{name}={}", labels[pick]));
+                }
+                for (parameter, value) in parameters.iter().zip(&levels[pick]) {
+                    level.values.push((parameter.clone(), value.clone()));
+                    level.columns.push((parameter.to_string(), value.clone()));
+                    if labels.is_none() {
+                        level.label.push(format!("{parameter}={value}"));
                     }
-                    for (parameter, value) in parameters.iter().zip(&levels[pick]) {
-                        values.push((parameter.clone(), value.clone()));
-                        columns.push((parameter.to_string(), value.clone()));
-                        if labels.is_none() {
-                            label.push(format!("{parameter}={value}"));
-                        }
-                    }
-                }
-                Factor::Swap { component, fmus, .. } => {
-                    replacements.push((component.clone(), fmus[pick].clone()));
-                    columns.push((format!("{component}.fmu"), file_name(&fmus[pick])));
-                    label.push(format!("{component}={}", file_name(&fmus[pick])));
-                }
-                Factor::Seeds { name, parameter, .. } => {
-                    let seed = derived_seed(self.seed, name, pick).to_string();
-                    values.push((parameter.clone(), seed.clone()));
-                    columns.push((parameter.to_string(), seed.clone()));
-                    label.push(format!("{parameter}={seed}"));
-                }
-                Factor::Random { name, parameter, distribution } => {
-                    let strata = self.strata.get(name).map(Vec::as_slice).unwrap_or(&[]);
-                    let x = random_value_in(self.seed, name, *distribution, strata, sample);
-                    let text = format!("{x:?}");
-                    values.push((parameter.clone(), text.clone()));
-                    columns.push((parameter.to_string(), text.clone()));
-                    label.push(format!("{parameter}={text}"));
                 }
             }
+            Factor::Swap { component, fmus, .. } => {
+                level.replacements.push((component.clone(), fmus[pick].clone()));
+                level.columns.push((format!("{component}.fmu"), file_name(&fmus[pick])));
+                level.label.push(format!("{component}={}", file_name(&fmus[pick])));
+            }
+            Factor::Seeds { name, parameter, .. } => {
+                let seed = derived_seed(self.seed, name, pick).to_string();
+                level.values.push((parameter.clone(), seed.clone()));
+                level.columns.push((parameter.to_string(), seed.clone()));
+                level.label.push(format!("{parameter}={seed}"));
+            }
+            Factor::Random { name, parameter, distribution } => {
+                let strata = self.strata.get(name).map(Vec::as_slice).unwrap_or(&[]);
+                let x = random_value_in(self.seed, name, *distribution, strata, sample);
+                let text = format!("{x:?}");
+                level.values.push((parameter.clone(), text.clone()));
+                level.columns.push((parameter.to_string(), text.clone()));
+                level.label.push(format!("{parameter}={text}"));
+            }
+        }
+    }
+
+    /// Grid case `id` (1-based), without building the others.
+    pub fn case(&self, id: i64) -> Option<Case> {
+        let (picks, sample) = self.picks(id)?;
+        let mut level = Level::default();
+        for (factor, &pick) in self.factors.iter().zip(&picks) {
+            self.add_level(factor, pick, sample, &mut level);
         }
         if self.samples > 1 {
-            label.push(format!("sample={sample}"));
+            level.label.push(format!("sample={sample}"));
         }
+        let baseline = self.baseline_for(&picks);
         Some(Case {
             id,
             kind: CaseKind::Grid,
-            label: label.join(", "),
-            columns,
-            overrides: layered(&self.base, &values, &replacements),
+            label: level.label.join(", "),
+            columns: level.columns,
+            overrides: layered(&self.base, &level.values, &level.replacements),
+            baseline,
         })
     }
 
@@ -240,15 +266,88 @@ impl Campaign {
         (1..=self.case_count() as i64).filter_map(|id| self.case(id)).collect()
     }
 
-    pub fn baseline_case(&self) -> Option<Case> {
-        let own = self.baseline.as_ref()?;
+    /// How many baseline cases baseline `b` has: one per combination of its `per` factors'
+    /// levels.
+    fn baseline_combinations(&self, b: usize) -> usize {
+        self.baselines[b].per.iter().map(|&k| self.factors[k].level_count()).product()
+    }
+
+    /// The id of baseline `b`'s case for the levels `picks` of every factor: 0, -1, -2, ... over
+    /// the baselines in order, and within one over its `per` factors' levels (the last fastest).
+    fn baseline_id(&self, b: usize, picks: &[usize]) -> i64 {
+        let offset: usize = (0..b).map(|earlier| self.baseline_combinations(earlier)).sum();
+        let combination = self.baselines[b].per.iter().fold(0, |at, &k| at * self.factors[k].level_count() + picks[k]);
+        -((offset + combination) as i64)
+    }
+
+    /// The baseline case that the grid case of `picks` is compared with.
+    fn baseline_for(&self, picks: &[usize]) -> Option<i64> {
+        if self.baselines.is_empty() {
+            return None;
+        }
+        let b = match &self.baseline_factor {
+            Some((k, of_level)) => of_level[picks[*k]],
+            None => 0,
+        };
+        Some(self.baseline_id(b, picks))
+    }
+
+    /// The id of the baseline that grid case `id` is compared with (none for a campaign
+    /// without baselines).
+    pub fn baseline_of(&self, id: i64) -> Option<i64> {
+        let (picks, _) = self.picks(id)?;
+        self.baseline_for(&picks)
+    }
+
+    /// Every baseline case's id, in order (0, -1, ...).
+    pub fn baseline_ids(&self) -> Vec<i64> {
+        let count: usize = (0..self.baselines.len()).map(|b| self.baseline_combinations(b)).sum();
+        (0..count as i64).map(|k| -k).collect()
+    }
+
+    /// The baseline case of id `id` (0, -1, ...): its baseline's values over the campaign's
+    /// base, and the levels of its `per` factors.
+    pub fn baseline_case(&self, id: i64) -> Option<Case> {
+        let mut rest = usize::try_from(-id).ok()?;
+        let b = (0..self.baselines.len()).find(|&b| {
+            let combinations = self.baseline_combinations(b);
+            if rest < combinations {
+                true
+            } else {
+                rest -= combinations;
+                false
+            }
+        })?;
+        let baseline = &self.baselines[b];
+        let mut picks = vec![0; self.factors.len()];
+        for &k in baseline.per.iter().rev() {
+            picks[k] = rest % self.factors[k].level_count();
+            rest /= self.factors[k].level_count();
+        }
+        let own = layered(&self.base, &baseline.overrides.values, &baseline.overrides.replacements);
+        let mut level = Level::default();
+        for &k in &baseline.per {
+            self.add_level(&self.factors[k], picks[k], 0, &mut level);
+        }
+        let mut label = if self.baselines.len() > 1 || baseline.name != "baseline" {
+            vec![format!("baseline {}", baseline.name)]
+        } else {
+            vec!["baseline".to_string()]
+        };
+        label.extend(level.label);
         Some(Case {
-            id: BASELINE_ID,
+            id,
             kind: CaseKind::Baseline,
-            label: "baseline".into(),
-            columns: Vec::new(),
-            overrides: layered(&self.base, &own.values, &own.replacements),
+            label: label.join(", "),
+            columns: level.columns,
+            overrides: layered(&own, &level.values, &level.replacements),
+            baseline: None,
         })
+    }
+
+    /// Every baseline case.
+    pub fn baseline_cases(&self) -> Vec<Case> {
+        self.baseline_ids().into_iter().filter_map(|id| self.baseline_case(id)).collect()
     }
 
     /// Evaluation `k` of search `s`, with the parameter at `value`.
@@ -262,6 +361,8 @@ impl Campaign {
             label: format!("{} #{k}: {}={text}", search.name, search.parameter),
             columns: vec![(search.parameter.to_string(), text.clone())],
             overrides: layered(&base, &[(search.parameter.clone(), text)], &[]),
+            // A search sets no factor: its baseline's case at the first level of each `per`.
+            baseline: search.baseline.map(|b| self.baseline_id(b, &vec![0; self.factors.len()])),
         }
     }
 }

@@ -35,7 +35,11 @@ pub struct Campaign {
     pub histories: bool,
     /// Values and FMU swaps every case starts from.
     pub base: Overrides,
-    pub baseline: Option<Overrides>,
+    /// The baselines: the cases relative metrics and requirements are taken against (the open
+    /// loop of the same plant), each case against its own ([`Campaign::baseline_of`]).
+    pub baselines: Vec<NamedBaseline>,
+    /// The factor whose levels name their cases' baseline, and the baseline of each level.
+    pub baseline_factor: Option<(usize, Vec<usize>)>,
     pub factors: Vec<Factor>,
     /// How many samples the random factors draw, and how.
     pub samples: usize,
@@ -46,6 +50,17 @@ pub struct Campaign {
     /// The Latin-hypercube strata of each random factor (by name), drawn once: a case then
     /// costs nothing more than its own sample.
     pub strata: BTreeMap<String, Vec<usize>>,
+}
+
+/// A baseline: its values and swaps over the campaign's base, and the factors whose levels it
+/// takes from the case it serves (`per`: one baseline case per level of each, so that a case
+/// with seed k is compared with the open loop of seed k).
+#[derive(Debug, Clone, PartialEq)]
+pub struct NamedBaseline {
+    pub name: String,
+    pub overrides: Overrides,
+    /// Indices of `Campaign::factors`.
+    pub per: Vec<usize>,
 }
 
 /// Parameter values (as text, parsed by the variable's type when the FMU is known, as
@@ -172,6 +187,8 @@ pub struct Search {
     pub requirement: String,
     /// Values and swaps of this search, over the campaign's base.
     pub overrides: Overrides,
+    /// The baseline its relative metrics use (an index of `Campaign::baselines`).
+    pub baseline: Option<usize>,
 }
 
 // ---- the file as TOML gives it ----
@@ -192,7 +209,8 @@ struct RawCampaign {
     set: BTreeMap<Spanned<String>, Spanned<toml::Value>>,
     #[serde(default)]
     replace: BTreeMap<Spanned<String>, Spanned<String>>,
-    baseline: Option<RawOverrides>,
+    /// One `[baseline]` table, or `[[baseline]]` tables each with a name.
+    baseline: Option<Spanned<RawBaselines>>,
     #[serde(default)]
     factor: Vec<Spanned<RawFactor>>,
     random: Option<Spanned<RawRandom>>,
@@ -204,13 +222,40 @@ struct RawCampaign {
     search: Vec<Spanned<RawSearch>>,
 }
 
+/// The baselines as the file gives them: one `[baseline]` table or several `[[baseline]]`
+/// tables (true). Read straight from the document, so that their keys keep their places.
+struct RawBaselines(Vec<RawBaseline>, bool);
+
+impl<'de> Deserialize<'de> for RawBaselines {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        use serde::de::value::{MapAccessDeserializer, SeqAccessDeserializer};
+        struct Tables;
+        impl<'de> serde::de::Visitor<'de> for Tables {
+            type Value = RawBaselines;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("a [baseline] table or [[baseline]] tables")
+            }
+            fn visit_map<A: serde::de::MapAccess<'de>>(self, map: A) -> Result<RawBaselines, A::Error> {
+                RawBaseline::deserialize(MapAccessDeserializer::new(map)).map(|b| RawBaselines(vec![b], false))
+            }
+            fn visit_seq<A: serde::de::SeqAccess<'de>>(self, seq: A) -> Result<RawBaselines, A::Error> {
+                Vec::<RawBaseline>::deserialize(SeqAccessDeserializer::new(seq)).map(|all| RawBaselines(all, true))
+            }
+        }
+        deserializer.deserialize_any(Tables)
+    }
+}
+
 #[derive(Deserialize, Default)]
 #[serde(deny_unknown_fields)]
-struct RawOverrides {
+struct RawBaseline {
+    name: Option<String>,
     #[serde(default)]
     set: BTreeMap<Spanned<String>, Spanned<toml::Value>>,
     #[serde(default)]
     replace: BTreeMap<Spanned<String>, Spanned<String>>,
+    #[serde(default)]
+    per: Vec<String>,
 }
 
 #[derive(Deserialize)]
@@ -221,6 +266,8 @@ struct RawFactor {
     parameters: Option<Vec<Spanned<String>>>,
     values: Option<Vec<Spanned<toml::Value>>>,
     labels: Option<Spanned<Vec<String>>>,
+    /// The baseline of each level, by name.
+    baselines: Option<Spanned<Vec<String>>>,
     replace: Option<Spanned<String>>,
     fmus: Option<Vec<String>>,
     seeds: Option<usize>,
@@ -281,6 +328,7 @@ struct RawSearch {
     bracket: Spanned<[f64; 2]>,
     tolerance: f64,
     requirement: Spanned<String>,
+    baseline: Option<Spanned<String>>,
     #[serde(default)]
     set: BTreeMap<Spanned<String>, Spanned<toml::Value>>,
     #[serde(default)]
@@ -424,9 +472,34 @@ impl Campaign {
         }
 
         let base = checker.overrides(&raw.set, &raw.replace)?;
-        let baseline = raw.baseline.as_ref().map(|b| checker.overrides(&b.set, &b.replace)).transpose()?;
+        // The baselines as the file gives them; their `per` factors are resolved below.
+        let raw_baselines: Vec<(&RawBaseline, std::ops::Range<usize>)> = match &raw.baseline {
+            None => Vec::new(),
+            Some(spanned) => {
+                let RawBaselines(all, several) = spanned.get_ref();
+                if *several && all.iter().any(|b| b.name.is_none()) {
+                    return Err(lines.fail(spanned.span(), "each of several [[baseline]] tables needs a name"));
+                }
+                all.iter().map(|b| (b, spanned.span())).collect()
+            }
+        };
+        let mut baselines: Vec<NamedBaseline> = Vec::new();
+        for (b, at) in &raw_baselines {
+            let name = b.name.clone().unwrap_or_else(|| "baseline".into());
+            if baselines.iter().any(|other| other.name == name) {
+                return Err(lines.fail(at.clone(), format!("a second baseline is named {name}")));
+            }
+            baselines.push(NamedBaseline { name, overrides: checker.overrides(&b.set, &b.replace)?, per: Vec::new() });
+        }
+        let baseline_named = |baselines: &[NamedBaseline], name: &str, at: std::ops::Range<usize>| {
+            baselines.iter().position(|b| b.name == name).ok_or_else(|| {
+                let known: Vec<&str> = baselines.iter().map(|b| b.name.as_str()).collect();
+                lines.fail(at, format!("no baseline is named {name} (the baselines: {})", known.join(", ")))
+            })
+        };
 
         let mut factors = Vec::new();
+        let mut baseline_factor: Option<(usize, Vec<usize>)> = None;
         // Each column a factor sets (a parameter, a swapped component, a table's label), and the
         // factor that sets it: two factors on one column would set it twice in every case.
         let mut columns: BTreeMap<String, String> = BTreeMap::new();
@@ -451,7 +524,50 @@ impl Campaign {
                     ));
                 }
             }
+            if let Some(names) = &raw.factor[k].get_ref().baselines {
+                let at = names.span();
+                let levels = match &factor {
+                    Factor::Levels { levels, .. } => levels.len(),
+                    _ => return Err(lines.fail(at, "baselines belong to a factor of listed levels (values)")),
+                };
+                if baseline_factor.is_some() {
+                    return Err(lines.fail(at, "only one factor may name its levels' baselines"));
+                }
+                if names.get_ref().len() != levels {
+                    return Err(lines.fail(at, format!("{} baselines for {levels} levels", names.get_ref().len())));
+                }
+                let picks = names
+                    .get_ref()
+                    .iter()
+                    .map(|n| baseline_named(&baselines, n, at.clone()))
+                    .collect::<Result<Vec<_>, _>>()?;
+                baseline_factor = Some((k, picks));
+            }
             factors.push(factor);
+        }
+        if baselines.len() > 1 && baseline_factor.is_none() {
+            return Err(lines.fail(
+                raw.baseline.as_ref().map_or(0..0, |b| b.span()),
+                "with several baselines, one factor names the baseline of each of its levels (baselines = [...])",
+            ));
+        }
+        for (b, (raw_b, at)) in baselines.iter_mut().zip(&raw_baselines) {
+            for name in &raw_b.per {
+                let k = factors.iter().position(|f| f.name() == name).ok_or_else(|| {
+                    lines.fail(at.clone(), format!("baseline {}: per names no factor {name}", b.name))
+                })?;
+                if matches!(factors[k], Factor::Random { .. }) || baseline_factor.as_ref().is_some_and(|(f, _)| *f == k)
+                {
+                    return Err(lines.fail(
+                        at.clone(),
+                        format!("baseline {}: per {name}: a baseline follows a factor of levels, seeds or swaps that does not choose the baseline", b.name),
+                    ));
+                }
+                if b.per.contains(&k) {
+                    return Err(lines.fail(at.clone(), format!("baseline {}: per names {name} twice", b.name)));
+                }
+                b.per.push(k);
+            }
         }
         let random_factors = factors.iter().filter(|f| matches!(f, Factor::Random { .. })).count();
         let (samples, sampling) = match &raw.random {
@@ -519,7 +635,7 @@ impl Campaign {
         let mut metrics: Vec<Metric> = Vec::new();
         for m in &raw.metric {
             let metric = checker.metric(m, &record, recorded_samples)?;
-            if metric.relative && baseline.is_none() {
+            if metric.relative && baselines.is_empty() {
                 return Err(
                     lines.fail(m.span(), format!("metric {} is relative, but there is no [baseline]", metric.name))
                 );
@@ -531,7 +647,7 @@ impl Campaign {
         }
         let mut requirements: Vec<Requirement> = Vec::new();
         for r in &raw.requirement {
-            let requirement = checker.requirement(r, &metrics, baseline.is_some())?;
+            let requirement = checker.requirement(r, &metrics, !baselines.is_empty())?;
             if requirements.iter().any(|other| other.name == requirement.name) {
                 return Err(lines.fail(r.span(), format!("a second requirement is named {}", requirement.name)));
             }
@@ -539,7 +655,16 @@ impl Campaign {
         }
         let mut searches: Vec<Search> = Vec::new();
         for s in &raw.search {
-            let search = checker.search(s, &requirements)?;
+            let mut search = checker.search(s, &requirements)?;
+            search.baseline = match &s.get_ref().baseline {
+                Some(name) => Some(baseline_named(&baselines, name.get_ref(), name.span())?),
+                None if baselines.len() > 1 => {
+                    return Err(
+                        lines.fail(s.span(), format!("search {}: name its baseline (baseline = \"...\")", search.name))
+                    )
+                }
+                None => (!baselines.is_empty()).then_some(0),
+            };
             if searches.iter().any(|other| other.name == search.name) {
                 return Err(lines.fail(s.span(), format!("a second search is named {}", search.name)));
             }
@@ -567,7 +692,8 @@ impl Campaign {
             seed: raw.seed,
             histories: raw.histories,
             base,
-            baseline,
+            baselines,
+            baseline_factor,
             factors,
             samples,
             sampling,
@@ -1033,6 +1159,7 @@ impl<C: Catalogue> Checker<'_, C> {
             tolerance: s.tolerance,
             requirement: s.requirement.get_ref().clone(),
             overrides,
+            baseline: None,
         })
     }
 }

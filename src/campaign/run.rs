@@ -8,7 +8,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{mpsc, Mutex};
 use std::time::Instant;
 
-use super::expand::{search_case_id, Case, BASELINE_ID};
+use super::expand::{search_case_id, Case};
 use super::file::{Campaign, Factor};
 use super::metrics::{judge, measure, value};
 use super::store::{CaseRecord, CaseResults, SearchRecord, Store};
@@ -54,15 +54,43 @@ pub struct Baseline {
 }
 
 impl Baseline {
-    /// The baseline as the store holds it; an error when it failed or has not run.
-    pub fn from_store(store: &Store) -> Result<Baseline, CampaignError> {
-        match store.results(BASELINE_ID)? {
+    /// Baseline case `id` as the store holds it; an error when it failed or has not run.
+    pub fn from_store(store: &Store, id: i64) -> Result<Baseline, CampaignError> {
+        let failed =
+            |why: String| CampaignError::Baseline(if id == 0 { why } else { format!("baseline case {id}: {why}") });
+        match store.results(id)? {
             Some(Ok(results)) => Ok(Baseline {
                 raw: results.metrics.iter().map(|(n, (raw, _))| (n.clone(), *raw)).collect(),
                 values: results.metrics.iter().map(|(n, (_, v))| (n.clone(), *v)).collect(),
             }),
-            Some(Err(message)) => Err(CampaignError::Baseline(message)),
-            None => Err(CampaignError::Baseline("it has not run".into())),
+            Some(Err(message)) => Err(failed(message)),
+            None => Err(failed("it has not run".into())),
+        }
+    }
+}
+
+/// Every baseline case's results, by id: what each case's relative metrics are taken against.
+#[derive(Debug, Clone, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Baselines(pub BTreeMap<i64, Baseline>);
+
+impl Baselines {
+    /// Every baseline of `campaign` as the store holds it; an error when one failed or has not
+    /// run.
+    pub fn from_store(store: &Store, campaign: &Campaign) -> Result<Baselines, CampaignError> {
+        let mut all = BTreeMap::new();
+        for id in campaign.baseline_ids() {
+            all.insert(id, Baseline::from_store(store, id)?);
+        }
+        Ok(Baselines(all))
+    }
+
+    /// The baseline a case is compared with: none for a baseline case (its own).
+    pub fn of(&self, case: &Case) -> Result<Option<&Baseline>, String> {
+        match case.baseline {
+            None => Ok(None),
+            Some(id) => {
+                self.0.get(&id).map(Some).ok_or_else(|| format!("the results of baseline case {id} are missing"))
+            }
         }
     }
 }
@@ -96,6 +124,18 @@ impl<'a> Runner<'a> {
             columns: case.columns.clone(),
             outcome,
             wall_seconds: begin.elapsed().as_secs_f64(),
+        }
+    }
+
+    /// A case that cannot run, recorded as failed with the reason.
+    pub fn refused(&self, case: &Case, why: String) -> CaseRecord {
+        CaseRecord {
+            id: case.id,
+            kind: case.kind.name().into(),
+            label: case.label.clone(),
+            columns: case.columns.clone(),
+            outcome: Err(why),
+            wall_seconds: 0.0,
         }
     }
 
@@ -202,18 +242,16 @@ pub fn run(
     let finished = store.finished()?;
     let mut tally = Tally::default();
 
-    let baseline = match campaign.baseline_case() {
-        None => Baseline::default(),
-        Some(case) => {
-            if finished.contains_key(&BASELINE_ID) {
-                tally.skipped += 1;
-            } else {
-                store.insert_case(&runner.run(&case, None))?;
-            }
-            Baseline::from_store(&store)?
+    // The baselines first: every other case is compared with one of them.
+    let mut first = VecDeque::new();
+    for case in campaign.baseline_cases() {
+        if finished.contains_key(&case.id) {
+            tally.skipped += 1;
+        } else {
+            first.push_back(Task::Case(case));
+            tally.total += 1;
         }
-    };
-
+    }
     let mut tasks = VecDeque::new();
     for id in 1..=campaign.case_count() as i64 {
         if finished.contains_key(&id) {
@@ -246,76 +284,106 @@ pub fn run(
         0 => std::thread::available_parallelism().map_or(1, |n| n.get()),
         n => n,
     };
-    let queue = Mutex::new(tasks);
-    let stop = AtomicBool::new(false);
-    let (sender, receiver) = mpsc::channel::<Outcome>();
     let mut searches = Vec::new();
-    let mut failure = None;
-    std::thread::scope(|scope| {
-        for _ in 0..jobs {
-            let sender = sender.clone();
-            let (queue, stop, runner, baseline, evaluated) = (&queue, &stop, &runner, &baseline, &evaluated);
-            scope.spawn(move || loop {
-                if stop.load(Ordering::Relaxed) {
-                    break;
-                }
-                let task = match queue.lock() {
-                    Ok(mut q) => q.pop_front(),
-                    Err(_) => None,
-                };
-                match task {
-                    None => break,
-                    Some(Task::Case(case)) => {
-                        if sender.send(Outcome::Case(runner.run(&case, Some(baseline)))).is_err() {
-                            break;
-                        }
-                    }
-                    Some(Task::Search(s)) => {
-                        let record = bisect(runner, s, baseline, evaluated, &mut |record| {
-                            sender.send(Outcome::Case(record)).is_ok()
-                        });
-                        if sender.send(Outcome::Search(record)).is_err() {
-                            break;
-                        }
-                    }
-                }
-            });
-        }
-        drop(sender);
-        // Only this thread writes: one finished case, one transaction.
-        for outcome in receiver {
-            if failure.is_some() {
-                continue;
-            }
-            let written = match &outcome {
-                Outcome::Case(record) => {
-                    let written = store.insert_case(record);
-                    if written.is_ok() {
-                        tally.done += 1;
-                        tally.failed += usize::from(record.outcome.is_err());
-                    }
-                    written
-                }
-                Outcome::Search(record) => store.insert_search(record),
-            };
-            match written {
-                Ok(()) => {
-                    if let Outcome::Search(record) = outcome {
-                        searches.push(record);
-                    }
-                    progress(&tally);
-                }
-                Err(e) => {
-                    stop.store(true, Ordering::Relaxed);
-                    failure = Some(e);
-                }
-            }
-        }
-    });
-    if let Some(e) = failure {
-        return Err(e);
-    }
+    let pool = Pool { runner: &runner, store: &store, evaluated: &evaluated, jobs };
+    pool.execute(first, &Baselines::default(), &mut tally, &mut searches, progress)?;
+    let baselines = Baselines::from_store(&store, campaign)?;
+    pool.execute(tasks, &baselines, &mut tally, &mut searches, progress)?;
     Ok(Summary { tally, searches: store.searches()?, wall_seconds: begin.elapsed().as_secs_f64() })
+}
+
+/// The threads that run a campaign's tasks, and the one thread (the caller's) that writes
+/// what they finish.
+struct Pool<'a> {
+    runner: &'a Runner<'a>,
+    store: &'a Store,
+    /// What a resumed search has already evaluated.
+    evaluated: &'a HashMap<i64, Result<bool, String>>,
+    jobs: usize,
+}
+
+impl Pool<'_> {
+    /// Runs `tasks` on `jobs` threads, each case against its baseline in `baselines`, writing
+    /// each finished case and search as it comes; stops at the first write that fails.
+    fn execute(
+        &self,
+        tasks: VecDeque<Task>,
+        baselines: &Baselines,
+        tally: &mut Tally,
+        searches: &mut Vec<SearchRecord>,
+        progress: &mut dyn FnMut(&Tally),
+    ) -> Result<(), CampaignError> {
+        let queue = Mutex::new(tasks);
+        let stop = AtomicBool::new(false);
+        let (sender, receiver) = mpsc::channel::<Outcome>();
+        let mut failure = None;
+        std::thread::scope(|scope| {
+            for _ in 0..self.jobs {
+                let sender = sender.clone();
+                let (queue, stop, runner, evaluated) = (&queue, &stop, self.runner, self.evaluated);
+                scope.spawn(move || loop {
+                    if stop.load(Ordering::Relaxed) {
+                        break;
+                    }
+                    let task = match queue.lock() {
+                        Ok(mut q) => q.pop_front(),
+                        Err(_) => None,
+                    };
+                    match task {
+                        None => break,
+                        Some(Task::Case(case)) => {
+                            let record = match baselines.of(&case) {
+                                Ok(baseline) => runner.run(&case, baseline),
+                                Err(why) => runner.refused(&case, why),
+                            };
+                            if sender.send(Outcome::Case(record)).is_err() {
+                                break;
+                            }
+                        }
+                        Some(Task::Search(s)) => {
+                            let record = bisect(runner, s, baselines, evaluated, &mut |record| {
+                                sender.send(Outcome::Case(record)).is_ok()
+                            });
+                            if sender.send(Outcome::Search(record)).is_err() {
+                                break;
+                            }
+                        }
+                    }
+                });
+            }
+            drop(sender);
+            // Only this thread writes: one finished case, one transaction.
+            for outcome in receiver {
+                if failure.is_some() {
+                    continue;
+                }
+                let written = match &outcome {
+                    Outcome::Case(record) => {
+                        let written = self.store.insert_case(record);
+                        if written.is_ok() {
+                            tally.done += 1;
+                            tally.failed += usize::from(record.outcome.is_err());
+                        }
+                        written
+                    }
+                    Outcome::Search(record) => self.store.insert_search(record),
+                };
+                match written {
+                    Ok(()) => {
+                        if let Outcome::Search(record) = outcome {
+                            searches.push(record);
+                        }
+                        progress(tally);
+                    }
+                    Err(e) => {
+                        stop.store(true, Ordering::Relaxed);
+                        failure = Some(e);
+                    }
+                }
+            }
+        });
+        failure.map_or(Ok(()), Err)
+    }
 }
 
 /// Opens the campaign's store in `output` (refusing another campaign's unless `restart`, which
@@ -346,7 +414,7 @@ fn fmus_of(campaign: &Campaign, system: &System) -> Result<Vec<(String, String, 
         }
     }
     let overrides = std::iter::once(&campaign.base)
-        .chain(campaign.baseline.as_ref())
+        .chain(campaign.baselines.iter().map(|b| &b.overrides))
         .chain(campaign.searches.iter().map(|s| &s.overrides));
     for o in overrides {
         swaps.extend(o.replacements.iter().map(|(_, f)| f.clone()));
@@ -366,7 +434,7 @@ fn fmus_of(campaign: &Campaign, system: &System) -> Result<Vec<(String, String, 
 pub fn bisect(
     runner: &Runner,
     s: usize,
-    baseline: &Baseline,
+    baselines: &Baselines,
     evaluated: &HashMap<i64, Result<bool, String>>,
     record: &mut dyn FnMut(CaseRecord) -> bool,
 ) -> SearchRecord {
@@ -379,7 +447,10 @@ pub fn bisect(
             return known.clone();
         }
         let case = runner.campaign.search_case(s, k, value);
-        let result = runner.run(&case, Some(baseline));
+        let result = match baselines.of(&case) {
+            Ok(baseline) => runner.run(&case, baseline),
+            Err(why) => runner.refused(&case, why),
+        };
         let pass = match &result.outcome {
             Ok(r) => Ok(r.verdicts.get(&search.requirement).is_some_and(|v| v.pass)),
             Err(message) => Err(message.clone()),

@@ -10,14 +10,14 @@ const MAX_INGEST_BYTES: u64 = 256 << 20;
 use indicatif::{ProgressBar, ProgressStyle};
 
 use mvms::campaign::distributed::{self, Message};
-use mvms::campaign::run::Baseline;
+use mvms::campaign::run::Baselines;
 use mvms::campaign::{Campaign, RunOptions, Store};
 
 fn json<T: serde::Serialize>(value: &T) -> Result<String, String> {
     serde_json::to_string(value).map_err(|e| format!("cannot write JSON: {e}"))
 }
 
-fn parse_baseline(text: &str) -> Result<Baseline, String> {
+fn parse_baselines(text: &str) -> Result<Baselines, String> {
     serde_json::from_str(text).map_err(|e| format!("--baseline: not the JSON of `mvms campaign baseline`: {e}"))
 }
 
@@ -58,13 +58,13 @@ pub enum CampaignCommand {
         #[arg(long)]
         restart: bool,
     },
-    /// For a distributed runner: run one case (0: the baseline) here and print its record as a
-    /// JSON line.
+    /// For a distributed runner: run one case (0, -1, ...: a baseline) here and print its record
+    /// as a JSON line.
     Case {
         file: PathBuf,
         #[arg(long)]
         id: i64,
-        /// The baseline's results, as `campaign baseline` prints them.
+        /// The baselines' results, as `campaign baseline` prints them.
         #[arg(long)]
         baseline: Option<String>,
     },
@@ -77,8 +77,13 @@ pub enum CampaignCommand {
         #[arg(long)]
         baseline: Option<String>,
     },
-    /// For a distributed runner: print the baseline's results from DIR/results.db as JSON.
-    Baseline { dir: PathBuf },
+    /// For a distributed runner: print the baselines' results from DIR/results.db as JSON.
+    Baseline {
+        /// The campaign file, whose baselines DIR holds.
+        file: PathBuf,
+        #[arg(long)]
+        output: PathBuf,
+    },
     /// For a distributed runner: write the JSON lines on standard input into DIR/results.db,
     /// each record checked against the campaign file's plan first.
     Ingest {
@@ -140,18 +145,18 @@ pub fn run(command: CampaignCommand) -> Result<(), String> {
         CampaignCommand::Check { file } => {
             let campaign = Campaign::read(&file).map_err(text)?;
             println!("{}: {} cases", file.display(), campaign.case_count());
-            if campaign.baseline.is_some() {
-                println!("baseline: 1 case");
-            }
+            print_baselines(&campaign);
             for (s, search) in campaign.searches.iter().enumerate() {
+                let against = search.baseline.map(|b| format!(", against baseline {}", campaign.baselines[b].name));
                 println!(
-                    "search {}: {} in [{}, {}] to {}, at most {} evaluations",
+                    "search {}: {} in [{}, {}] to {}, at most {} evaluations{}",
                     search.name,
                     search.parameter,
                     search.low,
                     search.high,
                     search.tolerance,
-                    mvms::campaign::run::most_evaluations(&campaign, s)
+                    mvms::campaign::run::most_evaluations(&campaign, s),
+                    against.unwrap_or_default()
                 );
             }
             Ok(())
@@ -164,22 +169,23 @@ pub fn run(command: CampaignCommand) -> Result<(), String> {
         }
         CampaignCommand::Case { file, id, baseline } => {
             let campaign = Campaign::read(&file).map_err(text)?;
-            let baseline = baseline.map(|b| parse_baseline(&b)).transpose()?;
-            let record = distributed::run_case(&campaign, id, baseline.as_ref()).map_err(text)?;
+            let baselines = baseline.map(|b| parse_baselines(&b)).transpose()?;
+            let record = distributed::run_case(&campaign, id, baselines.as_ref()).map_err(text)?;
             println!("{}", json(&Message::Case(record))?);
             Ok(())
         }
         CampaignCommand::Search { file, index, baseline } => {
             let campaign = Campaign::read(&file).map_err(text)?;
-            let baseline = baseline.map(|b| parse_baseline(&b)).transpose()?;
-            for message in distributed::run_search(&campaign, index, baseline.as_ref()).map_err(text)? {
+            let baselines = baseline.map(|b| parse_baselines(&b)).transpose()?;
+            for message in distributed::run_search(&campaign, index, baselines.as_ref()).map_err(text)? {
                 println!("{}", json(&message)?);
             }
             Ok(())
         }
-        CampaignCommand::Baseline { dir } => {
-            let store = Store::open_existing(&dir).map_err(text)?;
-            println!("{}", json(&Baseline::from_store(&store).map_err(text)?)?);
+        CampaignCommand::Baseline { file, output } => {
+            let campaign = Campaign::read(&file).map_err(text)?;
+            let store = Store::open_existing(&output).map_err(text)?;
+            println!("{}", json(&Baselines::from_store(&store, &campaign).map_err(text)?)?);
             Ok(())
         }
         CampaignCommand::Ingest { file, output } => {
@@ -226,4 +232,35 @@ pub fn run(command: CampaignCommand) -> Result<(), String> {
             Ok(())
         }
     }
+}
+
+/// Which baseline each case is compared with: per baseline case, its label and the grid cases
+/// that use it (as id ranges), so that a scenario table's groups can be checked at a glance
+/// (each search's line names its own).
+fn print_baselines(campaign: &Campaign) {
+    let mut users: std::collections::BTreeMap<i64, Vec<i64>> = std::collections::BTreeMap::new();
+    for id in 1..=campaign.case_count() as i64 {
+        if let Some(baseline) = campaign.baseline_of(id) {
+            users.entry(baseline).or_default().push(id);
+        }
+    }
+    for baseline in campaign.baseline_cases() {
+        let cases = users.get(&baseline.id).map(Vec::as_slice).unwrap_or(&[]);
+        println!("baseline case {} ({}): for {} cases: {}", baseline.id, baseline.label, cases.len(), ranges(cases));
+    }
+}
+
+/// Sorted ids as ranges: `1-9, 19, 21-25`.
+fn ranges(ids: &[i64]) -> String {
+    let mut out: Vec<String> = Vec::new();
+    let mut k = 0;
+    while k < ids.len() {
+        let start = ids[k];
+        while k + 1 < ids.len() && ids[k + 1] == ids[k] + 1 {
+            k += 1;
+        }
+        out.push(if ids[k] == start { start.to_string() } else { format!("{start}-{}", ids[k]) });
+        k += 1;
+    }
+    out.join(", ")
 }
