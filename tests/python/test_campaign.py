@@ -303,9 +303,11 @@ def test_the_report_opens_in_headless_chromium_with_every_image_and_table(tmp_pa
 
 
 def test_the_study_campaign_sky_hook_sweeps_agree_with_the_closed_form_loop(tmp_path):
-    """campaigns/study.toml as shipped: the sky-hook sweeps without and with the feedforward
-    give, at the open-loop resonances, the closed-form T1 and T2 of docs/models.md 3.1 as the
-    Welch estimator sees them (test_loops.as_estimated), within 0.5 dB; every case runs."""
+    """campaigns/study.toml as shipped: the sky-hook sweeps without the feedforward (on
+    Rayleigh damping) and with it (on viscous damping) give, at the open-loop resonances, the
+    closed-form T1 and T2 of docs/models.md 3.1 of the study's loop (the feedforward reads a0
+    itself) on the same damping, as the Welch estimator sees them (test_loops.as_estimated),
+    within 0.5 dB; every case runs, each relative metric against its own plant's open loop."""
     from test_loops import FS, SEGMENT, as_estimated, closed_loop
     study = ROOT / "campaigns/study.toml"
     done = run("run", study, "--output", tmp_path / "study")
@@ -325,7 +327,9 @@ def test_the_study_campaign_sky_hook_sweeps_agree_with_the_closed_form_loop(tmp_
     def estimated_db(g, feedforward, which, f):
         # The metric reads the estimate at f linearly in dB between the two nearest bins.
         k = int(np.searchsorted(bins, f))
-        seen = as_estimated(lambda x: closed_loop(x, g, feedforward)[which], [bins[k - 1], bins[k]])
+        damping = "viscous" if feedforward else "rayleigh"
+        seen = as_estimated(lambda x: closed_loop(x, g, feedforward, damping, measured_ground=False)[which],
+                            [bins[k - 1], bins[k]])
         db = 20 * np.log10(np.abs(seen))
         w = (f - bins[k - 1]) / (bins[k] - bins[k - 1])
         return db[0] * (1 - w) + db[1] * w
@@ -344,6 +348,19 @@ def test_the_study_campaign_sky_hook_sweeps_agree_with_the_closed_form_loop(tmp_
             checked += 1
     print("\n".join(report))
     assert checked == 2 * 9 * 4
+    # Each relative metric is against the open loop of its own plant: the raw value less the
+    # raw value of its damping's baseline case, plus 20 dB.
+    with sqlite3.connect(tmp_path / "study/results.db") as db:
+        baselines = {label: dict(db.execute("SELECT name, raw FROM metrics WHERE case_id = ?", (case_id,)).fetchall())
+                     for case_id, label in db.execute("SELECT id, label FROM cases WHERE kind = 'baseline'")}
+        damping = dict(db.execute("SELECT case_id, value FROM case_values WHERE name = 'plant.damping'").fetchall())
+        values = db.execute("SELECT case_id, name, raw, value FROM metrics WHERE name = 'a1_first'").fetchall()
+    assert sorted(baselines) == ["baseline rayleigh", "baseline viscous"]
+    assert baselines["baseline rayleigh"]["a1_first"] != baselines["baseline viscous"]["a1_first"]
+    for case_id, name, raw, value in values:
+        if case_id in damping:
+            own = baselines["baseline rayleigh" if damping[case_id] == "2" else "baseline viscous"][name]
+            assert value == pytest.approx(raw - own + 20.0, abs=1e-9)
 
 
 @pytest.mark.parametrize("name", ["skyhook_sweep", "study", "sensor_mode"])
@@ -358,7 +375,9 @@ def test_every_shipped_campaign_checks_and_counts_the_cases_its_factors_give(nam
         expected *= factor["seeds"] if "seeds" in factor else len(factor.get("values", factor.get("fmus", [])))
     done = run("check", path)
     assert f"{path}: {expected} cases" in done.stdout, done.stdout
-    assert ("baseline: 1 case" in done.stdout) == ("baseline" in spec)
+    baselines = spec.get("baseline", [])
+    baselines = [baselines] if isinstance(baselines, dict) else baselines
+    assert done.stdout.count("\nbaseline case ") == len(baselines), done.stdout
     assert done.stdout.count("\nsearch ") == len(spec.get("search", []))
 
 
@@ -393,3 +412,78 @@ parameter = "ground.seed\"""")
                               capture_output=True, text=True, timeout=300)
         assert done.returncode == 0, done.stderr
         assert out.read_text() == (tmp_path / f"out/histories/case-{case_id}.csv").read_text()
+
+
+NAMED_BASELINES = """
+system = "{system}"
+stop = 50.0
+step = 1e-3
+record = ["plant.a1"]
+record_interval = 0.01
+seed = 4
+set = {{ "skyhook.f_sat" = 0.0, "skyhook.g" = 400.0 }}
+
+[[baseline]]
+name = "quiet"
+set = {{ "ground.k" = 0.00045 }}
+{per}
+[[baseline]]
+name = "loud"
+set = {{ "ground.k" = 0.0009 }}
+{per}
+[[factor]]
+name = "group"
+parameter = "skyhook.xi"
+values = [0.707, 0.707]
+labels = ["against quiet", "against loud"]
+baselines = ["quiet", "loud"]
+{seeds}
+[[metric]]
+name = "a1_rms"
+kind = "rms"
+signal = "plant.a1"
+decibels = true
+relative = true
+"""
+
+
+def test_each_case_is_compared_with_its_own_groups_baseline(tmp_path):
+    """Two groups of identical cases against two open loops whose ground noise differs by a
+    factor of 2: the plant is linear (no saturation) and starts at rest, so the loud open loop's
+    RMS is exactly twice the quiet one's, and the two groups' relative metrics differ by
+    20 log10 2 dB. `check` says which baseline each case uses."""
+    path = tmp_path / "named.toml"
+    path.write_text(NAMED_BASELINES.format(system=ROOT / "fmu/ActuatorMode.ssp", per="", seeds=""))
+    done = run("check", path)
+    assert "baseline case 0 (baseline quiet): for 1 cases: 1" in done.stdout, done.stdout
+    assert "baseline case -1 (baseline loud): for 1 cases: 2" in done.stdout, done.stdout
+    run("run", path, "--output", tmp_path / "out")
+    with sqlite3.connect(tmp_path / "out/results.db") as db:
+        value = dict(db.execute("SELECT case_id, value FROM metrics WHERE name = 'a1_rms'").fetchall())
+        raw = dict(db.execute("SELECT case_id, raw FROM metrics WHERE name = 'a1_rms'").fetchall())
+    assert raw[1] == raw[2]
+    assert raw[-1] - raw[0] == pytest.approx(20 * np.log10(2.0), abs=1e-9)
+    assert value[1] - value[2] == pytest.approx(20 * np.log10(2.0), abs=1e-9)
+
+
+def test_a_baseline_per_seed_compares_each_case_with_the_open_loop_of_its_own_noise(tmp_path):
+    """`per = ["ground.seed"]`: one open loop per seed, and each case's relative metric is its
+    raw value less the raw value of the baseline case of the same seed (its columns say which)."""
+    path = tmp_path / "per.toml"
+    path.write_text(NAMED_BASELINES.format(system=ROOT / "fmu/ActuatorMode.ssp", per='per = ["ground.seed"]',
+                                           seeds='[[factor]]\nparameter = "ground.seed"\nseeds = 3\n'))
+    done = run("check", path)
+    assert done.stdout.count("\nbaseline case ") == 6, done.stdout
+    run("run", path, "--output", tmp_path / "out")
+    with sqlite3.connect(tmp_path / "out/results.db") as db:
+        seed = dict(db.execute("SELECT case_id, value FROM case_values WHERE name = 'ground.seed'").fetchall())
+        group = dict(db.execute("SELECT case_id, value FROM case_values WHERE name = 'group'").fetchall())
+        label = dict(db.execute("SELECT id, label FROM cases").fetchall())
+        metric = {r[0]: (r[1], r[2]) for r in db.execute("SELECT case_id, raw, value FROM metrics")}
+    grid = [c for c in metric if c > 0]
+    assert len(grid) == 6 and len(set(seed[c] for c in grid)) == 3
+    for c in grid:
+        name = "quiet" if group[c] == "against quiet" else "loud"
+        own = [b for b in metric if b <= 0 and seed[b] == seed[c] and label[b].startswith(f"baseline {name}")]
+        assert len(own) == 1, (c, own)
+        assert metric[c][1] == pytest.approx(metric[c][0] - metric[own[0]][0], abs=1e-12)

@@ -25,10 +25,11 @@ def tfestimate(x, y):
     return f, pxy / pxx
 
 
-def closed_loop(f, g, feedforward):
-    """T1 = a1/a0 and T2 = a2/a0 of docs/models.md 3.1 with the seismometer H(s) on both
-    measurements: f_c = FF H a0 - g H~ H a1."""
-    P1, P2, S1, S2 = closed_form_paths(f, STUDY)
+def closed_loop(f, g, feedforward, damping="viscous", measured_ground=True):
+    """T1 = a1/a0 and T2 = a2/a0 of docs/models.md 3.1 with the seismometer H(s) on the
+    VIBISIO's acceleration and, in the facility's loop (`measured_ground`), on the ground's:
+    f_c = FF H a0 - g H~ H a1; the study's loop reads a0 itself: f_c = FF a0 - g H~ H a1."""
+    P1, P2, S1, S2 = closed_form_paths(f, STUDY, damping)
     s = 2j * np.pi * f
     a, b = TWO_PI * 0.01, TWO_PI * 100.0
     H = s / (s + a) * b / (s + b)                                   # [3.38]
@@ -36,8 +37,9 @@ def closed_loop(f, g, feedforward):
     FB = g * s / (s * s + 2 * 0.707 * w * s + w * w)                # [3.41]
     alpha = TWO_PI * 0.209
     FF = -1 / (s + alpha) * (92.3824 + 2500.0 / (s + alpha)) if feedforward else 0 * s   # [3.54]
-    T1 = (P1 + S1 * FF * H) / (1 + S1 * FB * H)
-    T2 = P2 + S2 * FF * H - S2 * FB * H * T1
+    FF = FF * H if measured_ground else FF
+    T1 = (P1 + S1 * FF) / (1 + S1 * FB * H)
+    T2 = P2 + S2 * FF - S2 * FB * H * T1
     return T1, T2
 
 
