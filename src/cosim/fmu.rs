@@ -283,15 +283,16 @@ impl Fmu {
         }))
     }
 
-    fn resource_uri(&self) -> String {
+    /// The resources folder as a file URI in the platform's form (`file:///tmp/...` here,
+    /// `file:///C:/...` on Windows), percent-encoded by the `url` crate.
+    fn resource_uri(&self) -> Result<String, CosimError> {
         let resources = self.folder.path().join("resources");
-        let encoded = percent_encoding::utf8_percent_encode(&resources.to_string_lossy(), URI_PATH).to_string();
-        format!("file://{encoded}")
+        url::Url::from_directory_path(&resources).map(String::from).map_err(|()| CosimError::Fmu {
+            path: self.path.clone(),
+            reason: format!("{} cannot be written as a file URI", resources.display()),
+        })
     }
 }
-
-const URI_PATH: &percent_encoding::AsciiSet =
-    &percent_encoding::CONTROLS.add(b' ').add(b'%').add(b'#').add(b'?').add(b'"').add(b'<').add(b'>');
 
 fn platform_folder() -> &'static str {
     match (std::env::consts::OS, std::env::consts::ARCH) {
@@ -409,7 +410,7 @@ impl Instance {
                 .map_err(|_| CosimError::Fmu { path: fmu.path.clone(), reason: format!("{s:?} holds a NUL byte") })
         };
         let (instance_name, guid, resources) =
-            (c_string(name)?, c_string(&fmu.description.guid)?, c_string(&fmu.resource_uri())?);
+            (c_string(name)?, c_string(&fmu.description.guid)?, c_string(&fmu.resource_uri()?)?);
         // SAFETY: every pointer is valid for the call; the callbacks outlive the instance.
         let component = unsafe {
             (fmu.api.instantiate)(
