@@ -223,11 +223,8 @@ fn check_case(campaign: &Campaign, record: &CaseRecord) -> Result<(), String> {
                 search.name, search.parameter, search.low, search.high
             ));
         }
-        let expected = campaign.search_case(s, k, x.unwrap_or_default());
-        if record.kind != expected.kind.name() {
-            return Err(format!("case {id} is a {}, not a {}", expected.kind.name(), record.kind));
-        }
-        return check_results(campaign, record);
+        // The evaluation the plan gives at that value, checked like any other case below.
+        campaign.search_case(s, k, x.unwrap_or_default())
     };
     if record.kind != expected.kind.name() {
         return Err(format!("case {id} is a {}, not a {}", expected.kind.name(), record.kind));

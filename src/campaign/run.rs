@@ -117,25 +117,15 @@ impl<'a> Runner<'a> {
             std::panic::catch_unwind(AssertUnwindSafe(|| self.evaluate(case, baseline))).unwrap_or_else(|payload| {
                 Err(format!("internal error (a bug; please report it): {}", panic_text(payload)))
             });
-        CaseRecord {
-            id: case.id,
-            kind: case.kind.name().into(),
-            label: case.label.clone(),
-            columns: case.columns.clone(),
-            outcome,
-            wall_seconds: begin.elapsed().as_secs_f64(),
-        }
+        record(case, outcome, begin.elapsed().as_secs_f64())
     }
 
-    /// A case that cannot run, recorded as failed with the reason.
-    pub fn refused(&self, case: &Case, why: String) -> CaseRecord {
-        CaseRecord {
-            id: case.id,
-            kind: case.kind.name().into(),
-            label: case.label.clone(),
-            columns: case.columns.clone(),
-            outcome: Err(why),
-            wall_seconds: 0.0,
+    /// Runs one case against its own baseline of `baselines`; a case whose baseline is missing
+    /// is a failed case with the reason.
+    pub fn run_against(&self, case: &Case, baselines: &Baselines) -> CaseRecord {
+        match baselines.of(case) {
+            Ok(baseline) => self.run(case, baseline),
+            Err(why) => record(case, Err(why), 0.0),
         }
     }
 
@@ -191,6 +181,18 @@ impl<'a> Runner<'a> {
             results.verdicts.insert(requirement.name.clone(), judge(requirement, &values, reference_values)?);
         }
         Ok(results)
+    }
+}
+
+/// The record of a finished case.
+fn record(case: &Case, outcome: Result<CaseResults, String>, wall_seconds: f64) -> CaseRecord {
+    CaseRecord {
+        id: case.id,
+        kind: case.kind.name().into(),
+        label: case.label.clone(),
+        columns: case.columns.clone(),
+        outcome,
+        wall_seconds,
     }
 }
 
@@ -332,11 +334,7 @@ impl Pool<'_> {
                     match task {
                         None => break,
                         Some(Task::Case(case)) => {
-                            let record = match baselines.of(&case) {
-                                Ok(baseline) => runner.run(&case, baseline),
-                                Err(why) => runner.refused(&case, why),
-                            };
-                            if sender.send(Outcome::Case(record)).is_err() {
+                            if sender.send(Outcome::Case(runner.run_against(&case, baselines))).is_err() {
                                 break;
                             }
                         }
@@ -447,10 +445,7 @@ pub fn bisect(
             return known.clone();
         }
         let case = runner.campaign.search_case(s, k, value);
-        let result = match baselines.of(&case) {
-            Ok(baseline) => runner.run(&case, baseline),
-            Err(why) => runner.refused(&case, why),
-        };
+        let result = runner.run_against(&case, baselines);
         let pass = match &result.outcome {
             Ok(r) => Ok(r.verdicts.get(&search.requirement).is_some_and(|v| v.pass)),
             Err(message) => Err(message.clone()),

@@ -232,14 +232,12 @@ pub fn read_description(path: &Path) -> Result<ModelDescription, CosimError> {
 impl Fmu {
     pub fn load(path: &Path) -> Result<Arc<Fmu>, CosimError> {
         let fail = |reason: String| CosimError::Fmu { path: path.to_path_buf(), reason };
-        // The description first: an FMU that cannot run is refused before it is unpacked.
-        read_description(path)?;
+        // The description first, from the archive: an FMU that cannot run is refused before it
+        // is unpacked, and the unpacked copy is the same entry.
+        let description = read_description(path)?;
         let folder =
             ScratchFolder::new("mvms-fmu-").map_err(|e| fail(format!("cannot make a temporary folder: {e}")))?;
         archive::unpack(path, folder.path(), archive::FMU).map_err(fail)?;
-        let text = crate::io::bounded::read_text(&folder.path().join("modelDescription.xml"), archive::MAX_TEXT_BYTES)
-            .map_err(|e| fail(format!("modelDescription.xml: {e}")))?;
-        let description = ModelDescription::parse(&text).map_err(|e| fail(format!("modelDescription.xml: {e}")))?;
         let binary = folder.path().join("binaries").join(platform_folder()).join(format!(
             "{}{}",
             description.model_identifier,

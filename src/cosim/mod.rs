@@ -135,7 +135,8 @@ pub struct System {
     pub sources: Vec<PathBuf>,
     /// The .ssv files the SSD's parameter bindings read.
     pub parameter_files: Vec<PathBuf>,
-    _unpacked: Option<scratch::ScratchFolder>,
+    /// The folder an .ssp was unpacked into, removed with the system.
+    unpacked: Option<scratch::ScratchFolder>,
 }
 
 impl System {
@@ -163,14 +164,14 @@ impl System {
         let structure = SystemStructure::parse(&text, &shown, &folder, &read)?;
         let sources = structure.components.iter().map(|c| folder.join(&c.source)).collect();
         let parameter_files = bound.into_inner();
-        Ok(System { path: path.to_path_buf(), structure, sources, parameter_files, _unpacked: unpacked })
+        Ok(System { path: path.to_path_buf(), structure, sources, parameter_files, unpacked })
     }
 
     /// Every file the system reads: its own file, the FMUs of its components and the parameter
     /// sets they bind (for an .ssp, the archive alone), as paths that exist.
     pub fn input_files(&self) -> Vec<PathBuf> {
         let mut files = vec![self.path.clone()];
-        if self._unpacked.is_none() {
+        if self.unpacked.is_none() {
             files.extend(self.sources.iter().cloned());
             files.extend(self.parameter_files.iter().cloned());
         }

@@ -531,20 +531,27 @@ def test_ingest_refuses_records_that_are_not_the_plans(finished, tmp_path):
     assert sqlite3.connect(out / "results.db").execute("SELECT count(*) FROM cases").fetchone()[0] == rows_before
 
 
-def test_stored_arrays_are_checked_when_read(finished, tmp_path):
+def tampered(folder, edit):
+    """Applies `edit(db)` to the results database of `folder`, as a hostile hand would."""
+    db = sqlite3.connect(folder / "results.db")
+    edit(db)
+    db.commit()
+    db.close()
+
+
+def copy_of(finished, tmp_path):
     import shutil
-    path, out = finished
     copy = tmp_path / "copy"
-    shutil.copytree(out, copy)
-    db = sqlite3.connect(copy / "results.db")
-    db.execute("UPDATE curves SET frequency = substr(frequency, 1, length(frequency) - 8) WHERE case_id = 2")
-    db.commit()
-    db.close()
+    shutil.copytree(finished[1], copy)
+    return copy
+
+
+def test_stored_arrays_are_checked_when_read(finished, tmp_path):
+    copy = copy_of(finished, tmp_path)
+    tampered(copy, lambda db: db.execute(
+        "UPDATE curves SET frequency = substr(frequency, 1, length(frequency) - 8) WHERE case_id = 2"))
     refused(mvms("campaign", "report", copy), "case 2: the curve of metric a1", "frequencies but")
-    db = sqlite3.connect(copy / "results.db")
-    db.execute("UPDATE curves SET frequency = X'0102030405' WHERE case_id = 1")
-    db.commit()
-    db.close()
+    tampered(copy, lambda db: db.execute("UPDATE curves SET frequency = X'0102030405' WHERE case_id = 1"))
     refused(mvms("campaign", "export", copy), "not a whole number of 8-byte numbers")
 
 
@@ -552,22 +559,20 @@ def test_stored_arrays_are_checked_when_read(finished, tmp_path):
 
 
 def test_the_report_terminates_on_extreme_stored_numbers(finished, tmp_path):
-    import shutil
     import struct
-    path, out = finished
-    copy = tmp_path / "copy"
-    shutil.copytree(out, copy)
-    db = sqlite3.connect(copy / "results.db")
-    db.execute("UPDATE case_values SET value = '-1.7e308' WHERE case_id = 1")
-    db.execute("UPDATE case_values SET value = '1.7e308' WHERE case_id = 2")
-    db.execute("UPDATE metrics SET value = 1.7e308 WHERE case_id = 1")
-    db.execute("UPDATE metrics SET value = -1.7e308 WHERE case_id = 2")
-    frequencies = db.execute("SELECT frequency FROM curves WHERE case_id = 1").fetchone()[0]
-    count = len(frequencies) // 8
-    db.execute("UPDATE curves SET magnitude_db = ? WHERE case_id = 1",
-               (struct.pack(f"<{count}d", *([1.7e308, -1.7e308] * count)[:count]),))
-    db.commit()
-    db.close()
+    copy = copy_of(finished, tmp_path)
+
+    def extremes(db):
+        db.execute("UPDATE case_values SET value = '-1.7e308' WHERE case_id = 1")
+        db.execute("UPDATE case_values SET value = '1.7e308' WHERE case_id = 2")
+        db.execute("UPDATE metrics SET value = 1.7e308 WHERE case_id = 1")
+        db.execute("UPDATE metrics SET value = -1.7e308 WHERE case_id = 2")
+        frequencies = db.execute("SELECT frequency FROM curves WHERE case_id = 1").fetchone()[0]
+        count = len(frequencies) // 8
+        db.execute("UPDATE curves SET magnitude_db = ? WHERE case_id = 1",
+                   (struct.pack(f"<{count}d", *([1.7e308, -1.7e308] * count)[:count]),))
+
+    tampered(copy, extremes)
     done = mvms("campaign", "report", copy, timeout=60)
     assert done.returncode == 0, done.stderr
     assert (copy / "report" / "index.html").is_file()
