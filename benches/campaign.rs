@@ -4,6 +4,7 @@
 
 use std::process::Command;
 
+use mvms::campaign::summary::{design_points, spread_text, Layout};
 use mvms::campaign::{Campaign, RunOptions, Store};
 
 fn main() {
@@ -28,7 +29,7 @@ fn main() {
     };
     let runs = summary.tally.done;
     println!(
-        "Study campaign (campaigns/study.toml): {runs} runs of 1000 s at 1 ms ({} failed) on {cores} cores: {:.1} s wall, {:.2} s a run",
+        "Study campaign (campaigns/study.toml, 30 scenarios x 20 seeds, 40 open loops and the searches' runs): {runs} runs of 1000 s at 1 ms ({} failed) on {cores} cores: {:.1} s wall, {:.2} s a run",
         summary.tally.failed,
         summary.wall_seconds,
         summary.wall_seconds / runs as f64
@@ -54,28 +55,17 @@ fn main() {
     }
 
     // The study's tables, as the campaign prints them: dB above the target of 20 dB below the
-    // open loop, at the first and second resonance, for a1 and a2.
+    // open loop, at the first and second resonance, for a1 and a2, each the mean ± the standard
+    // deviation over the seeds and, in brackets, seed 1's value.
     let Ok(store) = Store::open_existing(folder.path()) else { return };
-    let Ok((header, rows)) = store.table() else { return };
-    let column = |name: &str| header.iter().position(|h| h == name);
-    let wanted = ["scenario", "a1_first", "a1_second", "a2_first", "a2_second", "force_peak"];
-    let columns: Vec<Option<usize>> = wanted.iter().map(|w| column(w)).collect();
-    println!(
-        "\n  {:<40} {:>9} {:>9} {:>9} {:>9} {:>10}",
-        "scenario", "a1 first", "a1 second", "a2 first", "a2 second", "force [N]"
-    );
-    for row in rows.iter().filter(|r| r[1] == "case") {
-        let cell = |k: usize| columns[k].map(|c| row[c].clone()).unwrap_or_default();
-        let number =
-            |k: usize| cell(k).parse::<f64>().map(|x| format!("{x:9.2}")).unwrap_or_else(|_| format!("{:>9}", "-"));
-        println!("  {:<40} {} {} {} {} {:>10}", cell(0), number(1), number(2), number(3), number(4), number(5));
+    let (Ok(cases), Ok(layout)) = (store.cases(), Layout::from_store(&store)) else { return };
+    let wanted = ["a1_first", "a1_second", "a2_first", "a2_second", "force_peak"];
+    println!("\n  {:<46} {}", "scenario", wanted.map(|w| format!("{w:>22}")).join(" "));
+    for point in design_points(&cases, &layout).iter().filter(|p| p.kind == "case") {
+        let cells = wanted.map(|w| format!("{:>22}", point.metrics.get(w).map(spread_text).unwrap_or_default()));
+        println!("  {:<46} {}", point.label, cells.join(" "));
     }
     for search in &summary.searches {
-        match &search.outcome {
-            Ok((boundary, failing)) => {
-                println!("  search {}: {} = {boundary:.3} passes, {failing:.3} fails", search.name, search.parameter)
-            }
-            Err(message) => println!("  search {}: {message}", search.name),
-        }
+        println!("  {}", mvms::campaign::report::search_text(search));
     }
 }

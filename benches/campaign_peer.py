@@ -15,9 +15,10 @@ from masters import SystemStructure, run_libcosim  # noqa: E402
 count = int(sys.argv[1]) if len(sys.argv) > 1 else 3
 study = tomllib.loads((ROOT / "campaigns" / "study.toml").read_text())
 (scenario,) = [f for f in study["factor"] if f.get("name") == "scenario"]
-cases = [study["baseline"]["set"]] + [dict(zip(scenario["parameters"], row)) for row in scenario["values"]]
+baselines = study["baseline"] if isinstance(study["baseline"], list) else [study["baseline"]]
+cases = [baselines[0]["set"]] + [dict(zip(scenario["parameters"], row)) for row in scenario["values"]]
 record = [tuple(name.split(".")) for name in study["record"] if not name.endswith("saturated")]
-structure = SystemStructure("ActuatorMode")
+structure = SystemStructure(pathlib.Path(study["system"]).stem)
 begin = time.perf_counter()
 for case in cases[:count]:
     overrides = {}

@@ -10,8 +10,9 @@
 use std::collections::HashMap;
 use std::path::Path;
 
+use super::expand::search_of_id;
 use super::file::Campaign;
-use super::run::{bisect, most_evaluations, open_store, Baselines, Runner};
+use super::run::{bisect, most_runs, open_store, Baselines, Runner};
 use super::store::{CaseRecord, SearchRecord, Store};
 use super::CampaignError;
 use crate::cosim::{FmuCache, System};
@@ -103,7 +104,8 @@ pub fn run_search(campaign: &Campaign, s: usize, baselines: Option<&Baselines>) 
     let runner = Runner::new(campaign, &system, &cache, None);
     let mut messages = Vec::new();
     let own = Baselines::default();
-    let record = bisect(&runner, s, baselines.unwrap_or(&own), &HashMap::new(), &mut |case| {
+    let jobs = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let record = bisect(&runner, s, baselines.unwrap_or(&own), &HashMap::new(), jobs, &mut |case| {
         messages.push(Message::Case(case));
         true
     });
@@ -169,13 +171,26 @@ pub fn check_record(campaign: &Campaign, message: &Message) -> Result<(), String
             if record.parameter != search.parameter.to_string() {
                 return Err(format!("search {} sets {}, not {}", search.name, search.parameter, record.parameter));
             }
-            if record.evaluations > most_evaluations(campaign, s) {
+            if record.evaluations > most_runs(campaign, s) {
                 return Err(format!(
-                    "search {} makes at most {} evaluations, not {}",
+                    "search {} makes at most {} runs, not {}",
                     search.name,
-                    most_evaluations(campaign, s),
+                    most_runs(campaign, s),
                     record.evaluations
                 ));
+            }
+            if let Some(over) = &record.over {
+                let runs = campaign.runs_per_evaluation(s);
+                if search.fraction != Some(over.fraction)
+                    || over.realisations != runs
+                    || over.passing_count > runs
+                    || over.failing_count > runs
+                {
+                    return Err(format!(
+                        "search {}: counts {} and {} of {} realisations at fraction {} are not the campaign's ({runs} realisations, fraction {:?})",
+                        search.name, over.passing_count, over.failing_count, over.realisations, over.fraction, search.fraction
+                    ));
+                }
             }
             if let Ok((boundary, failing)) = record.outcome {
                 let inside = |x: f64| x.is_finite() && search.low <= x && x <= search.high;
@@ -203,8 +218,8 @@ fn check_case(campaign: &Campaign, record: &CaseRecord) -> Result<(), String> {
     } else if (1..=campaign.case_count() as i64).contains(&id) {
         campaign.case(id).ok_or_else(|| format!("the campaign has no case {id}"))?
     } else {
-        let (s, k) = ((id / 1_000_000 - 1) as usize, (id % 1_000_000) as usize);
-        if id < 1_000_000 || s >= campaign.searches.len() || k >= most_evaluations(campaign, s) {
+        let (s, run) = search_of_id(id).unwrap_or((usize::MAX, 0));
+        if s >= campaign.searches.len() || run >= most_runs(campaign, s) {
             return Err(format!(
                 "case {id} is neither the baseline, a grid case (1 to {}) nor a search's evaluation",
                 campaign.case_count()
@@ -213,8 +228,9 @@ fn check_case(campaign: &Campaign, record: &CaseRecord) -> Result<(), String> {
         // A search's evaluation: the value is the bisection's, which only the run knows; it
         // must lie in the bracket.
         let search = &campaign.searches[s];
-        let [(name, value)] = record.columns.as_slice() else {
-            return Err(format!("case {id} is an evaluation of search {} and sets one value", search.name));
+        let runs = campaign.runs_per_evaluation(s);
+        let Some((name, value)) = record.columns.first() else {
+            return Err(format!("case {id} is an evaluation of search {} and sets no value", search.name));
         };
         let x = value.parse::<f64>().ok().filter(|x| x.is_finite() && search.low <= *x && *x <= search.high);
         if *name != search.parameter.to_string() || x.is_none() {
@@ -224,10 +240,13 @@ fn check_case(campaign: &Campaign, record: &CaseRecord) -> Result<(), String> {
             ));
         }
         // The evaluation the plan gives at that value, checked like any other case below.
-        campaign.search_case(s, k, x.unwrap_or_default())
+        campaign.search_case(s, run / runs, run % runs, x.unwrap_or_default())
     };
     if record.kind != expected.kind.name() {
         return Err(format!("case {id} is a {}, not a {}", expected.kind.name(), record.kind));
+    }
+    if record.baseline != expected.baseline {
+        return Err(format!("case {id} is compared with baseline {:?}, not {:?}", expected.baseline, record.baseline));
     }
     if record.label != expected.label || record.columns != expected.columns {
         return Err(format!(
@@ -282,6 +301,30 @@ fn check_results(campaign: &Campaign, record: &CaseRecord) -> Result<(), String>
         }
         if let Some(f) = curve.frequency.iter().find(|f| !f.is_finite()) {
             return Err(format!("case {id}: the curve of {name} has a frequency of {f} Hz"));
+        }
+    }
+    for (name, envelope) in &results.envelopes {
+        if !campaign.metrics.iter().any(|m| &m.name == name && m.envelope) {
+            return Err(format!("case {id}: an envelope of {name}, which is no metric of the campaign that keeps one"));
+        }
+        let n = envelope.time.len();
+        if envelope.low.len() != n || envelope.high.len() != n || n > super::metrics::ENVELOPE_BINS {
+            return Err(format!(
+                "case {id}: the envelope of {name} has {n} times, {} least and {} largest values (at most {})",
+                envelope.low.len(),
+                envelope.high.len(),
+                super::metrics::ENVELOPE_BINS
+            ));
+        }
+        if envelope
+            .time
+            .iter()
+            .chain(&envelope.low)
+            .chain(&envelope.high)
+            .chain(&envelope.limit)
+            .any(|x| !x.is_finite())
+        {
+            return Err(format!("case {id}: the envelope of {name} holds a number that is not finite"));
         }
     }
     Ok(())

@@ -13,9 +13,19 @@ use crate::noise::SampleStream;
 /// the grid's cases are 1..=n, a search's evaluations [`search_case_id`].
 pub const BASELINE_ID: i64 = 0;
 
-/// The id of evaluation `k` of search `s` (k = 0 and 1: the bracket's ends).
-pub fn search_case_id(search: usize, evaluation: usize) -> i64 {
-    1_000_000 * (search as i64 + 1) + evaluation as i64
+/// Where the ids of search `s`'s runs begin: (s + 1) 2^32, above every grid case's id (at most
+/// [`super::file::MAX_CASES`]), each search with room for 2^32 runs.
+const SEARCH_ID_BLOCK: i64 = 1 << 32;
+
+/// The id of run `run` of search `s`: evaluation `k` of a search over `R` realisations runs
+/// `k R` to `k R + R - 1` (k = 0 and 1: the bracket's ends).
+pub fn search_case_id(search: usize, run: usize) -> i64 {
+    SEARCH_ID_BLOCK * (search as i64 + 1) + run as i64
+}
+
+/// The search and run of a search case's id (the inverse of [`search_case_id`]).
+pub fn search_of_id(id: i64) -> Option<(usize, usize)> {
+    (id >= SEARCH_ID_BLOCK).then(|| ((id / SEARCH_ID_BLOCK - 1) as usize, (id % SEARCH_ID_BLOCK) as usize))
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -350,19 +360,52 @@ impl Campaign {
         self.baseline_ids().into_iter().filter_map(|id| self.baseline_case(id)).collect()
     }
 
-    /// Evaluation `k` of search `s`, with the parameter at `value`.
-    pub fn search_case(&self, s: usize, k: usize, value: f64) -> Case {
+    /// How many runs each evaluation of search `s` makes: one per realisation for a search
+    /// over them, else one.
+    pub fn runs_per_evaluation(&self, s: usize) -> usize {
+        match (self.searches[s].fraction, self.realisations) {
+            (Some(_), Some(k)) => self.factors[k].level_count(),
+            _ => 1,
+        }
+    }
+
+    /// Evaluation `k` of search `s`, with the parameter at `value`, in realisation `r` (a
+    /// level of the realisations factor; 0 for a search that is not over them).
+    pub fn search_case(&self, s: usize, k: usize, r: usize, value: f64) -> Case {
         let search = &self.searches[s];
         let text = format!("{value:?}");
         let base = layered(&self.base, &search.overrides.values, &search.overrides.replacements);
-        Case {
-            id: search_case_id(s, k),
-            kind: CaseKind::Search,
-            label: format!("{} #{k}: {}={text}", search.name, search.parameter),
-            columns: vec![(search.parameter.to_string(), text.clone())],
-            overrides: layered(&base, &[(search.parameter.clone(), text)], &[]),
-            // A search sets no factor: its baseline's case at the first level of each `per`.
-            baseline: search.baseline.map(|b| self.baseline_id(b, &vec![0; self.factors.len()])),
+        let mut level = Level::default();
+        // A search sets no factor but the realisations: its baseline's case at the first level
+        // of each other `per` factor.
+        let mut picks = vec![0; self.factors.len()];
+        let runs = self.runs_per_evaluation(s);
+        if let (true, Some(f)) = (runs > 1, self.realisations) {
+            self.add_level(&self.factors[f], r, 0, &mut level);
+            picks[f] = r;
         }
+        let mut label = vec![format!("{} #{k}: {}={text}", search.name, search.parameter)];
+        label.extend(level.label);
+        let mut columns = vec![(search.parameter.to_string(), text.clone())];
+        columns.extend(level.columns);
+        let mut values = level.values;
+        values.push((search.parameter.clone(), text));
+        Case {
+            id: search_case_id(s, k * runs + r),
+            kind: CaseKind::Search,
+            label: label.join(", "),
+            columns,
+            overrides: layered(&base, &values, &[]),
+            baseline: search.baseline.map(|b| self.baseline_id(b, &picks)),
+        }
+    }
+
+    /// The value the realisations factor gives its first level (the reference realisation:
+    /// the default seed), as its column shows it.
+    pub fn reference_realisation(&self) -> Option<(String, String)> {
+        let factor = &self.factors[self.realisations?];
+        let mut level = Level::default();
+        self.add_level(factor, 0, 0, &mut level);
+        level.columns.into_iter().next()
     }
 }

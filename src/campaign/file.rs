@@ -41,6 +41,13 @@ pub struct Campaign {
     /// The factor whose levels name their cases' baseline, and the baseline of each level.
     pub baseline_factor: Option<(usize, Vec<usize>)>,
     pub factors: Vec<Factor>,
+    /// The factor whose levels are realisations of the same design (noise seeds): an index of
+    /// `factors`. Its cases are summarised over its levels (docs/campaigns.md, "Realisations"),
+    /// its first level is the reference realisation, and a search with a `fraction` evaluates
+    /// every one of its levels.
+    pub realisations: Option<usize>,
+    /// The scenarios (level labels) the report draws one by one (`[report] scenarios`).
+    pub report_scenarios: Vec<String>,
     /// How many samples the random factors draw, and how.
     pub samples: usize,
     pub sampling: Sampling,
@@ -136,6 +143,12 @@ pub struct Metric {
     pub relative: bool,
     /// Added last (the study's "distance from 20 dB below the open loop" is relative + 20).
     pub offset: f64,
+    /// Keep the signal's envelope (its least and largest value in each of
+    /// [`super::metrics::ENVELOPE_BINS`] spans of time) for the report's history plot.
+    pub envelope: bool,
+    /// A parameter whose value, in each case, is the signal's limit (+-value), drawn beside the
+    /// envelope: a saturation level, say.
+    pub limit: Option<VariablePath>,
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -189,6 +202,9 @@ pub struct Search {
     pub overrides: Overrides,
     /// The baseline its relative metrics use (an index of `Campaign::baselines`).
     pub baseline: Option<usize>,
+    /// Over realisations: a value passes when the requirement passes in at least this fraction
+    /// of the realisations factor's levels (each evaluation runs all of them).
+    pub fraction: Option<f64>,
 }
 
 // ---- the file as TOML gives it ----
@@ -220,6 +236,14 @@ struct RawCampaign {
     requirement: Vec<Spanned<RawRequirement>>,
     #[serde(default)]
     search: Vec<Spanned<RawSearch>>,
+    report: Option<Spanned<RawReport>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawReport {
+    #[serde(default)]
+    scenarios: Vec<String>,
 }
 
 /// The baselines as the file gives them: one `[baseline]` table or several `[[baseline]]`
@@ -278,6 +302,9 @@ struct RawFactor {
     deviation: Option<f64>,
     nominal: Option<f64>,
     percent: Option<f64>,
+    /// The levels are realisations of one design (noise seeds), summarised over.
+    #[serde(default)]
+    realisations: bool,
 }
 
 #[derive(Deserialize)]
@@ -307,6 +334,9 @@ struct RawMetric {
     relative: bool,
     #[serde(default)]
     offset: f64,
+    #[serde(default)]
+    envelope: bool,
+    limit: Option<Spanned<String>>,
 }
 
 #[derive(Deserialize)]
@@ -333,6 +363,7 @@ struct RawSearch {
     set: BTreeMap<Spanned<String>, Spanned<toml::Value>>,
     #[serde(default)]
     replace: BTreeMap<Spanned<String>, Spanned<String>>,
+    fraction: Option<Spanned<f64>>,
 }
 
 /// What the checks need to know of the system: its components, and for each the variables a
@@ -569,6 +600,7 @@ impl Campaign {
                 b.per.push(k);
             }
         }
+        let realisations = realisations_factor(&lines, &raw.factor, &factors, baseline_factor.as_ref())?;
         let random_factors = factors.iter().filter(|f| matches!(f, Factor::Random { .. })).count();
         let (samples, sampling) = match &raw.random {
             None if random_factors > 0 => {
@@ -665,11 +697,65 @@ impl Campaign {
                 }
                 None => (!baselines.is_empty()).then_some(0),
             };
+            if let Some(fraction) = &s.get_ref().fraction {
+                let f = *fraction.get_ref();
+                let Some(k) = realisations else {
+                    return Err(lines.fail(
+                        fraction.span(),
+                        format!(
+                            "search {}: fraction needs a factor of realisations (realisations = true)",
+                            search.name
+                        ),
+                    ));
+                };
+                if !(f > 0.0 && f <= 1.0) {
+                    return Err(
+                        lines.fail(fraction.span(), format!("search {}: fraction {f} must lie in (0, 1]", search.name))
+                    );
+                }
+                if let Some(column) = factors[k]
+                    .columns()
+                    .iter()
+                    .find(|c| search.overrides.values.iter().any(|(p, _)| p.to_string() == **c))
+                {
+                    return Err(lines.fail(
+                        fraction.span(),
+                        format!(
+                            "search {}: it sets {column}, which the realisations factor {} varies",
+                            search.name,
+                            factors[k].name()
+                        ),
+                    ));
+                }
+                search.fraction = Some(f);
+            }
             if searches.iter().any(|other| other.name == search.name) {
                 return Err(lines.fail(s.span(), format!("a second search is named {}", search.name)));
             }
             searches.push(search);
         }
+        let report_scenarios = match &raw.report {
+            None => Vec::new(),
+            Some(report) => {
+                let known: Vec<&String> = factors
+                    .iter()
+                    .filter_map(|f| match f {
+                        Factor::Levels { labels: Some(labels), .. } => Some(labels.iter()),
+                        _ => None,
+                    })
+                    .flatten()
+                    .collect();
+                for scenario in &report.get_ref().scenarios {
+                    if !known.contains(&scenario) {
+                        return Err(lines.fail(
+                            report.span(),
+                            format!("[report] scenarios: {scenario} is not the label of a level (labels = [...])"),
+                        ));
+                    }
+                }
+                report.get_ref().scenarios.clone()
+            }
+        };
 
         let mut strata = BTreeMap::new();
         if sampling == Sampling::LatinHypercube {
@@ -695,6 +781,8 @@ impl Campaign {
             baselines,
             baseline_factor,
             factors,
+            realisations,
+            report_scenarios,
             samples,
             sampling,
             metrics,
@@ -704,6 +792,48 @@ impl Campaign {
             text,
         })
     }
+}
+
+/// The factor marked `realisations = true`, if any: at most one, of seeds or of the levels of
+/// one parameter, and not the factor that chooses the baselines (a realisation is the same
+/// design again, and a design's open loop is the same plant on the same noise).
+fn realisations_factor(
+    lines: &Lines,
+    raw: &[Spanned<RawFactor>],
+    factors: &[Factor],
+    baseline_factor: Option<&(usize, Vec<usize>)>,
+) -> Result<Option<usize>, CampaignError> {
+    let mut found = None;
+    for (k, factor) in factors.iter().enumerate() {
+        if !raw[k].get_ref().realisations {
+            continue;
+        }
+        let at = raw[k].span();
+        if found.is_some() {
+            return Err(lines.fail(at, "only one factor may hold the realisations"));
+        }
+        let fits = match factor {
+            Factor::Seeds { .. } => true,
+            Factor::Levels { parameters, labels, .. } => parameters.len() == 1 && labels.is_none(),
+            Factor::Swap { .. } | Factor::Random { .. } => false,
+        };
+        if !fits {
+            return Err(lines.fail(
+                at,
+                format!(
+                    "factor {}: realisations are the seeds or the levels of one parameter, without labels",
+                    factor.name()
+                ),
+            ));
+        }
+        if baseline_factor.is_some_and(|(b, _)| *b == k) {
+            return Err(
+                lines.fail(at, format!("factor {}: the realisations cannot choose the baselines", factor.name()))
+            );
+        }
+        found = Some(k);
+    }
+    Ok(found)
 }
 
 struct Checker<'a, C: Catalogue> {
@@ -1076,6 +1206,22 @@ impl<C: Catalogue> Checker<'_, C> {
                 format!("metric {}: decibels applies to rms and max_abs (a transmissibility is in dB already)", m.name),
             ));
         }
+        if m.envelope && matches!(kind, MetricKind::Transmissibility { .. }) {
+            return Err(self.lines.fail(
+                spanned.span(),
+                format!("metric {}: envelope keeps a signal's history (rms, max_abs, fraction_true)", m.name),
+            ));
+        }
+        let limit = match &m.limit {
+            None => None,
+            Some(_) if !m.envelope => {
+                return Err(self.lines.fail(
+                    spanned.span(),
+                    format!("metric {}: limit is drawn beside the envelope (envelope = true)", m.name),
+                ))
+            }
+            Some(text) => Some(self.parameter_of_kind(text, None, ValueKind::Real, "a metric's limit")?),
+        };
         Ok(Metric {
             name: m.name.clone(),
             kind,
@@ -1084,6 +1230,8 @@ impl<C: Catalogue> Checker<'_, C> {
             decibels: m.decibels,
             relative: m.relative,
             offset: m.offset,
+            envelope: m.envelope,
+            limit,
         })
     }
 
@@ -1160,6 +1308,7 @@ impl<C: Catalogue> Checker<'_, C> {
             requirement: s.requirement.get_ref().clone(),
             overrides,
             baseline: None,
+            fraction: None,
         })
     }
 }

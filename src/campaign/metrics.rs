@@ -13,11 +13,45 @@ pub struct Curve {
     pub magnitude_db: Vec<f64>,
 }
 
+/// How many spans of time an envelope has: enough for a page-wide plot to show every burst,
+/// few enough that a campaign of a thousand cases keeps its envelopes in tens of megabytes.
+pub const ENVELOPE_BINS: usize = 1000;
+
+/// A signal's history shrunk for a plot: in each span, the least and the largest value, so
+/// that no peak is lost as a decimated history would lose it.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Envelope {
+    /// The time of each span's first sample, s.
+    pub time: Vec<f64>,
+    pub low: Vec<f64>,
+    pub high: Vec<f64>,
+    /// The case's value of the metric's `limit` parameter, when the case sets it.
+    pub limit: Option<f64>,
+}
+
+impl Envelope {
+    /// The envelope of `values` sampled at `time`, in at most [`ENVELOPE_BINS`] spans of
+    /// (nearly) equal counts of samples.
+    pub fn of(time: &[f64], values: &[f64]) -> Envelope {
+        let n = values.len().min(time.len());
+        let bins = n.min(ENVELOPE_BINS);
+        let mut envelope = Envelope { time: Vec::new(), low: Vec::new(), high: Vec::new(), limit: None };
+        for b in 0..bins {
+            let span = &values[b * n / bins..(b + 1) * n / bins];
+            envelope.time.push(time[b * n / bins]);
+            envelope.low.push(span.iter().copied().fold(f64::INFINITY, f64::min));
+            envelope.high.push(span.iter().copied().fold(f64::NEG_INFINITY, f64::max));
+        }
+        envelope
+    }
+}
+
 /// What one metric gives before the baseline is taken off.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Measured {
     pub raw: f64,
     pub curve: Option<Curve>,
+    pub envelope: Option<Envelope>,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -71,11 +105,18 @@ pub fn measure(metric: &Metric, history: &History, sampling_frequency: f64) -> R
                     .reduce(f64::max)
                     .ok_or_else(|| fail(format!("no frequency of the estimate lies in [{low}, {high}] Hz")))?,
             };
-            return finite(metric, value).map(|raw| Measured { raw, curve: Some(Curve { frequency, magnitude_db }) });
+            let curve = Some(Curve { frequency, magnitude_db });
+            return finite(metric, value).map(|raw| Measured { raw, curve, envelope: None });
         }
     };
     let raw = if metric.decibels { 20.0 * raw.log10() } else { raw };
-    finite(metric, raw).map(|raw| Measured { raw, curve: None })
+    let envelope = match &metric.kind {
+        MetricKind::Rms(path) | MetricKind::MaxAbs(path) | MetricKind::FractionTrue(path) if metric.envelope => {
+            Some(Envelope::of(&history.time[range.clone()], signal(path)?))
+        }
+        _ => None,
+    };
+    finite(metric, raw).map(|raw| Measured { raw, curve: None, envelope })
 }
 
 fn finite(metric: &Metric, value: f64) -> Result<f64, String> {
@@ -154,7 +195,17 @@ mod tests {
     }
 
     fn metric(kind: MetricKind, from: Option<f64>, to: Option<f64>) -> Metric {
-        Metric { name: "m".into(), kind, from, to, decibels: false, relative: false, offset: 0.0 }
+        Metric {
+            name: "m".into(),
+            kind,
+            from,
+            to,
+            decibels: false,
+            relative: false,
+            offset: 0.0,
+            envelope: false,
+            limit: None,
+        }
     }
 
     #[test]
@@ -176,6 +227,32 @@ mod tests {
         assert_eq!(measure(&db, &h, 2.0).unwrap().raw, 20.0 * (26.0f64 / 5.0).sqrt().log10());
         let silent = Metric { decibels: true, ..metric(MetricKind::Rms(x), Some(1.0), Some(1.0)) };
         assert!(measure(&silent, &h, 2.0).is_err());
+    }
+
+    #[test]
+    fn an_envelope_keeps_every_extreme_of_each_span() {
+        let time: Vec<f64> = (0..2500).map(|k| k as f64 * 0.01).collect();
+        let values: Vec<f64> = (0..2500).map(|k| ((k * 7919) % 1000) as f64 - 500.0).collect();
+        let envelope = Envelope::of(&time, &values);
+        assert_eq!(envelope.time.len(), ENVELOPE_BINS);
+        // The spans tile the history: the extremes over all spans are the history's.
+        let most = envelope.high.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        let least = envelope.low.iter().copied().fold(f64::INFINITY, f64::min);
+        assert_eq!(
+            (least, most),
+            (
+                values.iter().copied().fold(f64::INFINITY, f64::min),
+                values.iter().copied().fold(f64::NEG_INFINITY, f64::max)
+            )
+        );
+        for b in 0..ENVELOPE_BINS {
+            let span = &values[b * 2500 / ENVELOPE_BINS..(b + 1) * 2500 / ENVELOPE_BINS];
+            assert!(span.iter().all(|&v| envelope.low[b] <= v && v <= envelope.high[b]));
+            assert!(span.contains(&envelope.low[b]) && span.contains(&envelope.high[b]));
+        }
+        // Fewer samples than spans: one span a sample.
+        let short = Envelope::of(&time[..3], &values[..3]);
+        assert_eq!((short.low, short.high), (values[..3].to_vec(), values[..3].to_vec()));
     }
 
     #[test]

@@ -13,6 +13,7 @@ pub mod metrics;
 pub mod report;
 pub mod run;
 pub mod store;
+pub mod summary;
 
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};

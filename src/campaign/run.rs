@@ -4,14 +4,14 @@
 use std::collections::{BTreeMap, HashMap, VecDeque};
 use std::panic::AssertUnwindSafe;
 use std::path::PathBuf;
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::{mpsc, Mutex};
 use std::time::Instant;
 
 use super::expand::{search_case_id, Case};
 use super::file::{Campaign, Factor};
 use super::metrics::{judge, measure, value};
-use super::store::{CaseRecord, CaseResults, SearchRecord, Store};
+use super::store::{CaseRecord, CaseResults, OverRealisations, SearchRecord, Store};
 use super::{CampaignError, SystemCatalogue};
 use crate::cosim::fmu::read_description;
 use crate::cosim::{Algorithm, CsvWriter, FmuCache, History, Observer, Options, Setting, Simulation, System};
@@ -166,6 +166,15 @@ impl<'a> Runner<'a> {
             if let Some(curve) = measured.curve {
                 results.curves.insert(metric.name.clone(), curve);
             }
+            if let Some(mut envelope) = measured.envelope {
+                // The limit as the case sets it (a factor, a baseline, a search or the file's
+                // `set`); a case that leaves it at the system's value draws none.
+                envelope.limit = metric.limit.as_ref().and_then(|limit| {
+                    let set = case.overrides.values.iter().rev().find(|(path, _)| path == limit)?;
+                    set.1.parse::<f64>().ok().filter(|x| x.is_finite())
+                });
+                results.envelopes.insert(metric.name.clone(), envelope);
+            }
         }
         // The baseline case is its own baseline.
         let reference_raw = baseline.map_or(&raw, |b| &b.raw);
@@ -193,6 +202,7 @@ fn record(case: &Case, outcome: Result<CaseResults, String>, wall_seconds: f64) 
         columns: case.columns.clone(),
         outcome,
         wall_seconds,
+        baseline: case.baseline,
     }
 }
 
@@ -226,6 +236,11 @@ enum Outcome {
 pub fn most_evaluations(campaign: &Campaign, s: usize) -> usize {
     let search = &campaign.searches[s];
     2 + ((search.high - search.low) / search.tolerance).log2().ceil().max(0.0) as usize
+}
+
+/// The most runs a search makes: each evaluation runs every realisation of a search over them.
+pub fn most_runs(campaign: &Campaign, s: usize) -> usize {
+    most_evaluations(campaign, s) * campaign.runs_per_evaluation(s)
 }
 
 /// Runs the campaign into `options.output`, resuming what the store holds; `progress` hears
@@ -269,7 +284,7 @@ pub fn run(
         if store.search_finished(&search.name)? {
             continue;
         }
-        let most = most_evaluations(campaign, s);
+        let most = most_runs(campaign, s);
         for k in 0..most {
             let id = search_case_id(s, k);
             if let Some(result) = store.results(id)? {
@@ -322,7 +337,7 @@ impl Pool<'_> {
         std::thread::scope(|scope| {
             for _ in 0..self.jobs {
                 let sender = sender.clone();
-                let (queue, stop, runner, evaluated) = (&queue, &stop, self.runner, self.evaluated);
+                let (queue, stop, runner, evaluated, jobs) = (&queue, &stop, self.runner, self.evaluated, self.jobs);
                 scope.spawn(move || loop {
                     if stop.load(Ordering::Relaxed) {
                         break;
@@ -339,7 +354,7 @@ impl Pool<'_> {
                             }
                         }
                         Some(Task::Search(s)) => {
-                            let record = bisect(runner, s, baselines, evaluated, &mut |record| {
+                            let record = bisect(runner, s, baselines, evaluated, jobs, &mut |record| {
                                 sender.send(Outcome::Case(record)).is_ok()
                             });
                             if sender.send(Outcome::Search(record)).is_err() {
@@ -399,6 +414,7 @@ pub fn open_store(
             .map_err(|e| CampaignError::Output { path: histories.clone(), reason: e.to_string() })?;
     }
     store.record_fmus(&fmus_of(campaign, system)?)?;
+    store.set_campaign_value(super::summary::LAYOUT_KEY, &super::summary::Layout::of(campaign).to_json())?;
     Ok(store)
 }
 
@@ -426,62 +442,150 @@ fn fmus_of(campaign: &Campaign, system: &System) -> Result<Vec<(String, String, 
     Ok(fmus)
 }
 
+/// Runs `cases` on up to `jobs` threads, each against its baseline; the records in the order
+/// of `cases`.
+fn run_all(runner: &Runner, cases: &[Case], baselines: &Baselines, jobs: usize) -> Vec<CaseRecord> {
+    if jobs <= 1 || cases.len() <= 1 {
+        return cases.iter().map(|case| runner.run_against(case, baselines)).collect();
+    }
+    let next = AtomicUsize::new(0);
+    let slots: Vec<Mutex<Option<CaseRecord>>> = cases.iter().map(|_| Mutex::new(None)).collect();
+    std::thread::scope(|scope| {
+        for _ in 0..jobs.min(cases.len()) {
+            scope.spawn(|| loop {
+                let k = next.fetch_add(1, Ordering::Relaxed);
+                let Some(case) = cases.get(k) else { break };
+                let done = runner.run_against(case, baselines);
+                *slots[k].lock().unwrap_or_else(|poisoned| poisoned.into_inner()) = Some(done);
+            });
+        }
+    });
+    slots
+        .into_iter()
+        .zip(cases)
+        .map(|(slot, case)| {
+            slot.into_inner().unwrap_or_else(|poisoned| poisoned.into_inner()).unwrap_or_else(|| {
+                record(case, Err("internal error (a bug; please report it): the run left no record".into()), 0.0)
+            })
+        })
+        .collect()
+}
+
 /// The boundary of a search's requirement by bisection. The requirement must pass at one end
 /// of the bracket and fail at the other; the bracket then halves, keeping that so, until it is
 /// no wider than the tolerance. The boundary reported is the passing end.
+///
+/// A search over realisations runs every realisation at each value (on up to `jobs` threads),
+/// and a value passes when the requirement passes in at least `fraction` of them: the
+/// boundary of that fraction, with the counts at both ends of the final bracket.
 pub fn bisect(
     runner: &Runner,
     s: usize,
     baselines: &Baselines,
     evaluated: &HashMap<i64, Result<bool, String>>,
+    jobs: usize,
     record: &mut dyn FnMut(CaseRecord) -> bool,
 ) -> SearchRecord {
-    let search = &runner.campaign.searches[s];
+    let campaign = runner.campaign;
+    let search = &campaign.searches[s];
+    let runs = campaign.runs_per_evaluation(s);
+    // The fewest passing runs that make a value pass.
+    let needed = match search.fraction {
+        Some(fraction) if runs > 1 => ((fraction * runs as f64) - 1e-9).ceil().max(1.0) as usize,
+        _ => runs,
+    };
     let mut evaluations = 0;
-    let mut passes = |value: f64, evaluations: &mut usize| -> Result<bool, String> {
+    // How many runs pass at `value`.
+    let mut passing = |value: f64, evaluations: &mut usize| -> Result<usize, String> {
         let k = *evaluations;
         *evaluations += 1;
-        if let Some(known) = evaluated.get(&search_case_id(s, k)) {
-            return known.clone();
+        let cases: Vec<Case> = (0..runs).map(|r| campaign.search_case(s, k, r, value)).collect();
+        let known: Vec<Option<Result<bool, String>>> = cases.iter().map(|c| evaluated.get(&c.id).cloned()).collect();
+        let todo: Vec<Case> = cases.iter().zip(&known).filter(|(_, k)| k.is_none()).map(|(c, _)| c.clone()).collect();
+        let mut fresh = run_all(runner, &todo, baselines, jobs).into_iter();
+        let mut count = 0;
+        let mut failure = None;
+        for (case, known) in cases.iter().zip(known) {
+            let pass = match known {
+                Some(pass) => pass,
+                None => {
+                    let Some(result) = fresh.next() else { return Err("the run was stopped".into()) };
+                    let pass = match &result.outcome {
+                        Ok(r) => Ok(r.verdicts.get(&search.requirement).is_some_and(|v| v.pass)),
+                        Err(message) => Err(message.clone()),
+                    };
+                    if !record(result) {
+                        return Err("the run was stopped".into());
+                    }
+                    pass
+                }
+            };
+            match pass {
+                Ok(pass) => count += usize::from(pass),
+                Err(message) if failure.is_none() => {
+                    failure = Some(if runs > 1 { format!("{}: {message}", case.label) } else { message })
+                }
+                Err(_) => {}
+            }
         }
-        let case = runner.campaign.search_case(s, k, value);
-        let result = runner.run_against(&case, baselines);
-        let pass = match &result.outcome {
-            Ok(r) => Ok(r.verdicts.get(&search.requirement).is_some_and(|v| v.pass)),
-            Err(message) => Err(message.clone()),
-        };
-        if !record(result) {
-            return Err("the run was stopped".into());
-        }
-        pass
+        failure.map_or(Ok(count), Err)
     };
+    let mut counts = (0, 0);
     let outcome = (|| -> Result<(f64, f64), String> {
-        let at_low = passes(search.low, &mut evaluations)
+        let at_low = passing(search.low, &mut evaluations)
             .map_err(|e| format!("at {} = {}: {e}", search.parameter, search.low))?;
-        let at_high = passes(search.high, &mut evaluations)
+        let at_high = passing(search.high, &mut evaluations)
             .map_err(|e| format!("at {} = {}: {e}", search.parameter, search.high))?;
-        if at_low == at_high {
+        let (low_passes, high_passes) = (at_low >= needed, at_high >= needed);
+        if low_passes == high_passes {
+            let counted = if runs > 1 {
+                format!(
+                    " (it passes in {at_low} of {runs} realisations at {}, in {at_high} at {}; a value passes with {needed})",
+                    search.low, search.high
+                )
+            } else {
+                String::new()
+            };
             return Err(format!(
-                "requirement {} {} at both ends of [{}, {}]: the bracket holds no boundary",
+                "requirement {} {} at both ends of [{}, {}]: the bracket holds no boundary{counted}",
                 search.requirement,
-                if at_low { "passes" } else { "fails" },
+                if low_passes { "passes" } else { "fails" },
                 search.low,
                 search.high
             ));
         }
-        // Invariant: the requirement's verdict at `low` is `at_low`, at `high` the other.
+        // Invariant: the verdict at `low` is `low_passes`, at `high` the other.
         let (mut low, mut high) = (search.low, search.high);
+        let (mut count_low, mut count_high) = (at_low, at_high);
         while high - low > search.tolerance {
             let middle = 0.5 * (low + high);
-            let pass =
-                passes(middle, &mut evaluations).map_err(|e| format!("at {} = {middle}: {e}", search.parameter))?;
-            if pass == at_low {
-                low = middle;
+            let count =
+                passing(middle, &mut evaluations).map_err(|e| format!("at {} = {middle}: {e}", search.parameter))?;
+            if (count >= needed) == low_passes {
+                (low, count_low) = (middle, count);
             } else {
-                high = middle;
+                (high, count_high) = (middle, count);
             }
         }
-        Ok(if at_low { (low, high) } else { (high, low) })
+        Ok(if low_passes {
+            counts = (count_low, count_high);
+            (low, high)
+        } else {
+            counts = (count_high, count_low);
+            (high, low)
+        })
     })();
-    SearchRecord { name: search.name.clone(), parameter: search.parameter.to_string(), outcome, evaluations }
+    let over = match (search.fraction, runs > 1, &outcome) {
+        (Some(fraction), true, Ok(_)) => {
+            Some(OverRealisations { realisations: runs, passing_count: counts.0, failing_count: counts.1, fraction })
+        }
+        _ => None,
+    };
+    SearchRecord {
+        name: search.name.clone(),
+        parameter: search.parameter.to_string(),
+        outcome,
+        evaluations: evaluations * runs,
+        over,
+    }
 }

@@ -10,11 +10,11 @@ use std::path::{Path, PathBuf};
 
 use rusqlite::{params, Connection, OptionalExtension};
 
-use super::metrics::{Curve, Verdict};
+use super::metrics::{Curve, Envelope, Verdict};
 use super::CampaignError;
 
 /// The layout version of the database; another is refused.
-pub const FORMAT: &str = "1";
+pub const FORMAT: &str = "2";
 
 const SCHEMA: &str = "
 CREATE TABLE IF NOT EXISTS campaign (key TEXT PRIMARY KEY, value TEXT NOT NULL);
@@ -26,7 +26,8 @@ CREATE TABLE IF NOT EXISTS cases (
     label TEXT NOT NULL,
     status TEXT NOT NULL CHECK (status IN ('done', 'failed')),
     message TEXT,
-    wall_seconds REAL NOT NULL);
+    wall_seconds REAL NOT NULL,
+    baseline INTEGER);
 CREATE TABLE IF NOT EXISTS case_values (
     case_id INTEGER NOT NULL REFERENCES cases(id), position INTEGER NOT NULL,
     name TEXT NOT NULL, value TEXT NOT NULL, PRIMARY KEY (case_id, name));
@@ -39,10 +40,15 @@ CREATE TABLE IF NOT EXISTS verdicts (
 CREATE TABLE IF NOT EXISTS curves (
     case_id INTEGER NOT NULL REFERENCES cases(id), metric TEXT NOT NULL,
     frequency BLOB NOT NULL, magnitude_db BLOB NOT NULL, PRIMARY KEY (case_id, metric));
+CREATE TABLE IF NOT EXISTS envelopes (
+    case_id INTEGER NOT NULL REFERENCES cases(id), metric TEXT NOT NULL,
+    time BLOB NOT NULL, low BLOB NOT NULL, high BLOB NOT NULL, limit_value REAL,
+    PRIMARY KEY (case_id, metric));
 CREATE TABLE IF NOT EXISTS searches (
     name TEXT PRIMARY KEY, parameter TEXT NOT NULL,
     status TEXT NOT NULL CHECK (status IN ('done', 'failed')), message TEXT,
-    boundary REAL, passing_end REAL, failing_end REAL, evaluations INTEGER NOT NULL);
+    boundary REAL, passing_end REAL, failing_end REAL, evaluations INTEGER NOT NULL,
+    realisations INTEGER, passing_count INTEGER, failing_count INTEGER, fraction REAL);
 ";
 
 /// One finished case, as it is written.
@@ -56,6 +62,9 @@ pub struct CaseRecord {
     /// Err: why the case failed.
     pub outcome: Result<CaseResults, String>,
     pub wall_seconds: f64,
+    /// The id of the baseline case it was compared with.
+    #[serde(default)]
+    pub baseline: Option<i64>,
 }
 
 #[derive(Debug, Clone, PartialEq, Default, serde::Serialize, serde::Deserialize)]
@@ -64,6 +73,9 @@ pub struct CaseResults {
     pub metrics: BTreeMap<String, (f64, f64)>,
     pub verdicts: BTreeMap<String, Verdict>,
     pub curves: BTreeMap<String, Curve>,
+    /// The envelopes of the metrics that keep one (`envelope = true`).
+    #[serde(default)]
+    pub envelopes: BTreeMap<String, Envelope>,
 }
 
 /// A case as the database holds it.
@@ -78,6 +90,8 @@ pub struct StoredCase {
     /// The factor values, in the order of the factors.
     pub columns: Vec<(String, String)>,
     pub results: Option<CaseResults>,
+    /// The id of the baseline case it was compared with.
+    pub baseline: Option<i64>,
 }
 
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -86,7 +100,30 @@ pub struct SearchRecord {
     pub parameter: String,
     /// Ok((boundary = the passing end, the failing end)) or why the search failed.
     pub outcome: Result<(f64, f64), String>,
+    /// Runs made (each evaluation of a search over realisations runs every realisation).
     pub evaluations: usize,
+    /// A search over realisations: how many passed at each end.
+    #[serde(default)]
+    pub over: Option<OverRealisations>,
+}
+
+/// What a search over realisations found at the ends of its final bracket: of `realisations`
+/// runs, how many passed at the passing end and at the failing end, against the fraction asked.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct OverRealisations {
+    pub realisations: usize,
+    pub passing_count: usize,
+    pub failing_count: usize,
+    pub fraction: f64,
+}
+
+impl OverRealisations {
+    /// The sampling error of a fraction p of n, sqrt(p (1 - p) / n): the standard error of the
+    /// binomial proportion (docs/campaigns.md, "Searches over realisations").
+    pub fn standard_error(count: usize, n: usize) -> f64 {
+        let p = count as f64 / n as f64;
+        (p * (1.0 - p) / n as f64).sqrt()
+    }
 }
 
 pub struct Store {
@@ -153,6 +190,17 @@ fn floats(bytes: &[u8]) -> Result<Vec<f64>, String> {
 }
 
 /// A stored curve, checked: as many magnitudes as frequencies, every frequency finite.
+fn envelope_of(time: &[u8], low: &[u8], high: &[u8], limit: Option<f64>) -> Result<Envelope, String> {
+    let (time, low, high) = (floats(time)?, floats(low)?, floats(high)?);
+    if time.len() != low.len() || time.len() != high.len() {
+        return Err(format!("{} times for {} least and {} largest values", time.len(), low.len(), high.len()));
+    }
+    if time.windows(2).any(|w| w[0].partial_cmp(&w[1]).is_none_or(|o| o.is_gt())) {
+        return Err("its times do not increase".into());
+    }
+    Ok(Envelope { time, low, high, limit })
+}
+
 fn curve_of(frequency: &[u8], magnitude: &[u8]) -> Result<Curve, String> {
     let frequency = floats(frequency).map_err(|e| format!("its frequencies: {e}"))?;
     let magnitude_db = floats(magnitude).map_err(|e| format!("its magnitudes: {e}"))?;
@@ -186,7 +234,7 @@ impl Store {
             store
                 .connection
                 .execute_batch(
-                    "DROP TABLE IF EXISTS curves; DROP TABLE IF EXISTS verdicts; DROP TABLE IF EXISTS metrics;
+                    "DROP TABLE IF EXISTS curves; DROP TABLE IF EXISTS envelopes; DROP TABLE IF EXISTS verdicts; DROP TABLE IF EXISTS metrics;
                      DROP TABLE IF EXISTS case_values; DROP TABLE IF EXISTS cases; DROP TABLE IF EXISTS searches;
                      DROP TABLE IF EXISTS components; DROP TABLE IF EXISTS campaign;",
                 )
@@ -210,7 +258,9 @@ impl Store {
                 tx.commit().map_err(|e| store.fail(e))?;
             }
             (Some(format), _) if format != FORMAT => {
-                return Err(fail(format!("holds results in layout {format}; this build reads layout {FORMAT}")));
+                return Err(fail(format!(
+                    "holds results in layout {format}; this build reads layout {FORMAT} (rerun with --restart)"
+                )));
             }
             (Some(_), Some(old)) if old != digest => {
                 return Err(fail(format!(
@@ -225,6 +275,15 @@ impl Store {
 
     pub fn path(&self) -> &Path {
         &self.path
+    }
+
+    /// Keeps what the report and the summaries need to know of the campaign file
+    /// (super::summary::Layout, as JSON) beside its text.
+    pub fn set_campaign_value(&self, key: &str, value: &str) -> Result<(), CampaignError> {
+        self.connection
+            .execute("INSERT OR REPLACE INTO campaign (key, value) VALUES (?1, ?2)", [key, value])
+            .map(drop)
+            .map_err(|e| self.fail(e))
     }
 
     /// Records the GUID of every FMU the campaign uses; a rebuilt FMU (another GUID) under a
@@ -324,6 +383,27 @@ impl Store {
             })?;
             results.curves.insert(name, curve);
         }
+        let mut envelopes = self
+            .connection
+            .prepare("SELECT metric, time, low, high, limit_value FROM envelopes WHERE case_id = ?1")
+            .map_err(|e| self.fail(e))?;
+        for row in envelopes
+            .query_map([id], |r| {
+                Ok((
+                    r.get::<_, String>(0)?,
+                    [r.get::<_, Vec<u8>>(1)?, r.get::<_, Vec<u8>>(2)?, r.get::<_, Vec<u8>>(3)?],
+                    r.get::<_, Option<f64>>(4)?,
+                ))
+            })
+            .map_err(|e| self.fail(e))?
+        {
+            let (name, [time, low, high], limit) = row.map_err(|e| self.fail(e))?;
+            let envelope = envelope_of(&time, &low, &high, limit).map_err(|reason| CampaignError::Store {
+                path: self.path.clone(),
+                reason: format!("case {id}: the envelope of metric {name}: {reason}"),
+            })?;
+            results.envelopes.insert(name, envelope);
+        }
         Ok(results)
     }
 
@@ -335,8 +415,8 @@ impl Store {
             Err(message) => ("failed", Some(message.as_str())),
         };
         tx.execute(
-            "INSERT INTO cases (id, kind, label, status, message, wall_seconds) VALUES (?1, ?2, ?3, ?4, ?5, ?6)",
-            params![case.id, case.kind, case.label, status, message, case.wall_seconds],
+            "INSERT INTO cases (id, kind, label, status, message, wall_seconds, baseline) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7)",
+            params![case.id, case.kind, case.label, status, message, case.wall_seconds, case.baseline],
         )
         .map_err(|e| self.fail(e))?;
         for (position, (name, value)) in case.columns.iter().enumerate() {
@@ -368,6 +448,13 @@ impl Store {
                 )
                 .map_err(|e| self.fail(e))?;
             }
+            for (name, e) in &results.envelopes {
+                tx.execute(
+                    "INSERT INTO envelopes (case_id, metric, time, low, high, limit_value) VALUES (?1, ?2, ?3, ?4, ?5, ?6)",
+                    params![case.id, name, blob(&e.time), blob(&e.low), blob(&e.high), e.limit],
+                )
+                .map_err(|e| self.fail(e))?;
+            }
         }
         tx.commit().map_err(|e| self.fail(e))
     }
@@ -386,11 +473,25 @@ impl Store {
             Ok((boundary, failing)) => ("done", None, Some(*boundary), Some(*failing)),
             Err(message) => ("failed", Some(message.as_str()), None, None),
         };
+        let over = search.over.as_ref();
         self.connection
             .execute(
-                "INSERT INTO searches (name, parameter, status, message, boundary, passing_end, failing_end, evaluations)
-                 VALUES (?1, ?2, ?3, ?4, ?5, ?5, ?6, ?7)",
-                params![search.name, search.parameter, status, message, boundary, failing, search.evaluations as i64],
+                "INSERT INTO searches (name, parameter, status, message, boundary, passing_end, failing_end, evaluations,
+                                       realisations, passing_count, failing_count, fraction)
+                 VALUES (?1, ?2, ?3, ?4, ?5, ?5, ?6, ?7, ?8, ?9, ?10, ?11)",
+                params![
+                    search.name,
+                    search.parameter,
+                    status,
+                    message,
+                    boundary,
+                    failing,
+                    search.evaluations as i64,
+                    over.map(|o| o.realisations as i64),
+                    over.map(|o| o.passing_count as i64),
+                    over.map(|o| o.failing_count as i64),
+                    over.map(|o| o.fraction),
+                ],
             )
             .map(drop)
             .map_err(|e| self.fail(e))
@@ -405,7 +506,10 @@ impl Store {
     pub fn searches(&self) -> Result<Vec<SearchRecord>, CampaignError> {
         let mut statement = self
             .connection
-            .prepare("SELECT name, parameter, status, message, boundary, failing_end, evaluations FROM searches ORDER BY name")
+            .prepare(
+                "SELECT name, parameter, status, message, boundary, failing_end, evaluations,
+                        realisations, passing_count, failing_count, fraction FROM searches ORDER BY name",
+            )
             .map_err(|e| self.fail(e))?;
         let rows = statement
             .query_map([], |r| {
@@ -419,6 +523,20 @@ impl Store {
                     parameter: r.get(1)?,
                     outcome,
                     evaluations: r.get::<_, i64>(6)? as usize,
+                    over: match (
+                        r.get::<_, Option<i64>>(7)?,
+                        r.get::<_, Option<i64>>(8)?,
+                        r.get::<_, Option<i64>>(9)?,
+                        r.get::<_, Option<f64>>(10)?,
+                    ) {
+                        (Some(n), Some(passing), Some(failing), Some(fraction)) => Some(OverRealisations {
+                            realisations: n.max(0) as usize,
+                            passing_count: passing.max(0) as usize,
+                            failing_count: failing.max(0) as usize,
+                            fraction,
+                        }),
+                        _ => None,
+                    },
                 })
             })
             .map_err(|e| self.fail(e))?;
@@ -429,7 +547,7 @@ impl Store {
     pub fn cases(&self) -> Result<Vec<StoredCase>, CampaignError> {
         let mut statement = self
             .connection
-            .prepare("SELECT id, kind, label, status, message, wall_seconds FROM cases ORDER BY id")
+            .prepare("SELECT id, kind, label, status, message, wall_seconds, baseline FROM cases ORDER BY id")
             .map_err(|e| self.fail(e))?;
         let heads = statement
             .query_map([], |r| {
@@ -440,6 +558,7 @@ impl Store {
                     r.get::<_, String>(3)?,
                     r.get::<_, Option<String>>(4)?,
                     r.get::<_, f64>(5)?,
+                    r.get::<_, Option<i64>>(6)?,
                 ))
             })
             .map_err(|e| self.fail(e))?
@@ -450,7 +569,7 @@ impl Store {
             .prepare("SELECT name, value FROM case_values WHERE case_id = ?1 ORDER BY position")
             .map_err(|e| self.fail(e))?;
         let mut cases = Vec::with_capacity(heads.len());
-        for (id, kind, label, status, message, wall_seconds) in heads {
+        for (id, kind, label, status, message, wall_seconds, baseline) in heads {
             let columns = values
                 .query_map([id], |r| Ok((r.get::<_, String>(0)?, r.get::<_, String>(1)?)))
                 .map_err(|e| self.fail(e))?
@@ -458,7 +577,7 @@ impl Store {
                 .map_err(|e| self.fail(e))?;
             let done = status == "done";
             let results = if done { Some(self.done_results(id)?) } else { None };
-            cases.push(StoredCase { id, kind, label, done, message, wall_seconds, columns, results });
+            cases.push(StoredCase { id, kind, label, done, message, wall_seconds, columns, results, baseline });
         }
         Ok(cases)
     }
@@ -480,7 +599,21 @@ impl Store {
         // Read-write: a reader of a write-ahead-logged database may have to make its index file.
         let connection = Connection::open_with_flags(&path, rusqlite::OpenFlags::SQLITE_OPEN_READ_WRITE)
             .map_err(|e| CampaignError::Store { path: path.clone(), reason: e.to_string() })?;
-        Ok(Store { path, connection, _lock: None })
+        let store = Store { path, connection, _lock: None };
+        match store.campaign_value("format") {
+            Ok(Some(format)) if format == FORMAT => Ok(store),
+            Ok(Some(format)) => Err(CampaignError::Store {
+                path: store.path.clone(),
+                reason: format!(
+                    "holds results in layout {format}; this build reads layout {FORMAT} (rerun the campaign with --restart)"
+                ),
+            }),
+            Ok(None) => Err(CampaignError::Store {
+                path: store.path.clone(),
+                reason: "is not the results database of a campaign (it has no layout version)".into(),
+            }),
+            Err(e) => Err(e),
+        }
     }
 
     /// Opens an existing results database for writing (`ingest`), holding the folder's lock.

@@ -35,7 +35,9 @@ class SystemStructure:
             for p in c.iterfind(".//ssv:Parameter", SSD):
                 (value,) = list(p)
                 kind = value.tag.split("}")[1]
-                parameters[p.get("name")] = float(value.get("value")) if kind == "Real" else int(value.get("value"))
+                text = value.get("value")
+                parameters[p.get("name")] = (float(text) if kind == "Real" else text == "true" if kind == "Boolean"
+                                             else int(text))
             self.components[c.get("name")] = (identifier, parameters)
         self.connections = [(c.get("startElement"), c.get("startConnector"), c.get("endElement"), c.get("endConnector"))
                             for c in root.iterfind(".//ssd:Connection", SSD)]

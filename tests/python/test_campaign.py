@@ -1,6 +1,7 @@
 """`mvms campaign`: runs through the Rust master, results in SQLite, resumable after SIGKILL,
 metrics checked against SciPy on the recorded histories, export read by pandas
 (docs/campaigns.md)."""
+import contextlib
 import os
 import signal
 import sqlite3
@@ -104,7 +105,7 @@ def test_a_campaign_run_twice_and_with_one_or_two_jobs_gives_the_same_database(t
     run("run", path, "--output", tmp_path / "b", "--jobs", "1")
     a, b = contents(tmp_path / "a/results.db"), contents(tmp_path / "b/results.db")
     assert a == b
-    assert len(a["cases"]) == 1 + 4 * 2 + next(r for r in a["searches"])[-1]
+    assert len(a["cases"]) == 1 + 4 * 2 + db_search_evaluations(tmp_path / "a/results.db")
     assert all(row[3] == "done" for row in a["cases"]), a["cases"]
 
 
@@ -159,7 +160,7 @@ def assert_same_as_a_clean_run(tmp_path, path, database, grid_cases):
     got, clean = contents(database), contents(tmp_path / "clean/results.db")
     assert got == clean
     ids = [row[0] for row in got["cases"]]
-    assert len(ids) == len(set(ids)) == 1 + grid_cases + sum(row[-1] for row in got["searches"])
+    assert len(ids) == len(set(ids)) == 1 + grid_cases + db_search_evaluations(database)
 
 
 def test_metrics_agree_with_scipy_on_the_recorded_histories(tmp_path):
@@ -249,23 +250,17 @@ def db_search_evaluations(database):
         return db.execute("SELECT SUM(evaluations) FROM searches").fetchone()[0]
 
 
-def test_the_report_opens_in_headless_chromium_with_every_image_and_table(tmp_path):
-    """`mvms campaign report`, served on localhost and opened by Debian's chromium through
-    chromium-driver: every image loads, the tables are there, the console stays clean, and the
-    per-level table holds the means pandas computes from the export."""
+@contextlib.contextmanager
+def chromium_page(tmp_path, folder):
+    """index.html of `folder`, served on localhost and opened by Debian's chromium through
+    chromium-driver: yields the driver."""
     import functools
     import http.server
     import threading
-    import pandas as pd
     from selenium import webdriver
     from selenium.webdriver.chrome.service import Service
-    from selenium.webdriver.common.by import By
 
-    path = campaign_file(tmp_path, gains=(0.0, 300.0, 824.83), seeds=2)
-    run("run", path, "--output", tmp_path / "out")
-    run("report", tmp_path / "out")
-    run("export", tmp_path / "out", "--csv", tmp_path / "table.csv")
-    handler = functools.partial(http.server.SimpleHTTPRequestHandler, directory=str(tmp_path / "out/report"))
+    handler = functools.partial(http.server.SimpleHTTPRequestHandler, directory=str(folder))
     handler.log_message = lambda *args: None
     server = http.server.ThreadingHTTPServer(("127.0.0.1", 0), handler)
     threading.Thread(target=server.serve_forever, daemon=True).start()
@@ -279,8 +274,37 @@ def test_the_report_opens_in_headless_chromium_with_every_image_and_table(tmp_pa
     driver = webdriver.Chrome(service=Service("/usr/bin/chromedriver"), options=options)
     try:
         driver.get(f"http://127.0.0.1:{server.server_address[1]}/index.html")
-        images = driver.execute_script(
-            "return Array.from(document.images).map(i => [i.getAttribute('src'), i.complete, i.naturalWidth]);")
+        yield driver
+    finally:
+        driver.quit()
+        server.shutdown()
+
+
+def page_images_and_errors(driver):
+    images = driver.execute_script(
+        "return Array.from(document.images).map(i => [i.getAttribute('src'), i.complete, i.naturalWidth]);")
+    errors = [entry for entry in driver.get_log("browser") if entry["level"] == "SEVERE"]
+    return images, errors
+
+
+def open_in_chromium(tmp_path, folder):
+    with chromium_page(tmp_path, folder) as driver:
+        return page_images_and_errors(driver)
+
+
+def test_the_report_opens_in_headless_chromium_with_every_image_and_table(tmp_path):
+    """`mvms campaign report`, opened in headless Chromium (chromium_page): every image loads,
+    the tables are there, the console stays clean, and the per-level table holds the means
+    pandas computes from the export."""
+    import pandas as pd
+    from selenium.webdriver.common.by import By
+
+    path = campaign_file(tmp_path, gains=(0.0, 300.0, 824.83), seeds=2)
+    run("run", path, "--output", tmp_path / "out")
+    run("report", tmp_path / "out")
+    run("export", tmp_path / "out", "--csv", tmp_path / "table.csv")
+    with chromium_page(tmp_path, tmp_path / "out/report") as driver:
+        images, errors = page_images_and_errors(driver)
         # Three metrics against each of the two swept factors, and the curves by each.
         assert len(images) == 3 * 2 + 2, images
         assert all(complete and width > 0 for _, complete, width in images), images
@@ -295,21 +319,38 @@ def test_the_report_opens_in_headless_chromium_with_every_image_and_table(tmp_pa
         column = header.index("a1_first (mean)")
         for row in cells:
             assert float(row[column]) == pytest.approx(means[float(row[0])], abs=1e-4)
-        errors = [entry for entry in driver.get_log("browser") if entry["level"] == "SEVERE"]
         assert errors == [], errors
-    finally:
-        driver.quit()
-        server.shutdown()
+
+
+def study_copy(tmp_path, seeds, stop=None, searches=True):
+    """campaigns/study.toml with its seeds factor cut to `seeds` (and the run to `stop` s, and
+    without its searches), its system named by absolute path: the test suite's share of it."""
+    import re
+    text = (ROOT / "campaigns/study.toml").read_text().replace('"../fmu/', f'"{ROOT}/fmu/')
+    text, replaced = re.subn(r"\nvalues = \[1, 2, 3, [0-9, ]*\]\n", f"\nvalues = {list(seeds)}\n", text)
+    assert replaced == 1
+    if stop is not None:
+        text = re.sub(r"\nstop = 1000\.0 ", f"\nstop = {stop} ", text)
+    if not searches:
+        text = re.sub(r"\n\[\[search\]\]\n(?:(?!\n\[).)*", "\n", text, flags=re.S)
+        assert "[[search]]" not in text
+    path = tmp_path / "study.toml"
+    path.write_text(text)
+    return path
+
+
+def one_seed_study(tmp_path):
+    return study_copy(tmp_path, [1], searches=False)
 
 
 def test_the_study_campaign_sky_hook_sweeps_agree_with_the_closed_form_loop(tmp_path):
-    """campaigns/study.toml as shipped: the sky-hook sweeps without the feedforward (on
+    """campaigns/study.toml on its first seed: the sky-hook sweeps without the feedforward (on
     Rayleigh damping) and with it (on viscous damping) give, at the open-loop resonances, the
     closed-form T1 and T2 of docs/models.md 3.1 of the study's loop (the feedforward reads a0
     itself) on the same damping, as the Welch estimator sees them (test_loops.as_estimated),
     within 0.5 dB; every case runs, each relative metric against its own plant's open loop."""
     from test_loops import FS, SEGMENT, as_estimated, closed_loop
-    study = ROOT / "campaigns/study.toml"
+    study = one_seed_study(tmp_path)
     done = run("run", study, "--output", tmp_path / "study")
     print("\n" + done.stderr)
     with sqlite3.connect(tmp_path / "study/results.db") as db:
@@ -355,11 +396,12 @@ def test_the_study_campaign_sky_hook_sweeps_agree_with_the_closed_form_loop(tmp_
                      for case_id, label in db.execute("SELECT id, label FROM cases WHERE kind = 'baseline'")}
         damping = dict(db.execute("SELECT case_id, value FROM case_values WHERE name = 'plant.damping'").fetchall())
         values = db.execute("SELECT case_id, name, raw, value FROM metrics WHERE name = 'a1_first'").fetchall()
-    assert sorted(baselines) == ["baseline rayleigh", "baseline viscous"]
-    assert baselines["baseline rayleigh"]["a1_first"] != baselines["baseline viscous"]["a1_first"]
+    assert sorted(baselines) == ["baseline rayleigh, ground.seed=1", "baseline viscous, ground.seed=1"]
+    assert baselines["baseline rayleigh, ground.seed=1"]["a1_first"] != baselines["baseline viscous, ground.seed=1"]["a1_first"]
     for case_id, name, raw, value in values:
         if case_id in damping:
-            own = baselines["baseline rayleigh" if damping[case_id] == "2" else "baseline viscous"][name]
+            own = baselines["baseline rayleigh, ground.seed=1" if damping[case_id] == "2"
+                            else "baseline viscous, ground.seed=1"][name]
             assert value == pytest.approx(raw - own + 20.0, abs=1e-9)
 
 
@@ -377,7 +419,11 @@ def test_every_shipped_campaign_checks_and_counts_the_cases_its_factors_give(nam
     assert f"{path}: {expected} cases" in done.stdout, done.stdout
     baselines = spec.get("baseline", [])
     baselines = [baselines] if isinstance(baselines, dict) else baselines
-    assert done.stdout.count("\nbaseline case ") == len(baselines), done.stdout
+    # One baseline case per level of each factor a baseline follows (per = [...]).
+    levels = {f.get("name", f.get("parameter")): f["seeds"] if "seeds" in f else len(f.get("values", f.get("fmus", [])))
+              for f in spec.get("factor", [])}
+    cases = sum(int(np.prod([levels[name] for name in b.get("per", [])])) for b in baselines)
+    assert done.stdout.count("\nbaseline case ") == cases, done.stdout
     assert done.stdout.count("\nsearch ") == len(spec.get("search", []))
 
 
@@ -487,3 +533,162 @@ def test_a_baseline_per_seed_compares_each_case_with_the_open_loop_of_its_own_no
         own = [b for b in metric if b <= 0 and seed[b] == seed[c] and label[b].startswith(f"baseline {name}")]
         assert len(own) == 1, (c, own)
         assert metric[c][1] == pytest.approx(metric[c][0] - metric[own[0]][0], abs=1e-12)
+
+
+REALISATIONS = """
+system = "{system}"
+stop = 100.0
+step = 1e-3
+record = ["ground.a0", "plant.a1", "skyhook.f_c", "skyhook.saturated"]
+record_interval = 0.01
+seed = 5
+
+[baseline]
+set = {{ "skyhook.g" = 0.0 }}
+per = ["seed"]
+
+[[factor]]
+parameter = "skyhook.g"
+values = [0.0, 300.0, 824.83]
+
+[[factor]]
+name = "seed"
+parameter = "ground.seed"
+values = [7, 1, 2, 3, 4]
+realisations = true
+
+[[metric]]
+name = "a1_first"
+kind = "transmissibility"
+input = "ground.a0"
+output = "plant.a1"
+segment = 2048
+band = [0.3, 1.5]
+relative = true
+offset = 20.0
+
+[[metric]]
+name = "f_peak"
+kind = "max_abs"
+signal = "skyhook.f_c"
+
+[[metric]]
+name = "saturated"
+kind = "fraction_true"
+signal = "skyhook.saturated"
+
+[[requirement]]
+name = "never_saturates"
+metric = "saturated"
+max = 0.0
+
+[[search]]
+name = "largest_gain"
+parameter = "skyhook.g"
+bracket = [0.0, 4000.0]
+tolerance = 100.0
+requirement = "never_saturates"
+fraction = 0.8
+"""
+
+
+def test_statistics_over_realisations_agree_with_numpy_on_the_exported_rows(tmp_path):
+    """A factor of five seeds marked as realisations: `export --statistics` gives, per gain,
+    each metric's mean and sample standard deviation over the seeds and its value at the first
+    seed (7), as NumPy computes them from `export --csv`'s one row per case; `run` prints the
+    same; the search over realisations passes a value when at least 4 of the 5 seeds pass, as
+    the exported search rows recount."""
+    import pandas as pd
+    path = tmp_path / "seeds.toml"
+    path.write_text(REALISATIONS.format(system=ROOT / "fmu/ActuatorMode.ssp"))
+    checked = run("check", path)
+    assert "each evaluation runs the 5 realisations of seed, a value passing in at least 80 % of them" in checked.stdout
+    done = run("run", path, "--output", tmp_path / "out")
+    run("export", tmp_path / "out", "--csv", tmp_path / "cases.csv", "--statistics", tmp_path / "stats.csv")
+    cases = pd.read_csv(tmp_path / "cases.csv")
+    stats = pd.read_csv(tmp_path / "stats.csv")
+    grid = cases[cases["kind"] == "case"]
+    assert len(grid) == 15 and set(grid["ground.seed"]) == {7, 1, 2, 3, 4}
+    rows = stats[stats["kind"] == "case"].set_index("skyhook.g")
+    assert list(rows.index) == [0.0, 300.0, 824.83]
+    assert (rows["realisations"] == 5).all() and (rows["failed"] == 0).all()
+    for g, at in grid.groupby("skyhook.g"):
+        for metric in ("a1_first", "f_peak", "saturated"):
+            values = at[metric].to_numpy()
+            assert rows.loc[g, f"{metric}.mean"] == pytest.approx(np.mean(values), rel=1e-12, abs=1e-12)
+            assert rows.loc[g, f"{metric}.std"] == pytest.approx(np.std(values, ddof=1), rel=1e-9, abs=1e-12)
+            assert rows.loc[g, f"{metric}.reference"] == at[at["ground.seed"] == 7][metric].item()
+        line = next(l for l in done.stdout.splitlines() if l.startswith(f"skyhook.g={g!r}"))
+        f = at["f_peak"].to_numpy()
+        assert f"{np.mean(f):.2f} ± {np.std(f, ddof=1):.2f} ({at[at['ground.seed'] == 7]['f_peak'].item():.2f})" in line, line
+    # The baselines: one per seed, each a design point of its own seed only in the rows.
+    assert (stats["kind"] == "baseline").sum() == 1
+    # The search: each evaluation ran the five seeds; recount the passes per value.
+    searches = cases[cases["kind"] == "search"]
+    passes = searches.groupby("skyhook.g")["never_saturates.pass"].agg(lambda p: int(p.astype(bool).sum()))
+    assert (searches.groupby("skyhook.g").size() == 5).all()
+    with sqlite3.connect(tmp_path / "out/results.db") as db:
+        boundary, failing, n, passing_count, failing_count, fraction, runs = db.execute(
+            "SELECT boundary, failing_end, realisations, passing_count, failing_count, fraction, evaluations "
+            "FROM searches").fetchone()
+    assert (n, fraction, runs) == (5, 0.8, len(searches))
+    assert failing - boundary <= 100.0
+    assert passes[boundary] == passing_count >= 4 and passes[failing] == failing_count < 4
+    # The boundary is the largest value that passed, below every value that failed.
+    assert boundary == max(g for g, k in passes.items() if k >= 4)
+    assert boundary < min(g for g, k in passes.items() if k < 4)
+    assert f"passes in {passing_count} of 5 realisations" in done.stdout, done.stdout
+
+
+def legend_entries(svg):
+    """The series a plotters SVG draws: each has one legend sample, a horizontal line 20 px
+    long."""
+    import re
+    count = 0
+    for points in re.findall(r'<polyline[^>]*points="([^"]*)"', svg):
+        xy = [tuple(map(float, p.split(","))) for p in points.split()]
+        if len(xy) == 2 and xy[0][1] == xy[1][1] and xy[1][0] - xy[0][0] == 20:
+            count += 1
+    return count
+
+
+def test_the_study_report_draws_each_selected_design_against_its_open_loop_and_target(tmp_path):
+    """The study campaign on three seeds of 200 s, reported: no SVG draws more than 12 curves;
+    each scenario of [report] scenarios has its a0->a1 and a0->a2 plots with the closed loop,
+    the open loop and the -20 dB target, and its force history with the saturation limits; the
+    design-point table holds each metric as mean ± std (seed 1), as the statistics export
+    gives it; the page loads in headless Chromium with every image."""
+    import re
+    import tomllib
+    import pandas as pd
+    path = study_copy(tmp_path, [1, 2, 3], stop=200.0, searches=False)
+    run("run", path, "--output", tmp_path / "out")
+    run("report", tmp_path / "out")
+    run("export", tmp_path / "out", "--statistics", tmp_path / "stats.csv")
+    report = tmp_path / "out/report"
+    svgs = sorted(report.glob("*.svg"))
+    assert svgs
+    for svg in svgs:
+        assert 0 < legend_entries(svg.read_text()) <= 12, svg.name
+    html = (report / "index.html").read_text()
+    chosen = tomllib.loads((ROOT / "campaigns/study.toml").read_text())["report"]["scenarios"]
+    assert len(chosen) == 3
+    for k, scenario in enumerate(chosen, start=1):
+        assert f"<h3>scenario={scenario}</h3>" in html
+        for output in ("a1", "a2"):
+            svg = (report / f"scenario{k}-{['a1', 'a2'].index(output) + 1}-plant_{output}.svg").read_text()
+            assert f"plant.{output}" in svg and "closed loop (mean of 3 realisations)" in svg and "open loop" in svg
+            assert "target: open loop - 20 dB" in svg and "0.45 Hz" in svg and "0.93 Hz" in svg
+        history = (report / f"scenario{k}-history1-force_peak.svg").read_text()
+        limit = re.search(r"at ([0-9.]+) N$", scenario)
+        assert ("+skyhook.f_sat" in history) == bool(limit), scenario
+        if limit:
+            assert f"+skyhook.f_sat = {float(limit.group(1)):g}" in history
+    # The design-point table against the statistics export.
+    stats = pd.read_csv(tmp_path / "stats.csv")
+    row = stats[stats["scenario"] == "scenario=sky-hook g=824.83"].iloc[0]
+    text = f"{row['a1_first.mean']:.2f} ± {row['a1_first.std']:.2f} ({row['a1_first.reference']:.2f})"
+    assert f"<td>{text}</td>" in html, text
+    images, errors = open_in_chromium(tmp_path, report)
+    assert len(images) == len(svgs) and all(complete and width > 0 for _, complete, width in images), images
+    assert errors == [], errors

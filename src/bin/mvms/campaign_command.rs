@@ -11,6 +11,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 
 use mvms::campaign::distributed::{self, Message};
 use mvms::campaign::run::Baselines;
+use mvms::campaign::summary::{design_points, spread_text, statistics_table, Layout};
 use mvms::campaign::{Campaign, RunOptions, Store};
 
 fn json<T: serde::Serialize>(value: &T) -> Result<String, String> {
@@ -100,6 +101,10 @@ pub enum CampaignCommand {
         /// Write CSV to this file (default: standard output).
         #[arg(long, value_name = "FILE", num_args = 0..=1, default_missing_value = "-")]
         csv: Option<String>,
+        /// Also write, as CSV to this file, one row per design point: each metric's mean,
+        /// standard deviation and reference realisation's value over the realisations.
+        #[arg(long, value_name = "FILE")]
+        statistics: Option<PathBuf>,
     },
 }
 
@@ -131,14 +136,10 @@ pub fn run(command: CampaignCommand) -> Result<(), String> {
                 summary.wall_seconds,
                 output.join("results.db").display()
             );
+            let store = Store::open_existing(&output).map_err(text)?;
+            print_statistics(&store).map_err(text)?;
             for search in &summary.searches {
-                match &search.outcome {
-                    Ok((boundary, failing)) => eprintln!(
-                        "search {}: {} = {boundary} passes, {failing} fails ({} evaluations)",
-                        search.name, search.parameter, search.evaluations
-                    ),
-                    Err(message) => eprintln!("search {} failed: {message}", search.name),
-                }
+                println!("{}", mvms::campaign::report::search_text(search));
             }
             Ok(())
         }
@@ -147,7 +148,18 @@ pub fn run(command: CampaignCommand) -> Result<(), String> {
             println!("{}: {} cases", file.display(), campaign.case_count());
             print_baselines(&campaign);
             for (s, search) in campaign.searches.iter().enumerate() {
-                let against = search.baseline.map(|b| format!(", against baseline {}", campaign.baselines[b].name));
+                let mut against = search
+                    .baseline
+                    .map(|b| format!(", against baseline {}", campaign.baselines[b].name))
+                    .unwrap_or_default();
+                if let (Some(fraction), Some(k)) = (search.fraction, campaign.realisations) {
+                    against.push_str(&format!(
+                        "; each evaluation runs the {} realisations of {}, a value passing in at least {} % of them",
+                        campaign.runs_per_evaluation(s),
+                        campaign.factors[k].name(),
+                        100.0 * fraction
+                    ));
+                }
                 println!(
                     "search {}: {} in [{}, {}] to {}, at most {} evaluations{}",
                     search.name,
@@ -156,7 +168,7 @@ pub fn run(command: CampaignCommand) -> Result<(), String> {
                     search.high,
                     search.tolerance,
                     mvms::campaign::run::most_evaluations(&campaign, s),
-                    against.unwrap_or_default()
+                    against
                 );
             }
             Ok(())
@@ -211,18 +223,28 @@ pub fn run(command: CampaignCommand) -> Result<(), String> {
             eprintln!("{}", page.display());
             Ok(())
         }
-        CampaignCommand::Export { dir, csv } => {
+        CampaignCommand::Export { dir, csv, statistics } => {
             if let Some(path) = csv.as_deref().filter(|p| *p != "-") {
                 mvms::cosim::refuse_overwriting(Path::new(path), "--csv", &Store::files(&dir))
                     .map_err(|e| e.to_string())?;
             }
+            if let Some(path) = &statistics {
+                mvms::cosim::refuse_overwriting(path, "--statistics", &Store::files(&dir))
+                    .map_err(|e| e.to_string())?;
+                if csv.as_deref().is_some_and(|c| mvms::cosim::same_file(Path::new(c), path)) {
+                    return Err(format!("--statistics {}: is the --csv file too", path.display()));
+                }
+            }
             let store = Store::open_existing(&dir).map_err(text)?;
             let (header, rows) = store.table().map_err(text)?;
-            let mut out = String::new();
-            for line in std::iter::once(&header).chain(&rows) {
-                out.push_str(&mvms::io::csv::line(line));
-                out.push('\n');
+            if let Some(path) = &statistics {
+                let cases = store.cases().map_err(text)?;
+                let layout = Layout::from_store(&store).map_err(text)?;
+                let (header, rows) = statistics_table(&design_points(&cases, &layout));
+                mvms::io::write_atomically(path, csv_text(&header, &rows).as_bytes())
+                    .map_err(|e| format!("{}: {e}", path.display()))?;
             }
+            let out = csv_text(&header, &rows);
             match csv.as_deref() {
                 None | Some("-") => print!("{out}"),
                 Some(path) => {
@@ -232,6 +254,58 @@ pub fn run(command: CampaignCommand) -> Result<(), String> {
             Ok(())
         }
     }
+}
+
+fn csv_text(header: &[String], rows: &[Vec<String>]) -> String {
+    let mut out = String::new();
+    for line in std::iter::once(header).chain(rows.iter().map(Vec::as_slice)) {
+        out.push_str(&mvms::io::csv::line(line));
+        out.push('\n');
+    }
+    out
+}
+
+/// The grid's design points as `run` prints them: per metric the mean and standard deviation
+/// over the realisations, and in brackets the reference realisation's value.
+fn print_statistics(store: &Store) -> Result<(), mvms::campaign::CampaignError> {
+    let cases = store.cases()?;
+    let layout = Layout::from_store(store)?;
+    let points: Vec<_> = design_points(&cases, &layout).into_iter().filter(|p| p.kind == "case").collect();
+    let metrics: Vec<&String> = layout.metrics.iter().map(|m| &m.name).collect();
+    if points.is_empty() || metrics.is_empty() {
+        return Ok(());
+    }
+    match &layout.realisations {
+        Some(r) => println!(
+            "each metric: mean ± standard deviation over {} realisations of {} ({} = {} in brackets)",
+            r.count, r.factor, r.column, r.reference
+        ),
+        None => println!("each metric: its value"),
+    }
+    let width = points.iter().map(|p| p.label.chars().count()).max().unwrap_or(0).clamp(8, 48);
+    let cells: Vec<Vec<String>> = points
+        .iter()
+        .map(|p| metrics.iter().map(|m| p.metrics.get(*m).map(spread_text).unwrap_or_else(|| "-".into())).collect())
+        .collect();
+    let widths: Vec<usize> = (0..metrics.len())
+        .map(|k| cells.iter().map(|row| row[k].chars().count()).chain([metrics[k].len()]).max().unwrap_or(0))
+        .collect();
+    let mut line = format!("{:<width$}", "scenario");
+    for (m, w) in metrics.iter().zip(&widths) {
+        line.push_str(&format!("  {m:>w$}"));
+    }
+    println!("{line}");
+    for (point, row) in points.iter().zip(&cells) {
+        let mut line = format!("{:<width$}", point.label);
+        for (cell, w) in row.iter().zip(&widths) {
+            line.push_str(&format!("  {cell:>w$}"));
+        }
+        if point.failed() > 0 {
+            line.push_str(&format!("  ({} failed)", point.failed()));
+        }
+        println!("{line}");
+    }
+    Ok(())
 }
 
 /// Which baseline each case is compared with: per baseline case, its label and the grid cases
