@@ -273,3 +273,48 @@ fn each_case_is_compared_with_its_groups_baseline_of_its_own_seed() {
         assert!(message.contains(reason), "{body}\n=> {message}");
     }
 }
+
+#[test]
+fn a_search_runs_in_the_realisations_of_the_baseline_it_is_compared_with() {
+    let body = "[baseline]\nset = { \"c.p\" = 0.0 }\nper = [\"seed\"]\n\
+                [[factor]]\nparameter = \"c.q\"\nvalues = [1.0, 2.0]\n\
+                [[factor]]\nname = \"seed\"\nparameter = \"c.seed\"\nvalues = [9, 4, 6]\nrealisations = true\n\
+                [[metric]]\nname = \"m\"\nkind = \"rms\"\nsignal = \"c.y\"\n\
+                [[requirement]]\nname = \"r\"\nmetric = \"m\"\nmax = 1.0\n\
+                [[search]]\nname = \"over\"\nparameter = \"c.p\"\nbracket = [0.0, 1.0]\ntolerance = 0.1\nrequirement = \"r\"\nfraction = 0.6\n\
+                [[search]]\nname = \"once\"\nparameter = \"c.p\"\nbracket = [0.0, 1.0]\ntolerance = 0.1\nrequirement = \"r\"\n";
+    let c = parse(body).unwrap();
+    assert_eq!(c.realisations, Some(1));
+    assert_eq!((c.runs_per_evaluation(0), c.runs_per_evaluation(1)), (3, 1));
+    let mut ids = BTreeSet::new();
+    for k in 0..4 {
+        for r in 0..3 {
+            let case = c.search_case(0, k, r, 0.5);
+            // Realisation r sets the r-th seed and is compared with the open loop of that seed.
+            let seed = ["9", "4", "6"][r];
+            assert_eq!(value_of(&case, "c.seed"), seed);
+            assert_eq!(value_of(&c.baseline_case(case.baseline.unwrap()).unwrap(), "c.seed"), seed);
+            assert!(ids.insert(case.id), "two runs share the id {}", case.id);
+            assert_eq!(mvms::campaign::expand::search_of_id(case.id), Some((0, 3 * k + r)));
+            // Above every grid case's id.
+            assert!(case.id > MAX_CASES as i64);
+        }
+    }
+    // A search that is not over the realisations runs in the first, against its open loop.
+    let once = c.search_case(1, 0, 0, 0.5);
+    assert_eq!(value_of(&once, "c.seed"), "9");
+    assert_eq!(value_of(&c.baseline_case(once.baseline.unwrap()).unwrap(), "c.seed"), "9");
+    assert_eq!(c.reference_realisation(), Some(("c.seed".to_string(), "9".to_string())));
+    // Refused: a labelled factor as a second realisations factor, a fraction outside (0, 1].
+    let two = body.replace("values = [1.0, 2.0]\n", "values = [1.0, 2.0]\nrealisations = true\n");
+    assert!(parse(&two).unwrap_err().to_string().contains("only one factor may hold the realisations"));
+    let labelled = body.replace("values = [9, 4, 6]\n", "values = [9, 4, 6]\nlabels = [\"x\", \"y\", \"z\"]\n");
+    assert!(parse(&labelled)
+        .unwrap_err()
+        .to_string()
+        .contains("realisations are the seeds or the levels of one parameter"));
+    let wide = body.replace("fraction = 0.6", "fraction = 1.5");
+    assert!(parse(&wide).unwrap_err().to_string().contains("fraction 1.5 must lie in (0, 1]"));
+    let without = body.replace("realisations = true\n", "");
+    assert!(parse(&without).unwrap_err().to_string().contains("fraction needs a factor of realisations"));
+}

@@ -376,18 +376,32 @@ impl Campaign {
         let text = format!("{value:?}");
         let base = layered(&self.base, &search.overrides.values, &search.overrides.replacements);
         let mut level = Level::default();
-        // A search sets no factor but the realisations: its baseline's case at the first level
-        // of each other `per` factor.
+        // A search runs at the first level of each factor its baseline follows (`per`) and of
+        // the realisations factor, or over realisations in realisation `r`, so that it is
+        // compared with the open loop of the same level; a factor whose parameter the search
+        // sets itself is left to the search.
         let mut picks = vec![0; self.factors.len()];
         let runs = self.runs_per_evaluation(s);
-        if let (true, Some(f)) = (runs > 1, self.realisations) {
-            self.add_level(&self.factors[f], r, 0, &mut level);
-            picks[f] = r;
+        let mut followed: Vec<usize> = search.baseline.map(|b| self.baselines[b].per.clone()).unwrap_or_default();
+        followed.extend(self.realisations.filter(|f| !followed.contains(f)));
+        for f in followed {
+            let factor = &self.factors[f];
+            let sets_it =
+                factor.columns().iter().any(|c| search.overrides.values.iter().any(|(p, _)| p.to_string() == *c));
+            let swaps_it = matches!(factor, Factor::Swap { component, .. }
+                if search.overrides.replacements.iter().any(|(c, _)| c == component));
+            if sets_it || swaps_it {
+                continue;
+            }
+            let pick = if runs > 1 && Some(f) == self.realisations { r } else { 0 };
+            self.add_level(factor, pick, 0, &mut level);
+            picks[f] = pick;
         }
         let mut label = vec![format!("{} #{k}: {}={text}", search.name, search.parameter)];
         label.extend(level.label);
         let mut columns = vec![(search.parameter.to_string(), text.clone())];
         columns.extend(level.columns);
+        let replacements = level.replacements;
         let mut values = level.values;
         values.push((search.parameter.clone(), text));
         Case {
@@ -395,7 +409,7 @@ impl Campaign {
             kind: CaseKind::Search,
             label: label.join(", "),
             columns,
-            overrides: layered(&base, &values, &[]),
+            overrides: layered(&base, &values, &replacements),
             baseline: search.baseline.map(|b| self.baseline_id(b, &picks)),
         }
     }
