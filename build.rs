@@ -224,6 +224,16 @@ fn platform_folder() -> Result<&'static str, Failure> {
     })
 }
 
+/// The file suffix of a shared library on the target (not the host: the two differ in a cross
+/// build, and an FMU's binary must carry its own platform's).
+fn library_suffix() -> Result<&'static str, Failure> {
+    Ok(match env::var("CARGO_CFG_TARGET_OS")?.as_str() {
+        "windows" => ".dll",
+        "macos" => ".dylib",
+        _ => ".so",
+    })
+}
+
 fn write_if_changed(path: &Path, content: &[u8]) -> Result<(), Failure> {
     if fs::read(path).map(|old| old == content).unwrap_or(false) {
         return Ok(());
@@ -244,7 +254,7 @@ fn package(model: &ModelInfo, binary: &[u8], platform: &str, data_dir: &Path, ta
     let mut archive = zip::ZipWriter::new(fs::File::create(&temporary)?);
     archive.start_file("modelDescription.xml", options)?;
     archive.write_all(model.description.as_bytes())?;
-    let library_name = format!("binaries/{platform}/{}{}", model.identifier, env::consts::DLL_SUFFIX);
+    let library_name = format!("binaries/{platform}/{}{}", model.identifier, library_suffix()?);
     archive.start_file(library_name, options.unix_permissions(0o755))?;
     archive.write_all(binary)?;
     for file in &model.resource_files {

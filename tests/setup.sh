@@ -17,24 +17,36 @@ cd "$(dirname "$0")/.."
 # gcc, g++: the C and C++ programs that drive the FMUs through the generated headers.
 # chromium, chromium-driver: the headless browser that opens `mvms campaign report`'s page.
 DEBIAN_PACKAGES=(libclang-dev binutils gcc g++ chromium chromium-driver)
+# wine, gcc-mingw-w64-x86-64, binutils-mingw-w64-x86-64: the win64 FMUs and mvms.exe run under
+#   wine, driven by a C program that MinGW compiles (tests/python/test_windows.py); without
+#   their recommendations (wine's would pull the 32-bit half, which no test uses).
+LEAN_DEBIAN_PACKAGES=(wine wine64 gcc-mingw-w64-x86-64 binutils-mingw-w64-x86-64)
 
 debian_package_installed() {
     [ "$(dpkg-query -W -f='${db:Status-Status}' "$1" 2>/dev/null)" = "installed" ]
 }
 
 install_debian_packages() {
-    local missing=() package
+    local missing=() lean=() package
     for package in "${DEBIAN_PACKAGES[@]}"; do
         debian_package_installed "$package" || missing+=("$package")
     done
-    if [ ${#missing[@]} -gt 0 ]; then
-        echo "== installing Debian packages: ${missing[*]}"
+    for package in "${LEAN_DEBIAN_PACKAGES[@]}"; do
+        debian_package_installed "$package" || lean+=("$package")
+    done
+    if [ ${#missing[@]} -gt 0 ] || [ ${#lean[@]} -gt 0 ]; then
+        echo "== installing Debian packages: ${missing[*]} ${lean[*]}"
         local sudo=""
         [ "$(id -u)" -eq 0 ] || sudo="sudo"
         $sudo apt-get update -qq
-        DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq "${missing[@]}" >/dev/null
+        if [ ${#missing[@]} -gt 0 ]; then
+            DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq "${missing[@]}" >/dev/null
+        fi
+        if [ ${#lean[@]} -gt 0 ]; then
+            DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${lean[@]}" >/dev/null
+        fi
     fi
-    for package in "${DEBIAN_PACKAGES[@]}"; do
+    for package in "${DEBIAN_PACKAGES[@]}" "${LEAN_DEBIAN_PACKAGES[@]}"; do
         if ! debian_package_installed "$package"; then
             echo "tests/setup.sh: the Debian package $package is still not installed after the install step" >&2
             exit 1

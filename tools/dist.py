@@ -1,9 +1,9 @@
 """Packages and merges the FMUs of other builds, with Python's standard library only.
 
-    python3 tools/dist.py package --library LIB --platform linux64 --source fmu --output dist
-        Each <id>.fmu and <name>.ssp of --source, with the binary of --platform replaced by
-        LIB (the distribution build's portable library), written to --output; the headers of
-        --source/include are copied beside them.
+    python3 tools/dist.py package --library linux64=LIB [--library win64=DLL ...] --source fmu --output dist
+        Each <id>.fmu and <name>.ssp of --source, with the binary of each PLATFORM=LIB put in
+        binaries/PLATFORM/ (the host build's replaced, another platform's added), written to
+        --output; the headers of --source/include are copied beside them.
 
     python3 tools/dist.py merge A.fmu B.fmu [...] --output C.fmu
         One FMU with the binaries/ folders of all the inputs (for example linux64 from this
@@ -76,33 +76,48 @@ def identifier_of(entries, name):
     raise DistError(f"{name}: no binaries/<platform>/<id> entry")
 
 
-def with_library(fmu_bytes, name, library, platform):
-    entries = read_entries(fmu_bytes, name)
-    identifier = identifier_of(entries, name)
-    target = f"binaries/{platform}/{identifier}{LIBRARY_SUFFIX[platform]}"
-    if target not in dict(entries):
-        raise DistError(f"{name}: has no {target} to replace")
-    return archive_bytes([(n, library if n == target else c) for n, c in entries])
+def with_libraries(fmu_bytes, name, libraries):
+    """The FMU with binaries/<platform>/<id><suffix> set to each (platform: bytes) of
+    `libraries`: a platform it has keeps its place, another is added last."""
+    entries = dict(read_entries(fmu_bytes, name))
+    identifier = identifier_of(list(entries.items()), name)
+    for platform, library in libraries.items():
+        entries[f"binaries/{platform}/{identifier}{LIBRARY_SUFFIX[platform]}"] = library
+    return archive_bytes(list(entries.items()))
+
+
+def platform_libraries(pairs):
+    """`PLATFORM=PATH` pairs: the bytes of each platform's library."""
+    libraries = {}
+    for pair in pairs:
+        platform, _, path = pair.partition("=")
+        if platform not in LIBRARY_SUFFIX or not path:
+            raise DistError(f"--library {pair}: expected PLATFORM=PATH, PLATFORM one of {', '.join(sorted(LIBRARY_SUFFIX))}")
+        if platform in libraries:
+            raise DistError(f"--library {pair}: a second library for {platform}")
+        libraries[platform] = pathlib.Path(path).read_bytes()
+    return libraries
 
 
 def package(arguments):
-    library = pathlib.Path(arguments.library).read_bytes()
+    libraries = platform_libraries(arguments.library)
     source, output = pathlib.Path(arguments.source), pathlib.Path(arguments.output)
     fmus = sorted(source.glob("*.fmu"))
     if not fmus:
         raise DistError(f"{source}: no FMU (run `cargo build --release` first)")
     for fmu in fmus:
-        write_atomically(output / fmu.name, with_library(fmu.read_bytes(), str(fmu), library, arguments.platform))
+        write_atomically(output / fmu.name, with_libraries(fmu.read_bytes(), str(fmu), libraries))
     for ssp in sorted(source.glob("*.ssp")):
         entries = read_entries(ssp.read_bytes(), str(ssp))
-        rewritten = [(n, with_library(c, f"{ssp}:{n}", library, arguments.platform) if n.endswith(".fmu") else c) for n, c in entries]
+        rewritten = [(n, with_libraries(c, f"{ssp}:{n}", libraries) if n.endswith(".fmu") else c) for n, c in entries]
         write_atomically(output / ssp.name, archive_bytes(rewritten))
     headers = source / "include"
     if headers.is_dir():
         (output / "include").mkdir(parents=True, exist_ok=True)
         for header in sorted(headers.glob("*.h")):
             shutil.copyfile(header, output / "include" / header.name)
-    print(f"{len(fmus)} FMUs with {arguments.library} as binaries/{arguments.platform} in {output}/")
+    platforms = ", ".join(f"binaries/{p}" for p in libraries)
+    print(f"{len(fmus)} FMUs with {platforms} in {output}/")
 
 
 def merged_fmu(parts):
@@ -155,8 +170,7 @@ def main(argv):
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     commands = parser.add_subparsers(dest="command", required=True)
     p = commands.add_parser("package")
-    p.add_argument("--library", required=True)
-    p.add_argument("--platform", required=True, choices=sorted(LIBRARY_SUFFIX))
+    p.add_argument("--library", required=True, action="append", metavar="PLATFORM=PATH")
     p.add_argument("--source", default="fmu")
     p.add_argument("--output", default="dist")
     m = commands.add_parser("merge")

@@ -1,7 +1,8 @@
 """The distribution build (tools/build-dist.sh, run by the test command before the tests):
-dist/ holds the same FMUs and system structures as fmu/, with a binary that loads on glibc 2.17
-and later, and behaves bit for bit as the host build's; the shipped binaries are stripped; and
-tools/dist.py merges the builds of several platforms into one FMU."""
+dist/ holds the same FMUs and system structures as fmu/, with a linux64 binary that loads on
+glibc 2.17 and later, and behaves bit for bit as the host build's; the shipped binaries are
+stripped; and tools/dist.py merges the builds of several platforms into one FMU. The win64
+binaries are tested under wine (test_windows.py)."""
 
 import pathlib
 import re
@@ -48,9 +49,9 @@ def test_portable_fmu_needs_at_most_glibc_2_17_and_validates(path, tmp_path):
     newest = newest_glibc(binary_of(portable, tmp_path))
     assert newest <= BASELINE, f"{portable.name} needs GLIBC_{'.'.join(map(str, newest))}"
     assert validate_fmu(str(portable)) == []
-    # Everything but the binary is the host build's.
+    # Everything but the binaries is the host build's; the distribution adds win64's.
     with zipfile.ZipFile(path) as host, zipfile.ZipFile(portable) as dist:
-        assert sorted(host.namelist()) == sorted(dist.namelist())
+        assert sorted(host.namelist() + [f"binaries/win64/{path.stem}.dll"]) == sorted(dist.namelist())
         for name in host.namelist():
             if not name.startswith("binaries/"):
                 assert host.read(name) == dist.read(name), name

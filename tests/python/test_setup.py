@@ -34,21 +34,36 @@ def run_setup(tmp_path, installed):
     return done, (log.read_text() if log.exists() else "")
 
 
+# The packages installed without their recommendations (tests/setup.sh, LEAN_DEBIAN_PACKAGES).
+LEAN = ["wine", "wine64", "gcc-mingw-w64-x86-64", "binutils-mingw-w64-x86-64"]
+
+
 def test_a_debian_package_that_is_not_installed_is_installed_whatever_files_lie_around(tmp_path):
     """The defect of the old glob: libclang-cpp.so.14 on a fresh machine passed for libclang,
     and libclang-dev was never installed. The package manager is asked instead; when even the
     install leaves the package missing, the set-up stops and names it."""
-    done, apt_calls = run_setup(tmp_path, installed=["binutils", "gcc", "g++", "chromium", "chromium-driver"])
+    done, apt_calls = run_setup(tmp_path, installed=["binutils", "gcc", "g++", "chromium", "chromium-driver", *LEAN])
     assert "install -y -qq libclang-dev" in apt_calls, apt_calls
     assert done.returncode == 1
     assert "the Debian package libclang-dev is still not installed" in done.stderr, done.stderr
 
 
 def test_installed_debian_packages_are_not_installed_again(tmp_path):
-    done, apt_calls = run_setup(tmp_path, installed=["libclang-dev", "binutils", "gcc", "g++", "chromium", "chromium-driver"])
+    done, apt_calls = run_setup(tmp_path, installed=["libclang-dev", "binutils", "gcc", "g++", "chromium",
+                                                     "chromium-driver", *LEAN])
     assert apt_calls == ""
     # This machine's own libclang.so (libclang-dev was installed by the real set-up) is found.
     assert done.returncode == 0, done.stderr
+
+
+def test_wine_and_mingw_are_installed_without_their_recommendations(tmp_path):
+    """wine recommends its 32-bit half, which no test uses: the lean packages go in an install
+    of their own, with --no-install-recommends, and are checked like the others."""
+    done, apt_calls = run_setup(tmp_path, installed=["libclang-dev", "binutils", "gcc", "g++", "chromium",
+                                                     "chromium-driver", "wine64"])
+    assert "install -y -qq --no-install-recommends wine gcc-mingw-w64-x86-64 binutils-mingw-w64-x86-64" in apt_calls, apt_calls
+    assert done.returncode == 1
+    assert "the Debian package wine is still not installed" in done.stderr, done.stderr
 
 
 def check_pins(tmp_path, lines):
