@@ -568,7 +568,13 @@ fn history_plot(
             });
         }
     }
-    let title = format!("{}: {signal}, realisation {}", point.label, case.label);
+    // The realisation: what the case's label adds to the design point's.
+    let realisation = case.label.strip_prefix(point.label.as_str()).unwrap_or(&case.label).trim_start_matches(", ");
+    let title = if realisation.is_empty() {
+        format!("{}: {signal}", point.label)
+    } else {
+        format!("{}: {signal}, {realisation}", point.label)
+    };
     let mut svg = String::new();
     {
         let fail = plot_error(path);
