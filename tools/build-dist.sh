@@ -116,9 +116,10 @@ for binary in "$DLL" "$EXE"; do
     fi
     imports=$(x86_64-w64-mingw32-objdump -p "$binary" | sed -n 's/^\s*DLL Name: //p' | tr 'A-Z' 'a-z' | sort -u)
     for dll in $imports; do
+        # The API sets (api-ms-win-*) are Windows' own names for its system DLLs.
+        case "$dll" in api-ms-win-*) continue ;; esac
         case " $ALLOWED_DLLS " in
             *" $dll "*) ;;
-            api-ms-win-*) ;;
             *) echo "tools/build-dist.sh: $binary imports $dll, which Windows does not ship" >&2; exit 1 ;;
         esac
     done
