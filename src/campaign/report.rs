@@ -12,7 +12,6 @@ use std::collections::{BTreeMap, BTreeSet};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
-use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::store::{table_of, SearchRecord, Store, StoredCase};
@@ -236,12 +235,13 @@ fn mean_curve(cases: &[&StoredCase], metric: &str) -> Option<Vec<(f64, f64)>> {
     Some(line)
 }
 
-/// A line of a plot: its legend, points, colour and whether it is a reference (drawn thin).
+/// A line of a plot: its legend, points, colour and whether it is a reference line (a target,
+/// a limit, a marked frequency), drawn thin.
 struct Line {
     legend: String,
     points: Vec<(f64, f64)>,
     colour: RGBAColor,
-    dashed: bool,
+    reference: bool,
 }
 
 /// Lines on a logarithmic frequency axis, in dB; false when there is nothing to draw.
@@ -285,7 +285,7 @@ where
     for line in lines {
         // A reference line (a target, a limit, a marked frequency) thin, a curve thick: each
         // one polyline, so that what a plot draws can be counted.
-        let style = line.colour.stroke_width(if line.dashed { 1 } else { 2 });
+        let style = line.colour.stroke_width(if line.reference { 1 } else { 2 });
         chart
             .draw_series(LineSeries::new(line.points.iter().copied(), style))
             .map_err(fail)?
@@ -298,29 +298,24 @@ where
 
 /// The transmissibility curves of a metric, one line per level of a sweep (the mean in dB of
 /// the cases at that level), at most [`MOST_CURVES`] to a plot: returns the plots written.
-fn curve_plots(stem: &Path, sweep: &Sweep, metric: &str) -> Result<Vec<PathBuf>, CampaignError> {
+fn curve_plots(folder: &Path, stem: &str, sweep: &Sweep, metric: &str) -> Result<Vec<PathBuf>, CampaignError> {
     let lines: Vec<Line> = sweep
         .levels
         .iter()
         .filter_map(|(level, cases)| Some((format!("{} = {level}", sweep.column), mean_curve(cases, metric)?)))
         .enumerate()
-        .map(|(k, (legend, points))| Line { legend, points, colour: Palette99::pick(k).to_rgba(), dashed: false })
+        .map(|(k, (legend, points))| Line { legend, points, colour: Palette99::pick(k).to_rgba(), reference: false })
         .collect();
     let parts = lines.len().div_ceil(MOST_CURVES);
     let mut written = Vec::new();
     for (part, chunk) in lines.chunks(MOST_CURVES).enumerate() {
-        let (path, title) = if parts > 1 {
-            (
-                stem.with_file_name(format!(
-                    "{}-{}.svg",
-                    stem.file_name().unwrap_or_default().to_string_lossy(),
-                    part + 1
-                )),
-                format!("{metric}: transmissibility by {} ({} of {parts})", sweep.title, part + 1),
-            )
+        let (file, title) = if parts > 1 {
+            let n = part + 1;
+            (format!("{stem}-{n}.svg"), format!("{metric}: transmissibility by {} ({n} of {parts})", sweep.title))
         } else {
-            (stem.with_extension("svg"), format!("{metric}: transmissibility by {}", sweep.title))
+            (format!("{stem}.svg"), format!("{metric}: transmissibility by {}", sweep.title))
         };
+        let path = folder.join(file);
         if frequency_plot(&path, &title, chunk)? {
             written.push(path);
         }
@@ -490,7 +485,7 @@ fn design_plot(
     let n = done.len();
     if let Some(points) = mean_curve(&done, name) {
         let legend = if n > 1 { format!("closed loop (mean of {n} realisations)") } else { "closed loop".into() };
-        lines.push(Line { legend, points, colour: BLUE.to_rgba(), dashed: false });
+        lines.push(Line { legend, points, colour: BLUE.to_rgba(), reference: false });
     }
     if let Some(points) = mean_curve(open, name) {
         let offsets: BTreeSet<u64> = metrics.iter().filter(|m| m.relative).map(|m| m.offset.to_bits()).collect();
@@ -501,12 +496,12 @@ fn design_plot(
                 legend: format!("target: open loop - {} dB", number(offset)),
                 points: target,
                 colour: RED.to_rgba(),
-                dashed: true,
+                reference: true,
             });
         }
         lines.insert(
             usize::from(!lines.is_empty()),
-            Line { legend: "open loop".into(), points, colour: BLACK.to_rgba(), dashed: false },
+            Line { legend: "open loop".into(), points, colour: BLACK.to_rgba(), reference: false },
         );
     }
     if lines.is_empty() {
@@ -525,7 +520,7 @@ fn design_plot(
                     legend: format!("{} Hz ({})", number(f), m.name),
                     points: vec![(f, low), (f, high)],
                     colour: RGBColor(120, 120, 120).to_rgba(),
-                    dashed: true,
+                    reference: true,
                 });
             }
         }
@@ -554,8 +549,13 @@ fn history_plot(
     }
     let (t0, t1) = (high[0].0, high[high.len() - 1].0.max(high[0].0 + 1e-9));
     let mut lines = vec![
-        Line { legend: format!("{signal}: largest in each span"), points: high, colour: BLUE.to_rgba(), dashed: false },
-        Line { legend: format!("{signal}: least in each span"), points: low, colour: BLUE.mix(0.5), dashed: false },
+        Line {
+            legend: format!("{signal}: largest in each span"),
+            points: high,
+            colour: BLUE.to_rgba(),
+            reference: false,
+        },
+        Line { legend: format!("{signal}: least in each span"), points: low, colour: BLUE.mix(0.5), reference: false },
     ];
     if let Some(limit) = envelope.limit.filter(|l| *l > 0.0 && l.is_finite()) {
         let name = metric.limit.as_deref().unwrap_or("limit");
@@ -564,7 +564,7 @@ fn history_plot(
                 legend,
                 points: vec![(t0, sign * limit), (t1, sign * limit)],
                 colour: RED.to_rgba(),
-                dashed: true,
+                reference: true,
             });
         }
     }
@@ -578,7 +578,7 @@ fn history_plot(
     let mut svg = String::new();
     {
         let fail = plot_error(path);
-        let root: DrawingArea<SVGBackend, Shift> = SVGBackend::with_string(&mut svg, (720, 400)).into_drawing_area();
+        let root = SVGBackend::with_string(&mut svg, (720, 400)).into_drawing_area();
         root.fill(&WHITE).map_err(&fail)?;
         let mut chart = ChartBuilder::on(&root)
             .caption(title, ("sans-serif", 14))
@@ -787,7 +787,7 @@ pub fn write_report(folder: &Path) -> Result<PathBuf, CampaignError> {
             }
         }
         for m in &curve_metrics {
-            for file in curve_plots(&out.join(format!("{stem}-curves-{}", slug(m))), sweep, m)? {
+            for file in curve_plots(&out, &format!("{stem}-curves-{}", slug(m)), sweep, m)? {
                 image(&mut html, &file, &format!("transmissibility of {m} by {}", sweep.title));
             }
         }

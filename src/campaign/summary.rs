@@ -191,19 +191,10 @@ pub fn design_points<'a>(cases: &'a [StoredCase], layout: &Layout) -> Vec<Design
     type Key = (String, String, Vec<(String, String)>);
     let mut index: std::collections::HashMap<Key, usize> = Default::default();
     for case in cases {
-        let mut own = None;
-        let columns: Vec<(String, String)> = case
-            .columns
-            .iter()
-            .filter(|(name, value)| {
-                let is_realisation = realisation.is_some_and(|r| &r.column == name);
-                if is_realisation {
-                    own = Some(value.clone());
-                }
-                !is_realisation
-            })
-            .cloned()
-            .collect();
+        let is_realisation = |name: &String| realisation.is_some_and(|r| &r.column == name);
+        let own = case.columns.iter().find(|(name, _)| is_realisation(name)).map(|(_, value)| value.clone());
+        let columns: Vec<(String, String)> =
+            case.columns.iter().filter(|(name, _)| !is_realisation(name)).cloned().collect();
         let label = match (&own, realisation) {
             (Some(value), Some(r)) => {
                 let piece = format!("{}={value}", r.column);

@@ -1,8 +1,8 @@
 """The win64 side of the distribution build (tools/build-dist.sh), run where Windows programs run
 on this machine: under wine.
 
-- Every dist/ FMU, and every FMU inside dist/*.ssp, carries binaries/win64/<id>.dll beside
-  binaries/linux64/<id>.so; each DLL is a stripped PE32+ x86-64 library that imports only DLLs
+- Every dist/ FMU carries binaries/win64/<id>.dll beside binaries/linux64/<id>.so (the FMUs
+  inside dist/*.ssp are those of dist/: test_dist.py); each DLL is a stripped PE32+ x86-64 library that imports only DLLs
   Windows 10 ships (no MinGW runtime DLL).
 - A C driver (fmu_driver.c), compiled with gcc and with MinGW from the same source, takes each
   FMU through the whole call sequence (instantiate with its resources at a Windows-style
@@ -127,14 +127,6 @@ def test_the_windows_command_imports_only_windows_dlls():
                                                        check=True).stdout
     imports = windows_imports(exe)
     assert all(d in WINDOWS_DLLS or d.startswith("api-ms-win-") for d in imports), imports
-
-
-def test_the_fmus_in_every_ssp_are_the_ones_of_dist():
-    for ssp in DIST.glob("*.ssp"):
-        with zipfile.ZipFile(ssp) as archive:
-            for name in archive.namelist():
-                if name.endswith(".fmu"):
-                    assert archive.read(name) == (DIST / pathlib.Path(name).name).read_bytes(), f"{ssp.name}: {name}"
 
 
 @pytest.mark.parametrize("fmu", FMUS, ids=lambda p: p.stem)
