@@ -69,6 +69,49 @@ fn measure(stepping: i32, inputs: &[u32], outputs: &[u32], picked: [usize; 2]) -
     }
 }
 
+/// The read bandwidth, bytes/s, of one core over a buffer of `bytes` (which fits its L2 cache
+/// but not its L1): the best of many passes, each summing the buffer with AVX2 loads.
+fn l2_bandwidth(bytes: usize) -> f64 {
+    let buffer: Vec<f64> = (0..bytes / 8).map(|k| k as f64 * 1e-9).collect();
+    let mut best = f64::INFINITY;
+    let mut total = 0.0;
+    for _ in 0..2000 {
+        let begin = Instant::now();
+        total += sum(&buffer);
+        best = best.min(begin.elapsed().as_secs_f64());
+    }
+    std::hint::black_box(total);
+    bytes as f64 / best
+}
+
+/// Thirty-two independent sums (eight AVX2 registers), so that the loads, not the adds'
+/// latency, bound the loop.
+fn sum(values: &[f64]) -> f64 {
+    #[cfg(target_arch = "x86_64")]
+    {
+        #[target_feature(enable = "avx2")]
+        unsafe fn wide(values: &[f64]) -> f64 {
+            narrow(values)
+        }
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU has AVX2, checked just above.
+            return unsafe { wide(values) };
+        }
+    }
+    narrow(values)
+}
+
+#[inline(always)]
+fn narrow(values: &[f64]) -> f64 {
+    let mut sums = [0.0; 32];
+    for chunk in values.chunks_exact(32) {
+        for (s, &x) in sums.iter_mut().zip(chunk) {
+            *s += x;
+        }
+    }
+    sums.iter().sum()
+}
+
 fn main() {
     let spec = mvms::models::find_by_identifier("MvmsCB").expect("MvmsCB");
     let table = (spec.variables)();
@@ -84,10 +127,23 @@ fn main() {
     let outputs = names(mvms::model::Causality::Output);
     let position = |name: &str| outputs.iter().position(|&vr| table.get(vr).map(|v| v.name) == Some(name)).expect(name);
     let picked = [position("d_interferometer1"), position("a_top_plate_z")];
-    let (n, m, p) = (222usize, used.len(), outputs.len());
+    // The plant as the FMU forms it, from the same file, for its sizes and its modal form's
+    // bytes per step.
+    let data = mvms::io::plant_data::PlantData::read(
+        &std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("data/mvms_cb.plant"),
+    )
+    .expect("data/mvms_cb.plant");
+    let system = mvms::models::mvms_cb::system(&data, &[("actuators", 2.0)]).expect("the voltage-mode plant");
+    let (n, m, p) = (system.states(), system.inputs(), system.outputs());
+    assert_eq!((m, p), (used.len(), outputs.len()));
+    let mut block = mvms::lti::ModalBlock::new(
+        mvms::lti::ModalForm::with_stored(&system, &data.decompositions).expect("the stored modal form"),
+    );
+    block.advance(STEP).expect("a step");
+    let modal_bytes = block.bytes_per_step();
 
     println!(
-        "MvmsCB (voltage mode), h = 1e-4 s, {STEPS} steps, best of 3; {m} inputs set and {p} outputs read every step"
+        "MvmsCB (voltage mode: {n} states), h = 1e-4 s, {STEPS} steps, best of 3; {m} inputs set and {p} outputs read every step"
     );
     let modal = measure(1, &used, &outputs, picked);
     let dense = measure(2, &used, &outputs, picked);
@@ -95,13 +151,28 @@ fn main() {
     // dense Ad x (n^2), Bd u (n m), C x (p n), D u (p m).
     let modal_flops = 2.0 * (n * m + 2 * n + p * n + p * m) as f64;
     let dense_flops = 2.0 * (n * n + n * m + p * n + p * m) as f64;
-    for (name, r, flops) in [("modal", &modal, modal_flops), ("dense", &dense, dense_flops)] {
+    // Bytes of step matrices per step: the modal form's packed panels (lti/panel.rs) and its
+    // 2x2 blocks, as the plant's own ModalBlock counts them; dense Ad, Bd, C and D at most.
+    let dense_bytes = 8 * (n * n + n * m + p * n + p * m);
+    let bandwidth = l2_bandwidth(modal_bytes);
+    println!(
+        "  this core reads a {:.0} kB buffer that sits in its L2 cache at {:.0} GB/s (the best of 2000 passes, AVX2 loads): \
+         the modal step's matrices alone take {:.0} ns at that rate",
+        modal_bytes as f64 / 1e3,
+        bandwidth / 1e9,
+        modal_bytes as f64 / bandwidth * 1e9,
+    );
+    for (name, r, flops, bytes) in
+        [("modal", &modal, modal_flops, modal_bytes), ("dense", &dense, dense_flops, dense_bytes)]
+    {
         println!(
-            "  {name:5} form: {:7.1} ns/step ({:5.0}x faster than real time), {:6.0} flop/step, {:5.2} GFLOP/s; instantiate + first step {:6.1} ms",
+            "  {name:5} form: {:7.1} ns/step ({:5.0}x faster than real time), {:6.0} flop/step, {:5.2} GFLOP/s, {:4.0} kB/step ({:3.0} GB/s); instantiate + first step {:6.1} ms",
             r.ns_per_step,
             STEP / (r.ns_per_step * 1e-9),
             flops,
             flops / r.ns_per_step,
+            bytes as f64 / 1e3,
+            bytes as f64 / r.ns_per_step,
             r.instantiate_ms
         );
     }

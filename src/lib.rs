@@ -16,6 +16,7 @@ pub mod campaign;
 pub mod control;
 #[cfg(feature = "cli")]
 pub mod cosim;
+pub mod digest;
 pub mod estimate;
 pub mod fmi2;
 pub mod io;

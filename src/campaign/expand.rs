@@ -6,7 +6,7 @@ use std::path::PathBuf;
 
 use super::file::{Campaign, Distribution, Factor, Overrides, Sampling};
 use crate::cosim::VariablePath;
-use crate::io::plant_data::fnv1a;
+use crate::digest::fnv1a;
 use crate::noise::SampleStream;
 
 /// The id of the first baseline case (the others are -1, -2, ...: [`Campaign::baseline_ids`]);

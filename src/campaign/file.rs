@@ -765,7 +765,7 @@ impl Campaign {
                 }
             }
         }
-        let digest = format!("{:016x}", crate::io::plant_data::fnv1a(text.as_bytes()));
+        let digest = format!("{:016x}", crate::digest::fnv1a(text.as_bytes()));
         Ok(Campaign {
             path: path.to_path_buf(),
             digest,

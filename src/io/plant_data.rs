@@ -4,7 +4,7 @@
 //! Binary, little-endian, so that 100 x 100 matrices load in microseconds and bit for bit:
 //!
 //! ```text
-//! magic "MVMSPLNT", u32 version (1), u32 dofs n, u32 flags (bit 0: damping present),
+//! magic "MVMSPLNT", u32 version (2), u32 dofs n, u32 flags (bit 0: damping present),
 //! u32 ground groups G, u32 modal rows R, u32 ports P,
 //! f64[n*n] mass, f64[n*n] stiffness, [f64[n*n] damping]   (column-major)
 //! G x { u16 name length, name (UTF-8), u32 row count, u32 rows[] }   (0-based rows)
@@ -12,11 +12,19 @@
 //! P x { u16 name length, name, f64[n] vector }
 //! u16 description length, description
 //! u32 defaults D, D x { u16 name length, name, f64 value }
+//! u32 decompositions K, K x { u64 matrix digest, u32 size s, f64[s*s] V (column-major),
+//!                             u32 blocks B, B x { u32 first column, u32 size (1 or 2), f64[4] } }
 //! u64 FNV-1a of every byte before it
 //! ```
 //!
+//! Version 1 files end after the defaults (no decompositions) and are still read.
+//!
 //! The defaults are start values of the FMU's parameters that this plant brings along (the
-//! damping ratio `mvms export-plant --xi` chose, for example).
+//! damping ratio `mvms export-plant --xi` chose, for example). The decompositions are the
+//! eigen-decompositions of the coupled components of the plant's system matrix for the
+//! settings its writer chose (`lti::ComponentDecomposition`): they spare an instance the
+//! eigenvalue computation, and a decomposition that does not reproduce the matrix it names
+//! is refused when the instance is built (docs/models.md 2.4).
 //!
 //! [`PlantData::check`] runs at every read: sizes, finiteness, symmetry of M, K (and C),
 //! positive definiteness of M, rows in range, unique names, and the checksum (a truncated or
@@ -36,12 +44,12 @@ pub const MAGIC: &[u8; 8] = b"MVMSPLNT";
 pub const MAX_DOFS: usize = 5_000;
 /// The largest plant file [`PlantData::read`] opens.
 pub const MAX_FILE_BYTES: u64 = 3 * (MAX_DOFS * MAX_DOFS * 8) as u64 + (64 << 20);
-pub const VERSION: u32 = 1;
+pub const VERSION: u32 = 2;
+/// The oldest version this build reads.
+pub const FIRST_VERSION: u32 = 1;
 
-/// The 64-bit FNV-1a digest (of a plant file's body; also what a campaign records of its file).
-pub fn fnv1a(bytes: &[u8]) -> u64 {
-    bytes.iter().fold(0xcbf2_9ce4_8422_2325u64, |h, b| (h ^ u64::from(*b)).wrapping_mul(0x0100_0000_01b3))
-}
+use crate::digest::fnv1a;
+use crate::lti::ComponentDecomposition;
 
 /// Reads the binary layout in order, refusing to run past the end.
 struct Cursor<'a> {
@@ -102,6 +110,36 @@ fn put_matrix(out: &mut Vec<u8>, m: &DMatrix<f64>) {
     }
 }
 
+/// The decompositions section (version 2); each count is bounded by the bytes left before
+/// anything is allocated, as elsewhere in the file.
+fn read_decompositions(c: &mut Cursor) -> Result<Vec<ComponentDecomposition>, PlantDataError> {
+    let count = c.u32("the decompositions")?;
+    // A decomposition takes at least 8 + 4 + 8 + 4 bytes (one state, no block).
+    let mut list = Vec::with_capacity(count.min(c.remaining() / 24));
+    for k in 0..count {
+        let what = format!("decomposition {}", k + 1);
+        let digest = c.take(8, &what)?;
+        let matrix_digest = u64::from_le_bytes(digest.try_into().expect("8 bytes"));
+        let size = c.u32(&what)?;
+        if size > 2 * MAX_DOFS + 64 {
+            return Err(PlantDataError::Format(format!("{what} announces {size} states, more than a plant has")));
+        }
+        let vectors = DMatrix::from_vec(size, size, c.f64s(size * size, &what)?);
+        let blocks = c.u32(&what)?;
+        if blocks > size {
+            return Err(PlantDataError::Format(format!("{what} announces {blocks} blocks for {size} states")));
+        }
+        let mut list_of_blocks = Vec::with_capacity(blocks);
+        for _ in 0..blocks {
+            let (start, block) = (c.u32(&what)?, c.u32(&what)?);
+            let e = c.f64s(4, &what)?;
+            list_of_blocks.push((start, block, [e[0], e[1], e[2], e[3]]));
+        }
+        list.push(ComponentDecomposition { matrix_digest, vectors, blocks: list_of_blocks });
+    }
+    Ok(list)
+}
+
 impl PlantData {
     pub fn to_bytes(&self) -> Vec<u8> {
         let n = self.dofs();
@@ -144,6 +182,20 @@ impl PlantData {
             put_text(&mut out, name);
             out.extend_from_slice(&value.to_le_bytes());
         }
+        out.extend_from_slice(&(self.decompositions.len() as u32).to_le_bytes());
+        for d in &self.decompositions {
+            out.extend_from_slice(&d.matrix_digest.to_le_bytes());
+            out.extend_from_slice(&(d.vectors.nrows() as u32).to_le_bytes());
+            put_matrix(&mut out, &d.vectors);
+            out.extend_from_slice(&(d.blocks.len() as u32).to_le_bytes());
+            for &(start, size, entries) in &d.blocks {
+                out.extend_from_slice(&(start as u32).to_le_bytes());
+                out.extend_from_slice(&(size as u32).to_le_bytes());
+                for x in entries {
+                    out.extend_from_slice(&x.to_le_bytes());
+                }
+            }
+        }
         let digest = fnv1a(&out);
         out.extend_from_slice(&digest.to_le_bytes());
         out
@@ -157,8 +209,10 @@ impl PlantData {
         let (body, digest) = bytes.split_at(bytes.len() - 8);
         let mut c = Cursor { bytes: body, at: 8 };
         let version = c.u32("the header")?;
-        if version != VERSION as usize {
-            return Err(PlantDataError::Format(format!("version {version}, this build reads version {VERSION}")));
+        if !(FIRST_VERSION as usize..=VERSION as usize).contains(&version) {
+            return Err(PlantDataError::Format(format!(
+                "version {version}, this build reads versions {FIRST_VERSION} to {VERSION}"
+            )));
         }
         let n = c.u32("the header")?;
         if n > MAX_DOFS {
@@ -210,10 +264,21 @@ impl PlantData {
             let value = c.f64s(1, "a default's value")?[0];
             defaults.push((name, value));
         }
+        let decompositions = if version >= 2 { read_decompositions(&mut c)? } else { Vec::new() };
         if c.at != body.len() {
-            return Err(PlantDataError::Format(format!("{} bytes follow the defaults", body.len() - c.at)));
+            return Err(PlantDataError::Format(format!("{} bytes follow the last section", body.len() - c.at)));
         }
-        let data = PlantData { mass, stiffness, damping, ground, modal, ports: port_list, description, defaults };
+        let data = PlantData {
+            mass,
+            stiffness,
+            damping,
+            ground,
+            modal,
+            ports: port_list,
+            description,
+            defaults,
+            decompositions,
+        };
         data.check()?;
         Ok(data)
     }
@@ -255,6 +320,7 @@ mod tests {
             ports: vec![Port { name: "tip".into(), vector: DVector::from_vec(vec![1.0, 0.0, 0.0]) }],
             description: "three masses".into(),
             defaults: vec![("xi".into(), 0.02)],
+            decompositions: Vec::new(),
         }
     }
 

@@ -2,12 +2,14 @@
 //! zero-order-hold discretisation and frequency response.
 
 mod modal;
+mod panel;
 
-pub use modal::{ModalBlock, ModalDiscrete, ModalError, ModalForm};
+pub use modal::{component_digest, ComponentDecomposition, ModalBlock, ModalDiscrete, ModalError, ModalForm};
+use panel::PanelMatrix;
 
 use std::ops::Range;
 
-use nalgebra::{Complex, DMatrix, DVector};
+use nalgebra::{Complex, DMatrix};
 
 /// The largest 1-norm of [[A, B], [0, 0]] h whose exponential is formed (see
 /// `StateSpace::discretize_zoh`).
@@ -126,13 +128,10 @@ impl StateSpace {
             .filter(|blocks| zero_outside(&ad, blocks))
             .unwrap_or_else(|| std::iter::once(0..n).collect());
         let bd = exponential.view((0, n), (n, m)).into_owned();
-        let block_inputs = blocks
-            .iter()
-            .map(|rows| {
-                (0..m).filter(|&j| bd.view((rows.start, j), (rows.len(), 1)).iter().any(|&x| x != 0.0)).collect()
-            })
-            .collect();
-        Ok(DiscreteStateSpace { ad, bd, blocks, block_inputs, step })
+        // The exponential of a block-diagonal A is block diagonal, and the Pade approximant
+        // keeps the zeros exact (`zero_outside` checked it): the packing skips them.
+        let packed = PanelMatrix::new(&exponential.view((0, 0), (n, n + m)).into_owned());
+        Ok(DiscreteStateSpace { ad, bd, blocks, packed, step })
     }
 
     /// The complex gain matrix C (j omega I - A)^-1 B + D at `omega` rad/s.
@@ -158,10 +157,10 @@ pub struct DiscreteStateSpace {
     /// (`sum_of_paths`) steps each filter on its own, at a cost of the sum of n_k^2 rather
     /// than n^2.
     blocks: Vec<Range<usize>>,
-    /// Per block, the inputs whose columns of Bd are not zero on its rows: a filter of a bank
-    /// reads a few of the inputs, and skipping the others' exact zeros halves Bd u for the
-    /// six-DoF MPLAT controller.
-    block_inputs: Vec<Vec<usize>>,
+    /// [Ad, Bd] packed for the step (panel.rs): the rows of a filter of a bank read only its
+    /// own states and the inputs it takes, and the packing stores only those, so a bank steps
+    /// each filter on its own at a cost of the sum of n_k (n_k + m_k) rather than n (n + m).
+    packed: PanelMatrix,
     step: f64,
 }
 
@@ -181,21 +180,16 @@ impl DiscreteStateSpace {
         &self.blocks
     }
 
-    /// x <- Ad x + Bd u, without allocating (`scratch` has the length of x). Block by block,
-    /// Ad x then Bd u column by column over the inputs the block reads: the entries left out
-    /// are exact zeros, so each row sums the same products in the same order as the dense
-    /// products would (a skipped 0 u_j adds a zero, which changes no sum but the sign of a zero).
+    /// x <- Ad x + Bd u, with `joined` = [x; u], without allocating (`scratch` has the length
+    /// of x). Each x_i adds Ad's entries then Bd's in column order, one fused multiply-add
+    /// each, over the entries that are not zero (a skipped 0 u_j adds a zero, which changes no
+    /// sum but the sign of a zero).
     #[inline]
-    pub fn advance(&self, x: &mut DVector<f64>, u: &DVector<f64>, scratch: &mut DVector<f64>) {
-        for (block, inputs) in self.blocks.iter().zip(&self.block_inputs) {
-            let (at, n) = (block.start, block.len());
-            let mut rows = scratch.rows_mut(at, n);
-            rows.gemv(1.0, &self.ad.view((at, at), (n, n)), &x.rows(at, n), 0.0);
-            for &j in inputs {
-                rows.axpy(u[j], &self.bd.column(j).rows(at, n), 1.0);
-            }
-        }
-        x.copy_from(scratch);
+    pub fn advance(&self, joined: &mut [f64], scratch: &mut [f64]) {
+        let n = self.ad.nrows();
+        scratch.fill(0.0);
+        self.packed.accumulate(scratch, joined);
+        joined[..n].copy_from_slice(scratch);
     }
 }
 
@@ -246,19 +240,9 @@ pub struct ZohCache {
     /// Most recently used first; keyed by the exact bits of the step.
     entries: Vec<DiscreteStateSpace>,
     capacity: usize,
-    /// Per output, the columns of C and of D from its first to its last entry that is not
-    /// zero: a bank's outputs each read the states of a few filters.
-    spans: Vec<(Range<usize>, Range<usize>)>,
-}
-
-/// The columns of each row of `m` from its first entry that is not zero to its last.
-fn row_spans(m: &DMatrix<f64>) -> Vec<Range<usize>> {
-    m.row_iter()
-        .map(|row| match (row.iter().position(|&x| x != 0.0), row.iter().rposition(|&x| x != 0.0)) {
-            (Some(first), Some(last)) => first..last + 1,
-            _ => 0..0,
-        })
-        .collect()
+    /// [C, D] packed for the outputs (panel.rs): a bank's outputs each read the states of a
+    /// few filters, and the packing stores only those.
+    observation: PanelMatrix,
 }
 
 impl ZohCache {
@@ -267,8 +251,8 @@ impl ZohCache {
     pub const DEFAULT_CAPACITY: usize = 8;
 
     pub fn new(system: StateSpace) -> Self {
-        let spans = row_spans(&system.c).into_iter().zip(row_spans(&system.d)).collect();
-        ZohCache { system, entries: Vec::new(), capacity: Self::DEFAULT_CAPACITY, spans }
+        let observation = PanelMatrix::side_by_side(&system.c, &system.d);
+        ZohCache { system, entries: Vec::new(), capacity: Self::DEFAULT_CAPACITY, observation }
     }
 
     pub fn system(&self) -> &StateSpace {
@@ -302,22 +286,13 @@ impl ZohCache {
         Ok(&self.entries[0])
     }
 
-    /// y <- C x + D u of the continuous system (the same at every step size), without
-    /// allocating. Each output sums over its spans only, in the dense products' order: the
-    /// entries left out are exact zeros.
+    /// y <- C x + D u of the continuous system (the same at every step size), with `joined` =
+    /// [x; u], without allocating. Each output adds C's entries then D's in column order, one
+    /// fused multiply-add each, over the entries that are not zero.
     #[inline]
-    pub fn output(&self, x: &DVector<f64>, u: &DVector<f64>, y: &mut DVector<f64>) {
-        let (c, d) = (&self.system.c, &self.system.d);
-        for (i, (states, inputs)) in self.spans.iter().enumerate() {
-            let mut sum = 0.0;
-            for k in states.clone() {
-                sum += c[(i, k)] * x[k];
-            }
-            for j in inputs.clone() {
-                sum += d[(i, j)] * u[j];
-            }
-            y[i] = sum;
-        }
+    pub fn output(&self, joined: &[f64], y: &mut [f64]) {
+        y.fill(0.0);
+        self.observation.accumulate(y, joined);
     }
 }
 
@@ -326,10 +301,10 @@ impl ZohCache {
 #[derive(Debug, Clone)]
 pub struct LinearBlock {
     zoh: ZohCache,
-    state: DVector<f64>,
-    scratch: DVector<f64>,
-    input: DVector<f64>,
-    output: DVector<f64>,
+    /// [x; u]: the state and the held inputs side by side, as the packed products read them.
+    joined: Vec<f64>,
+    scratch: Vec<f64>,
+    output: Vec<f64>,
 }
 
 impl LinearBlock {
@@ -338,43 +313,48 @@ impl LinearBlock {
         let (n, m, p) = (system.states(), system.inputs(), system.outputs());
         LinearBlock {
             zoh: ZohCache::new(system),
-            state: DVector::zeros(n),
-            scratch: DVector::zeros(n),
-            input: DVector::zeros(m),
-            output: DVector::zeros(p),
+            joined: vec![0.0; n + m],
+            scratch: vec![0.0; n],
+            output: vec![0.0; p],
         }
+    }
+
+    fn states(&self) -> usize {
+        self.scratch.len()
     }
 
     /// The inputs held from now on.
     pub fn input_mut(&mut self) -> &mut [f64] {
-        self.input.as_mut_slice()
+        let n = self.states();
+        &mut self.joined[n..]
     }
 
     /// y = C x + D u for the current state and inputs.
     pub fn update_output(&mut self) -> &[f64] {
-        self.zoh.output(&self.state, &self.input, &mut self.output);
-        self.output.as_slice()
+        self.zoh.output(&self.joined, &mut self.output);
+        &self.output
     }
 
     pub fn output(&self) -> &[f64] {
-        self.output.as_slice()
+        &self.output
     }
 
     /// Advances the state over `step` with the inputs held, then updates the outputs. On
     /// error (a step the exponential cannot take) the state is unchanged.
     pub fn advance(&mut self, step: f64) -> Result<&[f64], LtiError> {
         let discrete = self.zoh.get(step)?;
-        discrete.advance(&mut self.state, &self.input, &mut self.scratch);
+        discrete.advance(&mut self.joined, &mut self.scratch);
         Ok(self.update_output())
     }
 
     pub fn state(&self) -> &[f64] {
-        self.state.as_slice()
+        &self.joined[..self.states()]
     }
 
     /// Restores a state saved with [`LinearBlock::state`].
     pub fn set_state(&mut self, state: &[f64]) -> Result<(), LtiError> {
-        restore_state(&mut self.state, state)
+        let n = self.states();
+        restore_slice(&mut self.joined[..n], state)
     }
 }
 
@@ -395,10 +375,26 @@ pub enum Stepper {
 }
 
 impl Stepper {
+    /// # Errors
+    /// A [`ModalError`] when the modal form is asked for and `system` has none.
     pub fn new(system: StateSpace, stepping: Stepping) -> Result<Self, ModalError> {
+        Self::with_stored(system, stepping, &[])
+    }
+
+    /// As [`Stepper::new`], the modal form taking the decompositions `stored` holds for its
+    /// components ([`ModalForm::with_stored`]).
+    ///
+    /// # Errors
+    /// As [`Stepper::new`], and [`ModalError::StoredMismatch`] when a stored decomposition
+    /// names a component's matrix but does not reproduce it.
+    pub fn with_stored(
+        system: StateSpace,
+        stepping: Stepping,
+        stored: &[ComponentDecomposition],
+    ) -> Result<Self, ModalError> {
         Ok(match stepping {
             Stepping::Dense => Stepper::Dense(LinearBlock::new(system)),
-            Stepping::Modal => Stepper::Modal(ModalBlock::new(ModalForm::new(&system)?)),
+            Stepping::Modal => Stepper::Modal(ModalBlock::new(ModalForm::with_stored(&system, stored)?)),
         })
     }
 
@@ -440,7 +436,7 @@ impl Stepper {
 }
 
 /// Copies a saved state into a block's, refusing one of another length.
-pub(crate) fn restore_state(into: &mut DVector<f64>, state: &[f64]) -> Result<(), LtiError> {
+pub(crate) fn restore_slice(into: &mut [f64], state: &[f64]) -> Result<(), LtiError> {
     if state.len() != into.len() {
         return Err(LtiError::Dimension {
             name: "state",
@@ -693,9 +689,9 @@ mod tests {
         assert!(lag.discretize_zoh(1e6).is_ok());
     }
 
-    /// A bank of filters steps block by block, and reads its outputs over their spans, with the
-    /// same bits as the dense products of the whole Ad, Bd, C and D: the entries skipped are
-    /// exact zeros.
+    /// A bank of filters steps filter by filter, and reads its outputs over the states they
+    /// read, with the same bits as the plain fused products of the whole Ad, Bd, C and D in
+    /// column order: the entries skipped are exact zeros.
     #[test]
     fn a_bank_of_filters_steps_block_by_block_with_the_dense_bits() {
         // (s + p)^n, the numerator one degree lower: three uncoupled filters of 10, 3 and 12
@@ -718,24 +714,33 @@ mod tests {
         let system = sum_of_paths(&paths, 3, 2).unwrap();
         let discrete = system.discretize_zoh(1e-2).unwrap();
         assert_eq!(discrete.blocks(), &[0..13, 13..25]);
-        let (mut x, mut reference, mut scratch) = (DVector::zeros(25), DVector::<f64>::zeros(25), DVector::zeros(25));
+        // The plain loop: every entry of [M, N] in column order, one fused multiply-add each.
+        let plain = |m: &DMatrix<f64>, n: &DMatrix<f64>, x: &[f64], u: &[f64]| -> Vec<f64> {
+            let mut y = vec![0.0; m.nrows()];
+            for (j, &xj) in x.iter().enumerate() {
+                for (i, yi) in y.iter_mut().enumerate() {
+                    *yi = m[(i, j)].mul_add(xj, *yi);
+                }
+            }
+            for (j, &uj) in u.iter().enumerate() {
+                for (i, yi) in y.iter_mut().enumerate() {
+                    *yi = n[(i, j)].mul_add(uj, *yi);
+                }
+            }
+            y
+        };
+        let (mut joined, mut scratch, mut reference) = (vec![0.0; 28], vec![0.0; 25], vec![0.0; 25]);
         let cache = ZohCache::new(system.clone());
-        let (mut y, mut dense_y) = (DVector::zeros(2), DVector::zeros(2));
+        let mut y = vec![0.0; 2];
         for k in 0..500 {
             let t = k as f64 * 1e-2;
-            let u = DVector::from_vec(vec![(3.0 * t).sin(), (0.7 * t).cos(), if k % 7 < 3 { 1.0 } else { -0.25 }]);
-            discrete.advance(&mut x, &u, &mut scratch);
-            // The dense step as it was before the blocks.
-            let mut dense = DVector::zeros(25);
-            dense.gemv(1.0, discrete.ad(), &reference, 0.0);
-            dense.gemv(1.0, discrete.bd(), &u, 1.0);
-            reference = dense;
-            assert_eq!(x.as_slice(), reference.as_slice(), "step {k}");
-            // The outputs over their spans, against the dense C x + D u.
-            cache.output(&x, &u, &mut y);
-            dense_y.gemv(1.0, system.c(), &x, 0.0);
-            dense_y.gemv(1.0, system.d(), &u, 1.0);
-            assert_eq!(y.as_slice(), dense_y.as_slice(), "output at step {k}");
+            let u = [(3.0 * t).sin(), (0.7 * t).cos(), if k % 7 < 3 { 1.0 } else { -0.25 }];
+            joined[25..].copy_from_slice(&u);
+            discrete.advance(&mut joined, &mut scratch);
+            reference = plain(discrete.ad(), discrete.bd(), &reference, &u);
+            assert_eq!(&joined[..25], reference.as_slice(), "step {k}");
+            cache.output(&joined, &mut y);
+            assert_eq!(y, plain(system.c(), system.d(), &reference, &u), "output at step {k}");
         }
         // One entry that couples the last filter to the first makes one block.
         let mut coupled = system.a().clone();

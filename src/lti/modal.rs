@@ -28,6 +28,7 @@
 
 use nalgebra::{Complex, DMatrix, DVector, Matrix4};
 
+use super::panel::PanelMatrix;
 use super::{LtiError, StateSpace};
 
 /// Why a system has no usable modal form.
@@ -37,6 +38,8 @@ pub enum ModalError {
     NotConverged(usize),
     #[error("a component of {states} states is not diagonalisable to working accuracy (eigenvector reconstruction error {error:.1e}); use the dense form")]
     IllConditioned { states: usize, error: f64 },
+    #[error("the stored modal decomposition of a component of {states} states does not reproduce its matrix (reconstruction error {error:.1e}): the stored data belongs to another system or was altered")]
+    StoredMismatch { states: usize, error: f64 },
     #[error(transparent)]
     Lti(#[from] LtiError),
 }
@@ -257,9 +260,131 @@ fn small_exponential(size: usize, e: [f64; 4], step: f64) -> ([f64; 4], [f64; 4]
     }
 }
 
+/// The eigen-decomposition of one coupled component of a system matrix (more than two states
+/// that A couples), as [`ModalForm`] computes it: what a plant file stores so that an instance
+/// need not compute it again (docs/models.md 2.4).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ComponentDecomposition {
+    /// [`component_digest`] of the component's matrix: which matrix this decomposes.
+    pub matrix_digest: u64,
+    /// V, with unit-norm columns (Re v, Im v for a pair).
+    pub vectors: DMatrix<f64>,
+    /// The blocks of Lambda: (first column in V, size 1 or 2, entries row-major; a 1x1 block
+    /// uses the first).
+    pub blocks: Vec<(usize, usize, [f64; 4])>,
+}
+
+/// The digest that names a component's matrix: FNV-1a of its size and its entries' bytes,
+/// column-major. Two matrices that differ in one bit have different digests (but for a
+/// collision, which the reconstruction check behind it catches).
+pub fn component_digest(a: &DMatrix<f64>) -> u64 {
+    let mut bytes = Vec::with_capacity(8 + 8 * a.len());
+    bytes.extend_from_slice(&(a.nrows() as u64).to_le_bytes());
+    for x in a.iter() {
+        bytes.extend_from_slice(&x.to_le_bytes());
+    }
+    crate::digest::fnv1a(&bytes)
+}
+
+/// The relative error of V Lambda V^-1 against A that a decomposition may have: far above a
+/// sound decomposition's (about 1e-14 for MvmsCB), far below what would step another system.
+const RECONSTRUCTION_TOLERANCE: f64 = 1e-10;
+
+/// V, V^-1 and the blocks of Lambda of one component.
+type Decomposed = (DMatrix<f64>, DMatrix<f64>, Vec<Block>);
+
+/// ||V Lambda W - A|| / ||A||.
+fn reconstruction_error(a: &DMatrix<f64>, v: &DMatrix<f64>, blocks: &[Block], w: &DMatrix<f64>) -> f64 {
+    (v * block_matrix(a.nrows(), blocks) * w - a).norm() / a.norm().max(f64::MIN_POSITIVE)
+}
+
+/// V and Lambda of one coupled component, computed: the refined pairs are tried first, faer's
+/// own if refinement spoilt a nearly defective pair; V Lambda V^-1 must give A back to working
+/// accuracy.
+fn compute_component(local: &DMatrix<f64>) -> Result<Decomposed, ModalError> {
+    let size = local.nrows();
+    let mut best: Result<_, ModalError> = Err(ModalError::NotConverged(size));
+    for refined in [true, false] {
+        let (v, local_blocks) = decompose(local, refined)?;
+        let Some(w) = v.clone().lu().try_inverse() else {
+            best = Err(ModalError::IllConditioned { states: size, error: f64::INFINITY });
+            continue;
+        };
+        let error = reconstruction_error(local, &v, &local_blocks, &w);
+        if error < RECONSTRUCTION_TOLERANCE {
+            return Ok((v, w, local_blocks));
+        }
+        best = Err(ModalError::IllConditioned { states: size, error });
+    }
+    best
+}
+
+/// V, V^-1 and Lambda of one coupled component from a stored decomposition, which must tile
+/// the component with blocks of one or two states and reproduce A as a computed one would;
+/// otherwise the stored data belongs to another system and is refused.
+fn stored_component(local: &DMatrix<f64>, stored: &ComponentDecomposition) -> Result<Decomposed, ModalError> {
+    let size = local.nrows();
+    let refuse = |error: f64| ModalError::StoredMismatch { states: size, error };
+    let mut next = 0;
+    for &(start, s, e) in &stored.blocks {
+        if start != next || !(s == 1 || s == 2) || start + s > size || e.iter().any(|x| !x.is_finite()) {
+            return Err(refuse(f64::INFINITY));
+        }
+        next += s;
+    }
+    if next != size || stored.vectors.shape() != (size, size) || stored.vectors.iter().any(|x| !x.is_finite()) {
+        return Err(refuse(f64::INFINITY));
+    }
+    let v = stored.vectors.clone();
+    let w = v.clone().lu().try_inverse().ok_or(refuse(f64::INFINITY))?;
+    let error = reconstruction_error(local, &v, &stored.blocks, &w);
+    // A NaN error is refused too.
+    if error.is_nan() || error >= RECONSTRUCTION_TOLERANCE {
+        return Err(refuse(error));
+    }
+    Ok((v, w, stored.blocks.clone()))
+}
+
 impl ModalForm {
     /// The modal form of `system`; refused when a coupled component is too close to defective.
+    ///
+    /// # Errors
+    /// [`ModalError::NotConverged`] or [`ModalError::IllConditioned`] when a coupled component
+    /// has no eigenvector basis to working accuracy.
     pub fn new(system: &StateSpace) -> Result<Self, ModalError> {
+        Self::with_stored(system, &[])
+    }
+
+    /// The modal form of `system`, taking each coupled component's eigen-decomposition from
+    /// `stored` when one there names the component's matrix ([`component_digest`]), and
+    /// computing it otherwise. The result is the same bits as [`ModalForm::new`] when the stored
+    /// decompositions are what [`ModalForm::decompositions`] returned for the same matrix.
+    ///
+    /// # Errors
+    /// As [`ModalForm::new`], and [`ModalError::StoredMismatch`] when a stored decomposition
+    /// that names a component's matrix does not reproduce it.
+    pub fn with_stored(system: &StateSpace, stored: &[ComponentDecomposition]) -> Result<Self, ModalError> {
+        Self::build(system, stored, &mut Vec::new())
+    }
+
+    /// The decompositions of `system`'s coupled components, to store beside the system (a
+    /// plant file) for [`ModalForm::with_stored`].
+    ///
+    /// # Errors
+    /// As [`ModalForm::new`].
+    pub fn decompositions(system: &StateSpace) -> Result<Vec<ComponentDecomposition>, ModalError> {
+        let mut computed = Vec::new();
+        Self::build(system, &[], &mut computed)?;
+        Ok(computed)
+    }
+
+    /// The modal form, with every decomposition it computed (not the stored ones) pushed to
+    /// `computed`.
+    fn build(
+        system: &StateSpace,
+        stored: &[ComponentDecomposition],
+        computed: &mut Vec<ComponentDecomposition>,
+    ) -> Result<Self, ModalError> {
         let a = system.a();
         let n = system.states();
         let mut transform = DMatrix::<f64>::zeros(n, n);
@@ -280,24 +405,19 @@ impl ModalForm {
                 };
                 (DMatrix::identity(size, size), DMatrix::identity(size, size), vec![(0, size, entries)])
             } else {
-                // V Lambda V^-1 must give A back to working accuracy; the refined pairs are
-                // tried first, faer's own if refinement spoilt a nearly defective pair.
-                let mut best: Result<_, ModalError> = Err(ModalError::NotConverged(size));
-                for refined in [true, false] {
-                    let (v, local_blocks) = decompose(&local, refined)?;
-                    let Some(w) = v.clone().lu().try_inverse() else {
-                        best = Err(ModalError::IllConditioned { states: size, error: f64::INFINITY });
-                        continue;
-                    };
-                    let error = (&v * block_matrix(size, &local_blocks) * &w - &local).norm()
-                        / local.norm().max(f64::MIN_POSITIVE);
-                    if error < 1e-10 {
-                        best = Ok((v, w, local_blocks));
-                        break;
+                let digest = component_digest(&local);
+                match stored.iter().find(|d| d.matrix_digest == digest) {
+                    Some(known) => stored_component(&local, known)?,
+                    None => {
+                        let (v, w, local_blocks) = compute_component(&local)?;
+                        computed.push(ComponentDecomposition {
+                            matrix_digest: digest,
+                            vectors: v.clone(),
+                            blocks: local_blocks.clone(),
+                        });
+                        (v, w, local_blocks)
                     }
-                    best = Err(ModalError::IllConditioned { states: size, error });
                 }
-                best?
             };
             for (i, &row) in states.iter().enumerate() {
                 for j in 0..size {
@@ -378,7 +498,7 @@ impl ModalForm {
             }
             transition.push(exponential);
         }
-        Ok(ModalDiscrete { step, transition, input })
+        Ok(ModalDiscrete { step, transition, input: PanelMatrix::new(&input) })
     }
 }
 
@@ -388,8 +508,8 @@ pub struct ModalDiscrete {
     step: f64,
     /// e^{Lambda h}, per block (row-major 2x2; a 1x1 block uses the first entry).
     transition: Vec<[f64; 4]>,
-    /// G V^-1 B, column-major n x m.
-    input: DMatrix<f64>,
+    /// G V^-1 B, n x m, packed for the step.
+    input: PanelMatrix,
 }
 
 impl ModalDiscrete {
@@ -398,90 +518,35 @@ impl ModalDiscrete {
     }
 }
 
-/// y += M x for a column-major M, column after column, each with fused multiply-adds. Four
-/// columns are taken per pass over y (y is loaded and stored once for four), but every y_i still
-/// adds its terms in column order, one rounding each: the bits of a plain column-by-column loop.
-#[inline(always)]
-fn accumulate_columns_portable(y: &mut [f64], matrix: &[f64], x: &[f64]) {
-    let rows = y.len();
-    if rows == 0 {
-        return;
-    }
-    let mut columns = matrix.chunks_exact(rows).zip(x);
-    loop {
-        let group: [_; 4] = [columns.next(), columns.next(), columns.next(), columns.next()];
-        match group {
-            [Some((c0, &x0)), Some((c1, &x1)), Some((c2, &x2)), Some((c3, &x3))] => {
-                // Equal lengths, visible to the compiler: no bounds checks, so the loop vectorises.
-                let (c0, c1, c2, c3) = (&c0[..rows], &c1[..rows], &c2[..rows], &c3[..rows]);
-                for ((((yi, &a), &b), &c), &d) in y.iter_mut().zip(c0).zip(c1).zip(c2).zip(c3) {
-                    *yi = d.mul_add(x3, c.mul_add(x2, b.mul_add(x1, a.mul_add(x0, *yi))));
-                }
-            }
-            rest => {
-                for (column, &xj) in rest.into_iter().flatten() {
-                    for (yi, &mij) in y.iter_mut().zip(column) {
-                        *yi = mij.mul_add(xj, *yi);
-                    }
-                }
-                return;
-            }
-        }
-    }
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx512f,avx2,fma")]
-unsafe fn accumulate_columns_avx512(y: &mut [f64], matrix: &[f64], x: &[f64]) {
-    accumulate_columns_portable(y, matrix, x)
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,fma")]
-unsafe fn accumulate_columns_avx2(y: &mut [f64], matrix: &[f64], x: &[f64]) {
-    accumulate_columns_portable(y, matrix, x)
-}
-
-/// y += M x. The same bits on every CPU: each y_i sums its terms in column order, each with
-/// one rounding (an FMA), whatever the vector width.
-fn accumulate_columns(y: &mut [f64], matrix: &[f64], x: &[f64]) {
-    debug_assert_eq!(matrix.len(), y.len() * x.len());
-    #[cfg(target_arch = "x86_64")]
-    {
-        if std::arch::is_x86_feature_detected!("avx512f") && std::arch::is_x86_feature_detected!("fma") {
-            // SAFETY: the CPU has AVX-512F and FMA, checked just above.
-            return unsafe { accumulate_columns_avx512(y, matrix, x) };
-        }
-        if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
-            // SAFETY: the CPU has AVX2 and FMA, checked just above.
-            return unsafe { accumulate_columns_avx2(y, matrix, x) };
-        }
-    }
-    accumulate_columns_portable(y, matrix, x)
-}
-
 /// A system stepped in modal form: its modal state, held inputs and outputs, with the
 /// discretisations of the step sizes seen lately. Allocates nothing per step.
+///
+/// The modal state z and the held inputs u sit side by side in one vector, so that the outputs
+/// are one product y = [C V, D] [z; u] over one packed matrix: C V z then D u, each y_i adding
+/// its terms in that order, as the two products did before they were fused.
 #[derive(Debug, Clone)]
 pub struct ModalBlock {
     form: ModalForm,
     cache: Vec<ModalDiscrete>,
-    state: DVector<f64>,
-    scratch: DVector<f64>,
-    input: DVector<f64>,
-    output: DVector<f64>,
+    /// [C V, D], p x (n + m).
+    observation: PanelMatrix,
+    /// [z; u].
+    state_and_input: Vec<f64>,
+    scratch: Vec<f64>,
+    output: Vec<f64>,
 }
 
 impl ModalBlock {
     pub fn new(form: ModalForm) -> Self {
         let (n, m, p) = (form.states(), form.input.ncols(), form.output.nrows());
+        let observation = PanelMatrix::side_by_side(&form.output, &form.feedthrough);
         ModalBlock {
             form,
             cache: Vec::new(),
-            state: DVector::zeros(n),
-            scratch: DVector::zeros(n),
-            input: DVector::zeros(m),
-            output: DVector::zeros(p),
+            observation,
+            state_and_input: vec![0.0; n + m],
+            scratch: vec![0.0; n],
+            output: vec![0.0; p],
         }
     }
 
@@ -490,20 +555,27 @@ impl ModalBlock {
     }
 
     pub fn input_mut(&mut self) -> &mut [f64] {
-        self.input.as_mut_slice()
+        let n = self.form.states();
+        &mut self.state_and_input[n..]
     }
 
     /// y = C V z + D u.
     pub fn update_output(&mut self) -> &[f64] {
-        let y = self.output.as_mut_slice();
-        y.fill(0.0);
-        accumulate_columns(y, self.form.output.as_slice(), self.state.as_slice());
-        accumulate_columns(y, self.form.feedthrough.as_slice(), self.input.as_slice());
-        self.output.as_slice()
+        self.output.fill(0.0);
+        self.observation.accumulate(&mut self.output, &self.state_and_input);
+        &self.output
     }
 
     pub fn output(&self) -> &[f64] {
-        self.output.as_slice()
+        &self.output
+    }
+
+    /// The bytes of step matrices one [`ModalBlock::advance`] streams (G V^-1 B, the blocks of
+    /// E and [C V, D]), for the step size used last.
+    pub fn bytes_per_step(&self) -> usize {
+        let transition = self.form.lambda.len() * std::mem::size_of::<[f64; 4]>();
+        let input = self.cache.first().map_or(0, |d| d.input.bytes());
+        input + transition + self.observation.bytes()
     }
 
     /// The cache entry for `step`, most recently used first, discretised on first use.
@@ -529,10 +601,11 @@ impl ModalBlock {
     pub fn advance(&mut self, step: f64) -> Result<&[f64], LtiError> {
         self.discrete(step)?;
         let discrete = &self.cache[0];
+        let n = self.form.states();
+        let (z, u) = self.state_and_input.split_at_mut(n);
         let next = self.scratch.as_mut_slice();
         next.fill(0.0);
-        accumulate_columns(next, discrete.input.as_slice(), self.input.as_slice());
-        let z = self.state.as_slice();
+        discrete.input.accumulate(next, u);
         // Plain products and sums here (f64::mul_add outside a target_feature function is a
         // library call, several times slower than the multiply and add it replaces); the
         // order is fixed, so the bits are the same on every CPU.
@@ -545,17 +618,18 @@ impl ModalBlock {
                 next[start + 1] += e[2] * z0 + e[3] * z1;
             }
         }
-        std::mem::swap(&mut self.state, &mut self.scratch);
+        z.copy_from_slice(next);
         Ok(self.update_output())
     }
 
     /// The modal state z (x = V z).
     pub fn state(&self) -> &[f64] {
-        self.state.as_slice()
+        &self.state_and_input[..self.form.states()]
     }
 
     pub fn set_state(&mut self, state: &[f64]) -> Result<(), LtiError> {
-        super::restore_state(&mut self.state, state)
+        let n = self.form.states();
+        super::restore_slice(&mut self.state_and_input[..n], state)
     }
 }
 
@@ -640,21 +714,63 @@ mod tests {
         assert!(matches!(ModalForm::new(&system), Err(ModalError::IllConditioned { states: 3, .. })));
     }
 
-    #[test]
-    fn the_kernel_gives_the_same_bits_as_its_portable_form() {
-        let rows = 37;
-        let matrix: Vec<f64> = (0..rows * 11).map(|k| ((k * 7919) % 1000) as f64 / 997.0 - 0.5).collect();
-        let x: Vec<f64> = (0..11).map(|k| (k as f64).sin()).collect();
-        let (mut fast, mut portable, mut plain) = (vec![0.25; rows], vec![0.25; rows], vec![0.25; rows]);
-        accumulate_columns(&mut fast, &matrix, &x);
-        accumulate_columns_portable(&mut portable, &matrix, &x);
-        // The plain column-by-column loop the grouped one must reproduce.
-        for (column, &xj) in matrix.chunks_exact(rows).zip(&x) {
-            for (yi, &mij) in plain.iter_mut().zip(column) {
-                *yi = mij.mul_add(xj, *yi);
+    /// The modal outputs of `form` under the inputs of [`compare`], over `steps` steps.
+    fn history(form: ModalForm, step: f64, steps: usize) -> Vec<f64> {
+        let mut block = ModalBlock::new(form);
+        let stream = crate::noise::SampleStream::new(7);
+        let mut k = 0;
+        let mut out = Vec::new();
+        for _ in 0..steps {
+            for u in block.input_mut() {
+                k += 1;
+                *u = stream.uniform(k) - 0.5;
             }
+            out.extend_from_slice(block.advance(step).unwrap());
         }
-        assert!(fast.iter().zip(&portable).all(|(a, b)| a.to_bits() == b.to_bits()));
-        assert!(plain.iter().zip(&portable).all(|(a, b)| a.to_bits() == b.to_bits()));
+        out
+    }
+
+    #[test]
+    fn a_stored_decomposition_steps_the_same_bits_as_a_computed_one() {
+        let system = coupled(2);
+        let stored = ModalForm::decompositions(&system).unwrap();
+        assert_eq!(stored.len(), 1, "one coupled component of nine states");
+        let computed = history(ModalForm::new(&system).unwrap(), 1e-2, 500);
+        let from_store = history(ModalForm::with_stored(&system, &stored).unwrap(), 1e-2, 500);
+        assert!(computed.iter().zip(&from_store).all(|(a, b)| a.to_bits() == b.to_bits()));
+    }
+
+    #[test]
+    fn a_stored_decomposition_that_does_not_reproduce_its_matrix_is_refused() {
+        let system = coupled(3);
+        let good = ModalForm::decompositions(&system).unwrap();
+        // One eigenvector entry off by 1e-6: V Lambda V^-1 is no longer A.
+        let mut altered = good.clone();
+        altered[0].vectors[(4, 2)] += 1e-6;
+        assert!(matches!(
+            ModalForm::with_stored(&system, &altered),
+            Err(ModalError::StoredMismatch { states: 9, error }) if error > RECONSTRUCTION_TOLERANCE
+        ));
+        // An eigenvalue moved, a block that overlaps the next, a non-finite entry.
+        let mut moved = good.clone();
+        moved[0].blocks[0].2[0] *= 1.0 + 1e-6;
+        let mut overlapping = good.clone();
+        overlapping[0].blocks[1].0 -= 1;
+        let mut infinite = good.clone();
+        infinite[0].vectors[(0, 0)] = f64::INFINITY;
+        for bad in [moved, overlapping, infinite] {
+            assert!(matches!(ModalForm::with_stored(&system, &bad), Err(ModalError::StoredMismatch { .. })));
+        }
+    }
+
+    #[test]
+    fn a_decomposition_of_another_matrix_is_not_used() {
+        // Seed 1's decomposition names seed 1's matrix: seed 2's system computes its own.
+        let other = ModalForm::decompositions(&coupled(1)).unwrap();
+        let system = coupled(2);
+        let computed = history(ModalForm::new(&system).unwrap(), 1e-2, 200);
+        let beside = history(ModalForm::with_stored(&system, &other).unwrap(), 1e-2, 200);
+        assert!(computed.iter().zip(&beside).all(|(a, b)| a.to_bits() == b.to_bits()));
+        assert_ne!(other[0].matrix_digest, component_digest(&system.a().clone()));
     }
 }

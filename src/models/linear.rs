@@ -2,7 +2,7 @@
 //! (filters, sensors, controllers, plants): build the system from the parameters, hold the
 //! inputs, advance exactly (dense or modal zero-order hold), publish the outputs.
 
-use crate::lti::{LtiError, StateSpace, Stepper, Stepping};
+use crate::lti::{ComponentDecomposition, LtiError, ModalError, StateSpace, Stepper, Stepping};
 use crate::model::{Model, ModelError, Values};
 
 /// What a linear FMU adds to its [`LinearBlock`].
@@ -19,6 +19,17 @@ pub trait LinearModel: Send {
     }
     /// See [`Model::start_values`].
     fn start_values(&self, _values: &mut Values) {}
+    /// Eigen-decompositions the model brings along for the modal form (a plant file's).
+    fn stored_decompositions(&self) -> Option<Stored<'_>> {
+        None
+    }
+}
+
+/// Eigen-decompositions a model brings along, with the file they came from, which a refusal
+/// names.
+pub struct Stored<'a> {
+    pub origin: &'a str,
+    pub decompositions: &'a [ComponentDecomposition],
 }
 
 /// A [`Model`] made of a [`LinearModel`] and its stepper.
@@ -51,10 +62,15 @@ impl<M: LinearModel> Model for Linear<M> {
     fn initialize(&mut self, values: &mut Values, start_time: f64) -> Result<(), ModelError> {
         let system = self.model.build(values)?;
         let stepping = self.model.stepping(values);
-        self.block = Some(
-            Stepper::new(system, stepping)
-                .map_err(|e| ModelError::Configuration(format!("{e} (the dense stepping works for any system)")))?,
-        );
+        let stored = self.model.stored_decompositions();
+        let decompositions = stored.as_ref().map_or(&[][..], |s| s.decompositions);
+        self.block = Some(Stepper::with_stored(system, stepping, decompositions).map_err(|e| match (e, &stored) {
+            // The file the model was given is wrong: no parameter of the user's mends it.
+            (e @ ModalError::StoredMismatch { .. }, Some(s)) => {
+                ModelError::Resource { path: s.origin.to_string(), reason: e.to_string() }
+            }
+            (other, _) => ModelError::Configuration(format!("{other} (the dense stepping works for any system)")),
+        })?);
         self.update_outputs(values, start_time)
     }
 

@@ -4,8 +4,10 @@
 //! resources/mvms_cb.plant (or a user's plant written by `mvms export-plant`).
 
 use super::plant_family::{
-    self, FilePlant, FilePlantModel, LoadedPlant, StructureDamping, ACTUATORS_TYPE, FULL_DAMPING_TYPE, STEPPING_TYPE,
+    self, ActuatorInput, FilePlant, FilePlantModel, LoadedPlant, StructureDamping, ACTUATORS_TYPE, FULL_DAMPING_TYPE,
+    STEPPING_TYPE,
 };
+use crate::io::plant_data::PlantData;
 use crate::control::saturate;
 use crate::model::{Kind, Model, ModelError, ModelSpec, Resources, Unit, ValueReference, Values, Variable};
 use crate::structure::plant::{Derivative, Observation, PlantDamping, PlantOptions};
@@ -162,6 +164,58 @@ fn create(resources: Resources) -> Result<Box<dyn Model>, ModelError> {
 
 struct MvmsCB;
 
+/// The most states for which a plant file stores decompositions: each is (n / 2)^2 ... n^2
+/// doubles, and beyond this the file would outgrow the matrices it accompanies many times.
+const MAX_STORED_STATES: usize = 1_000;
+
+/// The decompositions `mvms reference-plants` and `mvms export-plant` store in an `MvmsCB` plant
+/// file: for each actuator mode and each damping model the plant has, at the FMU's start
+/// values and the file's defaults (docs/models.md 2.4). A setting outside these (another `xi`,
+/// say) computes its own when the instance is initialised. None for a plant of more than
+/// [`MAX_STORED_STATES`] states.
+///
+/// # Errors
+/// A setting the FMU would refuse for this plant, or one with no modal form.
+pub fn decompositions(data: &PlantData) -> Result<Vec<crate::lti::ComponentDecomposition>, ModelError> {
+    let table = variables();
+    // Two states per DoF and a current per coil in voltage mode.
+    if 2 * data.dofs() + ACTUATOR_COUNT > MAX_STORED_STATES {
+        return Ok(Vec::new());
+    }
+    let plant = LoadedPlant::from_data(data.clone(), RESOURCE, &port_names(), &table)?;
+    let mut dampings = vec![StructureDamping::Rayleigh, StructureDamping::Modal, StructureDamping::FixedInterface];
+    if data.damping.is_some() {
+        dampings.push(StructureDamping::Matrix);
+    }
+    let mut settings: Vec<[(ValueReference, f64); 2]> = Vec::new();
+    for actuators in [ActuatorInput::Force, ActuatorInput::Voltage] {
+        for &damping in &dampings {
+            settings.push([(vr::ACTUATORS, f64::from(actuators as i32)), (vr::DAMPING, f64::from(damping as i32))]);
+        }
+    }
+    let settings: Vec<&[(ValueReference, f64)]> = settings.iter().map(|s| &s[..]).collect();
+    plant_family::decompositions_for(&MvmsCB, &plant, &table, &settings)
+}
+
+/// The linear system an `MvmsCB` instance on `data` steps, with the parameters of `setting`
+/// by name over the start values and the file's defaults (for benchmarks and analyses that
+/// need the plant's matrices as the FMU forms them).
+///
+/// # Errors
+/// A name that is not a parameter, or a setting the FMU would refuse.
+pub fn system(data: &PlantData, setting: &[(&str, f64)]) -> Result<crate::lti::StateSpace, ModelError> {
+    let table = variables();
+    let plant = LoadedPlant::from_data(data.clone(), RESOURCE, &port_names(), &table)?;
+    let setting = setting
+        .iter()
+        .map(|&(name, value)| match table.by_name(name) {
+            Some(v) if v.causality == crate::model::Causality::Parameter => Ok((v.vr, value)),
+            _ => Err(ModelError::Configuration(format!("\"{name}\" is not a parameter of MvmsCB"))),
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    plant_family::system_for(&MvmsCB, &plant, &table, &setting)
+}
+
 impl FilePlantModel for MvmsCB {
     const STEPPING: ValueReference = vr::STEPPING;
     const FIRST_OUTPUT: ValueReference = vr::SEISMOMETER_VELOCITIES;
@@ -230,6 +284,86 @@ mod tests {
         for actuators in [1.0, 2.0] {
             let error = modal_against_dense("MvmsCB", &[("actuators", actuators), ("f_sat", 0.0)], &inputs, 100_000);
             assert!(error < 1e-9, "actuators = {actuators}: {error:e}");
+        }
+    }
+
+    /// The outputs of `instance` under random inputs on every input for `steps` steps.
+    fn outputs_under_random_inputs(folder: &std::path::Path, overrides: &[(&str, f64)], steps: usize) -> Vec<f64> {
+        let (mut model, mut values, table) = crate::models::plant_family::tests::instance_in(folder, "MvmsCB", overrides);
+        let inputs: Vec<u32> =
+            table.variables().iter().filter(|v| v.causality == crate::model::Causality::Input).map(|v| v.vr).collect();
+        let stream = crate::noise::SampleStream::new(5);
+        let mut out = Vec::new();
+        for k in 0..steps {
+            for (j, &input) in inputs.iter().enumerate() {
+                values.set(input, stream.gaussian((k * inputs.len() + j) as i64));
+            }
+            model.do_step(&mut values, k as f64 * 1e-4, 1e-4).unwrap();
+            out.extend((vr::SEISMOMETER_VELOCITIES..vr::COUNT).map(|o| values.get(o)));
+        }
+        out
+    }
+
+    /// Issue 29: the shipped plant file stores the decompositions this build computes for every
+    /// actuator mode and damping model at the FMU's defaults (so data/ is current), and an
+    /// instance that takes them steps the same bits as one that computes them.
+    #[test]
+    fn stored_decompositions_are_current_and_step_the_bits_of_computed_ones() {
+        let shipped = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("data");
+        let mut data = PlantData::read(&shipped.join(RESOURCE)).unwrap();
+        let stored = std::mem::take(&mut data.decompositions);
+        assert!(!stored.is_empty());
+        assert!(decompositions(&data).unwrap() == stored, "data/{RESOURCE} is stale: run `mvms reference-plants`");
+        let bare = tempfile::tempdir().unwrap();
+        data.write(&bare.path().join(RESOURCE)).unwrap();
+        for actuators in [1.0, 2.0] {
+            for damping in [2.0, 3.0, 4.0] {
+                let setting = [("actuators", actuators), ("damping", damping), ("f_sat", 0.0)];
+                let from_file = outputs_under_random_inputs(&shipped, &setting, 300);
+                let computed = outputs_under_random_inputs(bare.path(), &setting, 300);
+                assert!(
+                    from_file.iter().zip(&computed).all(|(a, b)| a.to_bits() == b.to_bits()),
+                    "actuators {actuators}, damping {damping}"
+                );
+            }
+        }
+    }
+
+    /// Issue 29: a setting the file does not cover (another damping ratio) computes its own
+    /// decomposition, which steps as the dense form does.
+    #[test]
+    fn a_setting_the_file_does_not_cover_is_computed_and_agrees_with_dense_stepping() {
+        let inputs: Vec<&str> =
+            GROUND_NAMES.iter().chain(&VOLTAGE_NAMES).chain(&FORCE_NAMES).chain(&IUT_NAMES).copied().collect();
+        let error =
+            modal_against_dense("MvmsCB", &[("actuators", 2.0), ("xi", 0.02), ("f_sat", 0.0)], &inputs, 20_000);
+        assert!(error < 1e-9, "{error:e}");
+    }
+
+    /// Issue 29: a plant file whose stored decomposition does not reproduce the plant's matrix
+    /// is refused when the instance is initialised, and the refusal names the file.
+    #[test]
+    fn an_altered_stored_decomposition_is_refused() {
+        let shipped = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("data");
+        let mut data = PlantData::read(&shipped.join(RESOURCE)).unwrap();
+        for d in &mut data.decompositions {
+            d.vectors[(3, 5)] += 1e-7;
+        }
+        let folder = tempfile::tempdir().unwrap();
+        data.write(&folder.path().join(RESOURCE)).unwrap();
+        let spec = crate::models::find_by_identifier("MvmsCB").unwrap();
+        let table = (spec.variables)();
+        let mut model = (spec.create)(Resources(Some(folder.path()))).unwrap();
+        let mut values = Values::from_start(&table);
+        model.start_values(&mut values);
+        values.set(vr::ACTUATORS, 2.0);
+        match model.initialize(&mut values, 0.0) {
+            Err(ModelError::Resource { path, reason }) => {
+                assert!(path.ends_with(RESOURCE), "{path}");
+                assert!(reason.contains("does not reproduce its matrix"), "{reason}");
+            }
+            Err(other) => panic!("refused for another reason: {other}"),
+            Ok(()) => panic!("an altered decomposition was accepted"),
         }
     }
 }

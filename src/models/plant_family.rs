@@ -5,7 +5,7 @@
 
 use std::path::PathBuf;
 
-use super::linear::{Linear, LinearModel};
+use super::linear::{Linear, LinearModel, Stored};
 use crate::control::saturate;
 use crate::io::plant_data::PlantData;
 use crate::lti::{StateSpace, Stepping};
@@ -209,6 +209,8 @@ pub struct LoadedPlant {
     pub ports: Vec<usize>,
     /// The plant file's parameter defaults as (value reference, value).
     defaults: Vec<(u32, f64)>,
+    /// Where the file was read from, for the errors that name it.
+    path: String,
 }
 
 impl LoadedPlant {
@@ -228,7 +230,18 @@ impl LoadedPlant {
         let path: PathBuf = folder.join(file);
         let data = PlantData::read(&path)
             .map_err(|e| ModelError::Resource { path: path.display().to_string(), reason: e.to_string() })?;
-        let refuse = |reason: String| ModelError::Resource { path: path.display().to_string(), reason };
+        Self::from_data(data, &path.display().to_string(), port_names, table)
+    }
+
+    /// As [`LoadedPlant::load`], for plant data already in memory (a writer's); `origin` names
+    /// it in errors.
+    pub fn from_data(
+        data: PlantData,
+        origin: &str,
+        port_names: &[&str],
+        table: &VariableTable,
+    ) -> Result<Self, ModelError> {
+        let refuse = |reason: String| ModelError::Resource { path: origin.to_string(), reason };
         let ports = port_names
             .iter()
             .map(|name| {
@@ -249,7 +262,7 @@ impl LoadedPlant {
                 _ => Err(refuse(format!("it sets a default for \"{name}\", which is not a parameter of this FMU"))),
             })
             .collect::<Result<_, _>>()?;
-        Ok(LoadedPlant { data, ports, defaults })
+        Ok(LoadedPlant { data, ports, defaults, path: origin.to_string() })
     }
 
     /// The observations with their port indices (into the requested names) mapped to the
@@ -315,6 +328,10 @@ impl<M: FilePlantModel> LinearModel for FilePlant<M> {
         self.plant.apply_defaults(values);
     }
 
+    fn stored_decompositions(&self) -> Option<Stored<'_>> {
+        Some(Stored { origin: &self.plant.path, decompositions: &self.plant.data.decompositions })
+    }
+
     fn hold_inputs(&self, values: &Values, u: &mut [f64]) {
         self.model.hold_inputs(values, self.force_mode, u);
     }
@@ -322,6 +339,53 @@ impl<M: FilePlantModel> LinearModel for FilePlant<M> {
     fn publish(&self, y: &[f64], _time: f64, values: &mut Values) {
         publish(y, M::FIRST_OUTPUT, values);
     }
+}
+
+/// The eigen-decompositions of the coupled components of `plant`'s system matrix for each of
+/// `settings` (parameter overrides on the FMU's start values and the plant file's defaults),
+/// as `model` builds the system: what a plant file stores so that an instance with one of
+/// these settings skips the eigenvalue computation. Each matrix appears once.
+///
+/// # Errors
+/// The model's refusal of a setting, or a modal form that does not exist for it.
+pub fn decompositions_for<M: FilePlantModel>(
+    model: &M,
+    plant: &LoadedPlant,
+    table: &VariableTable,
+    settings: &[&[(ValueReference, f64)]],
+) -> Result<Vec<crate::lti::ComponentDecomposition>, ModelError> {
+    let mut found: Vec<crate::lti::ComponentDecomposition> = Vec::new();
+    for setting in settings {
+        let system = system_for(model, plant, table, setting)?;
+        let computed =
+            crate::lti::ModalForm::decompositions(&system).map_err(|e| ModelError::Configuration(e.to_string()))?;
+        for d in computed {
+            if !found.iter().any(|f| f.matrix_digest == d.matrix_digest) {
+                found.push(d);
+            }
+        }
+    }
+    Ok(found)
+}
+
+/// The system `model` builds from `plant` with `setting` (parameter overrides on the FMU's
+/// start values and the plant file's defaults), as an instance initialised so would.
+///
+/// # Errors
+/// The model's refusal of the setting.
+pub fn system_for<M: FilePlantModel>(
+    model: &M,
+    plant: &LoadedPlant,
+    table: &VariableTable,
+    setting: &[(ValueReference, f64)],
+) -> Result<StateSpace, ModelError> {
+    let mut values = Values::from_start(table);
+    plant.apply_defaults(&mut values);
+    for &(vr, value) in setting {
+        values.set(vr, value);
+    }
+    let options = model.options(plant, &values)?;
+    Ok(StructuralPlant::build(&plant.data, &options).map_err(structure_error)?.system)
 }
 
 /// Writes the plant's outputs `y` to the value references from `first_output` on.
@@ -342,14 +406,22 @@ pub(crate) mod tests {
         identifier: &str,
         overrides: &[(&str, f64)],
     ) -> (Box<dyn Model>, Values, crate::model::VariableTable) {
+        instance_in(&Path::new(env!("CARGO_MANIFEST_DIR")).join("data"), identifier, overrides)
+    }
+
+    /// As [`instance`], with the resources in `data`.
+    pub fn instance_in(
+        data: &Path,
+        identifier: &str,
+        overrides: &[(&str, f64)],
+    ) -> (Box<dyn Model>, Values, crate::model::VariableTable) {
         let spec = find_by_identifier(identifier).unwrap();
         let table = (spec.variables)();
         let mut values = Values::from_start(&table);
         for (name, value) in overrides {
             values.set(table.by_name(name).unwrap_or_else(|| panic!("{name}")).vr, *value);
         }
-        let data = Path::new(env!("CARGO_MANIFEST_DIR")).join("data");
-        let mut model = (spec.create)(Resources(Some(&data))).unwrap();
+        let mut model = (spec.create)(Resources(Some(data))).unwrap();
         model.start_values(&mut values);
         for (name, value) in overrides {
             values.set(table.by_name(name).unwrap().vr, *value);
@@ -402,14 +474,18 @@ mod timing {
     #[test]
     #[ignore]
     fn time_the_model_step() {
-        for stepping in [1.0, 2.0] {
-            let (mut model, mut values, _) = super::tests::instance("MvmsCB", &[("stepping", stepping)]);
+        for (stepping, actuators) in [(1.0, 2.0), (1.0, 1.0), (2.0, 2.0)] {
+            let overrides = [("stepping", stepping), ("actuators", actuators), ("f_sat", 0.0)];
+            let (mut model, mut values, _) = super::tests::instance("MvmsCB", &overrides);
             let begin = std::time::Instant::now();
             for k in 0..200_000 {
                 values.set(crate::models::mvms_cb::vr::GROUND + 2, (k as f64 * 1e-3).sin());
                 model.do_step(&mut values, k as f64 * 1e-4, 1e-4).unwrap();
             }
-            eprintln!("stepping {stepping}: {:.1} ns/step", begin.elapsed().as_secs_f64() / 2e5 * 1e9);
+            eprintln!(
+                "stepping {stepping}, actuators {actuators}: {:.1} ns/step",
+                begin.elapsed().as_secs_f64() / 2e5 * 1e9
+            );
         }
     }
 }

@@ -445,6 +445,7 @@ mod tests {
             ],
             description: String::new(),
             defaults: Vec::new(),
+            decompositions: Vec::new(),
         }
     }
 

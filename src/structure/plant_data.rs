@@ -44,6 +44,11 @@ pub struct PlantData {
     pub description: String,
     /// (parameter name, start value) that replace the FMU's own start values.
     pub defaults: Vec<(String, f64)>,
+    /// Eigen-decompositions of the coupled components of the plant's system matrix for the
+    /// settings the writer chose (the FMU's defaults, for each actuator mode and damping
+    /// model): an instance whose matrix one of them decomposes takes it instead of computing
+    /// it, after checking that it reproduces the matrix (docs/models.md 2.4).
+    pub decompositions: Vec<crate::lti::ComponentDecomposition>,
 }
 
 /// Why plant data was refused; every message names the file part at fault.
@@ -200,6 +205,8 @@ impl PlantData {
                 .collect(),
             description: format!("{} (ground held)", self.description),
             defaults: self.defaults.clone(),
+            // Decompositions of the free plant are no use to the held one.
+            decompositions: Vec::new(),
         }
     }
 }

@@ -112,6 +112,7 @@ pub fn craig_bampton_plant(reference: &ReferenceModel, cut_off: f64) -> Result<P
             cb.modal_len()
         ),
         defaults: Vec::new(),
+        decompositions: Vec::new(),
     };
     data.check().map_err(|e| StructureError::Interface(e.to_string()))?;
     Ok(data)
@@ -163,6 +164,7 @@ pub fn condensed_plant(reference: &ReferenceModel) -> Result<PlantData, Structur
             condensed.frequencies.iter().map(|f| format!("{f:.1}")).collect::<Vec<_>>().join(", ")
         ),
         defaults: Vec::new(),
+        decompositions: Vec::new(),
     };
     data.check().map_err(|e| StructureError::Interface(e.to_string()))?;
     Ok(data)

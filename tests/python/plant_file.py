@@ -29,7 +29,7 @@ class Plant:
         at = 8
         version, n, flags, groups, modal, ports = struct.unpack_from("<6I", body, at)
         at += 24
-        assert version == 1
+        assert version in (1, 2)
 
         def matrix():
             nonlocal at
@@ -72,6 +72,25 @@ class Plant:
             name = text()
             self.defaults[name] = struct.unpack_from("<d", body, at)[0]
             at += 8
+        # Version 2: the stored eigen-decompositions of the system matrix's coupled components,
+        # as (matrix digest, V, [(first column, size, 2x2 entries)]).
+        self.decompositions = []
+        if version >= 2:
+            (count,) = u32s(1)
+            for _ in range(count):
+                (matrix_digest,) = struct.unpack_from("<Q", body, at)
+                at += 8
+                (size,) = u32s(1)
+                vectors = np.frombuffer(body, "<f8", size * size, at).reshape((size, size), order="F").copy()
+                at += 8 * size * size
+                (blocks,) = u32s(1)
+                listed = []
+                for _ in range(blocks):
+                    first, width = u32s(2)
+                    listed.append((first, width, struct.unpack_from("<4d", body, at)))
+                    at += 32
+                self.decompositions.append((matrix_digest, vectors, listed))
+        self.decompositions_at = at
         assert at == len(body)
 
     def tied(self):

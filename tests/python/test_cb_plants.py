@@ -5,6 +5,7 @@ plant files' own matrices with NumPy (plant_file.py)."""
 import ctypes
 import json
 import re
+import struct
 import subprocess
 import time
 
@@ -18,7 +19,7 @@ from scipy import signal
 
 from harness import FMU_DIR, ROOT, Logbook, Slave, cleanup
 from masters import FmpyMaster, SystemStructure
-from plant_file import DATA, Plant, transmissibility
+from plant_file import DATA, Plant, fnv1a, transmissibility
 
 MVMS = ROOT / "target/release/mvms"
 NASTRAN_PYTHON = ROOT / "target/venv-nastran/bin/python"
@@ -335,6 +336,53 @@ def test_a_damaged_plant_resource_is_refused_at_instantiation():
         with pytest.raises(Exception):
             fmu.instantiate(callbacks=logbook.callbacks)
         assert any("mvms_cb.plant" in m and "truncated" in m for _, _, m in logbook.messages), logbook.messages
+    finally:
+        cleanup(folder)
+
+
+def test_an_altered_stored_decomposition_is_refused_at_initialisation():
+    """Issue 29: the plant file stores the eigen-decompositions the modal form needs; one whose
+    eigenvectors were altered (and the file's checksum made right again, so that only the
+    residual check can tell) no longer reproduces the plant's matrix, and an instance in
+    voltage mode (whose coil currents couple the modes) refuses to initialise, naming the file.
+    The same file unaltered initialises, and in force mode with modal damping (no coupled
+    component, no decomposition used) the altered file is no obstacle."""
+    shipped = Plant(DATA / "mvms_cb.plant")
+    assert len(shipped.decompositions) >= 3
+    folder = extract(str(FMU_DIR / "MvmsCB.fmu"))
+    try:
+        resource = f"{folder}/resources/mvms_cb.plant"
+        raw = bytearray(open(resource, "rb").read())
+        # One entry of every stored V, which starts after its digest (8 bytes) and size (4).
+        for digest, _, _ in shipped.decompositions:
+            at = raw.index(struct.pack("<Q", digest)) + 12 + 8 * 7
+            value = struct.unpack_from("<d", raw, at)[0]
+            struct.pack_into("<d", raw, at, value * (1 + 1e-6) + 1e-9)
+        body = bytes(raw[:-8])
+        open(resource, "wb").write(body + struct.pack("<Q", fnv1a(body)))
+        description = read_model_description(str(FMU_DIR / "MvmsCB.fmu"))
+        vr = {v.name: v.valueReference for v in description.modelVariables}
+
+        def initialise(settings):
+            logbook = Logbook()
+            fmu = FMU2Slave(guid=description.guid, unzipDirectory=str(folder), modelIdentifier="MvmsCB",
+                            instanceName="stored")
+            fmu.instantiate(callbacks=logbook.callbacks)
+            try:
+                fmu.setupExperiment(startTime=0.0)
+                fmu.enterInitializationMode()
+                fmu.setInteger([vr[name] for name in settings], list(settings.values()))
+                fmu.exitInitializationMode()
+                return None
+            except Exception:
+                return logbook.messages
+            finally:
+                fmu.freeInstance()
+
+        refused = initialise({"actuators": 2})
+        assert refused is not None, "an altered decomposition was accepted"
+        assert any("mvms_cb.plant" in m and "does not reproduce its matrix" in m for _, _, m in refused), refused
+        assert initialise({"actuators": 1, "damping": 3}) is None
     finally:
         cleanup(folder)
 

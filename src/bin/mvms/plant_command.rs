@@ -37,10 +37,20 @@ pub fn reference_plants(args: &ReferencePlantsArgs) -> Result<(), String> {
         ("mvms_cb.plant", craig_bampton_plant(&reference, args.cut_off)),
         ("mvms_condensed_cb.plant", condensed_plant(&reference)),
     ] {
-        let data = data.map_err(|e| e.to_string())?;
+        let mut data = data.map_err(|e| e.to_string())?;
+        if file == "mvms_cb.plant" {
+            data.decompositions = mvms::models::mvms_cb::decompositions(&data).map_err(|e| e.to_string())?;
+        }
         let path = args.output.join(file);
         data.write(&path).map_err(|e| format!("{}: {e}", path.display()))?;
-        println!("{}: {} DoFs, {} ports; {}", path.display(), data.dofs(), data.ports.len(), data.description);
+        println!(
+            "{}: {} DoFs, {} ports, {} stored modal decompositions; {}",
+            path.display(),
+            data.dofs(),
+            data.ports.len(),
+            data.decompositions.len(),
+            data.description
+        );
         if file == "mvms_cb.plant" {
             let geometry = reference_geometry(&reference, &data).map_err(|e| e.to_string())?;
             if let Some(folder) = &args.matrices {
@@ -680,12 +690,15 @@ pub fn export_plant(args: &ExportPlantArgs) -> Result<(), String> {
         ports,
         description,
         defaults,
+        decompositions: Vec::new(),
     };
     data.check().map_err(|e| format!("{}: {e}", args.dof_map.display()))?;
 
     // The FMU's own checks, on its own code path (instantiate the model and initialise it),
     // before anything is written: a refused plant leaves the output folder as it was.
     check_as_the_fmu_would(&data)?;
+    let mut data = data;
+    data.decompositions = mvms::models::mvms_cb::decompositions(&data).map_err(|e| e.to_string())?;
     // The template must be an MvmsCB FMU: another one would be packaged with this plant and
     // fail only when someone instantiates it.
     let template = args.template.clone().unwrap_or_else(|| super::repackage::default_template("MvmsCB.fmu"));
