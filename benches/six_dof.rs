@@ -3,8 +3,8 @@
 //! MvmsCB, SeismometerArray, VibisioController) and fmu/SensorModeCB.ssp (6 IUT sources, MvmsCB,
 //! 6 Interferometers, SeismometerArray, MplatController, VibisioController). For each: its
 //! real-time factor, the share of it spent stepping `MvmsCB` (the plant alone in the same
-//! master, in the same force mode, over the same steps), and libcosim on the same .ssp over
-//! 10 s, scaled to 1000 s.
+//! master, in the same force mode, over the same steps), on one thread and on one per core
+//! (docs/simulate.md, "Threads"), and libcosim on the same .ssp over 10 s, scaled to 1000 s.
 //! Prints figures; asserts nothing about time.
 
 use std::process::Command;
@@ -24,14 +24,15 @@ impl Observer for Count {
     }
 }
 
-/// Wall seconds of `system` over STOP at STEP, recording one variable.
-fn seconds(system: &System, record: (&str, &str), settings: &[&str]) -> f64 {
+/// Wall seconds of `system` over STOP at STEP on `threads` threads, recording one variable.
+fn seconds(system: &System, record: (&str, &str), settings: &[&str], threads: usize) -> f64 {
     let options = Options {
         stop: Some(STOP),
         step: Some(STEP),
         record: Some(vec![VariablePath { component: record.0.into(), variable: record.1.into() }]),
         settings: settings.iter().map(|s| Setting::parse(s).expect("a setting")).collect(),
         quiet: true,
+        threads,
         ..Options::default()
     };
     let begin = Instant::now();
@@ -51,7 +52,7 @@ fn main() {
     let ssd = folder.path().join("PlantAlone.ssd");
     std::fs::write(&ssd, PLANT_ALONE).expect("the .ssd");
     let plant = System::read(&ssd).expect("the plant-alone structure");
-    let alone = seconds(&plant, ("plant", "a_top_plate_z"), &["plant.actuators=1", "plant.f_sat=0"]);
+    let alone = seconds(&plant, ("plant", "a_top_plate_z"), &["plant.actuators=1", "plant.f_sat=0"], 1);
     let steps = (STOP / STEP).round();
     for (name, contents, record) in [
         (
@@ -69,13 +70,21 @@ fn main() {
         let system =
             System::read(&path).unwrap_or_else(|e| panic!("{}: {e} (cargo build --release first)", path.display()));
         println!("{name} ({contents}), {STOP} s at h = {STEP} s");
-        let whole = seconds(&system, record, &[]);
+        let serial = seconds(&system, record, &[], 1);
         println!(
-            "  mvms simulate: {whole:.2} s wall, {:.0}x real time, {:.2} us per step",
-            STOP / whole,
-            whole / steps * 1e6
+            "  mvms simulate, one thread: {serial:.2} s wall, {:.0}x real time, {:.2} us per step",
+            STOP / serial,
+            serial / steps * 1e6
         );
-        println!("  MvmsCB alone: {alone:.2} s, {:.0} % of the loop's wall time", 100.0 * alone / whole);
+        println!("  MvmsCB alone: {alone:.2} s, {:.0} % of the one-thread wall time", 100.0 * alone / serial);
+        let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+        let whole = seconds(&system, record, &[], cores);
+        println!(
+            "  mvms simulate, {cores} threads (its default): {whole:.2} s wall, {:.0}x real time, {:.2} us per step, {:.2}x the one thread",
+            STOP / whole,
+            whole / steps * 1e6,
+            serial / whole
+        );
         peer(root, name, record, whole);
     }
 }

@@ -148,6 +148,8 @@ impl<'a> Runner<'a> {
             record_mean: false,
             quiet: true,
             algorithm: Algorithm::Jacobi,
+            // The runner keeps the cores busy with cases, one thread each.
+            threads: 1,
         };
         let mut simulation = Simulation::with_fmus(self.system, &options, self.cache).map_err(|e| e.to_string())?;
         let sampling_frequency = 1.0 / (simulation.step_size() * campaign.record_every as f64);

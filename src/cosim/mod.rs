@@ -9,6 +9,7 @@
 
 pub mod archive;
 pub mod fmu;
+mod parallel;
 pub mod scratch;
 pub mod ssd;
 pub mod xml;
@@ -111,6 +112,9 @@ pub struct Options {
     /// Keep the FMUs' OK-level log messages off standard error.
     pub quiet: bool,
     pub algorithm: Algorithm,
+    /// Threads that step the components under Jacobi (0 or 1: the calling thread alone); the
+    /// results are the same bits whatever the number. Gauss-Seidel steps on one.
+    pub threads: usize,
 }
 
 /// How the components advance over one communication step.
@@ -334,6 +338,7 @@ pub struct Simulation {
     steps: u64,
     record_every: u64,
     record_mean: bool,
+    threads: usize,
     row: Vec<f64>,
     /// The sums of the points since the last row, when recording means.
     sums: Vec<f64>,
@@ -406,6 +411,7 @@ impl Simulation {
             steps: experiment.steps,
             record_every: options.record_every.max(1) as u64,
             record_mean: options.record_mean,
+            threads: options.threads.max(1),
             row: Vec::new(),
             sums: Vec::new(),
         };
@@ -591,27 +597,153 @@ impl Simulation {
     pub fn run(&mut self, observer: &mut dyn Observer, progress: &mut dyn FnMut(f64)) -> Result<(), CosimError> {
         self.sample(0, observer)?;
         self.transfer(Some(self.time(0)))?;
-        let step = self.step_size();
-        for k in 1..=self.steps {
-            let (time, reached) = (self.time(k - 1), self.time(k));
+        let parallel = self.algorithm == Algorithm::Jacobi && self.threads > 1 && self.instances.len() > 1;
+        if !parallel {
+            self.run_serial(1, self.steps, None, observer, progress)?;
+            return Ok(());
+        }
+        // On one thread first, timing each component's steps and the whole steps; then a trial
+        // on the lanes; then the rest on whichever was faster (parallel.rs).
+        let calibrated = self.steps.min(parallel::CALIBRATION_STEPS);
+        let mut costs = vec![0.0; self.instances.len()];
+        let serial = self.run_serial(1, calibrated, Some(&mut costs), observer, progress)?;
+        let lanes = parallel::partition(&costs, self.threads);
+        let tried = self.steps.min(calibrated + parallel::TRIAL_STEPS);
+        if lanes.len() < 2 || tried == calibrated {
+            self.run_serial(calibrated + 1, self.steps, None, observer, progress)?;
+            return Ok(());
+        }
+        let begin = std::time::Instant::now();
+        self.run_lanes(&lanes, calibrated + 1, tried, observer, progress)?;
+        let on_lanes = begin.elapsed().as_secs_f64() / (tried - calibrated) as f64;
+        if on_lanes < serial {
+            self.run_lanes(&lanes, tried + 1, self.steps, observer, progress)?;
+        } else {
+            self.run_serial(tried + 1, self.steps, None, observer, progress)?;
+        }
+        Ok(())
+    }
+
+    /// Steps `first..=last` on this thread. With `costs`, each component's Jacobi steps after
+    /// the first [`parallel::WARM_UP_STEPS`] are timed into it (the first steps discretise, a
+    /// matrix exponential per step size, which would weigh a component by its set-up); returns
+    /// the wall seconds per step over those steps (0 without `costs`).
+    fn run_serial(
+        &mut self,
+        first: u64,
+        last: u64,
+        mut costs: Option<&mut [f64]>,
+        observer: &mut dyn Observer,
+        progress: &mut dyn FnMut(f64),
+    ) -> Result<f64, CosimError> {
+        let (mut timed_steps, mut wall) = (0u64, 0.0);
+        for k in first..=last {
+            let (time, step) = (self.time(k - 1), self.step_size());
+            let timed = costs.is_some() && k > parallel::WARM_UP_STEPS;
+            let begin = timed.then(std::time::Instant::now);
             match self.algorithm {
                 Algorithm::Jacobi => {
-                    for instance in &mut self.instances {
+                    for (c, instance) in self.instances.iter_mut().enumerate() {
+                        let started = timed.then(std::time::Instant::now);
                         instance.do_step(time, step)?;
+                        if let (Some(costs), Some(started)) = (costs.as_deref_mut(), started) {
+                            costs[c] += started.elapsed().as_secs_f64();
+                        }
                     }
                 }
-                Algorithm::GaussSeidel => self.gauss_seidel_step(time, step, reached)?,
+                Algorithm::GaussSeidel => self.gauss_seidel_step(time, step, self.time(k))?,
             }
-            // As libcosim's observers: the values right after the step, before any input moves.
-            if self.record_mean && self.record_every > 1 {
-                self.accumulate(k, observer)?;
-            } else if k % self.record_every == 0 {
-                self.sample(k, observer)?;
-            }
+            self.after_step(k, observer)?;
             if self.algorithm == Algorithm::Jacobi {
-                self.transfer(Some(reached))?;
+                self.transfer(Some(self.time(k)))?;
             }
-            progress(reached);
+            progress(self.time(k));
+            if let Some(begin) = begin {
+                wall += begin.elapsed().as_secs_f64();
+                timed_steps += 1;
+            }
+        }
+        Ok(if timed_steps > 0 { wall / timed_steps as f64 } else { 0.0 })
+    }
+
+    /// What follows the step to point k: as libcosim's observers, the values right after the
+    /// step, before any input moves.
+    fn after_step(&mut self, k: u64, observer: &mut dyn Observer) -> Result<(), CosimError> {
+        if self.record_mean && self.record_every > 1 {
+            self.accumulate(k, observer)
+        } else if k.is_multiple_of(self.record_every) {
+            self.sample(k, observer)
+        } else {
+            Ok(())
+        }
+    }
+
+    /// Jacobi steps `first..=last` on one thread per lane (parallel.rs): each lane writes its
+    /// components' inputs, steps them and reads their outputs; this thread, the first lane's,
+    /// then records and routes alone. The inputs of the last transfer are written at the end,
+    /// as the one-thread run leaves them.
+    fn run_lanes(
+        &mut self,
+        lanes: &[Vec<usize>],
+        first: u64,
+        last: u64,
+        observer: &mut dyn Observer,
+        progress: &mut dyn FnMut(f64),
+    ) -> Result<(), CosimError> {
+        let meeting = parallel::Meeting::new(lanes.len() - 1);
+        let shared = parallel::Shared {
+            instances: self.instances.as_mut_ptr(),
+            inputs: self.inputs.as_ptr(),
+            outputs: self.outputs.as_mut_ptr(),
+        };
+        let (start_ns, step_ns, step) = (self.start_ns, self.step_ns, self.step_size());
+        let time_of = move |k: u64| (start_ns + k as i64 * step_ns) as f64 / NANOSECONDS;
+        let result = std::thread::scope(|scope| {
+            for (lane, members) in lanes[1..].iter().enumerate() {
+                let meeting = &meeting;
+                scope.spawn(move || {
+                    meeting.serve(lane, |k| {
+                        // SAFETY: between a post and its gather, lane `lane` alone touches its
+                        // members' entries; the first step's inputs were written by the
+                        // transfer that preceded it.
+                        unsafe { parallel::step_lane(shared, members, k > first, time_of(k - 1), step) }
+                    })
+                });
+            }
+            let outcome = (|| {
+                for k in first..=last {
+                    meeting.post(k);
+                    // SAFETY: as for the other lanes, with this thread's own members.
+                    let own = unsafe { parallel::step_lane(shared, &lanes[0], k > first, time_of(k - 1), step) };
+                    let others = meeting.gather(k);
+                    own?;
+                    others?;
+                    // The lanes wait now: this thread alone touches the buffers.
+                    self.after_step(k, observer)?;
+                    let reached = self.time(k);
+                    for c in 0..self.outputs.len() {
+                        if let Some((variable, value)) = self.outputs[c].non_finite() {
+                            return Err(CosimError::NotFinite {
+                                component: self.names[c].clone(),
+                                variable: variable.into(),
+                                value,
+                                time: reached,
+                            });
+                        }
+                    }
+                    for r in 0..self.routes.len() {
+                        self.route(r);
+                    }
+                    progress(reached);
+                }
+                Ok(())
+            })();
+            meeting.stop();
+            outcome
+        });
+        result?;
+        for (channels, instance) in self.inputs.iter().zip(&mut self.instances) {
+            channels.write(instance)?;
         }
         Ok(())
     }

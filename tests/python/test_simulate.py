@@ -3,6 +3,7 @@ of masters.py on the shipped systems: the same histories, bit for bit, and the r
 meets with a wrong system or option."""
 
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -165,17 +166,21 @@ def test_a_corrupt_ssp_is_refused(tmp_path):
     assert done.returncode == 1 and "SystemStructure.ssd" in done.stderr, done.stderr
 
 
-def test_a_failing_fmu_stops_the_run_and_keeps_every_good_point(tmp_path):
-    """An IUT force of 1e308 N drives the loop until the controller's force overflows; the
+@pytest.mark.parametrize("threads", [1, 2])
+def test_a_failing_fmu_stops_the_run_and_keeps_every_good_point(tmp_path, threads):
+    """An IUT force of 1e306 N drives the loop until the controller's force overflows; the
     controller refuses the step, and the run stops with the component, the time and the FMU's
-    own message, and the CSV holds every point before."""
+    own message, and the CSV holds every point before; on one thread and on two lanes alike
+    (the failure comes after the 250 steps that run on one thread before the lanes split)."""
     output = tmp_path / "history.csv"
     done = simulate(FMU_DIR / "SensorMode.ssp", "--stop", 10, "--set", "iut.harmonic=true", "--set",
-                    "iut.amplitude=1e308", "--record", "plant.a2", "--output", output, check=False)
+                    "iut.amplitude=1e306", "--record", "plant.a2", "--output", output, "--threads", threads,
+                    check=False)
     assert done.returncode == 1, done.stderr
     last = done.stderr.strip().splitlines()[-1]
     assert last.startswith("mvms: component controller: fmi2DoStep at t = "), done.stderr
-    assert "output f_demand (= -inf) is not finite" in last, done.stderr
+    # Which way the force overflows first depends on the last bits of the controller's sums.
+    assert re.search(r"output f_demand \(= -?inf\) is not finite", last), done.stderr
     assert "Terminate" not in done.stderr, done.stderr
     names, data = read_csv(output)
     assert names == ["time", "plant.a2"]
@@ -184,6 +189,7 @@ def test_a_failing_fmu_stops_the_run_and_keeps_every_good_point(tmp_path):
     # up to the one the failed step started from.
     assert np.array_equal(data[:, 0], np.arange(len(data)) * 100_000 / 1e9)
     assert f"fmi2DoStep at t = {data[-1, 0]} s failed" in last
+    assert len(data) > 251, "the failure must come after the lanes split"
 
 
 def test_gauss_seidel_steps_in_the_dependency_order_and_gives_the_fmpy_masters_histories(tmp_path):

@@ -134,7 +134,9 @@ def test_the_lateral_and_rocking_peaks_are_reduced(tmp_path, axis, rocking):
 
 
 def check_same_histories(tmp_path, name, step, stop, record):
-    """libcosim, the FMPy master and `mvms simulate` on fmu/<name>.ssp: bit-identical histories."""
+    """libcosim, the FMPy master and `mvms simulate` on fmu/<name>.ssp: bit-identical histories;
+    `mvms simulate` on one thread, on one per core (the default) and on three (more lanes than
+    this machine has cores) alike."""
     structure = SystemStructure(name)
     times, libcosim, _ = run_libcosim(structure, step, stop, record)
     _, fmpy = FmpyMaster(structure).run(step, stop, record)
@@ -147,6 +149,11 @@ def check_same_histories(tmp_path, name, step, stop, record):
         assert np.any(ours[key] != 0.0), key
         assert np.array_equal(ours[key][:m], libcosim[(c, v)]), key
         assert np.array_equal(ours[key], fmpy[:, j]), key
+    for threads in (1, 3):
+        lanes = simulate(FMU_DIR / f"{name}.ssp", tmp_path / f"threads{threads}.csv", "--stop", stop, "--step", step,
+                         "--threads", threads, *[a for c, v in record for a in ("--record", f"{c}.{v}")])
+        for c, v in record:
+            assert np.array_equal(lanes[f"{c}.{v}"], ours[f"{c}.{v}"]), (threads, c, v)
 
 
 def test_the_actuator_mode_cb_loop_gives_the_same_histories_in_libcosim_fmpy_and_mvms_simulate(tmp_path):

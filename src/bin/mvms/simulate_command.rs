@@ -57,6 +57,10 @@ pub struct SimulateArgs {
     /// graph, each with what its sources have just reached.
     #[arg(long, value_enum, default_value = "jacobi")]
     algorithm: AlgorithmArg,
+    /// Threads that step the FMUs under jacobi (0: one per core); the results are the same
+    /// bits whatever the number. gauss-seidel steps on one.
+    #[arg(long, default_value_t = 0)]
+    threads: usize,
 }
 
 #[derive(Clone, Copy, clap::ValueEnum)]
@@ -108,6 +112,10 @@ pub fn run(args: SimulateArgs) -> Result<(), String> {
         algorithm: match args.algorithm {
             AlgorithmArg::Jacobi => Algorithm::Jacobi,
             AlgorithmArg::GaussSeidel => Algorithm::GaussSeidel,
+        },
+        threads: match args.threads {
+            0 => std::thread::available_parallelism().map_or(1, |n| n.get()),
+            n => n,
         },
     };
     if !args.record.is_empty() {
