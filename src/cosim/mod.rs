@@ -691,18 +691,13 @@ impl Simulation {
         progress: &mut dyn FnMut(f64),
     ) -> Result<(), CosimError> {
         let meeting = parallel::Meeting::new(lanes.len() - 1);
-        let shared = parallel::Shared {
-            instances: self.instances.as_mut_ptr(),
-            inputs: self.inputs.as_ptr(),
-            outputs: self.outputs.as_mut_ptr(),
-        };
         let (start_ns, step_ns, step) = (self.start_ns, self.step_ns, self.step_size());
         let time_of = move |k: u64| (start_ns + k as i64 * step_ns) as f64 / NANOSECONDS;
         let result = std::thread::scope(|scope| {
             for (lane, members) in lanes[1..].iter().enumerate() {
                 let meeting = &meeting;
                 scope.spawn(move || {
-                    meeting.serve(lane, |k| {
+                    meeting.serve(lane, |k, shared| {
                         // SAFETY: between a post and its gather, lane `lane` alone touches its
                         // members' entries; the first step's inputs were written by the
                         // transfer that preceded it.
@@ -712,7 +707,12 @@ impl Simulation {
             }
             let outcome = (|| {
                 for k in first..=last {
-                    meeting.post(k);
+                    let shared = parallel::Shared {
+                        instances: self.instances.as_mut_ptr(),
+                        inputs: self.inputs.as_ptr(),
+                        outputs: self.outputs.as_mut_ptr(),
+                    };
+                    meeting.post(k, shared);
                     // SAFETY: as for the other lanes, with this thread's own members.
                     let own = unsafe { parallel::step_lane(shared, &lanes[0], k > first, time_of(k - 1), step) };
                     let others = meeting.gather(k);

@@ -18,7 +18,7 @@
 //! microseconds, too short to park a thread and wake it again); a side that has spun for long
 //! yields its core, so that more threads than cores stay correct, only slower.
 
-use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::atomic::{AtomicPtr, AtomicU64, Ordering};
 use std::sync::Mutex;
 
 use super::{Channels, CosimError, Instance};
@@ -57,19 +57,16 @@ pub(super) fn partition(costs: &[f64], lanes: usize) -> Vec<Vec<usize>> {
     split
 }
 
-/// The buffers the lanes share, as raw pointers: each lane touches only its own components'
-/// entries while the lanes run, and only the calling thread touches any between meetings.
+/// The buffers the lanes share during one step, as raw pointers: each lane touches only its
+/// own components' entries until the step's meeting, and only the calling thread touches any
+/// between meetings. The calling thread takes the pointers afresh from its buffers for every
+/// step it posts, so that none outlives a use of the buffers through the simulation itself.
 #[derive(Clone, Copy)]
 pub(super) struct Shared {
     pub instances: *mut Instance,
     pub inputs: *const Channels,
     pub outputs: *mut Channels,
 }
-
-// SAFETY: see the type's documentation: the meetings order every access, and an instance may
-// move between threads between calls (FMI 2.0).
-unsafe impl Send for Shared {}
-unsafe impl Sync for Shared {}
 
 /// One lane's part of a step: for each of its components, the inputs of the last transfer
 /// (unless the transfer wrote them already), the step, the new outputs.
@@ -99,6 +96,10 @@ pub(super) unsafe fn step_lane(
 /// Where the calling thread posts the step to run and the other lanes report having run it.
 pub(super) struct Meeting {
     posted: AtomicU64,
+    /// The posted step's [`Shared`], published with the step.
+    instances: AtomicPtr<Instance>,
+    inputs: AtomicPtr<Channels>,
+    outputs: AtomicPtr<Channels>,
     done: Vec<AtomicU64>,
     errors: Vec<Mutex<Option<CosimError>>>,
 }
@@ -121,13 +122,20 @@ impl Meeting {
     pub fn new(others: usize) -> Self {
         Meeting {
             posted: AtomicU64::new(0),
+            instances: AtomicPtr::new(std::ptr::null_mut()),
+            inputs: AtomicPtr::new(std::ptr::null_mut()),
+            outputs: AtomicPtr::new(std::ptr::null_mut()),
             done: (0..others).map(|_| AtomicU64::new(0)).collect(),
             errors: (0..others).map(|_| Mutex::new(None)).collect(),
         }
     }
 
-    /// Starts step `k` on every other lane.
-    pub fn post(&self, k: u64) {
+    /// Starts step `k` on every other lane, over the buffers of `shared`.
+    pub fn post(&self, k: u64, shared: Shared) {
+        // Relaxed: the release store of the step below publishes them.
+        self.instances.store(shared.instances, Ordering::Relaxed);
+        self.inputs.store(shared.inputs.cast_mut(), Ordering::Relaxed);
+        self.outputs.store(shared.outputs, Ordering::Relaxed);
         self.posted.store(k, Ordering::Release);
     }
 
@@ -150,7 +158,7 @@ impl Meeting {
     }
 
     /// The loop of other lane `lane`: runs each posted step with `run` until told to stop.
-    pub fn serve(&self, lane: usize, mut run: impl FnMut(u64) -> Result<(), CosimError>) {
+    pub fn serve(&self, lane: usize, mut run: impl FnMut(u64, Shared) -> Result<(), CosimError>) {
         let mut last = 0;
         loop {
             let mut posted = last;
@@ -163,7 +171,13 @@ impl Meeting {
             }
             // A panic here (a foreign FMU's callback, say) must not leave the calling thread
             // waiting for a lane that is gone: it is reported as this step's failure.
-            let outcome = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| run(posted)))
+            // Acquire above: the pointers stored before the step was posted are visible.
+            let shared = Shared {
+                instances: self.instances.load(Ordering::Relaxed),
+                inputs: self.inputs.load(Ordering::Relaxed),
+                outputs: self.outputs.load(Ordering::Relaxed),
+            };
+            let outcome = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| run(posted, shared)))
                 .unwrap_or_else(|_| Err(CosimError::Wiring(format!("lane {} panicked in step {posted}", lane + 1))));
             if let Err(e) = outcome {
                 if let Ok(mut slot) = self.errors[lane].lock() {
@@ -205,7 +219,7 @@ mod tests {
         let counted = AtomicU64::new(0);
         std::thread::scope(|scope| {
             scope.spawn(|| {
-                meeting.serve(0, |k| {
+                meeting.serve(0, |k, _| {
                     counted.fetch_add(1, Ordering::Relaxed);
                     if k == 3 {
                         Err(CosimError::Wiring("step 3 failed".into()))
@@ -214,11 +228,13 @@ mod tests {
                     }
                 })
             });
+            let nothing =
+                Shared { instances: std::ptr::null_mut(), inputs: std::ptr::null(), outputs: std::ptr::null_mut() };
             for k in 1..=2 {
-                meeting.post(k);
+                meeting.post(k, nothing);
                 meeting.gather(k).unwrap();
             }
-            meeting.post(3);
+            meeting.post(3, nothing);
             assert!(matches!(meeting.gather(3), Err(CosimError::Wiring(m)) if m == "step 3 failed"));
             meeting.stop();
         });
