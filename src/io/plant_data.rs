@@ -331,6 +331,39 @@ mod tests {
         assert_eq!(PlantData::from_bytes(&bytes).unwrap(), data);
     }
 
+    /// Version 2's decompositions come back bit for bit; a version 1 file (no decompositions
+    /// section) is still read; a decomposition section that announces more than the file holds
+    /// is refused before anything is allocated.
+    #[test]
+    fn decompositions_survive_the_round_trip_and_version_1_is_read() {
+        let mut data = small();
+        data.decompositions = vec![ComponentDecomposition {
+            matrix_digest: 0x0123_4567_89ab_cdef,
+            vectors: DMatrix::from_fn(3, 3, |i, j| (i * 3 + j) as f64 - 0.5),
+            blocks: vec![(0, 1, [-2.0, 0.0, 0.0, 0.0]), (1, 2, [-0.1, 3.0, -3.0, -0.1])],
+        }];
+        let bytes = data.to_bytes();
+        assert_eq!(PlantData::from_bytes(&bytes).unwrap(), data);
+        // Version 1: the same bytes up to the defaults, then the checksum.
+        let plain = small();
+        let mut old = plain.to_bytes();
+        old.truncate(old.len() - 8 - 4);
+        old[8..12].copy_from_slice(&1u32.to_le_bytes());
+        let digest = fnv1a(&old);
+        old.extend_from_slice(&digest.to_le_bytes());
+        assert_eq!(PlantData::from_bytes(&old).unwrap(), plain);
+        // A count of decompositions far beyond the bytes left.
+        let mut huge = plain.to_bytes();
+        let at = huge.len() - 8 - 4;
+        huge[at..at + 4].copy_from_slice(&u32::MAX.to_le_bytes());
+        huge.truncate(huge.len() - 8);
+        let digest = fnv1a(&huge);
+        huge.extend_from_slice(&digest.to_le_bytes());
+        assert!(
+            matches!(PlantData::from_bytes(&huge), Err(PlantDataError::Format(m)) if m.contains("decomposition 1"))
+        );
+    }
+
     #[test]
     fn truncated_altered_and_foreign_files_are_refused() {
         let bytes = small().to_bytes();
