@@ -66,6 +66,8 @@ class Plant:
             self.ports[name] = np.frombuffer(body, "<f8", n, at).copy()
             at += 8 * n
         self.description = text()
+        # Where the defaults' count is: what a test that forges a default rewrites.
+        self.defaults_at = at
         (count,) = u32s(1)
         self.defaults = {}
         for _ in range(count):
@@ -90,7 +92,6 @@ class Plant:
                     listed.append((first, width, struct.unpack_from("<4d", body, at)))
                     at += 32
                 self.decompositions.append((matrix_digest, vectors, listed))
-        self.decompositions_at = at
         assert at == len(body)
 
     def tied(self):

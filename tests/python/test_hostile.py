@@ -137,12 +137,14 @@ def with_default(tmp_path, identifier, resource, name, value):
     path = directory / "resources" / resource
     raw = path.read_bytes()
     body = raw[:-8]
-    # The defaults close the body: u32 count, then (u16 length, name, f64) each; the shipped
-    # plant has none, so the count is the last word.
-    from plant_file import fnv1a
-    count_at = len(body) - 4
-    assert struct.unpack_from("<I", body, count_at) == (0,), "the shipped plant carries no defaults"
-    body = body[:count_at] + struct.pack("<I", 1) + struct.pack("<H", len(name)) + name.encode() + struct.pack("<d", value)
+    # The defaults follow the description: u32 count, then (u16 length, name, f64) each; the
+    # shipped plant has none. The stored decompositions (version 2) come after them.
+    from plant_file import Plant, fnv1a
+    plant = Plant(path)
+    count_at = plant.defaults_at
+    assert struct.unpack_from("<I", body, count_at) == (0,) and not plant.defaults, "the shipped plant carries no defaults"
+    forged = struct.pack("<I", 1) + struct.pack("<H", len(name)) + name.encode() + struct.pack("<d", value)
+    body = body[:count_at] + forged + body[count_at + 4:]
     path.write_bytes(body + struct.pack("<Q", fnv1a(body)))
     return directory
 
