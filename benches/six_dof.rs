@@ -4,7 +4,8 @@
 //! 6 Interferometers, SeismometerArray, MplatController, VibisioController). For each: its
 //! real-time factor, the share of it spent stepping `MvmsCB` (the plant alone in the same
 //! master, in the same force mode, over the same steps), on one thread and on one per core
-//! (docs/simulate.md, "Threads"), and libcosim on the same .ssp over 10 s, scaled to 1000 s.
+//! (docs/simulate.md, "Threads"), and libcosim on the same .ssp over 10 s and the FMPy master
+//! over 1 s, scaled to 1000 s.
 //! Prints figures; asserts nothing about time.
 
 use std::process::Command;
@@ -89,17 +90,24 @@ fn main() {
     }
 }
 
-/// libcosim on the same .ssp over 10 s (benches/six_dof_peer.py), beside `whole`.
+/// libcosim on the same .ssp over 10 s and the FMPy master over 1 s (benches/six_dof_peer.py),
+/// each scaled to 1000 s, beside `whole`.
 fn peer(root: &std::path::Path, name: &str, record: (&str, &str), whole: f64) {
     let python = root.join("target/venv/bin/python");
     let script = root.join("benches/six_dof_peer.py");
     match Command::new(&python).arg(&script).args([name, record.0, record.1]).output() {
         Ok(out) if out.status.success() => {
             let text = String::from_utf8_lossy(&out.stdout);
-            if let Some(libcosim) = text.split_whitespace().next().and_then(|s| s.parse::<f64>().ok()) {
+            let walls: Vec<f64> = text.split_whitespace().filter_map(|s| s.parse().ok()).collect();
+            if let [libcosim, fmpy] = walls[..] {
                 let scaled = libcosim * 100.0;
                 println!("  libcosim (libcosimpy), 10 s of the same .ssp: {libcosim:.2} s, so about {scaled:.0} s for 1000 s");
                 println!("  mvms simulate is {:.0}x faster than libcosim", scaled / whole);
+                let scaled = fmpy * 1000.0;
+                println!(
+                    "  the FMPy master (tests/python/masters.py), 1 s: {fmpy:.2} s, so about {scaled:.0} s for 1000 s"
+                );
+                println!("  mvms simulate is {:.0}x faster than the FMPy master", scaled / whole);
             }
         }
         other => {
