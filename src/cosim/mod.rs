@@ -705,7 +705,9 @@ impl Simulation {
                     })
                 });
             }
-            let outcome = (|| {
+            // However this thread leaves the loop, even by a panic, the other lanes stop.
+            let _stop = parallel::StopOnDrop(&meeting);
+            (|| {
                 for k in first..=last {
                     let shared = parallel::Shared {
                         instances: self.instances.as_mut_ptr(),
@@ -737,9 +739,7 @@ impl Simulation {
                     progress(reached);
                 }
                 Ok(())
-            })();
-            meeting.stop();
-            outcome
+            })()
         });
         result?;
         for (channels, instance) in self.inputs.iter().zip(&mut self.instances) {

@@ -104,6 +104,17 @@ pub(super) struct Meeting {
     errors: Vec<Mutex<Option<CosimError>>>,
 }
 
+/// Tells the other lanes to return when dropped: however the calling thread leaves its loop,
+/// by an error or by a panic unwinding through it, the lanes stop, so that the scope that
+/// joins them does not wait for ever.
+pub(super) struct StopOnDrop<'a>(pub &'a Meeting);
+
+impl Drop for StopOnDrop<'_> {
+    fn drop(&mut self) {
+        self.0.stop();
+    }
+}
+
 /// Spins until `ready` holds, yielding the core after a while.
 fn wait(mut ready: impl FnMut() -> bool) {
     let mut spins = 0u32;
@@ -236,7 +247,8 @@ mod tests {
             }
             meeting.post(3, nothing);
             assert!(matches!(meeting.gather(3), Err(CosimError::Wiring(m)) if m == "step 3 failed"));
-            meeting.stop();
+            // Dropping the guard stops the lane: the scope joins it.
+            drop(StopOnDrop(&meeting));
         });
         assert_eq!(counted.load(Ordering::Relaxed), 3);
     }
