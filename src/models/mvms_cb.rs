@@ -164,9 +164,11 @@ fn create(resources: Resources) -> Result<Box<dyn Model>, ModelError> {
 
 struct MvmsCB;
 
-/// The most states for which a plant file stores decompositions: each is (n / 2)^2 ... n^2
-/// doubles, and beyond this the file would outgrow the matrices it accompanies many times.
-const MAX_STORED_STATES: usize = 1_000;
+/// The most states for which a plant file stores decompositions. Computing one grows as n^4
+/// (a refinement of n eigenpairs, each by a complex LU): about 0.5 s at the reference plant's
+/// 210 states, some 16 s at 500, so that `mvms export-plant` stays within a couple of minutes
+/// for its five settings; a larger plant computes its decomposition when it is instantiated.
+const MAX_STORED_STATES: usize = 500;
 
 /// The decompositions `mvms reference-plants` and `mvms export-plant` store in an `MvmsCB` plant
 /// file: for each actuator mode and each damping model the plant has, at the FMU's start

@@ -720,7 +720,13 @@ pub fn export_plant(args: &ExportPlantArgs) -> Result<(), String> {
         &fmu,
         &[(resource.as_str(), &data.to_bytes()), ("modelDescription.xml", xml.as_bytes())],
     )?;
-    println!("{}: {}; {} ports", fmu.display(), data.description, data.ports.len());
+    println!(
+        "{}: {}; {} ports, {} stored modal decompositions",
+        fmu.display(),
+        data.description,
+        data.ports.len(),
+        data.decompositions.len()
+    );
     if let Some(geometry) = write_user_geometry(&data, &map, &ends, &args.output)? {
         for identifier in ["VibisioController", "MplatController"] {
             export_controller(identifier, &template, &geometry, &args.output)?;
