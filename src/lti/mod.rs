@@ -7,8 +7,6 @@ mod panel;
 pub use modal::{component_digest, ComponentDecomposition, ModalBlock, ModalDiscrete, ModalError, ModalForm};
 use panel::PanelMatrix;
 
-use std::ops::Range;
-
 use nalgebra::{Complex, DMatrix};
 
 /// The largest 1-norm of [[A, B], [0, 0]] h whose exponential is formed (see
@@ -124,14 +122,11 @@ impl StateSpace {
             return Err(LtiError::Exponential(step));
         }
         let ad = exponential.view((0, 0), (n, n)).into_owned();
-        let blocks = diagonal_blocks(&self.a)
-            .filter(|blocks| zero_outside(&ad, blocks))
-            .unwrap_or_else(|| std::iter::once(0..n).collect());
         let bd = exponential.view((0, n), (n, m)).into_owned();
         // The exponential of a block-diagonal A is block diagonal, and the Pade approximant
-        // keeps the zeros exact (`zero_outside` checked it): the packing skips them.
+        // keeps the zeros exact: the packing skips whatever exact zeros there are.
         let packed = PanelMatrix::new(&exponential.view((0, 0), (n, n + m)).into_owned());
-        Ok(DiscreteStateSpace { ad, bd, blocks, packed, step })
+        Ok(DiscreteStateSpace { ad, bd, packed, step })
     }
 
     /// The complex gain matrix C (j omega I - A)^-1 B + D at `omega` rad/s.
@@ -153,10 +148,6 @@ impl StateSpace {
 pub struct DiscreteStateSpace {
     ad: DMatrix<f64>,
     bd: DMatrix<f64>,
-    /// The diagonal blocks of Ad (one, 0..n, unless A is block diagonal): a bank of filters
-    /// (`sum_of_paths`) steps each filter on its own, at a cost of the sum of n_k^2 rather
-    /// than n^2.
-    blocks: Vec<Range<usize>>,
     /// [Ad, Bd] packed for the step (panel.rs): the rows of a filter of a bank read only its
     /// own states and the inputs it takes, and the packing stores only those, so a bank steps
     /// each filter on its own at a cost of the sum of n_k (n_k + m_k) rather than n (n + m).
@@ -175,9 +166,10 @@ impl DiscreteStateSpace {
         self.step
     }
 
-    /// The ranges of states that Ad couples only among themselves, in order.
-    pub fn blocks(&self) -> &[Range<usize>] {
-        &self.blocks
+    /// The bytes of [Ad, Bd] one step reads (panel.rs): only the entries that are not zero,
+    /// grouped by the columns their rows read.
+    pub fn packed_bytes(&self) -> usize {
+        self.packed.bytes()
     }
 
     /// x <- Ad x + Bd u, with `joined` = [x; u], without allocating (`scratch` has the length
@@ -191,45 +183,6 @@ impl DiscreteStateSpace {
         self.packed.accumulate(scratch, joined);
         joined[..n].copy_from_slice(scratch);
     }
-}
-
-/// Consecutive ranges of 0..n such that A has no entry coupling two of them (a state couples
-/// to another through a[(i, j)] or a[(j, i)]); `None` for a single range. Uncoupled blocks
-/// are gathered up to [`GATHERED_STATES`] states: below that, a product's own overhead costs
-/// more than the zeros it skips.
-fn diagonal_blocks(a: &DMatrix<f64>) -> Option<Vec<Range<usize>>> {
-    let n = a.nrows();
-    let mut blocks: Vec<Range<usize>> = Vec::new();
-    let (mut start, mut end) = (0, 0);
-    for i in 0..n {
-        // The farthest state i couples to, either way.
-        let reach = (i..n).rev().find(|&j| a[(i, j)] != 0.0 || a[(j, i)] != 0.0).unwrap_or(i);
-        end = end.max(reach + 1);
-        if end == i + 1 {
-            match blocks.last_mut() {
-                Some(last) if end - last.start <= GATHERED_STATES => last.end = end,
-                _ => blocks.push(start..end),
-            }
-            start = end;
-        }
-    }
-    (blocks.len() > 1).then_some(blocks)
-}
-
-/// The size up to which [`diagonal_blocks`] gathers uncoupled blocks into one range (measured
-/// on the six-DoF controllers: banks of 4- and 8-state filters).
-const GATHERED_STATES: usize = 16;
-
-/// Whether every entry of `m` outside the diagonal blocks is zero. The exponential of a block
-/// diagonal A is block diagonal, and the Pade approximant keeps the zeros exact; this is the
-/// check that it did, so that skipping them changes nothing.
-fn zero_outside(m: &DMatrix<f64>, blocks: &[Range<usize>]) -> bool {
-    blocks.iter().all(|rows| {
-        blocks
-            .iter()
-            .filter(|cols| *cols != rows)
-            .all(|cols| m.view((rows.start, cols.start), (rows.len(), cols.len())).iter().all(|&x| x == 0.0))
-    })
 }
 
 /// A continuous system with its discretisations for the step sizes seen lately, so that a
@@ -695,7 +648,7 @@ mod tests {
     #[test]
     fn a_bank_of_filters_steps_block_by_block_with_the_dense_bits() {
         // (s + p)^n, the numerator one degree lower: three uncoupled filters of 10, 3 and 12
-        // states, which the blocks keep apart (10 + 3 within GATHERED_STATES, then 12).
+        // states, each reading two of the three inputs.
         let filter = |p: f64, n: usize| {
             let mut den = vec![1.0];
             for _ in 0..n {
@@ -713,7 +666,10 @@ mod tests {
         ];
         let system = sum_of_paths(&paths, 3, 2).unwrap();
         let discrete = system.discretize_zoh(1e-2).unwrap();
-        assert_eq!(discrete.blocks(), &[0..13, 13..25]);
+        // Each filter's rows are packed over its own states and its two inputs, their height
+        // padded to four: at most 8 sum ceil4(n_k) (n_k + 2) bytes, against 8 * 25 * 28 dense.
+        let own = 8 * (12 * (10 + 2) + 4 * (3 + 2) + 12 * (12 + 2));
+        assert!(discrete.packed_bytes() <= own, "{} bytes, more than the filters' own {own}", discrete.packed_bytes());
         // The plain loop: every entry of [M, N] in column order, one fused multiply-add each.
         let plain = |m: &DMatrix<f64>, n: &DMatrix<f64>, x: &[f64], u: &[f64]| -> Vec<f64> {
             let mut y = vec![0.0; m.nrows()];
@@ -742,11 +698,12 @@ mod tests {
             cache.output(&joined, &mut y);
             assert_eq!(y, plain(system.c(), system.d(), &reference, &u), "output at step {k}");
         }
-        // One entry that couples the last filter to the first makes one block.
+        // One entry that couples the last filter to the first: their rows read each other's
+        // states, and the packing stores more.
         let mut coupled = system.a().clone();
         coupled[(20, 2)] = 0.1;
         let coupled = StateSpace::new(coupled, system.b().clone(), system.c().clone(), system.d().clone()).unwrap();
-        let blocks = coupled.discretize_zoh(1e-2).unwrap().blocks().to_vec();
-        assert_eq!((blocks.len(), blocks[0].clone()), (1, 0..25));
+        let bytes = coupled.discretize_zoh(1e-2).unwrap().packed_bytes();
+        assert!(bytes > discrete.packed_bytes() && bytes <= 8 * 28 * 28, "{bytes} bytes once coupled");
     }
 }
