@@ -28,7 +28,18 @@ fn main() {
 fn run() -> Result<(), Failure> {
     let manifest_dir = PathBuf::from(env::var("CARGO_MANIFEST_DIR")?);
     let out_dir = PathBuf::from(env::var("OUT_DIR")?);
-    for watched in ["src", "data", "ssp", "Cargo.toml", "Cargo.lock", "build.rs"] {
+    // The FMU library's own sources and those of the crates it is built from.
+    for watched in [
+        "src",
+        "data",
+        "ssp",
+        "Cargo.toml",
+        "Cargo.lock",
+        "build.rs",
+        "crates/files",
+        "crates/signal",
+        "crates/fmi2-schema",
+    ] {
         println!("cargo:rerun-if-changed={watched}");
     }
     println!("cargo:rerun-if-env-changed=MVMS_SKIP_PACKAGING");
@@ -151,12 +162,11 @@ fn nested_build(manifest_dir: &Path, target_dir: &Path) -> Result<PathBuf, Failu
     let cargo = env::var("CARGO").unwrap_or_else(|_| "cargo".into());
     let features: Vec<String> = env::vars()
         .filter_map(|(k, _)| k.strip_prefix("CARGO_FEATURE_").map(|f| f.to_lowercase().replace('_', "-")))
-        // The command line's dependencies stay out of the FMU binaries.
-        .filter(|f| f != "default" && f != "cli")
+        .filter(|f| f != "default")
         .collect();
     let mut command = Command::new(cargo);
     command
-        .args(["build", "--release", "--lib", "--no-default-features", "--manifest-path"])
+        .args(["build", "--release", "--lib", "--package", "mvms-fmu", "--manifest-path"])
         .arg(manifest_dir.join("Cargo.toml"))
         .arg("--target-dir")
         .arg(target_dir)

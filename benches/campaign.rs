@@ -4,8 +4,8 @@
 
 use std::process::Command;
 
-use mvms::campaign::summary::{design_points, spread_text, Layout};
-use mvms::campaign::{Campaign, RunOptions, Store};
+use mvms_cosim::campaign::summary::{design_points, spread_text, Layout};
+use mvms_cosim::campaign::{Campaign, RunOptions, Store};
 
 fn main() {
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
@@ -20,7 +20,7 @@ fn main() {
     let folder = tempfile::tempdir().expect("a temporary folder");
     let options = RunOptions { output: folder.path().to_path_buf(), jobs: 0, restart: false };
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
-    let summary = match mvms::campaign::run(&campaign, &options, &mut |_| {}) {
+    let summary = match mvms_cosim::campaign::run(&campaign, &options, &mut |_| {}) {
         Ok(summary) => summary,
         Err(e) => {
             println!("study campaign failed: {e}");
@@ -66,6 +66,6 @@ fn main() {
         println!("  {:<46} {}", point.label, cells.join(" "));
     }
     for search in &summary.searches {
-        println!("  {}", mvms::campaign::report::search_text(search));
+        println!("  {}", mvms_cosim::campaign::report::search_text(search));
     }
 }

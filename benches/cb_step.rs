@@ -129,7 +129,7 @@ fn main() {
     let picked = [position("d_interferometer1"), position("a_top_plate_z")];
     // The plant as the FMU forms it, from the same file, for its sizes and its modal form's
     // bytes per step.
-    let data = mvms::io::plant_data::PlantData::read(
+    let data = mvms::structure::plant_data::PlantData::read(
         &std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("data/mvms_cb.plant"),
     )
     .expect("data/mvms_cb.plant");

@@ -11,7 +11,7 @@
 use std::process::Command;
 use std::time::Instant;
 
-use mvms::cosim::{Observer, Options, Setting, Simulation, System, VariablePath};
+use mvms_cosim::{Observer, Options, Setting, Simulation, System, VariablePath};
 
 const STEP: f64 = 1e-4;
 const STOP: f64 = 1000.0;
@@ -19,7 +19,7 @@ const STOP: f64 = 1000.0;
 struct Count(usize);
 
 impl Observer for Count {
-    fn record(&mut self, _time: f64, _values: &[f64]) -> Result<(), mvms::cosim::CosimError> {
+    fn record(&mut self, _time: f64, _values: &[f64]) -> Result<(), mvms_cosim::CosimError> {
         self.0 += 1;
         Ok(())
     }

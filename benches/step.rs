@@ -1,7 +1,7 @@
 //! `cargo bench`: the cost of one communication step of Mvms2Dof at h = 1e-4 s through the C
 //! interface (inputs set, step, outputs read), beside scipy.signal.dlsim computing the same
 //! trajectory in the same run; then the study's two loops in `mvms simulate`'s master
-//! (`mvms::cosim`) beside libcosim and the FMPy master, with the share spent inside the FMUs.
+//! (`mvms_cosim`) beside libcosim and the FMPy master, with the share spent inside the FMUs.
 //! Prints figures; asserts nothing about time.
 
 #[path = "../tests/common/mod.rs"]
@@ -151,7 +151,7 @@ fn our_master(name: &str, components: &[(&str, &[&str], &[&str])], steps: usize,
     println!("  the FMUs alone through their C interface: {inside:.2} s");
     let ours = simulate_seconds(name, steps as f64 * step);
     println!(
-        "  mvms simulate (mvms::cosim, Jacobi): {ours:6.2} s wall, {:4.1} % of it inside our FMUs; the master's own cost {:.0} ns per component and step",
+        "  mvms simulate (mvms_cosim, Jacobi): {ours:6.2} s wall, {:4.1} % of it inside our FMUs; the master's own cost {:.0} ns per component and step",
         100.0 * inside / ours,
         (ours - inside) / (components.len() * steps) as f64 * 1e9
     );
@@ -161,17 +161,17 @@ fn our_master(name: &str, components: &[(&str, &[&str], &[&str])], steps: usize,
 /// Counts the recorded points and keeps the last, so that recording costs what it would.
 struct LastValue(usize, f64);
 
-impl mvms::cosim::Observer for LastValue {
-    fn record(&mut self, _time: f64, values: &[f64]) -> Result<(), mvms::cosim::CosimError> {
+impl mvms_cosim::Observer for LastValue {
+    fn record(&mut self, _time: f64, values: &[f64]) -> Result<(), mvms_cosim::CosimError> {
         self.0 += 1;
         self.1 = values.first().copied().unwrap_or(0.0);
         Ok(())
     }
 }
 
-/// Wall seconds of fmu/NAME.ssp over `stop` s with mvms::cosim, recording the plant's a1.
+/// Wall seconds of fmu/NAME.ssp over `stop` s with mvms_cosim, recording the plant's a1.
 fn simulate_seconds(name: &str, stop: f64) -> f64 {
-    use mvms::cosim::{Options, Simulation, System, VariablePath};
+    use mvms_cosim::{Options, Simulation, System, VariablePath};
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("fmu").join(format!("{name}.ssp"));
     let system = System::read(&path).expect("the shipped system");
     let options = Options {

@@ -11,22 +11,13 @@
 //! - [`control`], [`structure`]: the controllers and the plants;
 //! - [`lti`], [`sparse`], [`validate`]: the numerics, free of FMI.
 
-#[cfg(feature = "cli")]
-pub mod campaign;
 pub mod control;
-#[cfg(feature = "cli")]
-pub mod cosim;
-pub mod digest;
-pub mod estimate;
 pub mod fmi2;
 pub mod io;
 pub mod lti;
 pub mod model;
 pub mod models;
-pub mod noise;
 pub mod packaging;
-#[cfg(feature = "cli")]
-pub mod plot;
 pub mod sensors;
 pub mod sparse;
 pub mod structure;

@@ -5,7 +5,7 @@
 //! wrench, summed with their lever arms, must be that wrench. The geometry derived from the
 //! plant's stiffness alone (the route of a user's plant) must agree with it.
 
-use mvms::io::geometry::GeometryFile;
+use mvms::structure::geometry::GeometryData;
 use mvms::structure::geometry::{Geometry, Mapping};
 use mvms::structure::reference::{Part, ReferenceModel};
 use mvms::structure::reference_plant::{craig_bampton_plant, reference_geometry};
@@ -15,8 +15,8 @@ const TOLERANCE: f64 = 1e-9;
 
 struct Setup {
     reference: ReferenceModel,
-    plant: mvms::io::plant_data::PlantData,
-    file: GeometryFile,
+    plant: mvms::structure::plant_data::PlantData,
+    file: GeometryData,
 }
 
 fn setup() -> Setup {
@@ -164,9 +164,9 @@ fn the_geometry_of_the_stiffness_alone_agrees_and_a_held_plant_is_refused() {
 fn the_geometry_file_reads_back_bit_for_bit_and_refuses_a_wrong_shape() {
     let s = setup();
     let text = s.file.to_json();
-    assert_eq!(GeometryFile::parse(&text, "geometry.json").unwrap(), s.file);
+    assert_eq!(GeometryData::parse(&text, "geometry.json").unwrap(), s.file);
     let broken = text.replacen("\"condition\"", "\"extra\": 1, \"condition\"", 1);
-    let error = GeometryFile::parse(&broken, "geometry.json").unwrap_err().to_string();
+    let error = GeometryData::parse(&broken, "geometry.json").unwrap_err().to_string();
     assert!(error.contains("geometry.json") && error.contains("extra"), "{error}");
     // The fitted wrench estimate travels with it, and one with a row too few is refused by name.
     let estimate = s.file.wrench_estimate.as_ref().expect("the reference plant has every sensor the fit needs");
@@ -175,6 +175,6 @@ fn the_geometry_file_reads_back_bit_for_bit_and_refuses_a_wrong_shape() {
     if let Some(e) = short.wrench_estimate.as_mut() {
         e.mapping.matrix = e.mapping.matrix.rows(0, 5).into_owned();
     }
-    let error = GeometryFile::parse(&short.to_json(), "geometry.json").unwrap_err().to_string();
+    let error = GeometryData::parse(&short.to_json(), "geometry.json").unwrap_err().to_string();
     assert!(error.contains("wrench_estimate.matrix is 5x45, it must be 6x45"), "{error}");
 }

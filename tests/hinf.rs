@@ -180,7 +180,7 @@ fn shipped_condensed_controller_is_todays_design_and_holds_the_whole_plant() {
     let shipped =
         mvms::io::controller::ControllerFile::read(&root.join("data/hinf_controller_condensed_cb.json")).unwrap();
     let shipped = shipped.state_space_model().unwrap();
-    let data = mvms::io::plant_data::PlantData::read(&root.join("data/mvms_condensed_cb.plant")).unwrap();
+    let data = mvms::structure::plant_data::PlantData::read(&root.join("data/mvms_condensed_cb.plant")).unwrap();
     let truncated = SensorModePlant::from_structural(&data, "mplat", "actuator2", 0.05, Some(200.0)).unwrap();
     let whole = SensorModePlant::from_structural(&data, "mplat", "actuator2", 0.05, None).unwrap();
     assert!(truncated.system().states() < whole.system().states());
@@ -211,7 +211,7 @@ fn a_design_on_every_mode_of_the_condensed_plant_holds_the_whole_plant() {
     use mvms::control::hinf::HinfOptions;
     use mvms::control::mplat::design;
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
-    let data = mvms::io::plant_data::PlantData::read(&root.join("data/mvms_condensed_cb.plant")).unwrap();
+    let data = mvms::structure::plant_data::PlantData::read(&root.join("data/mvms_condensed_cb.plant")).unwrap();
     let whole = SensorModePlant::from_structural(&data, "mplat", "actuator2", 0.05, None).unwrap();
     let truncated = SensorModePlant::from_structural(&data, "mplat", "actuator2", 0.05, Some(200.0)).unwrap();
     let options = HinfOptions { suboptimality: 1.5, ..HinfOptions::default() };

@@ -4,11 +4,8 @@
 
 use std::io::Write;
 
-use mvms::io::{dmig, mat5, matrix::MAX_INFLATED_BYTES, plant_data::PlantData};
-
-/// The properties of the fuzz targets of the master's and the campaign's readers.
-#[path = "../fuzz/fuzz_targets/master_inputs.rs"]
-mod master_inputs;
+use mvms::io::{dmig, mat5, matrix::MAX_INFLATED_BYTES};
+use mvms::structure::plant_data::PlantData;
 
 /// The 128-byte header of a little-endian Level 5 MAT-file.
 fn mat_header() -> Vec<u8> {
@@ -191,8 +188,10 @@ fn plant_file_announcing_more_dofs_than_the_limit_is_refused_by_name() {
     assert!(message.contains("6000 DoFs, more than the 5000"), "{message}");
 }
 
-/// Every input a fuzz target ever crashed on, kept in tests/fuzz_regressions/ as
-/// `<reader>-<what>.<extension>`: each must now parse to Ok or an error.
+/// Every input a fuzz target of this crate's readers ever crashed on, kept in
+/// tests/fuzz_regressions/ as `<reader>-<what>.<extension>`: each must now parse to Ok or an
+/// error. The master's and the campaign's inputs there are the co-simulation crate's test
+/// (crates/cosim/tests/hostile_inputs.rs).
 #[test]
 fn every_input_that_crashed_a_fuzz_target_is_now_an_error_or_ok() {
     let folder = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests").join("fuzz_regressions");
@@ -209,11 +208,7 @@ fn every_input_that_crashed_a_fuzz_target_is_now_an_error_or_ok() {
             "plant" => drop(PlantData::from_bytes(&bytes)),
             "mtx" => drop(mvms::io::matrix_market::parse(&text, &name)),
             "controller" => drop(mvms::io::controller::ControllerFile::parse(&text, &name)),
-            "ssd" => master_inputs::ssd(&text),
-            "ssv" => master_inputs::ssv(&text),
-            "md" => master_inputs::model_description(&text),
-            "campaign" => master_inputs::campaign(&text),
-            "ingest" => master_inputs::ingest(&text),
+            "ssd" | "ssv" | "md" | "campaign" | "ingest" => continue,
             other => panic!("{name}: no reader named {other}"),
         }
         seen += 1;

@@ -9,8 +9,8 @@ use std::ffi::CString;
 use std::path::PathBuf;
 use std::ptr::null_mut;
 
+use fmi2_schema::types::*;
 use mvms::fmi2::exports::*;
-use mvms::fmi2::types::*;
 use proptest::prelude::*;
 use proptest::test_runner::RngSeed;
 
@@ -139,7 +139,7 @@ fn parse(kind: &str, bytes: &[u8]) {
         "dmig" => drop(mvms::io::dmig::parse(&text, "f.pch")),
         "op4" => drop(mvms::io::op4::parse(bytes, "f.op4")),
         "mat5" => drop(mvms::io::mat5::parse(bytes, "f.mat")),
-        "plant" => drop(mvms::io::plant_data::PlantData::from_bytes(bytes)),
+        "plant" => drop(mvms::structure::plant_data::PlantData::from_bytes(bytes)),
         "controller" => drop(mvms::io::controller::ControllerFile::parse(&text, "c.json")),
         "state" => {
             let c = instantiate();
@@ -177,7 +177,7 @@ fn the_seed_files_are_valid() {
             "mat5" => {
                 mvms::io::mat5::parse(&bytes, "f.mat").map(|v| v.len() == 1 && v[0].matrix.is_ok()).unwrap_or(false)
             }
-            "plant" => mvms::io::plant_data::PlantData::from_bytes(&bytes).is_ok(),
+            "plant" => mvms::structure::plant_data::PlantData::from_bytes(&bytes).is_ok(),
             "controller" => mvms::io::controller::ControllerFile::parse(&text(&bytes), "c.json").is_ok(),
             "state" => {
                 let c = instantiate();

@@ -5,7 +5,7 @@ mod common;
 
 use common::Api;
 use fmi::traits::FmiImport;
-use mvms::fmi2::types::*;
+use fmi2_schema::types::*;
 
 /// Runs one instance with parameter `m1` and a force `amplitude`; returns the bits of every
 /// output sample.

@@ -67,7 +67,7 @@ fi
 cargo build --release
 echo "== cargo zigbuild --lib --target $TARGET.$GLIBC"
 PATH="$PWD/$VENV/bin:$PATH" MVMS_SKIP_PACKAGING=1 \
-    cargo zigbuild --release --lib --no-default-features --target "$TARGET.$GLIBC" --target-dir target/dist-build
+    cargo zigbuild --release --package mvms-fmu --lib --target "$TARGET.$GLIBC" --target-dir target/dist-build
 LIBRARY="target/dist-build/$TARGET/release/libmvms.so"
 
 # The symbol versions the binary asks for: none may be newer than the baseline.
@@ -90,17 +90,17 @@ windows_build() {
         "$DEBIAN_CARGO" build --release --target "$WINDOWS" -Zbuild-std=std,panic_unwind \
         --target-dir target/win-build "$@"
 }
-# The two builds differ in features, and each leaves its own mvms.dll in the same folder: each
-# output is taken as soon as its build ends.
+# The two builds are of two packages (the FMU library, the command line), and each leaves its own
+# mvms.dll in the same folder: each output is taken as soon as its build ends.
 STAGE=target/win-build/stage
 mkdir -p "$STAGE"
 DLL="$STAGE/mvms.dll"
 EXE="$STAGE/mvms.exe"
 echo "== $("$DEBIAN_RUSTC" --version): cargo build --lib --target $WINDOWS"
-windows_build --lib --no-default-features
+windows_build --package mvms-fmu --lib
 cp "target/win-build/$WINDOWS/release/mvms.dll" "$DLL"
 echo "== cargo build --bin mvms --target $WINDOWS (the command line for Windows)"
-windows_build --bin mvms
+windows_build --package mvms-cli --bin mvms
 cp "target/win-build/$WINDOWS/release/mvms.exe" "$EXE"
 
 # Each Windows binary is stripped and imports only DLLs that ship with Windows 10: a DLL of

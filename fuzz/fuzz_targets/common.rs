@@ -3,7 +3,7 @@
 use std::ffi::CString;
 
 use mvms::fmi2::exports::*;
-use mvms::fmi2::types::*;
+use fmi2_schema::types::*;
 
 pub fn instantiate() -> fmi2Component {
     let spec = mvms::models::find_by_identifier("Mvms2Dof").expect("Mvms2Dof");

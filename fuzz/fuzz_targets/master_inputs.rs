@@ -6,11 +6,11 @@
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
-use mvms::campaign::distributed::{check_record, Message};
-use mvms::campaign::file::{Catalogue, ValueKind};
-use mvms::campaign::Campaign;
-use mvms::cosim::fmu::ModelDescription;
-use mvms::cosim::ssd::{parse_parameter_set, SystemStructure};
+use mvms_cosim::campaign::distributed::{check_record, Message};
+use mvms_cosim::campaign::file::{Catalogue, ValueKind};
+use mvms_cosim::campaign::Campaign;
+use mvms_cosim::fmu::ModelDescription;
+use mvms_cosim::ssd::{parse_parameter_set, SystemStructure};
 
 /// An SSD: a parsed system has components of distinct names and sources that stay inside.
 pub fn ssd(text: &str) {
@@ -28,7 +28,7 @@ pub fn ssd(text: &str) {
         names.dedup();
         assert_eq!(names.len(), count, "two components of one name were accepted");
         for c in &system.components {
-            assert!(mvms::cosim::archive::stays_inside(&c.source), "source {:?} leaves the folder", c.source);
+            assert!(mvms_cosim::archive::stays_inside(&c.source), "source {:?} leaves the folder", c.source);
         }
     }
 }
@@ -48,7 +48,7 @@ pub fn ssv(text: &str) {
 /// distinct variables, and every dependency is a variable's position.
 pub fn model_description(text: &str) {
     if let Ok(d) = ModelDescription::parse(text) {
-        assert!(mvms::cosim::archive::is_plain_file_name(&d.model_identifier), "{:?}", d.model_identifier);
+        assert!(mvms_cosim::archive::is_plain_file_name(&d.model_identifier), "{:?}", d.model_identifier);
         for (k, v) in d.variables.iter().enumerate() {
             assert_eq!(d.position(&v.name), Some(k), "variable {:?} is not found at its place", v.name);
             for &input in v.depends_on.iter().flatten() {
@@ -97,7 +97,7 @@ fn parse_campaign(text: &str) -> Option<Campaign> {
 pub fn campaign(text: &str) {
     if let Some(c) = parse_campaign(text) {
         let count = c.case_count();
-        assert!(count as u64 <= mvms::campaign::file::MAX_CASES);
+        assert!(count as u64 <= mvms_cosim::campaign::file::MAX_CASES);
         for id in [1, count as i64] {
             if count > 0 {
                 assert!(c.case(id).is_some(), "case {id} of {count}");

@@ -3,5 +3,5 @@
 #![no_main]
 
 libfuzzer_sys::fuzz_target!(|data: &[u8]| {
-    let _ = mvms::io::plant_data::PlantData::from_bytes(data);
+    let _ = mvms::structure::plant_data::PlantData::from_bytes(data);
 });

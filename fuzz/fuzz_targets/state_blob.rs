@@ -6,7 +6,7 @@
 mod common;
 
 use mvms::fmi2::exports::*;
-use mvms::fmi2::types::*;
+use fmi2_schema::types::*;
 
 libfuzzer_sys::fuzz_target!(|data: &[u8]| {
     let c = common::instantiate();

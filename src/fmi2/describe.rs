@@ -206,20 +206,23 @@ struct UnknownXml {
     dependencies: Option<String>,
 }
 
-fn causality_name(c: Causality) -> &'static str {
+/// The model's causality as FMI names it. The model layer keeps its own three-valued enum, so
+/// that it knows nothing of FMI; the spelling is the schema's, which the master reads.
+fn fmi_causality(c: Causality) -> fmi2_schema::Causality {
     match c {
-        Causality::Parameter => "parameter",
-        Causality::Input => "input",
-        Causality::Output => "output",
+        Causality::Parameter => fmi2_schema::Causality::Parameter,
+        Causality::Input => fmi2_schema::Causality::Input,
+        Causality::Output => fmi2_schema::Causality::Output,
     }
 }
 
-fn variability_name(v: Variability) -> &'static str {
+/// The model's variability as FMI names it (see [`fmi_causality`]).
+fn fmi_variability(v: Variability) -> fmi2_schema::Variability {
     match v {
-        Variability::Fixed => "fixed",
-        Variability::Tunable => "tunable",
-        Variability::Discrete => "discrete",
-        Variability::Continuous => "continuous",
+        Variability::Fixed => fmi2_schema::Variability::Fixed,
+        Variability::Tunable => fmi2_schema::Variability::Tunable,
+        Variability::Discrete => fmi2_schema::Variability::Discrete,
+        Variability::Continuous => fmi2_schema::Variability::Continuous,
     }
 }
 
@@ -330,8 +333,8 @@ fn document<'a>(spec: &'a ModelSpec, table: &VariableTable, guid: &'a str) -> Mo
                     name: v.name,
                     value_reference: v.vr,
                     description: variable_description(v),
-                    causality: causality_name(v.causality),
-                    variability: variability_name(v.variability),
+                    causality: fmi_causality(v.causality).as_str(),
+                    variability: fmi_variability(v.variability).as_str(),
                     initial: match v.causality {
                         Causality::Parameter => Some("exact"),
                         Causality::Output => Some("calculated"),

@@ -11,7 +11,7 @@ use super::instance::{is_boolean, is_integer, is_real, is_string, Instance};
 use super::logging::Logger;
 use super::phase::{Call, CallResult, Phase, Refusal};
 use super::snapshot::{Snapshot, SnapshotBox, SNAPSHOT_MAGIC};
-use super::types::*;
+use fmi2_schema::types::*;
 
 /// The message of a caught panic (also what `campaign` records of a case that panicked).
 pub fn panic_text(payload: Box<dyn std::any::Any + Send>) -> String {

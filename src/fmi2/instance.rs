@@ -6,8 +6,8 @@ use std::path::PathBuf;
 use super::logging::Logger;
 use super::phase::{Call, CallResult, Phase, Refusal};
 use super::snapshot::Snapshot;
-use super::types::*;
 use crate::model::{Causality, Kind, Model, ModelSpec, Resources, ValueReference, Values, Variability, VariableTable};
+use fmi2_schema::types::*;
 
 /// Marks memory that holds a live instance, so that a stale or foreign pointer is refused
 /// instead of being used (a best effort: the standard gives no way to be certain).

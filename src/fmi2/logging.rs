@@ -3,7 +3,7 @@
 use std::ffi::CString;
 
 use super::phase::Refusal;
-use super::types::*;
+use fmi2_schema::types::*;
 
 /// The log categories of every FMU, as (name, description); the model description lists them.
 pub const LOG_CATEGORIES: &[(&str, &str)] = &[

@@ -10,5 +10,4 @@ pub mod instance;
 pub mod logging;
 pub mod phase;
 pub mod snapshot;
-pub mod types;
 pub mod uri;

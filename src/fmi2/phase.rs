@@ -1,7 +1,7 @@
 //! The phases of the FMI 2.0 Co-Simulation state machine, the one table of which call is legal
 //! in which phase, and what a refused call returns.
 
-use super::types::{fmi2Error, fmi2Status};
+use fmi2_schema::types::{fmi2Error, fmi2Status};
 
 /// The states of the FMI 2.0 Co-Simulation state machine that this FMU can be in.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -22,7 +22,7 @@ use std::path::Path;
 use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
 
-use crate::structure::geometry::{Geometry, Mapping};
+use crate::structure::geometry::{Geometry, GeometryData, Mapping};
 use crate::structure::wrench_estimate::WrenchEstimate;
 
 pub const FORMAT: &str = "mvms-geometry";
@@ -83,16 +83,6 @@ struct EstimateText {
     ground_leak: f64,
 }
 
-/// The geometry with what the plant file alone cannot give: the bodies' masses.
-#[derive(Debug, Clone, PartialEq)]
-pub struct GeometryFile {
-    pub description: String,
-    pub geometry: Geometry,
-    pub vibisio_mass: Option<DMatrix<f64>>,
-    pub mplat_mass: Option<DMatrix<f64>>,
-    pub wrench_estimate: Option<WrenchEstimate>,
-}
-
 fn rows(m: &DMatrix<f64>) -> Vec<Vec<f64>> {
     m.row_iter().map(|r| r.iter().copied().collect()).collect()
 }
@@ -128,7 +118,7 @@ fn mapping(text: MappingText, what: &str) -> Result<Mapping, String> {
     Ok(Mapping { inputs: text.inputs, outputs: text.outputs, matrix, condition: text.condition })
 }
 
-impl GeometryFile {
+impl GeometryData {
     pub fn to_json(&self) -> String {
         let g = &self.geometry;
         let text = GeometryText {
@@ -160,11 +150,11 @@ impl GeometryFile {
     }
 
     pub fn write(&self, path: &Path) -> std::io::Result<()> {
-        super::write_atomically(path, self.to_json().as_bytes())
+        mvms_files::write_atomically(path, self.to_json().as_bytes())
     }
 
     /// Parses a geometry file; `path` only names it in errors.
-    pub fn parse(text: &str, path: &str) -> Result<GeometryFile, GeometryFileError> {
+    pub fn parse(text: &str, path: &str) -> Result<GeometryData, GeometryFileError> {
         let parsed: GeometryText = serde_json::from_str(text).map_err(|e| GeometryFileError::Syntax {
             path: path.into(),
             line: e.line(),
@@ -180,7 +170,7 @@ impl GeometryFile {
         }
         let optional = |m: Option<MappingText>, what: &str| m.map(|m| mapping(m, what)).transpose();
         let mass = |m: Option<Vec<Vec<f64>>>, what: &str| m.map(|m| matrix(&m, Some((6, 6)), what)).transpose();
-        Ok(GeometryFile {
+        Ok(GeometryData {
             description: parsed.description,
             geometry: Geometry {
                 seismometers: optional(parsed.seismometers, "seismometers").map_err(content)?,
@@ -208,7 +198,7 @@ impl GeometryFile {
         })
     }
 
-    pub fn read(path: &Path) -> Result<GeometryFile, GeometryFileError> {
+    pub fn read(path: &Path) -> Result<GeometryData, GeometryFileError> {
         let name = path.display().to_string();
         let text = std::fs::read_to_string(path)
             .map_err(|e| GeometryFileError::Read { path: name.clone(), reason: e.to_string() })?;

@@ -10,8 +10,3 @@ pub mod matrix_market;
 pub mod op4;
 pub mod plant;
 pub mod plant_data;
-
-pub mod atomic;
-pub mod bounded;
-pub mod csv;
-pub use atomic::write_atomically;

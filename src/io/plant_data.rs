@@ -34,9 +34,8 @@ use std::path::Path;
 
 use nalgebra::{DMatrix, DVector};
 
-pub use crate::structure::plant_data::{
-    check_symmetric, GroundGroup, PlantData, PlantDataError, Port, SYMMETRY_TOLERANCE,
-};
+// The plant's data is the structure layer's; this module gives it its byte layout.
+use crate::structure::plant_data::{GroundGroup, PlantData, PlantDataError, Port};
 
 pub const MAGIC: &[u8; 8] = b"MVMSPLNT";
 /// The most DoFs a plant file may have: a Craig-Bampton plant is reduced, and 5,000 DoFs with
@@ -48,8 +47,8 @@ pub const VERSION: u32 = 2;
 /// The oldest version this build reads.
 pub const FIRST_VERSION: u32 = 1;
 
-use crate::digest::fnv1a;
 use crate::lti::ComponentDecomposition;
+use mvms_files::digest::fnv1a;
 
 /// Reads the binary layout in order, refusing to run past the end.
 struct Cursor<'a> {
@@ -299,7 +298,7 @@ impl PlantData {
 
     pub fn write(&self, path: &Path) -> Result<(), PlantDataError> {
         self.check()?;
-        super::write_atomically(path, &self.to_bytes())
+        mvms_files::write_atomically(path, &self.to_bytes())
             .map_err(|e| PlantDataError::Read { path: path.display().to_string(), reason: e.to_string() })
     }
 }

@@ -283,7 +283,7 @@ pub fn component_digest(a: &DMatrix<f64>) -> u64 {
     for x in a.iter() {
         bytes.extend_from_slice(&x.to_le_bytes());
     }
-    crate::digest::fnv1a(&bytes)
+    mvms_files::digest::fnv1a(&bytes)
 }
 
 /// The relative error of V Lambda V^-1 against A that a decomposition may have: far above a
@@ -640,7 +640,7 @@ mod tests {
 
     /// A random system with real and complex, slow and fast poles, coupled into one component.
     fn coupled(seed: i64) -> StateSpace {
-        let stream = crate::noise::SampleStream::new(seed);
+        let stream = mvms_signal::noise::SampleStream::new(seed);
         let mut k = 0;
         let mut uniform = || {
             k += 1;
@@ -660,7 +660,7 @@ mod tests {
     fn compare(system: &StateSpace, step: f64, steps: usize) -> f64 {
         let mut dense = LinearBlock::new(system.clone());
         let mut modal = ModalBlock::new(ModalForm::new(system).unwrap());
-        let stream = crate::noise::SampleStream::new(7);
+        let stream = mvms_signal::noise::SampleStream::new(7);
         let mut k = 0;
         let (mut worst, mut scale) = (0.0f64, 0.0f64);
         for _ in 0..steps {
@@ -717,7 +717,7 @@ mod tests {
     /// The modal outputs of `form` under the inputs of [`compare`], over `steps` steps.
     fn history(form: ModalForm, step: f64, steps: usize) -> Vec<f64> {
         let mut block = ModalBlock::new(form);
-        let stream = crate::noise::SampleStream::new(7);
+        let stream = mvms_signal::noise::SampleStream::new(7);
         let mut k = 0;
         let mut out = Vec::new();
         for _ in 0..steps {

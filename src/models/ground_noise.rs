@@ -4,7 +4,7 @@
 
 use super::source::{Source, SourceModel};
 use crate::model::{require_positive, Kind, Model, ModelError, ModelSpec, Resources, Unit, Values, Variable};
-use crate::noise::{sample_index, SampleStream};
+use mvms_signal::noise::{sample_index, SampleStream};
 
 pub const SPEC: ModelSpec = ModelSpec {
     identifier: "GroundNoise",

@@ -7,7 +7,7 @@ use super::plant_family::{
     self, ActuatorInput, FilePlant, FilePlantModel, LoadedPlant, StructureDamping, ACTUATORS_TYPE, FULL_DAMPING_TYPE,
     STEPPING_TYPE,
 };
-use crate::io::plant_data::PlantData;
+use crate::structure::plant_data::PlantData;
 use crate::control::saturate;
 use crate::model::{Kind, Model, ModelError, ModelSpec, Resources, Unit, ValueReference, Values, Variable};
 use crate::structure::plant::{Derivative, Observation, PlantDamping, PlantOptions};
@@ -294,7 +294,7 @@ mod tests {
         let (mut model, mut values, table) = crate::models::plant_family::tests::instance_in(folder, "MvmsCB", overrides);
         let inputs: Vec<u32> =
             table.variables().iter().filter(|v| v.causality == crate::model::Causality::Input).map(|v| v.vr).collect();
-        let stream = crate::noise::SampleStream::new(5);
+        let stream = mvms_signal::noise::SampleStream::new(5);
         let mut out = Vec::new();
         for k in 0..steps {
             for (j, &input) in inputs.iter().enumerate() {

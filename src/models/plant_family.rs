@@ -7,12 +7,12 @@ use std::path::PathBuf;
 
 use super::linear::{Linear, LinearModel, Stored};
 use crate::control::saturate;
-use crate::io::plant_data::PlantData;
 use crate::lti::{StateSpace, Stepping};
 use crate::model::{
     Causality, EnumerationType, Kind, ModelError, Resources, Unit, ValueReference, Values, Variable, VariableTable,
 };
 use crate::structure::plant::{Observation, PlantOptions, StructuralPlant};
+use crate::structure::plant_data::PlantData;
 use crate::structure::{Actuators, StructureError};
 
 crate::choice! {
@@ -443,7 +443,7 @@ pub(crate) mod tests {
         let inputs: Vec<u32> = inputs.iter().map(|n| table.by_name(n).unwrap().vr).collect();
         let outputs: Vec<u32> =
             table.variables().iter().filter(|v| v.causality == crate::model::Causality::Output).map(|v| v.vr).collect();
-        let stream = crate::noise::SampleStream::new(11);
+        let stream = mvms_signal::noise::SampleStream::new(11);
         let (mut worst, mut scale) = (vec![0.0f64; outputs.len()], vec![0.0f64; outputs.len()]);
         let step = 1e-4;
         for k in 0..steps {

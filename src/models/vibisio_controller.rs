@@ -14,7 +14,7 @@ use super::linear::{configuration, Linear, LinearModel};
 use super::seismometer_array::{channels, CHANNELS};
 use super::GEOMETRY_RESOURCE;
 use crate::control::saturate;
-use crate::io::geometry::GeometryFile;
+use crate::structure::geometry::GeometryData;
 use crate::lti::{sum_of_paths, Path, StateSpace, TransferFunction};
 use crate::model::{Kind, Model, ModelError, ModelSpec, Resources, Unit, ValueReference, Values, Variable};
 use crate::structure::ports::{with_actuator_labels, ACTUATOR_LABELS};
@@ -102,14 +102,14 @@ crate::variables! {
 }
 
 /// Reads the geometry file that every six-DoF controller carries.
-pub(crate) fn read_geometry(resources: Resources) -> Result<(GeometryFile, String), ModelError> {
+pub(crate) fn read_geometry(resources: Resources) -> Result<(GeometryData, String), ModelError> {
     let folder = resources.0.ok_or_else(|| ModelError::Resource {
         path: GEOMETRY_RESOURCE.into(),
         reason: "the importer gave no resource location".into(),
     })?;
     let path = folder.join(GEOMETRY_RESOURCE);
     let name = path.display().to_string();
-    let file = GeometryFile::read(&path).map_err(|e| ModelError::Resource { path: name.clone(), reason: e.to_string() })?;
+    let file = GeometryData::read(&path).map_err(|e| ModelError::Resource { path: name.clone(), reason: e.to_string() })?;
     Ok((file, name))
 }
 

@@ -221,3 +221,14 @@ impl Geometry {
         })
     }
 }
+
+/// The geometry with what the plant file alone cannot give: the bodies' masses, and the
+/// fitted IUT wrench estimate. `io::geometry` gives it its file format.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GeometryData {
+    pub description: String,
+    pub geometry: Geometry,
+    pub vibisio_mass: Option<nalgebra::DMatrix<f64>>,
+    pub mplat_mass: Option<nalgebra::DMatrix<f64>>,
+    pub wrench_estimate: Option<super::wrench_estimate::WrenchEstimate>,
+}

@@ -7,11 +7,10 @@ use nalgebra::{DMatrix, DVector};
 use super::condensed::{condense, tie};
 use super::craig_bampton::{CraigBampton, InterfaceDof};
 use super::eigen::LanczosOptions;
-use super::geometry::Geometry;
+use super::geometry::{Geometry, GeometryData};
 use super::modal::rigid_body_vectors;
 use super::reference::{Part, ReferenceModel};
 use super::StructureError;
-use crate::io::geometry::GeometryFile;
 use crate::sparse::Triplets;
 use crate::structure::plant_data::{GroundGroup, PlantData, Port};
 use crate::structure::ports::{
@@ -174,11 +173,11 @@ pub fn condensed_plant(reference: &ReferenceModel) -> Result<PlantData, Structur
 /// derived from the plant's ports and the rigid motions of the model's node coordinates, and
 /// the VIBISIO's and the MPLAT's rigid-body masses from the reference model's parts (which the
 /// plant file does not record), and the IUT wrench estimate fitted on the plant.
-pub fn reference_geometry(reference: &ReferenceModel, plant: &PlantData) -> Result<GeometryFile, StructureError> {
+pub fn reference_geometry(reference: &ReferenceModel, plant: &PlantData) -> Result<GeometryData, StructureError> {
     let geometry = Geometry::from_rigid_motions(plant, &rigid_motions(reference, plant.dofs())?)
         .map_err(|e| StructureError::Interface(e.to_string()))?;
     let wrench_estimate = super::wrench_estimate::fit(plant, &geometry, super::wrench_estimate::DEFAULT_XI)?;
-    Ok(GeometryFile {
+    Ok(GeometryData {
         description: format!("geometry of {}", plant.description),
         geometry,
         vibisio_mass: Some(symmetric(&reference.rigid_mass_at_top_plate(Part::Vibisio)?)),

@@ -6,7 +6,7 @@ use std::ffi::CString;
 use std::path::PathBuf;
 
 use fmi::traits::FmiImport;
-use mvms::fmi2::types::*;
+use fmi2_schema::types::*;
 
 pub fn fmu(identifier: &str) -> PathBuf {
     let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("fmu").join(format!("{identifier}.fmu"));
@@ -99,13 +99,13 @@ pub fn vr(identifier: &str, name: &str) -> fmi2ValueReference {
 /// Gaussian random matrices drawn one after another from a seeded stream, for the numerical
 /// tests and benchmarks (the same seed gives the same matrices on every machine).
 pub struct GaussianMatrices {
-    stream: mvms::noise::SampleStream,
+    stream: mvms_signal::noise::SampleStream,
     drawn: i64,
 }
 
 impl GaussianMatrices {
     pub fn new(seed: i64) -> Self {
-        GaussianMatrices { stream: mvms::noise::SampleStream::new(seed), drawn: 0 }
+        GaussianMatrices { stream: mvms_signal::noise::SampleStream::new(seed), drawn: 0 }
     }
 
     pub fn next(&mut self, rows: usize, cols: usize) -> nalgebra::DMatrix<f64> {
