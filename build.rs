@@ -11,9 +11,10 @@
 use std::collections::BTreeMap;
 use std::env;
 use std::fs;
-use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::Command;
+
+use fmu_archive::{Archive, Compression};
 
 type Failure = Box<dyn std::error::Error>;
 
@@ -98,22 +99,15 @@ fn package_system_structures(ssp_dir: &Path, fmu_dir: &Path) -> Result<(), Failu
             text.split("source=\"resources/").skip(1).filter_map(|rest| rest.split('"').next()).collect();
         sources.sort();
         sources.dedup();
-        let options = zip::write::SimpleFileOptions::default()
-            .compression_method(zip::CompressionMethod::Stored)
-            .last_modified_time(zip::DateTime::default());
         let target = fmu_dir.join(ssd.with_extension("ssp").file_name().ok_or("ssd without a name")?);
-        let temporary = target.with_extension("ssp.partial");
-        let mut archive = zip::ZipWriter::new(fs::File::create(&temporary)?);
-        archive.start_file("SystemStructure.ssd", options)?;
-        archive.write_all(text.as_bytes())?;
+        let mut archive = Archive::new(Compression::Stored);
+        archive.add("SystemStructure.ssd", text.as_bytes().to_vec())?;
         for source in sources {
             let fmu =
                 fs::read(fmu_dir.join(source)).map_err(|e| format!("{}: component {source}: {e}", ssd.display()))?;
-            archive.start_file(format!("resources/{source}"), options)?;
-            archive.write_all(&fmu)?;
+            archive.add(format!("resources/{source}"), fmu)?;
         }
-        archive.finish()?;
-        fs::rename(&temporary, &target)?;
+        archive.write(&target)?;
     }
     Ok(())
 }
@@ -127,11 +121,6 @@ fn target_root(out_dir: &Path) -> Result<PathBuf, Failure> {
         .ok_or_else(|| format!("cannot find the target directory above {}", out_dir.display()).into())
 }
 
-/// 64-bit FNV-1a: enough to notice that a data file changed; the GUID hashes it again.
-fn fnv1a(bytes: &[u8]) -> u64 {
-    bytes.iter().fold(0xcbf2_9ce4_8422_2325u64, |h, b| (h ^ u64::from(*b)).wrapping_mul(0x0100_0000_01b3))
-}
-
 fn write_data_digests(data_dir: &Path, target: &Path) -> Result<(), Failure> {
     let mut digests = BTreeMap::new();
     if data_dir.is_dir() {
@@ -143,7 +132,7 @@ fn write_data_digests(data_dir: &Path, target: &Path) -> Result<(), Failure> {
                     stack.push(path);
                 } else {
                     let relative = path.strip_prefix(data_dir)?.to_string_lossy().replace('\\', "/");
-                    digests.insert(relative, format!("{:016x}", fnv1a(&fs::read(&path)?)));
+                    digests.insert(relative, format!("{:016x}", mvms_files::digest::fnv1a(&fs::read(&path)?)));
                 }
             }
         }
@@ -255,25 +244,14 @@ fn write_if_changed(path: &Path, content: &[u8]) -> Result<(), Failure> {
     Ok(())
 }
 
+/// fmu/<id>.fmu: the description, the binary under binaries/<platform>/, the resources.
 fn package(model: &ModelInfo, binary: &[u8], platform: &str, data_dir: &Path, target: &Path) -> Result<(), Failure> {
-    // Fixed timestamps so that the same sources give the same archive.
-    let options = zip::write::SimpleFileOptions::default()
-        .compression_method(zip::CompressionMethod::Deflated)
-        .last_modified_time(zip::DateTime::default());
-    let temporary = target.with_extension("fmu.partial");
-    let mut archive = zip::ZipWriter::new(fs::File::create(&temporary)?);
-    archive.start_file("modelDescription.xml", options)?;
-    archive.write_all(model.description.as_bytes())?;
-    let library_name = format!("binaries/{platform}/{}{}", model.identifier, library_suffix()?);
-    archive.start_file(library_name, options.unix_permissions(0o755))?;
-    archive.write_all(binary)?;
+    let mut fmu = Archive::new(Compression::Deflated);
+    fmu.add("modelDescription.xml", model.description.as_bytes().to_vec())?;
+    fmu.add(format!("binaries/{platform}/{}{}", model.identifier, library_suffix()?), binary.to_vec())?;
     for file in &model.resource_files {
         let content = fs::read(data_dir.join(file)).map_err(|e| format!("data/{file}: {e}"))?;
-        archive.start_file(format!("resources/{file}"), options)?;
-        archive.write_all(&content)?;
+        fmu.add(format!("resources/{file}"), content)?;
     }
-    archive.finish()?;
-    // Rename last, so an importer never sees a half-written FMU.
-    fs::rename(&temporary, target)?;
-    Ok(())
+    Ok(fmu.write(target)?)
 }

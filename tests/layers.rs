@@ -15,9 +15,11 @@ const CRATES: &[(&str, &[&str])] = &[
     ("mvms-signal", &[]),
     ("fmi2-schema", &[]),
     ("mvms-plot", &["mvms-files"]),
-    ("mvms-fmu", &["mvms-files", "mvms-signal", "fmi2-schema"]),
+    ("fmu-archive", &["mvms-files"]),
+    // fmu-archive only as build.rs's dependency (`@build`): the FMU binary does not zip.
+    ("mvms-fmu", &["mvms-files", "mvms-signal", "fmi2-schema", "fmu-archive@build"]),
     ("mvms-cosim", &["mvms-files", "mvms-signal", "mvms-plot", "fmi2-schema"]),
-    ("mvms-cli", &["mvms-fmu", "mvms-cosim", "mvms-files", "mvms-signal", "mvms-plot", "fmi2-schema"]),
+    ("mvms-cli", &["mvms-fmu", "mvms-cosim", "mvms-files", "mvms-signal", "mvms-plot", "fmi2-schema", "fmu-archive"]),
 ];
 
 /// The FMU crate's top-level modules, each with the modules it may import outside its tests.
@@ -75,8 +77,9 @@ fn each_crate_depends_only_on_the_crates_below_it() {
         let name = package["name"].as_str().unwrap();
         for dependency in package["dependencies"].as_array().unwrap() {
             let on = dependency["name"].as_str().unwrap();
-            if members.contains(on) && !allowed[name].contains(&on) {
-                let kind = dependency["kind"].as_str().unwrap_or("normal");
+            let kind = dependency["kind"].as_str().unwrap_or("normal");
+            let permitted = allowed[name].iter().any(|a| *a == on || (kind == "build" && *a == format!("{on}@build")));
+            if members.contains(on) && !permitted {
                 wrong.push(format!("{name} depends on {on} ({kind})"));
             }
         }
