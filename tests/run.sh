@@ -28,8 +28,22 @@ fi
 echo "== distribution build (glibc 2.17 baseline, into dist/)"
 bash tools/build-dist.sh
 
-echo "== cargo test --release"
+echo "== cargo test --release (every crate)"
 cargo test --release
+
+# The Rust tests that need the FMUs of the build above or the Python peers of tests/setup.sh
+# are named tests/with_fmus_*.rs and tests/with_python_*.rs, and ignored by a plain `cargo
+# test`, which so runs without either; here they run.
+with_tests=()
+for file in tests/with_fmus_*.rs tests/with_python_*.rs; do
+    [ -f "$file" ] && with_tests+=(--test "$(basename "$file" .rs)")
+done
+if [ ${#with_tests[@]} -eq 0 ]; then
+    echo "tests/run.sh: no tests/with_*.rs found" >&2
+    exit 1
+fi
+echo "== cargo test --release ${with_tests[*]} -- --ignored"
+cargo test --release --package mvms-fmu "${with_tests[@]}" -- --ignored
 
 echo "== Python tests (FMPy, SciPy, libcosim, gcc)"
 cd tests/python

@@ -4,6 +4,8 @@
 
 use std::path::PathBuf;
 
+use mvms::control::mplat::{MplatWeights, SensorModePlant};
+
 /// The controller the HinfController FMU ships is the one `mvms hinf` designs with its
 /// defaults today: the same frequency response to rounding.
 #[test]

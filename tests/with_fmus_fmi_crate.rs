@@ -19,6 +19,7 @@ fn vr(import: &Fmi2Import, name: &str) -> u32 {
 }
 
 #[test]
+#[ignore = "needs fmu/ from `cargo build --release`: tests/run.sh runs it"]
 fn fmi_crate_runs_mvms2dof_to_the_static_deflection() {
     let import: Fmi2Import = fmi::import::from_path(common::fmu("Mvms2Dof")).expect("import");
     assert_eq!(import.model_description().fmi_version, "2.0");
@@ -55,6 +56,7 @@ fn fmi_crate_runs_mvms2dof_to_the_static_deflection() {
 }
 
 #[test]
+#[ignore = "needs fmu/ from `cargo build --release`: tests/run.sh runs it"]
 fn fmi_crate_sees_a_refusal_as_an_error() {
     let import: Fmi2Import = fmi::import::from_path(common::fmu("Mvms2Dof")).expect("import");
     let mut instance = import.instantiate_cs("fmi-crate", false, false).expect("instantiate");
@@ -68,6 +70,7 @@ fn fmi_crate_sees_a_refusal_as_an_error() {
 }
 
 #[test]
+#[ignore = "needs fmu/ from `cargo build --release`: tests/run.sh runs it"]
 fn fmi_crate_imports_and_steps_every_fmu() {
     let dir = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("fmu");
     let mut seen = 0;

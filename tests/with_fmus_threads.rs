@@ -33,6 +33,7 @@ fn trajectory(api: Api, guid: &str, resources: &str, m1: f64, amplitude: f64) ->
 }
 
 #[test]
+#[ignore = "needs fmu/ from `cargo build --release`: tests/run.sh runs it"]
 fn eight_threads_give_the_same_bits_as_one() {
     let import: fmi::fmi2::import::Fmi2Import = fmi::import::from_path(common::fmu("Mvms2Dof")).expect("import");
     let guid = import.model_description().guid.clone();

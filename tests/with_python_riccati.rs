@@ -50,6 +50,7 @@ fn rows(m: &DMatrix<f64>) -> String {
 }
 
 #[test]
+#[ignore = "needs target/venv (SciPy): tests/run.sh runs it"]
 fn riccati_matches_scipy_and_leaves_a_tiny_residual() {
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
     let python = root.join("target/venv/bin/python");
