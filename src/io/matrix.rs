@@ -11,6 +11,9 @@ pub enum MatrixFileError {
     /// `location` is "line 12", "record 3", "byte 1024" or similar.
     #[error("{path}: {location}: {reason}")]
     Format { path: String, location: String, reason: String },
+    /// The file is readable, but which matrix of it is meant is not (`io::matrix_file`).
+    #[error("{path}: {reason}")]
+    Choice { path: String, reason: String },
 }
 
 impl MatrixFileError {

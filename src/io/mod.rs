@@ -3,9 +3,11 @@
 
 pub mod controller;
 pub mod dmig;
+pub mod dof_map;
 pub mod geometry;
 pub mod mat5;
 pub mod matrix;
+pub mod matrix_file;
 pub mod matrix_market;
 pub mod op4;
 pub mod plant;

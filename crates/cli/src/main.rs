@@ -116,50 +116,9 @@ fn read_columns(file: &PathBuf, names: [&str; 2]) -> Result<[Vec<f64>; 2], Strin
     Ok(data)
 }
 
-/// The matrix called `wanted` among those a file holds, or the only one.
-fn choose(
-    shown: &str,
-    what: &str,
-    named: Vec<(String, Result<mvms::io::matrix::Triplets, String>)>,
-    wanted: Option<&str>,
-) -> Result<mvms::io::matrix::Triplets, String> {
-    let names: Vec<&str> = named.iter().map(|(n, _)| n.as_str()).collect();
-    let list = names.join(", ");
-    match wanted {
-        Some(name) => match named.iter().find(|(n, _)| n == name) {
-            Some((_, matrix)) => matrix.clone(),
-            None => Err(format!("{shown}: no {what} \"{name}\" (there are: {list})")),
-        },
-        None if named.len() == 1 => named.into_iter().next().map(|(_, m)| m).unwrap_or_else(|| Err(String::new())),
-        None if named.is_empty() => Err(format!("{shown}: holds no {what}")),
-        None => Err(format!("{shown}: holds {} of them ({list}); choose one with --variable", named.len())),
-    }
-}
-
-/// A matrix from any file the readers take, chosen by the file's extension.
+/// A matrix from any file the readers take (`mvms::io::matrix_file`).
 fn read_matrix(path: &std::path::Path, variable: Option<&str>) -> Result<mvms::io::matrix::Triplets, String> {
-    let extension = path.extension().and_then(|e| e.to_str()).unwrap_or("").to_ascii_lowercase();
-    let shown = path.display().to_string();
-    let named = match extension.as_str() {
-        "mtx" | "mm" => return mvms::io::matrix_market::read(path).map_err(|e| e.to_string()),
-        "mat" => (mvms::io::mat5::read(path).map_err(|e| e.to_string())?)
-            .into_iter()
-            .map(|v| (v.name, v.matrix.map_err(|e| e.to_string())))
-            .collect::<Vec<_>>(),
-        "op4" => (mvms::io::op4::read(path).map_err(|e| e.to_string())?).into_iter().map(|m| (m.name, Ok(m.matrix))).collect(),
-        "pch" | "bdf" | "dat" | "blk" => (mvms::io::dmig::read(path).map_err(|e| e.to_string())?).into_iter().map(|m| (m.name, Ok(m.matrix))).collect(),
-        other => {
-            return Err(format!(
-                "{shown}: unknown extension \"{other}\" (Matrix Market .mtx/.mm, MATLAB .mat, Nastran .op4, DMIG .pch/.bdf/.dat/.blk)"
-            ))
-        }
-    };
-    let what = match extension.as_str() {
-        "mat" => "variable",
-        "op4" => "matrix",
-        _ => "DMIG matrix",
-    };
-    choose(&shown, what, named, variable)
+    mvms::io::matrix_file::read_matrix(path, variable).map_err(|e| e.to_string())
 }
 
 fn run(cli: Cli) -> Result<(), String> {

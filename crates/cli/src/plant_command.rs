@@ -6,6 +6,7 @@ use std::time::Instant;
 
 use clap::Args;
 
+use mvms::io::dof_map::{mass_rows, Actuator, Beam, DofMap, MapPorts, Point, Reading};
 use mvms::structure::reference::{ReferenceModel, ReferenceOptions};
 use mvms::structure::reference_plant::{condensed_plant, craig_bampton_plant, reference_geometry};
 
@@ -104,7 +105,6 @@ fn write_matrices(
     use mvms::structure::ports::{
         ACTUATOR_LABELS, INTERFEROMETER_PORTS, SEISMOMETER_PORTS, TOP_PLATE_PORTS, VIBISIO_PORTS,
     };
-    use std::fmt::Write as _;
     std::fs::create_dir_all(folder).map_err(|e| format!("{}: {e}", folder.display()))?;
     for (name, matrix) in [("stiffness.mtx", &data.stiffness), ("mass.mtx", &data.mass)] {
         let path = folder.join(name);
@@ -116,93 +116,45 @@ fn write_matrices(
     let row = |name: &str, sign: f64| -> Result<usize, String> {
         port(name)?.iter().position(|&x| x == sign).map(|r| r + 1).ok_or(format!("port {name} is not a row"))
     };
-    let mut map =
-        String::from("# DOF map of the reference Craig-Bampton plant (1-based rows of stiffness.mtx and mass.mtx)\n");
-    map.push_str("description = \"MVMS reference model, Craig-Bampton plant\"\n");
-    let feet: Vec<String> = (0..data.ground[0].rows.len())
-        .map(|k| {
-            format!("[{}]", data.ground.iter().map(|g| (g.rows[k] + 1).to_string()).collect::<Vec<_>>().join(", "))
-        })
-        .collect();
-    let _ = writeln!(
-        map,
-        "# each foot's x, y, z rows: tied to the ground, driven by the large masses\nfeet = [{}]",
-        feet.join(", ")
-    );
-    let top: Vec<String> =
-        TOP_PLATE_PORTS.iter().map(|p| row(p, 1.0).map(|r| r.to_string())).collect::<Result<_, _>>()?;
-    let _ = writeln!(
-        map,
-        "# x, y, z, rx, ry, rz of the top-plate centre, where the IUT acts\ntop_plate = [{}]",
-        top.join(", ")
-    );
-    let beams: Vec<String> = INTERFEROMETER_PORTS
-        .iter()
-        .map(|p| Ok(format!("[{}, {}]", row(p, -1.0)?, row(p, 1.0)?)))
-        .collect::<Result<_, String>>()?;
-    let _ = writeln!(
-        map,
-        "# each interferometer's head (VIBISIO) and mirror (MPLAT) rows along its beam\ninterferometer = [{}]",
-        beams.join(", ")
-    );
     // A port that is one row at +1 is that row; any other is the weighted sum of rows that
     // recovers it, written with every digit so that the export gets the same port bit for bit.
-    let reading = |name: &str| -> Result<String, String> {
-        let vector = port(name)?;
-        let terms: Vec<(usize, f64)> =
-            vector.iter().enumerate().filter(|(_, &x)| x != 0.0).map(|(r, &x)| (r + 1, x)).collect();
-        Ok(match terms.as_slice() {
-            [(row, w)] if *w == 1.0 => row.to_string(),
-            _ => format!(
-                "{{ rows = [{}], weights = [{}] }}",
-                terms.iter().map(|(r, _)| r.to_string()).collect::<Vec<_>>().join(", "),
-                terms.iter().map(|(_, w)| format!("{w:?}")).collect::<Vec<_>>().join(", ")
-            ),
+    let reading = |name: &str| port(name).map(|v| Reading::of_vector(v.as_slice()));
+    let readings = |names: &[&str]| -> Result<Vec<Reading>, String> { names.iter().map(|n| reading(n)).collect() };
+    let fixed = |v: Vec<Reading>| -> [Reading; 3] { v.try_into().expect("three axes") };
+    let actuator = ACTUATOR_LABELS
+        .iter()
+        .map(|label| {
+            Ok(Actuator {
+                label: (*label).into(),
+                coil: Point::Row(row(label, 1.0)?),
+                body: Point::Row(row(label, -1.0)?),
+                axis: None,
+            })
         })
-    };
-    let readings = |names: &[&str]| -> Result<String, String> {
-        Ok(names.iter().map(|n| reading(n)).collect::<Result<Vec<_>, _>>()?.join(",\n    "))
-    };
-    let _ = writeln!(
-        map,
-        "# x, y, z, rx, ry, rz of the VIBISIO's centre: no DoFs of the reduced plant, so the sums of its rows\n\
-         # that recover them\nvibisio = [\n    {},\n]",
-        readings(&VIBISIO_PORTS)?
-    );
-    let seismometers: Vec<String> = SEISMOMETER_PORTS
-        .chunks(3)
-        .map(|axes| Ok(format!("  [\n    {},\n  ]", readings(axes)?)))
         .collect::<Result<_, String>>()?;
-    let _ = writeln!(
-        map,
-        "# x, y, z of each seismometer, recovered the same way\nseismometer = [\n{},\n]",
-        seismometers.join(",\n")
-    );
-    if let (Some(first), Some(last)) = (data.modal.first(), data.modal.last()) {
-        let _ = writeln!(
-            map,
-            "# the fixed-interface modal coordinates, first and last row\nmodal = [[{}, {}]]",
-            first + 1,
-            last + 1
-        );
+    let mut top_plate = [0; 6];
+    for (d, name) in TOP_PLATE_PORTS.iter().enumerate() {
+        top_plate[d] = row(name, 1.0)?;
     }
-    for (key, mass) in [("vibisio_mass", &geometry.vibisio_mass), ("mplat_mass", &geometry.mplat_mass)] {
-        if let Some(mass) = mass {
-            let _ = writeln!(
-                map,
-                "\n# rigid-body mass matrix for motions of the top-plate centre (x, y, z, rx, ry, rz)\n{key} = {}",
-                toml_matrix(mass)
-            );
-        }
-    }
-    for label in ACTUATOR_LABELS {
-        let _ = writeln!(
-            map,
-            "\n[[actuator]]\nlabel = \"{label}\"\ncoil = {}\nbody = {}",
-            row(label, 1.0)?,
-            row(label, -1.0)?
-        );
-    }
+    let map = DofMap {
+        description: "MVMS reference model, Craig-Bampton plant".into(),
+        actuator,
+        feet: (0..data.ground[0].rows.len()).map(|k| std::array::from_fn(|d| data.ground[d].rows[k] + 1)).collect(),
+        top_plate,
+        vibisio: Some(readings(&VIBISIO_PORTS)?.try_into().expect("six axes")),
+        seismometer: SEISMOMETER_PORTS.chunks(3).map(|axes| readings(axes).map(fixed)).collect::<Result<_, _>>()?,
+        interferometer: INTERFEROMETER_PORTS
+            .iter()
+            .map(|p| Ok(Beam::Rows([row(p, -1.0)?, row(p, 1.0)?])))
+            .collect::<Result<_, String>>()?,
+        modal: match (data.modal.first(), data.modal.last()) {
+            (Some(first), Some(last)) => vec![[first + 1, last + 1]],
+            _ => Vec::new(),
+        },
+        vibisio_mass: geometry.vibisio_mass.as_ref().and_then(mass_rows),
+        mplat_mass: geometry.mplat_mass.as_ref().and_then(mass_rows),
+    };
+    let map = map.to_toml("DOF map of the reference Craig-Bampton plant (1-based rows of stiffness.mtx and mass.mtx)");
     let path = folder.join("dof_map.toml");
     mvms_files::write_atomically(&path, map.as_bytes()).map_err(|e| format!("{}: {e}", path.display()))?;
     println!("{}: stiffness.mtx, mass.mtx and dof_map.toml of the Craig-Bampton plant", folder.display());
@@ -242,306 +194,10 @@ pub struct ExportPlantArgs {
     output: PathBuf,
 }
 
-/// A matrix as a TOML array of its rows, each number written to read back to the same bits.
-pub fn toml_matrix(m: &nalgebra::DMatrix<f64>) -> String {
-    let rows: Vec<String> = m
-        .row_iter()
-        .map(|r| format!("[{}]", r.iter().map(|x| format!("{x:?}")).collect::<Vec<_>>().join(", ")))
-        .collect();
-    format!("[{}]", rows.join(", "))
-}
-
-/// One actuator of the DOF map.
-#[derive(Debug, serde::Deserialize)]
-#[serde(deny_unknown_fields)]
-struct ActuatorRows {
-    label: String,
-    coil: Point,
-    body: Point,
-    /// The actuator's axis, when coil and body are given as x, y, z rows.
-    #[serde(default)]
-    axis: Option<[f64; 3]>,
-}
-
-/// One end of an actuator or of an interferometer's beam: a single row along the axis, or the
-/// x, y, z rows of its node (then the entry gives the axis).
-#[derive(Debug, Clone, Copy, PartialEq, serde::Deserialize)]
-#[serde(untagged)]
-enum Point {
-    Row(usize),
-    Node([usize; 3]),
-}
-
-impl Point {
-    fn rows(&self) -> Vec<usize> {
-        match *self {
-            Point::Row(r) => vec![r],
-            Point::Node(rows) => rows.to_vec(),
-        }
-    }
-}
-
-/// An interferometer: [head, mirror] rows along the beam, or the heads' and mirrors' nodes with
-/// the beam's axis.
-#[derive(Debug, Clone, Copy, serde::Deserialize)]
-#[serde(untagged)]
-enum Beam {
-    Rows([usize; 2]),
-    Nodes { head: [usize; 3], mirror: [usize; 3], axis: [f64; 3] },
-}
-
-impl Beam {
-    fn ends(&self) -> (Point, Point, Option<[f64; 3]>) {
-        match *self {
-            Beam::Rows([head, mirror]) => (Point::Row(head), Point::Row(mirror), None),
-            Beam::Nodes { head, mirror, axis } => (Point::Node(head), Point::Node(mirror), Some(axis)),
-        }
-    }
-}
-
-/// What a sensor of the DOF map reads along one axis: a row, or a weighted sum of rows. The sum
-/// is for a point the matrices do not hold as a DoF of its own, read from those they do, as a
-/// Craig-Bampton reduction recovers an interior node from the interface DoFs and the modal
-/// coordinates (or a Nastran output transformation matrix does).
-#[derive(Debug, Clone, PartialEq, serde::Deserialize)]
-#[serde(untagged)]
-enum Reading {
-    Row(usize),
-    Recovered(Recovery),
-}
-
-#[derive(Debug, Clone, PartialEq, serde::Deserialize)]
-#[serde(deny_unknown_fields)]
-struct Recovery {
-    rows: Vec<usize>,
-    weights: Vec<f64>,
-}
-
-impl Reading {
-    /// The rows it names, each with its weight.
-    fn terms(&self) -> Vec<(usize, f64)> {
-        match self {
-            Reading::Row(r) => vec![(*r, 1.0)],
-            Reading::Recovered(Recovery { rows, weights }) => {
-                rows.iter().copied().zip(weights.iter().copied()).collect()
-            }
-        }
-    }
-
-    /// Why a weighted sum is malformed, if it is.
-    fn check(&self, what: &str) -> Result<(), String> {
-        let Reading::Recovered(Recovery { rows, weights }) = self else { return Ok(()) };
-        if rows.is_empty() || rows.len() != weights.len() {
-            return Err(format!(
-                "{what}: a recovered reading needs as many weights as rows, and at least one ({} rows, {} weights)",
-                rows.len(),
-                weights.len()
-            ));
-        }
-        if let Some(w) = weights.iter().find(|w| !w.is_finite()) {
-            return Err(format!("{what}: weight {w} is not a number"));
-        }
-        Ok(())
-    }
-}
-
-/// The unit axis of an entry whose ends are nodes, or why the entry is inconsistent.
-fn entry_axis(what: &str, ends: [Point; 2], axis: Option<[f64; 3]>) -> Result<Option<nalgebra::Vector3<f64>>, String> {
-    match (ends, axis) {
-        ([Point::Row(_), Point::Row(_)], None) => Ok(None),
-        ([Point::Row(_), Point::Row(_)], Some(_)) => {
-            Err(format!("{what}: an axis is given, but its ends are single rows (already along the axis); give each end's x, y, z rows, or no axis"))
-        }
-        ([Point::Node(_), Point::Node(_)], Some(axis)) => {
-            let v = nalgebra::Vector3::from(axis);
-            let norm = v.norm();
-            if !(norm.is_finite() && norm > 0.0) {
-                return Err(format!("{what}: axis {axis:?} has no direction"));
-            }
-            Ok(Some(v / norm))
-        }
-        ([Point::Node(_), Point::Node(_)], None) => {
-            Err(format!("{what}: its ends are x, y, z rows, so it needs an axis = [x, y, z]"))
-        }
-        _ => Err(format!("{what}: one end is a single row and the other x, y, z rows; give both the same way")),
-    }
-}
-
-/// The DOF map file; rows are 1-based, as in the matrices' own numbering.
-#[derive(Debug, serde::Deserialize)]
-#[serde(deny_unknown_fields)]
-struct DofMap {
-    #[serde(default)]
-    description: String,
-    #[serde(default)]
-    actuator: Vec<ActuatorRows>,
-    /// Each foot's x, y, z rows.
-    feet: Vec<[usize; 3]>,
-    /// x, y, z, rx, ry, rz of the top-plate centre.
-    top_plate: [usize; 6],
-    #[serde(default)]
-    vibisio: Option<[Reading; 6]>,
-    /// x, y, z of each seismometer (at most four).
-    #[serde(default)]
-    seismometer: Vec<[Reading; 3]>,
-    /// (head, mirror) of each interferometer (at most six): rows along the beam, or nodes with
-    /// the beam's axis.
-    #[serde(default)]
-    interferometer: Vec<Beam>,
-    /// Inclusive ranges [first, last] of modal rows.
-    #[serde(default)]
-    modal: Vec<[usize; 2]>,
-    /// The rigid-body mass matrices of the VIBISIO and of the MPLAT with its specimen, for
-    /// motions of the top-plate centre: the geometry file carries them for the six-DoF
-    /// controllers (the MPLAT's is what the IUT estimator needs).
-    #[serde(default)]
-    vibisio_mass: Option<[[f64; 6]; 6]>,
-    #[serde(default)]
-    mplat_mass: Option<[[f64; 6]; 6]>,
-}
-
-impl DofMap {
-    /// Every (what, 1-based row) the map names.
-    fn rows(&self) -> Vec<(String, usize)> {
-        let mut rows = Vec::new();
-        for a in &self.actuator {
-            rows.extend(a.coil.rows().into_iter().map(|r| (format!("actuator {} coil", a.label), r)));
-            rows.extend(a.body.rows().into_iter().map(|r| (format!("actuator {} body", a.label), r)));
-        }
-        for (k, foot) in self.feet.iter().enumerate() {
-            rows.extend(foot.iter().map(|&r| (format!("foot {}", k + 1), r)));
-        }
-        rows.extend(self.top_plate.iter().map(|&r| ("top_plate".to_string(), r)));
-        for (what, readings) in self.readings() {
-            for reading in readings {
-                // A recovered reading names rows of every kind (the feet, modal coordinates): it
-                // is no point of its own, so check_roles leaves its rows alone.
-                let what = match reading {
-                    Reading::Row(_) => what.clone(),
-                    Reading::Recovered(_) => format!("{RECOVERED}{what}"),
-                };
-                rows.extend(reading.terms().into_iter().map(|(r, _)| (what.clone(), r)));
-            }
-        }
-        for (k, beam) in self.interferometer.iter().enumerate() {
-            let (head, mirror, _) = beam.ends();
-            rows.extend(head.rows().into_iter().chain(mirror.rows()).map(|r| (format!("interferometer {}", k + 1), r)));
-        }
-        for range in &self.modal {
-            rows.push(("modal range start".to_string(), range[0]));
-            rows.push(("modal range end".to_string(), range[1]));
-        }
-        rows
-    }
-}
-
-/// How `DofMap::rows` marks the rows of a recovered reading.
-const RECOVERED: &str = "recovered reading of ";
-
-impl DofMap {
-    /// The sensors' readings, with what each is.
-    fn readings(&self) -> Vec<(String, &[Reading])> {
-        let mut all: Vec<(String, &[Reading])> = Vec::new();
-        if let Some(v) = &self.vibisio {
-            all.push(("vibisio".to_string(), v));
-        }
-        for (k, s) in self.seismometer.iter().enumerate() {
-            all.push((format!("seismometer {}", k + 1), s));
-        }
-        all
-    }
-
-    /// The map's rows play one part each where it matters: an actuator pushes between two
-    /// different rows, a foot (tied to the ground) is nothing else, a modal row is no physical
-    /// point, and a modal range runs forwards.
-    fn check_roles(&self) -> Result<(), String> {
-        for a in &self.actuator {
-            if let Some(row) = a.coil.rows().into_iter().find(|r| a.body.rows().contains(r)) {
-                return Err(format!(
-                    "actuator {}: coil and body are both row {row}; an actuator pushes between two points",
-                    a.label
-                ));
-            }
-            entry_axis(&format!("actuator {}", a.label), [a.coil, a.body], a.axis)?;
-        }
-        for (k, beam) in self.interferometer.iter().enumerate() {
-            let (head, mirror, axis) = beam.ends();
-            entry_axis(&format!("interferometer {}", k + 1), [head, mirror], axis)?;
-        }
-        for (what, readings) in self.readings() {
-            for reading in readings {
-                reading.check(&what)?;
-            }
-        }
-        for range in &self.modal {
-            if range[0] > range[1] {
-                return Err(format!("modal range [{}, {}] runs backwards: give [first, last]", range[0], range[1]));
-            }
-        }
-        let named = self.rows();
-        let physical = || named.iter().filter(|(what, _)| !what.starts_with("modal") && !what.starts_with(RECOVERED));
-        for (k, foot) in self.feet.iter().enumerate() {
-            for &row in foot {
-                if let Some((what, _)) = physical().find(|(what, r)| *r == row && !what.starts_with("foot")) {
-                    return Err(format!("row {row} is foot {} (tied to the ground) and also {what}", k + 1));
-                }
-            }
-        }
-        for range in &self.modal {
-            if let Some((what, row)) = physical().find(|(_, r)| (range[0]..=range[1]).contains(r)) {
-                return Err(format!("row {row} is {what} and also in the modal range [{}, {}]", range[0], range[1]));
-            }
-        }
-        Ok(())
-    }
-}
-
-fn read_dof_map(path: &std::path::Path) -> Result<DofMap, String> {
-    let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
-    let map: DofMap = toml::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))?;
-    use mvms::structure::ports::ACTUATOR_LABELS;
-    for a in &map.actuator {
-        if !ACTUATOR_LABELS.contains(&a.label.as_str()) {
-            return Err(format!(
-                "{}: actuator label \"{}\" is not one of the MVMS actuators ({})",
-                path.display(),
-                a.label,
-                ACTUATOR_LABELS.join(", ")
-            ));
-        }
-    }
-    if map.feet.is_empty() || map.seismometer.len() > 4 || map.interferometer.len() > 6 {
-        return Err(format!(
-            "{}: a plant needs at least one foot, at most 4 seismometers and 6 interferometers",
-            path.display()
-        ));
-    }
-    Ok(map)
-}
-
-pub fn export_plant(args: &ExportPlantArgs) -> Result<(), String> {
-    use mvms::structure::plant_data::{GroundGroup, PlantData, Port};
-    use mvms::structure::ports::{
-        ACTUATOR_LABELS, INTERFEROMETER_PORTS, SEISMOMETER_PORTS, TOP_PLATE_PORTS, VIBISIO_PORTS,
-    };
-    use nalgebra::{DMatrix, DVector};
-    let begin = Instant::now();
-    let (k, m) = super::structure_command::read_pair(&args.matrices)?;
-    let map = read_dof_map(&args.dof_map)?;
-    if !(args.xi >= 0.0 && args.xi.is_finite()) {
-        return Err(format!("--xi {}: a damping ratio is zero or positive", args.xi));
-    }
-    let n = k.rows;
-    for (what, row) in map.rows() {
-        if row == 0 || row > n {
-            return Err(format!(
-                "{}: {what} names row {row}, but the matrices have rows 1 to {n}",
-                args.dof_map.display()
-            ));
-        }
-    }
-    map.check_roles().map_err(|e| format!("{}: {e}", args.dof_map.display()))?;
-    let damping = match &args.damping {
+/// The damping matrix of `--damping`, checked: symmetric, as large as the stiffness, and
+/// positive semi-definite (it takes energy out).
+fn read_damping(args: &ExportPlantArgs, n: usize) -> Result<Option<nalgebra::DMatrix<f64>>, String> {
+    Ok(match &args.damping {
         Some(path) => {
             let c = super::read_matrix(path, args.damping_variable.as_deref())?;
             mvms::structure::craig_bampton::check_symmetric("damping matrix", &c)
@@ -559,12 +215,42 @@ pub fn export_plant(args: &ExportPlantArgs) -> Result<(), String> {
             Some(dense)
         }
         None => None,
-    };
-    // Rows as the plant file sees them: the original ones, or their CB coordinates.
-    let (mass, stiffness, damping, coordinate, modal, note) = match args.cut_off {
+    })
+}
+
+/// The plant's matrices and where each row of the map went in them.
+struct Coordinates {
+    mass: nalgebra::DMatrix<f64>,
+    stiffness: nalgebra::DMatrix<f64>,
+    damping: Option<nalgebra::DMatrix<f64>>,
+    /// The plant coordinate of each 0-based row of the given matrices.
+    coordinate: Vec<usize>,
+    modal: Vec<usize>,
+    /// How the plant was made, for its description.
+    note: String,
+}
+
+/// Rows as the plant file sees them: the original ones, or with `cut_off` their Craig-Bampton
+/// coordinates (every row the map names is an interface DoF).
+fn plant_coordinates(
+    k: &mvms::io::matrix::Triplets,
+    m: &mvms::io::matrix::Triplets,
+    damping: Option<nalgebra::DMatrix<f64>>,
+    map: &DofMap,
+    cut_off: Option<f64>,
+) -> Result<Coordinates, String> {
+    let n = k.rows;
+    Ok(match cut_off {
         None => {
-            let modal: Vec<usize> = map.modal.iter().flat_map(|r| (r[0] - 1)..r[1]).collect();
-            (m.to_dense(), k.to_dense(), damping, (0..n).collect::<Vec<usize>>(), modal, format!("{n} DoFs as given"))
+            let modal = map.modal_rows();
+            Coordinates {
+                mass: m.to_dense(),
+                stiffness: k.to_dense(),
+                damping,
+                coordinate: (0..n).collect(),
+                modal,
+                note: format!("{n} DoFs as given"),
+            }
         }
         Some(cut_off) => {
             use mvms::structure::craig_bampton::{CraigBampton, InterfaceDof};
@@ -580,8 +266,8 @@ pub fn export_plant(args: &ExportPlantArgs) -> Result<(), String> {
             named.dedup();
             let interface: Vec<InterfaceDof> = named.iter().map(|&r| InterfaceDof::Row(r)).collect();
             let cb = CraigBampton::reduce(
-                &k,
-                &m,
+                k,
+                m,
                 &interface,
                 &mvms::structure::eigen::LanczosOptions { max_frequency: cut_off, ..Default::default() },
             )
@@ -596,82 +282,34 @@ pub fn export_plant(args: &ExportPlantArgs) -> Result<(), String> {
                 cb.modal_len()
             );
             let modal = (cb.boundary_len()..cb.mass.nrows()).collect();
-            (
-                (&cb.mass + cb.mass.transpose()) * 0.5,
-                (&cb.stiffness + cb.stiffness.transpose()) * 0.5,
-                None,
+            Coordinates {
+                mass: (&cb.mass + cb.mass.transpose()) * 0.5,
+                stiffness: (&cb.stiffness + cb.stiffness.transpose()) * 0.5,
+                damping: None,
                 coordinate,
                 modal,
                 note,
-            )
-        }
-    };
-    let size = mass.nrows();
-    let unit = |row: usize| {
-        let mut e = DVector::zeros(size);
-        e[coordinate[row - 1]] = 1.0;
-        e
-    };
-    let mut ports = Vec::new();
-    let mut absent = Vec::new();
-    let mut port = |name: &str, vector: Option<DVector<f64>>, absent: &mut Vec<String>| {
-        if vector.is_none() {
-            absent.push(name.to_string());
-        }
-        ports.push(Port { name: name.to_string(), vector: vector.unwrap_or_else(|| DVector::zeros(size)) });
-    };
-    // A point's displacement along the entry's axis (a single row is along it already).
-    let along = |point: Point, axis: Option<nalgebra::Vector3<f64>>| match (point, axis) {
-        (Point::Node(rows), Some(axis)) => {
-            (0..3).map(|i| unit(rows[i]) * axis[i]).fold(DVector::zeros(size), |sum, v| sum + v)
-        }
-        (point, _) => unit(point.rows()[0]),
-    };
-    // check_roles has checked every entry's axis, so these are the checked ones.
-    let axis_of = |what: &str, ends: [Point; 2], axis: Option<[f64; 3]>| entry_axis(what, ends, axis).ok().flatten();
-    // The coil or mirror end of each entry given by nodes: its port mixes signs (geometry.rs).
-    let mut ends = Vec::new();
-    for label in ACTUATOR_LABELS {
-        let rows = map.actuator.iter().find(|a| a.label == label);
-        let vector = rows.map(|a| {
-            let axis = axis_of(label, [a.coil, a.body], a.axis);
-            if axis.is_some() {
-                ends.push((label.to_string(), along(a.coil, axis)));
             }
-            along(a.coil, axis) - along(a.body, axis)
-        });
-        port(label, vector, &mut absent);
+        }
+    })
+}
+
+pub fn export_plant(args: &ExportPlantArgs) -> Result<(), String> {
+    use mvms::structure::plant_data::PlantData;
+    use nalgebra::DMatrix;
+    let begin = Instant::now();
+    let (k, m) = super::structure_command::read_pair(&args.matrices)?;
+    let map = DofMap::read(&args.dof_map).map_err(|e| e.to_string())?;
+    if !(args.xi >= 0.0 && args.xi.is_finite()) {
+        return Err(format!("--xi {}: a damping ratio is zero or positive", args.xi));
     }
-    for (d, name) in TOP_PLATE_PORTS.iter().enumerate() {
-        port(name, Some(unit(map.top_plate[d])), &mut absent);
-    }
-    let read =
-        |reading: &Reading| reading.terms().into_iter().fold(DVector::zeros(size), |sum, (r, w)| sum + unit(r) * w);
-    for (d, name) in VIBISIO_PORTS.iter().enumerate() {
-        port(name, map.vibisio.as_ref().map(|v| read(&v[d])), &mut absent);
-    }
-    for (k, name) in SEISMOMETER_PORTS.iter().enumerate() {
-        port(name, map.seismometer.get(k / 3).map(|s| read(&s[k % 3])), &mut absent);
-    }
-    for (k, name) in INTERFEROMETER_PORTS.iter().enumerate() {
-        let vector = map.interferometer.get(k).map(|beam| {
-            let (head, mirror, axis) = beam.ends();
-            let axis = axis_of(name, [head, mirror], axis);
-            if axis.is_some() {
-                ends.push((name.to_string(), along(mirror, axis)));
-            }
-            along(mirror, axis) - along(head, axis)
-        });
-        port(name, vector, &mut absent);
-    }
-    let ground = ["x", "y", "z"]
-        .iter()
-        .enumerate()
-        .map(|(d, name)| GroundGroup {
-            name: (*name).into(),
-            rows: map.feet.iter().map(|f| coordinate[f[d] - 1]).collect(),
-        })
-        .collect();
+    let n = k.rows;
+    map.check(n).map_err(|e| format!("{}: {e}", args.dof_map.display()))?;
+    let damping = read_damping(args, n)?;
+    let Coordinates { mass, stiffness, damping, coordinate, modal, note } =
+        plant_coordinates(&k, &m, damping, &map, args.cut_off)?;
+    let MapPorts { ports, absent, ends } = map.ports(&coordinate, mass.nrows());
+    let ground = map.ground(&coordinate);
     let mut defaults = vec![("xi".to_string(), args.xi)];
     if damping.is_some() {
         defaults.push(("damping".to_string(), 5.0));
@@ -894,23 +532,5 @@ fn tempfile_folder() -> Result<PathBuf, String> {
 /// The modelDescription.xml with the start values of the named parameters replaced (the
 /// variables, their references and the GUID stay: the binary is the same).
 fn with_start_values(xml: &str, defaults: &[(String, f64)]) -> Result<String, String> {
-    let mut text = xml.to_string();
-    for (name, value) in defaults {
-        let key = format!("name=\"{name}\"");
-        let at =
-            text.find(&key).ok_or_else(|| format!("the template's modelDescription.xml has no variable {name}"))?;
-        let end = text[at..].find("</ScalarVariable>").map(|e| at + e).ok_or("malformed modelDescription.xml")?;
-        let start = text[at..end]
-            .find("start=\"")
-            .map(|s| at + s + 7)
-            .ok_or_else(|| format!("variable {name} has no start value"))?;
-        let close = text[start..].find('"').map(|c| start + c).ok_or("malformed modelDescription.xml")?;
-        let formatted = if value.fract() == 0.0 && value.abs() < 1e15 {
-            format!("{}", *value as i64)
-        } else {
-            format!("{value:?}")
-        };
-        text.replace_range(start..close, &formatted);
-    }
-    Ok(text)
+    fmi2_schema::edit::with_start_values(xml, defaults).map_err(|e| format!("the template's {e}"))
 }

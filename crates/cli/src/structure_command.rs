@@ -313,44 +313,57 @@ fn full_dof_map(
     reference: &ReferenceModel,
     assembled: &mvms::structure::assembly::Assembled,
 ) -> Result<String, String> {
+    use mvms::io::dof_map::{mass_rows, Actuator, Beam, DofMap, Point, Reading};
     use mvms::structure::reference::Part;
-    let node = |n: usize| {
+    let node = |n: usize| -> Result<[usize; 3], String> {
         ReferenceModel::translations(assembled, n)
-            .map(|rows| format!("[{}, {}, {}]", rows[0] + 1, rows[1] + 1, rows[2] + 1))
+            .map(|rows| rows.map(|r| r + 1))
             .ok_or_else(|| format!("node {n} has no free translations"))
     };
-    let rows = |n: usize| -> Result<String, String> {
-        let rows: Option<Vec<String>> = (0..6).map(|d| assembled.row(n, d).map(|r| (r + 1).to_string())).collect();
-        rows.map(|r| format!("[{}]", r.join(", "))).ok_or_else(|| format!("node {n} lacks a DoF"))
+    let rows = |n: usize| -> Result<[usize; 6], String> {
+        let mut rows = [0; 6];
+        for (d, row) in rows.iter_mut().enumerate() {
+            *row = assembled.row(n, d).map(|r| r + 1).ok_or_else(|| format!("node {n} lacks a DoF"))?;
+        }
+        Ok(rows)
     };
-    let axis = |a: &Vector3<f64>| format!("[{:?}, {:?}, {:?}]", a.x, a.y, a.z);
-    let mut map = String::from("# DOF map of the full reference model (1-based rows of stiffness.mtx and mass.mtx), for `mvms export-plant --cut-off`\n");
-    map.push_str("description = \"MVMS reference model, full\"\n");
-    let feet: Result<Vec<String>, String> = reference.feet.iter().map(|&f| node(f)).collect();
-    let _ = writeln!(map, "feet = [{}]", feet?.join(", "));
-    let _ = writeln!(map, "top_plate = {}", rows(reference.mplat_centre)?);
-    let _ = writeln!(map, "vibisio = {}", rows(reference.vibisio_centre)?);
-    let seismometers: Result<Vec<String>, String> = reference.seismometers.iter().map(|&n| node(n)).collect();
-    let _ = writeln!(map, "seismometer = [{}]", seismometers?.join(", "));
-    let mut beams = Vec::new();
-    for i in &reference.interferometers {
-        beams.push(format!("{{ head = {}, mirror = {}, axis = {} }}", node(i.head)?, node(i.mirror)?, axis(&i.axis)));
-    }
-    let _ = writeln!(map, "interferometer = [{}]", beams.join(", "));
-    for (key, part) in [("vibisio_mass", Part::Vibisio), ("mplat_mass", Part::Mplat)] {
+    let axis = |a: &Vector3<f64>| [a.x, a.y, a.z];
+    let mass = |part| -> Result<Option<[[f64; 6]; 6]>, String> {
         let mass = reference.rigid_mass_at_top_plate(part).map_err(|e| e.to_string())?;
-        let mass = (&mass + mass.transpose()) * 0.5;
-        let _ = writeln!(map, "{key} = {}", super::plant_command::toml_matrix(&mass));
-    }
-    for a in &reference.actuators {
-        let _ = writeln!(
-            map,
-            "\n[[actuator]]\nlabel = \"{}\"\ncoil = {}\nbody = {}\naxis = {}",
-            a.label,
-            node(a.coil)?,
-            node(a.body)?,
-            axis(&a.axis)
-        );
-    }
-    Ok(map)
+        Ok(mass_rows(&((&mass + mass.transpose()) * 0.5)))
+    };
+    let map = DofMap {
+        description: "MVMS reference model, full".into(),
+        actuator: reference
+            .actuators
+            .iter()
+            .map(|a| {
+                Ok(Actuator {
+                    label: a.label.to_string(),
+                    coil: Point::Node(node(a.coil)?),
+                    body: Point::Node(node(a.body)?),
+                    axis: Some(axis(&a.axis)),
+                })
+            })
+            .collect::<Result<_, String>>()?,
+        feet: reference.feet.iter().map(|&f| node(f)).collect::<Result<_, _>>()?,
+        top_plate: rows(reference.mplat_centre)?,
+        vibisio: Some(rows(reference.vibisio_centre)?.map(Reading::Row)),
+        seismometer: reference
+            .seismometers
+            .iter()
+            .map(|&n| node(n).map(|r| r.map(Reading::Row)))
+            .collect::<Result<_, _>>()?,
+        interferometer: reference
+            .interferometers
+            .iter()
+            .map(|i| Ok(Beam::Nodes { head: node(i.head)?, mirror: node(i.mirror)?, axis: axis(&i.axis) }))
+            .collect::<Result<_, String>>()?,
+        modal: Vec::new(),
+        vibisio_mass: mass(Part::Vibisio)?,
+        mplat_mass: mass(Part::Mplat)?,
+    };
+    Ok(map.to_toml(
+        "DOF map of the full reference model (1-based rows of stiffness.mtx and mass.mtx), for `mvms export-plant --cut-off`",
+    ))
 }

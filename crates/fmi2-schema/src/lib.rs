@@ -3,6 +3,7 @@
 //! functions): one definition of the ABI, and of what a variable's causality, variability and
 //! type are.
 
+pub mod edit;
 pub mod types;
 
 use std::fmt;
