@@ -81,6 +81,25 @@ pub struct ModelDescription {
 }
 
 impl ModelDescription {
+    /// Reads what the master needs of a modelDescription.xml.
+    ///
+    /// # Errors
+    /// Text naming the byte offset and the problem: not an FMI 2.0 Co-Simulation description,
+    /// a missing or malformed attribute, an unknown causality, variability or type, two
+    /// variables of one name, a ModelStructure index that is no variable's, or a
+    /// modelIdentifier that is not a plain file name (it names the binary that is loaded).
+    ///
+    /// ```
+    /// use fmi2_schema::Causality;
+    /// use mvms_cosim::fmu::{ModelDescription, NotSettable};
+    /// let d = ModelDescription::parse(r#"<fmiModelDescription fmiVersion="2.0" modelName="m" guid="{1}">
+    ///     <CoSimulation modelIdentifier="m"/><ModelVariables>
+    ///     <ScalarVariable name="k" valueReference="0" causality="parameter"><Real start="1"/></ScalarVariable>
+    ///     <ScalarVariable name="y" valueReference="1" causality="output"><Real/></ScalarVariable>
+    ///     </ModelVariables></fmiModelDescription>"#).unwrap();
+    /// assert_eq!(d.variable("k").unwrap().settable(false), Ok(()));
+    /// assert_eq!(d.variable("y").unwrap().settable(false), Err(NotSettable::Causality(Causality::Output)));
+    /// ```
     pub fn parse(text: &str) -> Result<Self, String> {
         let root = xml::parse(text).map_err(|e| e.to_string())?;
         if root.name != "fmiModelDescription" {

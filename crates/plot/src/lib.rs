@@ -21,6 +21,31 @@ pub struct Series {
     pub dashed: bool,
 }
 
+/// A frequency-response plot: its series over a logarithmic frequency axis.
+///
+/// ```
+/// use mvms_plot::{FrequencyPlot, Series};
+/// let plot = FrequencyPlot {
+///     title: "first order".into(),
+///     y_label: "|H| (dB)".into(),
+///     series: vec![Series {
+///         label: "1/(1+s)".into(),
+///         points: (0..50).map(|k| { let f = 10f64.powf(k as f64 / 10.0 - 2.0); (f, -10.0 * (1.0 + f * f).log10()) }).collect(),
+///         color: [0, 0, 255],
+///         dashed: false,
+///     }],
+/// };
+/// let path = std::env::temp_dir().join(format!("mvms-plot-doctest-{}.png", std::process::id()));
+/// plot.write_png(&path).unwrap();
+/// let bytes = std::fs::read(&path).unwrap();
+/// assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n");
+/// // 960 x 600 pixels, in the header chunk.
+/// assert_eq!(u32::from_be_bytes(bytes[16..20].try_into().unwrap()), 960);
+/// assert_eq!(u32::from_be_bytes(bytes[20..24].try_into().unwrap()), 600);
+/// let empty = FrequencyPlot { series: Vec::new(), ..plot };
+/// assert!(empty.write_png(&path).is_err());
+/// # std::fs::remove_file(&path).ok();
+/// ```
 #[derive(Debug, Clone)]
 pub struct FrequencyPlot {
     pub title: String,
@@ -53,6 +78,10 @@ pub fn register_fonts() -> Result<(), PlotError> {
 
 impl FrequencyPlot {
     /// Writes the plot as an RGB PNG of 960 x 600 pixels.
+    ///
+    /// # Errors
+    /// [`PlotError`] if the font cannot be registered, the drawing fails, or the file cannot
+    /// be written (it is written atomically: a failure leaves what was there).
     pub fn write_png(&self, path: &Path) -> Result<(), PlotError> {
         let finite = || {
             self.series

@@ -20,6 +20,17 @@ pub struct SampleStream {
 }
 
 impl SampleStream {
+    /// The stream of `seed`. Sample n depends on the seed and n alone, so any sample can be
+    /// drawn in any order:
+    ///
+    /// ```
+    /// use mvms_signal::noise::SampleStream;
+    /// let stream = SampleStream::new(7);
+    /// let late_first = stream.gaussian(1_000_000);
+    /// let _ = (0..10).map(|n| stream.gaussian(n)).sum::<f64>();
+    /// assert_eq!(stream.gaussian(1_000_000).to_bits(), late_first.to_bits());
+    /// assert!((0.0..1.0).contains(&SampleStream::new(8).uniform(3)));
+    /// ```
     pub fn new(seed: i64) -> Self {
         // Scramble the seed so that neighbouring seeds start far apart in the sequence.
         SampleStream { key: mix((seed as u64).wrapping_mul(GAMMA).wrapping_add(0x5851_f42d_4c95_7f2d)) }
