@@ -583,3 +583,45 @@ extern "C" {
     #[link_name = "free"]
     fn libc_free(object: *mut std::ffi::c_void);
 }
+
+#[cfg(test)]
+pub(crate) mod tests {
+    use super::*;
+    use fmi2_schema::Causality;
+
+    /// A description with an enumeration, an integer parameter and an output, for the
+    /// tests of the master's modules.
+    pub(crate) const DESCRIPTION: &str = r#"<fmiModelDescription fmiVersion="2.0" modelName="m" guid="{g}">
+        <CoSimulation modelIdentifier="m"/>
+        <TypeDefinitions><SimpleType name="Mode"><Enumeration>
+          <Item name="force" value="1"/><Item name="voltage" value="2"/></Enumeration></SimpleType></TypeDefinitions>
+        <ModelVariables>
+          <ScalarVariable name="mode" valueReference="3" causality="parameter" variability="fixed"><Enumeration declaredType="Mode" start="1"/></ScalarVariable>
+          <ScalarVariable name="n" valueReference="4" causality="parameter" variability="fixed"><Integer start="1"/></ScalarVariable>
+          <ScalarVariable name="y" valueReference="0" causality="output"><Real/></ScalarVariable>
+        </ModelVariables></fmiModelDescription>"#;
+
+    #[test]
+    fn absent_causality_and_variability_take_the_standards_defaults_and_wrong_ones_are_refused() {
+        let d = ModelDescription::parse(DESCRIPTION).unwrap();
+        // y says neither its variability nor (here) anything else: FMI 2.0's defaults.
+        assert_eq!(d.variable("y").unwrap().variability, fmi2_schema::Variability::Continuous);
+        let local = DESCRIPTION.replace(r#" causality="output""#, "");
+        assert_eq!(ModelDescription::parse(&local).unwrap().variable("y").unwrap().causality, Causality::Local);
+        let shouted = DESCRIPTION.replace(r#"causality="output""#, r#"causality="Output""#);
+        let e = ModelDescription::parse(&shouted).unwrap_err();
+        assert!(e.starts_with("byte ") && e.ends_with("\"Output\" is not an FMI 2.0 causality"), "{e}");
+        let wrong = DESCRIPTION.replace(r#"variability="fixed"><Integer"#, r#"variability="sometimes"><Integer"#);
+        let e = ModelDescription::parse(&wrong).unwrap_err();
+        assert!(e.ends_with("\"sometimes\" is not an FMI 2.0 variability"), "{e}");
+    }
+
+    #[test]
+    fn descriptions_that_cannot_run_are_refused() {
+        let me =
+            DESCRIPTION.replace(r#"<CoSimulation modelIdentifier="m"/>"#, r#"<ModelExchange modelIdentifier="m"/>"#);
+        assert!(ModelDescription::parse(&me).unwrap_err().contains("Model Exchange"));
+        let fmi3 = DESCRIPTION.replace(r#"fmiVersion="2.0""#, r#"fmiVersion="3.0""#);
+        assert!(ModelDescription::parse(&fmi3).unwrap_err().contains("FMI 2.0"));
+    }
+}
