@@ -1,7 +1,7 @@
 //! An imported FMI 2.0 Co-Simulation FMU: unpacked into a temporary folder (removed when the
 //! last instance is dropped), its modelDescription.xml read, its shared library loaded with
-//! `libloading` and called through the crate's own C types (`fmi2::types`), so the exporter
-//! and the importer share one definition of the ABI.
+//! `libloading` and called through the C types of `fmi2_schema::types`, which the FMUs export
+//! with, so the exporter and the importer share one definition of the ABI.
 
 #![allow(non_upper_case_globals)] // the FMI status constants keep the standard's spelling
 
