@@ -43,7 +43,7 @@ if [ ${#with_tests[@]} -eq 0 ]; then
     exit 1
 fi
 echo "== cargo test --release ${with_tests[*]} -- --ignored"
-cargo test --release --package mvms-fmu "${with_tests[@]}" -- --ignored
+cargo test --release "${with_tests[@]}" -- --ignored
 
 echo "== Python tests (FMPy, SciPy, libcosim, gcc)"
 cd tests/python
