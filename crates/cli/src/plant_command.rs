@@ -340,24 +340,25 @@ pub fn export_plant(args: &ExportPlantArgs) -> Result<(), String> {
     // The template must be an MvmsCB FMU: another one would be packaged with this plant and
     // fail only when someone instantiates it.
     let template = args.template.clone().unwrap_or_else(|| super::repackage::default_template("MvmsCB.fmu"));
-    let xml = super::repackage::read_entry(&template, "modelDescription.xml")?;
+    // Read once: its description is checked and edited, and the archive repackaged.
+    let mut archive = super::repackage::read(&template)?;
+    let xml = archive.text("modelDescription.xml").map_err(|e| e.to_string())?;
     if !xml.contains("modelIdentifier=\"MvmsCB\"") {
         return Err(format!(
             "{}: the template is not an MvmsCB FMU (its modelDescription.xml names another model)",
             template.display()
         ));
     }
-    let xml = with_start_values(&xml, &data.defaults)?;
+    let xml = with_start_values(xml, &data.defaults)?;
     std::fs::create_dir_all(&args.output).map_err(|e| format!("{}: {e}", args.output.display()))?;
     let plant_path = args.output.join("plant.mvmsplant");
     data.write(&plant_path).map_err(|e| format!("{}: {e}", plant_path.display()))?;
     let resource = format!("resources/{}", mvms::models::mvms_cb::RESOURCE);
     let fmu = args.output.join("MvmsCB.fmu");
-    super::repackage::repackage(
-        &template,
-        &fmu,
-        &[(resource.as_str(), &data.to_bytes()), ("modelDescription.xml", xml.as_bytes())],
-    )?;
+    for (name, bytes) in [(resource.as_str(), data.to_bytes()), ("modelDescription.xml", xml.into_bytes())] {
+        archive.replace(name, bytes).map_err(|e| e.to_string())?;
+    }
+    archive.write(&fmu).map_err(|e| e.to_string())?;
     println!(
         "{}: {}; {} ports, {} stored modal decompositions",
         fmu.display(),
@@ -453,12 +454,16 @@ fn export_controller(
         println!("no {identifier}.fmu beside {}: not repackaged with this geometry", template.display());
         return Ok(());
     }
+    // Read once: its resources are checked with the geometry, and the archive repackaged. A
+    // source that cannot be read is one more reason not to repackage it, as before.
+    let mut archive = super::repackage::read(&source);
     let folder = tempfile_folder()?;
     let checked = (|| {
+        let archive = archive.as_ref().map_err(Clone::clone)?;
         let spec =
             mvms::models::find_by_identifier(identifier).ok_or_else(|| format!("this build has no {identifier}"))?;
         for resource in spec.resource_files {
-            let text = super::repackage::read_entry(&source, &format!("resources/{resource}"))?;
+            let text = archive.text(&format!("resources/{resource}")).map_err(|e| e.to_string())?;
             std::fs::write(folder.join(resource), text).map_err(|e| e.to_string())?;
         }
         std::fs::write(folder.join(mvms::models::GEOMETRY_RESOURCE), geometry).map_err(|e| e.to_string())?;
@@ -471,7 +476,10 @@ fn export_controller(
     match checked {
         Ok(()) => {
             let resource = format!("resources/{}", mvms::models::GEOMETRY_RESOURCE);
-            super::repackage::repackage(&source, &fmu, &[(resource.as_str(), geometry)])?;
+            // The check above read it, so it is there.
+            let archive = archive.as_mut().map_err(|e| e.clone())?;
+            archive.replace(&resource, geometry.to_vec()).map_err(|e| e.to_string())?;
+            archive.write(&fmu).map_err(|e| e.to_string())?;
             println!("{}: {identifier} with this plant's geometry", fmu.display());
         }
         Err(why) => {

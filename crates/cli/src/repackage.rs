@@ -28,12 +28,9 @@ pub fn repackage(template: &Path, output: &Path, replacements: &[(&str, &[u8])])
     fmu.write(output).map_err(|e| e.to_string())
 }
 
-/// The entry of an FMU as text.
-pub fn read_entry(fmu: &Path, name: &str) -> Result<String, String> {
-    read(fmu)?.text(name).map(str::to_owned).map_err(|e| e.to_string())
-}
-
-fn read(fmu: &Path) -> Result<Archive, String> {
+/// The FMU at `fmu`, every entry in memory, for a caller that reads some of them and
+/// replaces others.
+pub fn read(fmu: &Path) -> Result<Archive, String> {
     Archive::read(fmu, Compression::Deflated).map_err(|e| match e {
         ArchiveError::Io { .. } => format!("{e} (build the FMUs with `cargo build --release`, or give --template)"),
         other => other.to_string(),
