@@ -126,6 +126,6 @@ for binary in "$DLL" "$EXE"; do
     echo "== $binary: $(stat -c %s "$binary") bytes, imports $(echo $imports | tr ' ' ',')"
 done
 
-python3 tools/dist.py package --library "linux64=$LIBRARY" --library "win64=$DLL" --source fmu --output dist
+target/release/mvms dist package --library "linux64=$LIBRARY" --library "win64=$DLL" --source fmu --output dist
 cp "$EXE" dist/mvms.exe.partial
 mv dist/mvms.exe.partial dist/mvms.exe

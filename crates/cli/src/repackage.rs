@@ -3,7 +3,7 @@
 
 use std::path::{Path, PathBuf};
 
-use fmu_archive::{Archive, ArchiveError, Compression};
+use fmu_archive::Archive;
 
 /// fmu/<name> beside this executable's build (target/release/mvms -> ./fmu), or in the
 /// working folder.
@@ -31,8 +31,5 @@ pub fn repackage(template: &Path, output: &Path, replacements: &[(&str, &[u8])])
 /// The FMU at `fmu`, every entry in memory, for a caller that reads some of them and
 /// replaces others.
 pub fn read(fmu: &Path) -> Result<Archive, String> {
-    Archive::read(fmu, Compression::Deflated).map_err(|e| match e {
-        ArchiveError::Io { .. } => format!("{e} (build the FMUs with `cargo build --release`, or give --template)"),
-        other => other.to_string(),
-    })
+    mvms_plant_export::read_template(fmu).map_err(|e| e.to_string())
 }

@@ -6,9 +6,14 @@
 //! same fixed timestamp, so the same entries give the same bytes; entries under `binaries/`
 //! are executable. A file is written under a temporary name and renamed, so a reader never
 //! sees half an archive and a failure leaves whatever was there.
+//!
+//! [`dist`] puts other platforms' binaries into the FMUs of a build and merges the builds of
+//! several platforms (`mvms dist`, the distribution build).
 
 use std::io::{Read, Write};
 use std::path::Path;
+
+pub mod dist;
 
 /// The most bytes [`Archive::read`] takes out of one archive, over all its entries: our FMUs
 /// are a few MB, the system structures that carry them a few tens.
@@ -128,9 +133,26 @@ impl Archive {
     pub fn read(path: &Path, compression: Compression) -> Result<Self, ArchiveError> {
         let shown = path.display().to_string();
         let file = std::fs::File::open(path).map_err(|source| ArchiveError::Io { path: shown.clone(), source })?;
+        Self::from_reader(file, shown, compression)
+    }
+
+    /// Reads the archive held in `bytes` (an FMU inside an `.ssp`, say); `origin` names it in
+    /// messages.
+    ///
+    /// # Errors
+    /// As [`Archive::read`].
+    pub fn from_bytes(bytes: &[u8], origin: impl Into<String>, compression: Compression) -> Result<Self, ArchiveError> {
+        Self::from_reader(std::io::Cursor::new(bytes), origin.into(), compression)
+    }
+
+    fn from_reader<R: Read + std::io::Seek>(
+        reader: R,
+        shown: String,
+        compression: Compression,
+    ) -> Result<Self, ArchiveError> {
         let not_archive =
             |e: zip::result::ZipError| ArchiveError::NotAnArchive { path: shown.clone(), reason: e.to_string() };
-        let mut zip = zip::ZipArchive::new(file).map_err(not_archive)?;
+        let mut zip = zip::ZipArchive::new(reader).map_err(not_archive)?;
         let mut archive = Archive { compression, entries: Vec::new(), origin: shown.clone() };
         let mut left = MAX_ARCHIVE_BYTES;
         for index in 0..zip.len() {
@@ -150,6 +172,16 @@ impl Archive {
             archive.add(name, bytes)?;
         }
         Ok(archive)
+    }
+
+    /// Where the archive was read from, as messages name it.
+    pub fn origin(&self) -> &str {
+        &self.origin
+    }
+
+    /// Removes every entry, keeping the compression and the origin.
+    fn cleared(&self) -> Archive {
+        Archive { compression: self.compression, entries: Vec::new(), origin: self.origin.clone() }
     }
 
     /// The archive's bytes: every entry with the same fixed timestamp, those under
