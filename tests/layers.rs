@@ -19,7 +19,20 @@ const CRATES: &[(&str, &[&str])] = &[
     // fmu-archive only as build.rs's dependency (`@build`): the FMU binary does not zip.
     ("mvms-fmu", &["mvms-files", "mvms-signal", "fmi2-schema", "fmu-archive@build"]),
     ("mvms-cosim", &["mvms-files", "mvms-signal", "mvms-plot", "fmi2-schema"]),
-    ("mvms-cli", &["mvms-fmu", "mvms-cosim", "mvms-files", "mvms-signal", "mvms-plot", "fmi2-schema", "fmu-archive"]),
+    ("mvms-plant-export", &["mvms-fmu", "mvms-files", "fmi2-schema", "fmu-archive"]),
+    (
+        "mvms-cli",
+        &[
+            "mvms-fmu",
+            "mvms-cosim",
+            "mvms-plant-export",
+            "mvms-files",
+            "mvms-signal",
+            "mvms-plot",
+            "fmi2-schema",
+            "fmu-archive",
+        ],
+    ),
 ];
 
 /// The FMU crate's top-level modules, each with the modules it may import outside its tests.

@@ -185,7 +185,13 @@ pub fn decompositions(data: &PlantData) -> Result<Vec<crate::lti::ComponentDecom
         return Ok(Vec::new());
     }
     let plant = LoadedPlant::from_data(data.clone(), RESOURCE, &port_names(), &table)?;
-    let mut dampings = vec![StructureDamping::Rayleigh, StructureDamping::Modal, StructureDamping::FixedInterface];
+    let mut dampings = vec![StructureDamping::Rayleigh, StructureDamping::Modal];
+    // Fixed-interface modal damping acts on the plant's modal rows: a plant without any (a
+    // user's matrices as given, with a damping matrix) cannot take it, and needs no
+    // decomposition for it.
+    if !data.modal.is_empty() {
+        dampings.push(StructureDamping::FixedInterface);
+    }
     if data.damping.is_some() {
         dampings.push(StructureDamping::Matrix);
     }

@@ -6,17 +6,23 @@ use std::time::Instant;
 
 use clap::Args;
 
-use mvms::io::dof_map::{mass_rows, Actuator, Beam, DofMap, MapPorts, Point, Reading};
+use mvms::io::dof_map::{mass_rows, Actuator, Beam, DofMap, Point, Reading};
+use mvms::structure::geometry::GeometryData;
+use mvms::structure::plant_data::PlantData;
 use mvms::structure::reference::{ReferenceModel, ReferenceOptions};
 use mvms::structure::reference_plant::{condensed_plant, craig_bampton_plant, reference_geometry};
+
+/// The reference model's mesh and the Craig-Bampton cut-off of the plants in data/.
+pub const DEFAULT_CELLS: usize = 8;
+pub const DEFAULT_CUT_OFF_HZ: f64 = 500.0;
 
 #[derive(Args)]
 pub struct ReferencePlantsArgs {
     /// Cells per plate side of the reference model (8: 2,163 DoFs).
-    #[arg(long, default_value_t = 8)]
+    #[arg(long, default_value_t = DEFAULT_CELLS)]
     cells: usize,
     /// Fixed-interface modes of the Craig-Bampton plant up to this frequency, Hz.
-    #[arg(long, default_value_t = 500.0)]
+    #[arg(long, default_value_t = DEFAULT_CUT_OFF_HZ)]
     cut_off: f64,
     /// Directory to write mvms_cb.plant and mvms_condensed_cb.plant (the project's data/).
     #[arg(long)]
@@ -29,19 +35,33 @@ pub struct ReferencePlantsArgs {
     matrices: Option<PathBuf>,
 }
 
+/// The plant files the structural FMUs carry, built from the reference model.
+pub struct ReferencePlants {
+    /// MvmsCB's plant (`data/mvms_cb.plant`), with its stored modal decompositions.
+    pub craig_bampton: PlantData,
+    /// MvmsCondensedCB's plant (`data/mvms_condensed_cb.plant`).
+    pub condensed: PlantData,
+    /// MvmsCB's geometry (`data/mvms_cb.geometry.json`).
+    pub geometry: GeometryData,
+}
+
+/// Builds the reference model with `cells` per plate side and reduces it: Craig-Bampton with
+/// the fixed-interface modes up to `cut_off` Hz, and the condensed plant (docs/models.md 2.6-2.8).
+pub fn build_reference_plants(cells: usize, cut_off: f64) -> Result<ReferencePlants, String> {
+    let reference =
+        ReferenceModel::build(&ReferenceOptions { cells, ..ReferenceOptions::default() }).map_err(|e| e.to_string())?;
+    let mut craig_bampton = craig_bampton_plant(&reference, cut_off).map_err(|e| e.to_string())?;
+    craig_bampton.decompositions = mvms::models::mvms_cb::decompositions(&craig_bampton).map_err(|e| e.to_string())?;
+    let condensed = condensed_plant(&reference).map_err(|e| e.to_string())?;
+    let geometry = reference_geometry(&reference, &craig_bampton).map_err(|e| e.to_string())?;
+    Ok(ReferencePlants { craig_bampton, condensed, geometry })
+}
+
 pub fn reference_plants(args: &ReferencePlantsArgs) -> Result<(), String> {
     let begin = Instant::now();
-    let reference = ReferenceModel::build(&ReferenceOptions { cells: args.cells, ..ReferenceOptions::default() })
-        .map_err(|e| e.to_string())?;
+    let plants = build_reference_plants(args.cells, args.cut_off)?;
     std::fs::create_dir_all(&args.output).map_err(|e| format!("{}: {e}", args.output.display()))?;
-    for (file, data) in [
-        ("mvms_cb.plant", craig_bampton_plant(&reference, args.cut_off)),
-        ("mvms_condensed_cb.plant", condensed_plant(&reference)),
-    ] {
-        let mut data = data.map_err(|e| e.to_string())?;
-        if file == "mvms_cb.plant" {
-            data.decompositions = mvms::models::mvms_cb::decompositions(&data).map_err(|e| e.to_string())?;
-        }
+    for (file, data) in [("mvms_cb.plant", &plants.craig_bampton), ("mvms_condensed_cb.plant", &plants.condensed)] {
         let path = args.output.join(file);
         data.write(&path).map_err(|e| format!("{}: {e}", path.display()))?;
         println!(
@@ -52,23 +72,20 @@ pub fn reference_plants(args: &ReferencePlantsArgs) -> Result<(), String> {
             data.decompositions.len(),
             data.description
         );
-        if file == "mvms_cb.plant" {
-            let geometry = reference_geometry(&reference, &data).map_err(|e| e.to_string())?;
-            if let Some(folder) = &args.matrices {
-                write_matrices(&data, &geometry, folder)?;
-            }
-            let path = args.output.join(mvms::models::GEOMETRY_RESOURCE);
-            geometry.write(&path).map_err(|e| format!("{}: {e}", path.display()))?;
-            print_geometry(&path, &geometry);
-        }
     }
+    if let Some(folder) = &args.matrices {
+        write_matrices(&plants.craig_bampton, &plants.geometry, folder)?;
+    }
+    let path = args.output.join(mvms::models::GEOMETRY_RESOURCE);
+    plants.geometry.write(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+    print_geometry(&path, &plants.geometry);
     println!("built in {:.1} s", begin.elapsed().as_secs_f64());
     Ok(())
 }
 
 /// What a geometry file holds, with the condition numbers of the kinematics it inverts and the
 /// wrench estimate's fit.
-fn print_geometry(path: &std::path::Path, file: &mvms::structure::geometry::GeometryData) {
+fn print_geometry(path: &std::path::Path, file: &GeometryData) {
     let geometry = &file.geometry;
     let parts = [
         ("seismometers", &geometry.seismometers),
@@ -97,11 +114,7 @@ fn print_geometry(path: &std::path::Path, file: &mvms::structure::geometry::Geom
 
 /// Writes K, M as Matrix Market and the DOF map of every port, with the bodies' masses of the
 /// geometry.
-fn write_matrices(
-    data: &mvms::structure::plant_data::PlantData,
-    geometry: &mvms::structure::geometry::GeometryData,
-    folder: &std::path::Path,
-) -> Result<(), String> {
+fn write_matrices(data: &PlantData, geometry: &GeometryData, folder: &std::path::Path) -> Result<(), String> {
     use mvms::structure::ports::{
         ACTUATOR_LABELS, INTERFEROMETER_PORTS, SEISMOMETER_PORTS, TOP_PLATE_PORTS, VIBISIO_PORTS,
     };
@@ -194,351 +207,60 @@ pub struct ExportPlantArgs {
     output: PathBuf,
 }
 
-/// The damping matrix of `--damping`, checked: symmetric, as large as the stiffness, and
-/// positive semi-definite (it takes energy out).
-fn read_damping(args: &ExportPlantArgs, n: usize) -> Result<Option<nalgebra::DMatrix<f64>>, String> {
-    Ok(match &args.damping {
-        Some(path) => {
-            let c = super::read_matrix(path, args.damping_variable.as_deref())?;
-            mvms::structure::craig_bampton::check_symmetric("damping matrix", &c)
-                .map_err(|e| format!("{}: {e}", path.display()))?;
-            if (c.rows, c.cols) != (n, n) {
-                return Err(format!(
-                    "{}: the damping is {} x {}, the stiffness {n} x {n}",
-                    path.display(),
-                    c.rows,
-                    c.cols
-                ));
-            }
-            let dense = c.to_dense();
-            check_positive_semi_definite(&dense).map_err(|e| format!("{}: {e}", path.display()))?;
-            Some(dense)
-        }
-        None => None,
-    })
-}
-
-/// The plant's matrices and where each row of the map went in them.
-struct Coordinates {
-    mass: nalgebra::DMatrix<f64>,
-    stiffness: nalgebra::DMatrix<f64>,
-    damping: Option<nalgebra::DMatrix<f64>>,
-    /// The plant coordinate of each 0-based row of the given matrices.
-    coordinate: Vec<usize>,
-    modal: Vec<usize>,
-    /// How the plant was made, for its description.
-    note: String,
-}
-
-/// Rows as the plant file sees them: the original ones, or with `cut_off` their Craig-Bampton
-/// coordinates (every row the map names is an interface DoF).
-fn plant_coordinates(
-    k: &mvms::io::matrix::Triplets,
-    m: &mvms::io::matrix::Triplets,
-    damping: Option<nalgebra::DMatrix<f64>>,
-    map: &DofMap,
-    cut_off: Option<f64>,
-) -> Result<Coordinates, String> {
-    let n = k.rows;
-    Ok(match cut_off {
-        None => {
-            let modal = map.modal_rows();
-            Coordinates {
-                mass: m.to_dense(),
-                stiffness: k.to_dense(),
-                damping,
-                coordinate: (0..n).collect(),
-                modal,
-                note: format!("{n} DoFs as given"),
-            }
-        }
-        Some(cut_off) => {
-            use mvms::structure::craig_bampton::{CraigBampton, InterfaceDof};
-            if damping.is_some() {
-                return Err(
-                    "--damping with --cut-off: a damping matrix is not reduced; damp the reduced plant modally (--xi)"
-                        .into(),
-                );
-            }
-            let mut named: Vec<usize> =
-                map.rows().into_iter().filter(|(what, _)| !what.starts_with("modal")).map(|(_, r)| r - 1).collect();
-            named.sort_unstable();
-            named.dedup();
-            let interface: Vec<InterfaceDof> = named.iter().map(|&r| InterfaceDof::Row(r)).collect();
-            let cb = CraigBampton::reduce(
-                k,
-                m,
-                &interface,
-                &mvms::structure::eigen::LanczosOptions { max_frequency: cut_off, ..Default::default() },
-            )
-            .map_err(|e| e.to_string())?;
-            let mut coordinate = vec![usize::MAX; n];
-            for (b, &r) in named.iter().enumerate() {
-                coordinate[r] = b;
-            }
-            let note = format!(
-                "reduced from {n} DoFs: {} interface DoFs and {} fixed-interface modes up to {cut_off} Hz",
-                cb.boundary_len(),
-                cb.modal_len()
-            );
-            let modal = (cb.boundary_len()..cb.mass.nrows()).collect();
-            Coordinates {
-                mass: (&cb.mass + cb.mass.transpose()) * 0.5,
-                stiffness: (&cb.stiffness + cb.stiffness.transpose()) * 0.5,
-                damping: None,
-                coordinate,
-                modal,
-                note,
-            }
-        }
-    })
-}
-
 pub fn export_plant(args: &ExportPlantArgs) -> Result<(), String> {
-    use mvms::structure::plant_data::PlantData;
-    use nalgebra::DMatrix;
+    use mvms_plant_export::{build_plant, write_fmus, ControllerOutcome, GeometryOutcome, Request};
     let begin = Instant::now();
     let (k, m) = super::structure_command::read_pair(&args.matrices)?;
     let map = DofMap::read(&args.dof_map).map_err(|e| e.to_string())?;
-    if !(args.xi >= 0.0 && args.xi.is_finite()) {
-        return Err(format!("--xi {}: a damping ratio is zero or positive", args.xi));
-    }
-    let n = k.rows;
-    map.check(n).map_err(|e| format!("{}: {e}", args.dof_map.display()))?;
-    let damping = read_damping(args, n)?;
-    let Coordinates { mass, stiffness, damping, coordinate, modal, note } =
-        plant_coordinates(&k, &m, damping, &map, args.cut_off)?;
-    let MapPorts { ports, absent, ends } = map.ports(&coordinate, mass.nrows());
-    let ground = map.ground(&coordinate);
-    let mut defaults = vec![("xi".to_string(), args.xi)];
-    if damping.is_some() {
-        defaults.push(("damping".to_string(), 5.0));
-    }
-    let description = if map.description.is_empty() {
-        format!("user plant ({note})")
-    } else {
-        format!("{} ({note})", map.description)
+    let damping = match &args.damping {
+        Some(path) => Some((super::read_matrix(path, args.damping_variable.as_deref())?, path.as_path())),
+        None => None,
     };
-    let data = PlantData {
-        mass,
-        stiffness,
-        damping: damping.map(|c: DMatrix<f64>| (&c + c.transpose()) * 0.5),
-        ground,
-        modal,
-        ports,
-        description,
-        defaults,
-        decompositions: Vec::new(),
+    let request = Request {
+        stiffness: &k,
+        mass: &m,
+        damping: damping.as_ref().map(|(c, path)| (c, *path)),
+        map: &map,
+        map_path: &args.dof_map,
+        xi: args.xi,
+        cut_off: args.cut_off,
     };
-    data.check().map_err(|e| format!("{}: {e}", args.dof_map.display()))?;
-
-    // The FMU's own checks, on its own code path (instantiate the model and initialise it),
-    // before anything is written: a refused plant leaves the output folder as it was.
-    check_as_the_fmu_would(&data)?;
-    let mut data = data;
-    data.decompositions = mvms::models::mvms_cb::decompositions(&data).map_err(|e| e.to_string())?;
-    // The template must be an MvmsCB FMU: another one would be packaged with this plant and
-    // fail only when someone instantiates it.
+    let plant = build_plant(&request).map_err(|e| e.to_string())?;
     let template = args.template.clone().unwrap_or_else(|| super::repackage::default_template("MvmsCB.fmu"));
-    // Read once: its description is checked and edited, and the archive repackaged.
-    let mut archive = super::repackage::read(&template)?;
-    let xml = archive.text("modelDescription.xml").map_err(|e| e.to_string())?;
-    if !xml.contains("modelIdentifier=\"MvmsCB\"") {
-        return Err(format!(
-            "{}: the template is not an MvmsCB FMU (its modelDescription.xml names another model)",
-            template.display()
-        ));
-    }
-    let xml = with_start_values(xml, &data.defaults)?;
-    std::fs::create_dir_all(&args.output).map_err(|e| format!("{}: {e}", args.output.display()))?;
-    let plant_path = args.output.join("plant.mvmsplant");
-    data.write(&plant_path).map_err(|e| format!("{}: {e}", plant_path.display()))?;
-    let resource = format!("resources/{}", mvms::models::mvms_cb::RESOURCE);
-    let fmu = args.output.join("MvmsCB.fmu");
-    for (name, bytes) in [(resource.as_str(), data.to_bytes()), ("modelDescription.xml", xml.into_bytes())] {
-        archive.replace(name, bytes).map_err(|e| e.to_string())?;
-    }
-    archive.write(&fmu).map_err(|e| e.to_string())?;
+    let exported = write_fmus(&plant, &map, &template, &args.output).map_err(|e| e.to_string())?;
+    let data = &plant.data;
     println!(
         "{}: {}; {} ports, {} stored modal decompositions",
-        fmu.display(),
+        exported.fmu.display(),
         data.description,
         data.ports.len(),
         data.decompositions.len()
     );
-    if let Some(geometry) = write_user_geometry(&data, &map, &ends, &args.output)? {
-        for identifier in ["VibisioController", "MplatController"] {
-            export_controller(identifier, &template, &geometry, &args.output)?;
+    match &exported.geometry {
+        GeometryOutcome::Written { path, data, no_estimate } => {
+            if let Some(why) = no_estimate {
+                println!("{}: no fitted IUT wrench estimate: {why}", path.display());
+            }
+            print_geometry(path, data);
+        }
+        GeometryOutcome::None { reason } => println!("no geometry.json (the six-DoF controllers need it): {reason}"),
+    }
+    for controller in &exported.controllers {
+        match controller {
+            ControllerOutcome::Written { identifier, path } => {
+                println!("{}: {identifier} with this plant's geometry", path.display())
+            }
+            ControllerOutcome::Refused { identifier, reason } => {
+                println!("{identifier} not repackaged: it would refuse this geometry: {reason}")
+            }
+            ControllerOutcome::NoTemplate { identifier, template } => {
+                println!("no {identifier}.fmu beside {}: not repackaged with this geometry", template.display())
+            }
         }
     }
-    if !absent.is_empty() {
-        println!("not in the DOF map, so these read 0 (or do nothing): {}", absent.join(", "));
+    if !plant.absent.is_empty() {
+        println!("not in the DOF map, so these read 0 (or do nothing): {}", plant.absent.join(", "));
     }
     println!("exported in {:.2} s", begin.elapsed().as_secs_f64());
     Ok(())
-}
-
-/// The geometry of a user's plant from its stiffness and ports (docs/models.md 2.10), with the
-/// masses the DOF map gives, written to geometry.json; its bytes, for the controllers. A plant
-/// that is not free gets none, and the command says why.
-fn write_user_geometry(
-    data: &mvms::structure::plant_data::PlantData,
-    map: &DofMap,
-    ends: &[(String, nalgebra::DVector<f64>)],
-    output: &std::path::Path,
-) -> Result<Option<Vec<u8>>, String> {
-    use mvms::structure::geometry::GeometryData;
-    let mass = |m: &Option<[[f64; 6]; 6]>| m.map(|m| nalgebra::DMatrix::from_fn(6, 6, |i, j| m[i][j]));
-    let path = output.join("geometry.json");
-    match mvms::structure::geometry::Geometry::of_with_ends(data, ends) {
-        Ok(geometry) => {
-            // The fitted estimate is optional: without it the MPLAT controller measures with the
-            // rigid-body estimate, so a plant it cannot be fitted on still gets its controllers.
-            let wrench_estimate = match mvms::structure::wrench_estimate::fit(
-                data,
-                &geometry,
-                mvms::structure::wrench_estimate::DEFAULT_XI,
-            ) {
-                Ok(estimate) => estimate,
-                Err(e) => {
-                    println!("{}: no fitted IUT wrench estimate: {e}", path.display());
-                    None
-                }
-            };
-            let file = GeometryData {
-                description: format!("geometry of {}", data.description),
-                geometry,
-                vibisio_mass: mass(&map.vibisio_mass),
-                mplat_mass: mass(&map.mplat_mass),
-                wrench_estimate,
-            };
-            file.write(&path).map_err(|e| format!("{}: {e}", path.display()))?;
-            print_geometry(&path, &file);
-            std::fs::read(&path).map(Some).map_err(|e| format!("{}: {e}", path.display()))
-        }
-        Err(e) => {
-            // A geometry.json or controllers of an earlier export would not describe this plant.
-            for stale in ["geometry.json", "VibisioController.fmu", "MplatController.fmu"] {
-                remove_stale(&output.join(stale))?;
-            }
-            println!("no geometry.json (the six-DoF controllers need it): {e}");
-            Ok(None)
-        }
-    }
-}
-
-fn remove_stale(path: &std::path::Path) -> Result<(), String> {
-    if path.exists() {
-        std::fs::remove_file(path).map_err(|e| format!("{}: {e}", path.display()))?;
-    }
-    Ok(())
-}
-
-/// `identifier`.fmu (VibisioController or MplatController, beside the MvmsCB template)
-/// repackaged with this plant's geometry, so that the six-DoF loops run on the user's plant as
-/// they do on the reference one. The controller is created and initialised on the new geometry
-/// first, as fmi2Instantiate and fmi2ExitInitializationMode would: a geometry that lacks what
-/// it needs (a plant without seismometers has no seismometer mapping, a DOF map without
-/// mplat_mass no MPLAT mass) is reported, and no controller is written for it.
-fn export_controller(
-    identifier: &str,
-    template: &std::path::Path,
-    geometry: &[u8],
-    output: &std::path::Path,
-) -> Result<(), String> {
-    use mvms::model::{Resources, Values};
-    let fmu = output.join(format!("{identifier}.fmu"));
-    let source = template.with_file_name(format!("{identifier}.fmu"));
-    if !source.exists() {
-        remove_stale(&fmu)?;
-        println!("no {identifier}.fmu beside {}: not repackaged with this geometry", template.display());
-        return Ok(());
-    }
-    // Read once: its resources are checked with the geometry, and the archive repackaged. A
-    // source that cannot be read is one more reason not to repackage it, as before.
-    let mut archive = super::repackage::read(&source);
-    let folder = tempfile_folder()?;
-    let checked = (|| {
-        let archive = archive.as_ref().map_err(Clone::clone)?;
-        let spec =
-            mvms::models::find_by_identifier(identifier).ok_or_else(|| format!("this build has no {identifier}"))?;
-        for resource in spec.resource_files {
-            let text = archive.text(&format!("resources/{resource}")).map_err(|e| e.to_string())?;
-            std::fs::write(folder.join(resource), text).map_err(|e| e.to_string())?;
-        }
-        std::fs::write(folder.join(mvms::models::GEOMETRY_RESOURCE), geometry).map_err(|e| e.to_string())?;
-        let mut model = (spec.create)(Resources(Some(&folder))).map_err(|e| e.to_string())?;
-        let mut values = Values::from_start(&(spec.variables)());
-        model.start_values(&mut values);
-        model.initialize(&mut values, 0.0).map_err(|e| e.to_string())
-    })();
-    let _ = std::fs::remove_dir_all(&folder);
-    match checked {
-        Ok(()) => {
-            let resource = format!("resources/{}", mvms::models::GEOMETRY_RESOURCE);
-            // The check above read it, so it is there.
-            let archive = archive.as_mut().map_err(|e| e.clone())?;
-            archive.replace(&resource, geometry.to_vec()).map_err(|e| e.to_string())?;
-            archive.write(&fmu).map_err(|e| e.to_string())?;
-            println!("{}: {identifier} with this plant's geometry", fmu.display());
-        }
-        Err(why) => {
-            remove_stale(&fmu)?;
-            // Name the files the user has, not the check's temporary copies.
-            let why = why
-                .replace(
-                    &folder.join(mvms::models::GEOMETRY_RESOURCE).display().to_string(),
-                    &output.join("geometry.json").display().to_string(),
-                )
-                .replace(&folder.display().to_string(), &format!("{}: resources", source.display()));
-            println!("{identifier} not repackaged: it would refuse this geometry: {why}");
-        }
-    }
-    Ok(())
-}
-
-/// A damping matrix dissipates: no eigenvalue below zero (beyond rounding), else the plant
-/// feeds energy in and the exported FMU blows up.
-fn check_positive_semi_definite(c: &nalgebra::DMatrix<f64>) -> Result<(), String> {
-    let symmetric = (c + c.transpose()) * 0.5;
-    let eigenvalues = symmetric.symmetric_eigenvalues();
-    let largest = eigenvalues.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-    let lowest = eigenvalues.iter().copied().fold(f64::INFINITY, f64::min);
-    if lowest < -1e-9 * largest {
-        return Err(format!(
-            "the damping matrix is not positive semi-definite: its lowest eigenvalue is {lowest:.6e} (largest magnitude {largest:.6e}), so it would feed energy into the structure"
-        ));
-    }
-    Ok(())
-}
-
-/// Creates and initialises the MvmsCB model on `data` with its defaults, as fmi2Instantiate and
-/// fmi2ExitInitializationMode would, so that a plant the FMU would refuse is refused here.
-fn check_as_the_fmu_would(data: &mvms::structure::plant_data::PlantData) -> Result<(), String> {
-    use mvms::model::{Resources, Values};
-    use mvms::models::find_by_identifier;
-    let folder = tempfile_folder()?;
-    let path = folder.join(mvms::models::mvms_cb::RESOURCE);
-    data.write(&path).map_err(|e| e.to_string())?;
-    let result = (|| {
-        let spec = find_by_identifier("MvmsCB").ok_or("this build has no MvmsCB")?;
-        let mut model = (spec.create)(Resources(Some(&folder))).map_err(|e| e.to_string())?;
-        let mut values = Values::from_start(&(spec.variables)());
-        model.start_values(&mut values);
-        model.initialize(&mut values, 0.0).map_err(|e| format!("the MvmsCB FMU would refuse this plant: {e}"))
-    })();
-    let _ = std::fs::remove_dir_all(&folder);
-    result
-}
-
-fn tempfile_folder() -> Result<PathBuf, String> {
-    let folder = std::env::temp_dir().join(format!("mvms-export-plant-{}", std::process::id()));
-    std::fs::create_dir_all(&folder).map_err(|e| format!("{}: {e}", folder.display()))?;
-    Ok(folder)
-}
-
-/// The modelDescription.xml with the start values of the named parameters replaced (the
-/// variables, their references and the GUID stay: the binary is the same).
-fn with_start_values(xml: &str, defaults: &[(String, f64)]) -> Result<String, String> {
-    fmi2_schema::edit::with_start_values(xml, defaults).map_err(|e| format!("the template's {e}"))
 }
