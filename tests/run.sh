@@ -25,6 +25,11 @@ if git rev-parse --is-inside-work-tree >/dev/null 2>&1; then
     fi
 fi
 
+# So must every other generated file: the plants, the geometry, the controller designs and
+# the six-DoF systems (docs/regenerate.md).
+echo "== mvms regenerate --check"
+target/release/mvms regenerate --check
+
 echo "== distribution build (glibc 2.17 baseline, into dist/)"
 bash tools/build-dist.sh
 

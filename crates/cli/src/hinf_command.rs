@@ -10,6 +10,7 @@ use mvms::io::controller::{ControllerFile, StateSpaceMatrices};
 use mvms::io::plant::PlantFile;
 use mvms::lti::StateSpace;
 use mvms::structure::equivalent::{Damping, EquivalentModel};
+use mvms::structure::plant_data::PlantData;
 use mvms_plot::{FrequencyPlot, Series};
 
 const TWO_PI: f64 = 2.0 * std::f64::consts::PI;
@@ -99,7 +100,13 @@ pub struct HinfArgs {
 /// performance elsewhere.
 pub const DEFAULT_SUBOPTIMALITY: f64 = 1.5;
 
-fn plant(args: &HinfArgs) -> Result<(SensorModePlant, String), String> {
+/// The plant file MvmsCondensedCB carries, as this build has it.
+pub fn shipped_condensed_plant() -> Result<PlantData, String> {
+    let bytes = include_bytes!("../../../data/mvms_condensed_cb.plant");
+    PlantData::from_bytes(bytes).map_err(|e| format!("data/mvms_condensed_cb.plant (built in): {e}"))
+}
+
+fn plant(args: &HinfArgs, condensed: &PlantData) -> Result<(SensorModePlant, String), String> {
     match &args.plant_file {
         Some(path) => {
             let file = PlantFile::read(path)?;
@@ -109,10 +116,8 @@ fn plant(args: &HinfArgs) -> Result<(SensorModePlant, String), String> {
             Ok((plant, format!("plant file {}", path.display())))
         }
         None if args.plant == "condensed-cb" => {
-            // The plant file MvmsCondensedCB carries, as this build has it.
-            let bytes = include_bytes!("../../../data/mvms_condensed_cb.plant");
-            let data = mvms::structure::plant_data::PlantData::from_bytes(bytes).map_err(|e| e.to_string())?;
-            let plant = SensorModePlant::from_structural(&data, "mplat", "actuator2", args.xi, args.design_modes_below)
+            let data = condensed;
+            let plant = SensorModePlant::from_structural(data, "mplat", "actuator2", args.xi, args.design_modes_below)
                 .map_err(|e| e.to_string())?;
             let kept = args.design_modes_below.map(|f| format!(", the modes below {f} Hz")).unwrap_or_default();
             Ok((
@@ -336,37 +341,39 @@ fn plots(folder: &Path, plant: &SensorModePlant, weights: &MplatWeights, result:
     .map_err(|e| e.to_string())
 }
 
-pub fn run(args: HinfArgs) -> Result<(), String> {
-    let (plant, plant_text) = plant(&args)?;
-    let weights = weights(&args);
+/// A design and the controller file that holds it.
+pub struct Designed {
+    plant: SensorModePlant,
+    weights: MplatWeights,
+    result: MplatDesign,
+    /// The controller file's text (HinfController format), as `--output` writes it.
+    pub json: String,
+}
+
+/// Designs the controller `args` ask for, on `condensed` where they name the condensed plant;
+/// with `report`, prints the plant, the weights and the design's figures. Refuses a design on
+/// part of the condensed plant that does not stabilise all of it.
+pub fn design_controller(args: &HinfArgs, condensed: &PlantData, report: bool) -> Result<Designed, String> {
+    let (plant, plant_text) = plant(args, condensed)?;
+    let weights = weights(args);
     let options =
         HinfOptions { tolerance: args.tolerance, suboptimality: args.suboptimality, ..HinfOptions::default() };
-    println!("plant: {plant_text}");
-    println!(
-        "weights: Target gain {:e} m/N, c {} Hz, d {} Hz, e {} Hz, band from {} Hz; control effort {:e} N/N; sensor noise {:e} m; IUT force {} N; interferometer high-pass {} Hz",
-        weights.target_gain, weights.target_c_hz, weights.target_d_hz, weights.target_e_hz, weights.band_low_hz,
-        weights.effort_weight, weights.noise_weight, weights.disturbance_scale, weights.high_pass_hz
-    );
+    if report {
+        println!("plant: {plant_text}");
+        println!(
+            "weights: Target gain {:e} m/N, c {} Hz, d {} Hz, e {} Hz, band from {} Hz; control effort {:e} N/N; sensor noise {:e} m; IUT force {} N; interferometer high-pass {} Hz",
+            weights.target_gain, weights.target_c_hz, weights.target_d_hz, weights.target_e_hz, weights.band_low_hz,
+            weights.effort_weight, weights.noise_weight, weights.disturbance_scale, weights.high_pass_hz
+        );
+    }
     let started = Instant::now();
     let result = design(&plant, &weights, &options).map_err(|e| e.to_string())?;
-    println!("synthesis took {:.1} ms", started.elapsed().as_secs_f64() * 1e3);
-    report(&plant, &weights, &result)?;
+    if report {
+        println!("synthesis took {:.1} ms", started.elapsed().as_secs_f64() * 1e3);
+        self::report(&plant, &weights, &result)?;
+    }
     if let (Some(f), None, "condensed-cb") = (args.design_modes_below, &args.plant_file, args.plant.as_str()) {
-        // The design saw the modes below f only: check the controller on the whole plant.
-        let bytes = include_bytes!("../../../data/mvms_condensed_cb.plant");
-        let data = mvms::structure::plant_data::PlantData::from_bytes(bytes).map_err(|e| e.to_string())?;
-        let whole =
-            SensorModePlant::from_structural(&data, "mplat", "actuator2", args.xi, None).map_err(|e| e.to_string())?;
-        let closed = result.disturbance_response(&whole, &weights).map_err(|e| e.to_string())?;
-        let abscissa = poles(&closed)?.iter().map(|p| p.re).fold(f64::NEG_INFINITY, f64::max);
-        println!("on the whole condensed plant (all {} states, the design kept the modes below {f} Hz): closed loop {} (largest pole real part {abscissa:.3e} rad/s)", whole.system().states(), if abscissa < 0.0 { "stable" } else { "UNSTABLE" });
-        if abscissa >= 0.0 {
-            return Err("the controller does not stabilise the whole plant: keep more modes in the design".into());
-        }
-        // A design that kept every mode was analysed on the whole plant above already.
-        if whole.system().states() != plant.system().states() {
-            performance(&whole, &weights, &result)?;
-        }
+        check_whole_condensed_plant(args, condensed, &plant, &weights, &result, f, report)?;
     }
     let description = format!(
         "H-infinity MPLAT controller designed by `mvms hinf` ({}): {plant_text}. Weights: Target gain {:e} m/N with corners {}, {}, {} Hz and band from {} Hz, control effort {:e}, sensor noise {:e} m, IUT force {} N, interferometer high-pass {} Hz. gamma optimum {:.6e}, controller for {:.6e}. f_c = K(s) d_meas.",
@@ -375,6 +382,39 @@ pub fn run(args: HinfArgs) -> Result<(), String> {
         result.synthesis.gamma_optimal, result.synthesis.gamma
     );
     let json = controller_file(&result.controller, description).to_json() + "\n";
+    Ok(Designed { plant, weights, result, json })
+}
+
+/// The design saw the modes below `below` Hz only: the controller must hold the whole plant.
+fn check_whole_condensed_plant(
+    args: &HinfArgs,
+    condensed: &PlantData,
+    plant: &SensorModePlant,
+    weights: &MplatWeights,
+    result: &MplatDesign,
+    below: f64,
+    report: bool,
+) -> Result<(), String> {
+    let whole =
+        SensorModePlant::from_structural(condensed, "mplat", "actuator2", args.xi, None).map_err(|e| e.to_string())?;
+    let closed = result.disturbance_response(&whole, weights).map_err(|e| e.to_string())?;
+    let abscissa = poles(&closed)?.iter().map(|p| p.re).fold(f64::NEG_INFINITY, f64::max);
+    if report {
+        println!("on the whole condensed plant (all {} states, the design kept the modes below {below} Hz): closed loop {} (largest pole real part {abscissa:.3e} rad/s)", whole.system().states(), if abscissa < 0.0 { "stable" } else { "UNSTABLE" });
+    }
+    if abscissa >= 0.0 {
+        return Err("the controller does not stabilise the whole plant: keep more modes in the design".into());
+    }
+    // A design that kept every mode was analysed on the whole plant already.
+    if report && whole.system().states() != plant.system().states() {
+        performance(&whole, weights, result)?;
+    }
+    Ok(())
+}
+
+pub fn run(args: HinfArgs) -> Result<(), String> {
+    let designed = design_controller(&args, &shipped_condensed_plant()?, true)?;
+    let json = &designed.json;
     if let Some(path) = &args.output {
         mvms_files::write_atomically(path, json.as_bytes()).map_err(|e| format!("{}: {e}", path.display()))?;
         println!("controller written to {}", path.display());
@@ -387,7 +427,7 @@ pub fn run(args: HinfArgs) -> Result<(), String> {
         println!("FMU written to {} (from {})", path.display(), template.display());
     }
     if let Some(folder) = &args.plots {
-        plots(folder, &plant, &weights, &result)?;
+        plots(folder, &designed.plant, &designed.weights, &designed.result)?;
         println!("plots written to {}", folder.display());
     }
     Ok(())

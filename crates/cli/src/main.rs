@@ -79,11 +79,21 @@ enum Command {
     /// (docs/campaigns.md).
     #[command(subcommand)]
     Campaign(campaign_command::CampaignCommand),
+    /// Compute again every committed file that the project's code generates (the plants and
+    /// geometry in data/, the controller designs, the six-DoF SSDs); with --check, write nothing
+    /// and fail naming each that is stale (docs/regenerate.md).
+    Regenerate(regenerate::RegenerateArgs),
+    /// The distribution's archives: put other platforms' binaries into this build's FMUs and
+    /// systems (package), or join the builds of one FMU made on several platforms (merge).
+    #[command(subcommand)]
+    Dist(dist_command::DistCommand),
 }
 
 mod campaign_command;
+mod dist_command;
 mod hinf_command;
 mod plant_command;
+mod regenerate;
 mod repackage;
 mod simulate_command;
 mod structure_command;
@@ -149,6 +159,8 @@ fn run(cli: Cli) -> Result<(), String> {
         Command::ExportPlant(args) => plant_command::export_plant(&args)?,
         Command::Simulate(args) => simulate_command::run(args)?,
         Command::Campaign(command) => campaign_command::run(command)?,
+        Command::Regenerate(args) => regenerate::run(&args)?,
+        Command::Dist(command) => dist_command::run(command)?,
         Command::Convert { input, output, variable } => {
             let matrix = read_matrix(&input, variable.as_deref())?;
             mvms_files::write_atomically(&output, mvms::io::matrix_market::to_text(&matrix).as_bytes())
