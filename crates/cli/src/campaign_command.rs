@@ -108,74 +108,14 @@ pub enum CampaignCommand {
     },
 }
 
+fn text(e: mvms_cosim::campaign::CampaignError) -> String {
+    e.to_string()
+}
+
 pub fn run(command: CampaignCommand) -> Result<(), String> {
-    let text = |e: mvms_cosim::campaign::CampaignError| e.to_string();
     match command {
-        CampaignCommand::Run { file, output, jobs, restart } => {
-            let campaign = Campaign::read(&file).map_err(text)?;
-            let bar = if std::io::stderr().is_terminal() { ProgressBar::new(0) } else { ProgressBar::hidden() };
-            if let Ok(style) = ProgressStyle::with_template("{bar:40} {pos}/{len} cases, {msg} (ETA {eta})") {
-                bar.set_style(style);
-            }
-            let mut progress = |tally: &mvms_cosim::campaign::run::Tally| {
-                bar.set_length(tally.total as u64);
-                bar.set_position(tally.done as u64);
-                bar.set_message(format!("{} failed, {} done before", tally.failed, tally.skipped));
-            };
-            let summary = mvms_cosim::campaign::run(
-                &campaign,
-                &RunOptions { output: output.clone(), jobs, restart },
-                &mut progress,
-            )
-            .map_err(text)?;
-            bar.finish_and_clear();
-            let t = summary.tally;
-            eprintln!(
-                "{}: {} cases run ({} failed), {} done before, in {:.2} s; results in {}",
-                file.display(),
-                t.done,
-                t.failed,
-                t.skipped,
-                summary.wall_seconds,
-                output.join("results.db").display()
-            );
-            let store = Store::open_existing(&output).map_err(text)?;
-            print_statistics(&store).map_err(text)?;
-            for search in &summary.searches {
-                println!("{}", mvms_cosim::campaign::report::search_text(search));
-            }
-            Ok(())
-        }
-        CampaignCommand::Check { file } => {
-            let campaign = Campaign::read(&file).map_err(text)?;
-            println!("{}: {} cases", file.display(), campaign.case_count());
-            print_baselines(&campaign);
-            for (s, search) in campaign.searches.iter().enumerate() {
-                let mut against = search
-                    .baseline
-                    .map(|b| format!(", against baseline {}", campaign.baselines[b].name))
-                    .unwrap_or_default();
-                if let (Some(fraction), Some(k)) = (search.fraction, campaign.realisations) {
-                    against.push_str(&format!(
-                        "; each evaluation runs the {} realisations of {}, a value passing in at least {} % of them",
-                        campaign.runs_per_evaluation(s),
-                        campaign.factors[k].name(),
-                        100.0 * fraction
-                    ));
-                }
-                println!(
-                    "search {}: {} in [{}, {}] to {}, at most {} evaluations{}",
-                    search.name,
-                    search.parameter,
-                    search.low,
-                    search.high,
-                    search.tolerance,
-                    mvms_cosim::campaign::run::most_evaluations(&campaign, s),
-                    against
-                );
-            }
-            Ok(())
-        }
+        CampaignCommand::Run { file, output, jobs, restart } => run_campaign(&file, &output, jobs, restart),
+        CampaignCommand::Check { file } => check(&file),
         CampaignCommand::Plan { file, output, restart } => {
             let campaign = Campaign::read(&file).map_err(text)?;
             let plan = distributed::plan(&campaign, &output, restart).map_err(text)?;
@@ -203,59 +143,127 @@ pub fn run(command: CampaignCommand) -> Result<(), String> {
             println!("{}", json(&Baselines::from_store(&store, &campaign).map_err(text)?)?);
             Ok(())
         }
-        CampaignCommand::Ingest { file, output } => {
-            let campaign = Campaign::read(&file).map_err(text)?;
-            let bytes = mvms_files::bounded::read_at_most(std::io::stdin(), MAX_INGEST_BYTES)
-                .map_err(|e| format!("standard input: {e}"))?;
-            let input = String::from_utf8(bytes).map_err(|_| "standard input: not UTF-8 text".to_string())?;
-            let messages = input
-                .lines()
-                .enumerate()
-                .filter(|(_, line)| !line.trim().is_empty())
-                .map(|(k, line)| {
-                    serde_json::from_str::<Message>(line)
-                        .map_err(|e| format!("standard input: line {}: not a case or search record: {e}", k + 1))
-                })
-                .collect::<Result<Vec<_>, _>>()?;
-            let written = distributed::ingest(&campaign, &output, &messages).map_err(text)?;
-            eprintln!("{}: {written} of {} records written", output.join("results.db").display(), messages.len());
-            Ok(())
-        }
+        CampaignCommand::Ingest { file, output } => ingest(&file, &output),
         CampaignCommand::Report { dir } => {
             let page = mvms_cosim::campaign::report::write_report(&dir).map_err(text)?;
             eprintln!("{}", page.display());
             Ok(())
         }
-        CampaignCommand::Export { dir, csv, statistics } => {
-            if let Some(path) = csv.as_deref().filter(|p| *p != "-") {
-                mvms_cosim::refuse_overwriting(Path::new(path), "--csv", &Store::files(&dir))
-                    .map_err(|e| e.to_string())?;
-            }
-            if let Some(path) = &statistics {
-                mvms_cosim::refuse_overwriting(path, "--statistics", &Store::files(&dir)).map_err(|e| e.to_string())?;
-                if csv.as_deref().is_some_and(|c| mvms_cosim::same_file(Path::new(c), path)) {
-                    return Err(format!("--statistics {}: is the --csv file too", path.display()));
-                }
-            }
-            let store = Store::open_existing(&dir).map_err(text)?;
-            let (header, rows) = store.table().map_err(text)?;
-            if let Some(path) = &statistics {
-                let cases = store.cases().map_err(text)?;
-                let layout = Layout::from_store(&store).map_err(text)?;
-                let (header, rows) = statistics_table(&design_points(&cases, &layout));
-                mvms_files::write_atomically(path, csv_text(&header, &rows).as_bytes())
-                    .map_err(|e| format!("{}: {e}", path.display()))?;
-            }
-            let out = csv_text(&header, &rows);
-            match csv.as_deref() {
-                None | Some("-") => print!("{out}"),
-                Some(path) => {
-                    mvms_files::write_atomically(Path::new(path), out.as_bytes()).map_err(|e| format!("{path}: {e}"))?
-                }
-            }
-            Ok(())
+        CampaignCommand::Export { dir, csv, statistics } => export(&dir, csv.as_deref(), statistics.as_deref()),
+    }
+}
+
+/// `campaign run`: with a progress bar on a terminal, then the statistics and the searches.
+fn run_campaign(file: &Path, output: &Path, jobs: usize, restart: bool) -> Result<(), String> {
+    let campaign = Campaign::read(file).map_err(text)?;
+    let bar = if std::io::stderr().is_terminal() { ProgressBar::new(0) } else { ProgressBar::hidden() };
+    if let Ok(style) = ProgressStyle::with_template("{bar:40} {pos}/{len} cases, {msg} (ETA {eta})") {
+        bar.set_style(style);
+    }
+    let mut progress = |tally: &mvms_cosim::campaign::run::Tally| {
+        bar.set_length(tally.total as u64);
+        bar.set_position(tally.done as u64);
+        bar.set_message(format!("{} failed, {} done before", tally.failed, tally.skipped));
+    };
+    let options = RunOptions { output: output.to_path_buf(), jobs, restart };
+    let summary = mvms_cosim::campaign::run(&campaign, &options, &mut progress).map_err(text)?;
+    bar.finish_and_clear();
+    let t = summary.tally;
+    eprintln!(
+        "{}: {} cases run ({} failed), {} done before, in {:.2} s; results in {}",
+        file.display(),
+        t.done,
+        t.failed,
+        t.skipped,
+        summary.wall_seconds,
+        output.join("results.db").display()
+    );
+    let store = Store::open_existing(output).map_err(text)?;
+    print_statistics(&store).map_err(text)?;
+    for search in &summary.searches {
+        println!("{}", mvms_cosim::campaign::report::search_text(search));
+    }
+    Ok(())
+}
+
+/// `campaign check`: what the file would run.
+fn check(file: &Path) -> Result<(), String> {
+    let campaign = Campaign::read(file).map_err(text)?;
+    println!("{}: {} cases", file.display(), campaign.case_count());
+    print_baselines(&campaign);
+    for (s, search) in campaign.searches.iter().enumerate() {
+        let mut against =
+            search.baseline.map(|b| format!(", against baseline {}", campaign.baselines[b].name)).unwrap_or_default();
+        if let (Some(fraction), Some(k)) = (search.fraction, campaign.realisations) {
+            against.push_str(&format!(
+                "; each evaluation runs the {} realisations of {}, a value passing in at least {} % of them",
+                campaign.runs_per_evaluation(s),
+                campaign.factors[k].name(),
+                100.0 * fraction
+            ));
+        }
+        println!(
+            "search {}: {} in [{}, {}] to {}, at most {} evaluations{}",
+            search.name,
+            search.parameter,
+            search.low,
+            search.high,
+            search.tolerance,
+            mvms_cosim::campaign::run::most_evaluations(&campaign, s),
+            against
+        );
+    }
+    Ok(())
+}
+
+/// `campaign ingest`: the JSON lines of standard input into the store.
+fn ingest(file: &Path, output: &Path) -> Result<(), String> {
+    let campaign = Campaign::read(file).map_err(text)?;
+    let bytes = mvms_files::bounded::read_at_most(std::io::stdin(), MAX_INGEST_BYTES)
+        .map_err(|e| format!("standard input: {e}"))?;
+    let input = String::from_utf8(bytes).map_err(|_| "standard input: not UTF-8 text".to_string())?;
+    let messages = input
+        .lines()
+        .enumerate()
+        .filter(|(_, line)| !line.trim().is_empty())
+        .map(|(k, line)| {
+            serde_json::from_str::<Message>(line)
+                .map_err(|e| format!("standard input: line {}: not a case or search record: {e}", k + 1))
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    let written = distributed::ingest(&campaign, output, &messages).map_err(text)?;
+    eprintln!("{}: {written} of {} records written", output.join("results.db").display(), messages.len());
+    Ok(())
+}
+
+/// `campaign export`: the cases' table as CSV, and the design points' statistics.
+fn export(dir: &Path, csv: Option<&str>, statistics: Option<&Path>) -> Result<(), String> {
+    if let Some(path) = csv.filter(|p| *p != "-") {
+        mvms_cosim::refuse_overwriting(Path::new(path), "--csv", &Store::files(dir)).map_err(|e| e.to_string())?;
+    }
+    if let Some(path) = statistics {
+        mvms_cosim::refuse_overwriting(path, "--statistics", &Store::files(dir)).map_err(|e| e.to_string())?;
+        if csv.is_some_and(|c| mvms_cosim::same_file(Path::new(c), path)) {
+            return Err(format!("--statistics {}: is the --csv file too", path.display()));
         }
     }
+    let store = Store::open_existing(dir).map_err(text)?;
+    let (header, rows) = store.table().map_err(text)?;
+    if let Some(path) = statistics {
+        let cases = store.cases().map_err(text)?;
+        let layout = Layout::from_store(&store).map_err(text)?;
+        let (header, rows) = statistics_table(&design_points(&cases, &layout));
+        mvms_files::write_atomically(path, csv_text(&header, &rows).as_bytes())
+            .map_err(|e| format!("{}: {e}", path.display()))?;
+    }
+    let out = csv_text(&header, &rows);
+    match csv {
+        None | Some("-") => print!("{out}"),
+        Some(path) => {
+            mvms_files::write_atomically(Path::new(path), out.as_bytes()).map_err(|e| format!("{path}: {e}"))?
+        }
+    }
+    Ok(())
 }
 
 fn csv_text(header: &[String], rows: &[Vec<String>]) -> String {
@@ -272,7 +280,10 @@ fn csv_text(header: &[String], rows: &[Vec<String>]) -> String {
 fn print_statistics(store: &Store) -> Result<(), mvms_cosim::campaign::CampaignError> {
     let cases = store.cases()?;
     let layout = Layout::from_store(store)?;
-    let points: Vec<_> = design_points(&cases, &layout).into_iter().filter(|p| p.kind == "case").collect();
+    let points: Vec<_> = design_points(&cases, &layout)
+        .into_iter()
+        .filter(|p| p.kind == mvms_cosim::campaign::expand::CaseKind::Grid)
+        .collect();
     let metrics: Vec<&String> = layout.metrics.iter().map(|m| &m.name).collect();
     if points.is_empty() || metrics.is_empty() {
         return Ok(());

@@ -145,11 +145,11 @@ fn malformed_campaign_files_are_refused_with_the_line_and_the_reason() {
         (
             "[[factor]]\nparameter = \"c.p\"\ndistribution = \"lognormal\"\nmean = 1.0\n[random]\nsamples = 3\n",
             6,
-            "expected uniform, normal or relative",
+            "unknown variant `lognormal`, expected one of `uniform`, `normal`, `relative`",
         ),
         ("[[factor]]\nparameter = \"c.p\"\ndistribution = \"normal\"\nmean = 1.0\ndeviation = -1.0\n[random]\nsamples = 3\n", 6, "must be positive"),
         ("[[metric]]\nname = \"m\"\nkind = \"rms\"\nsignal = \"c.z\"\n", 7, "c.z is not recorded"),
-        ("[[metric]]\nname = \"m\"\nkind = \"peak\"\nsignal = \"c.y\"\n", 6, "expected transmissibility"),
+        ("[[metric]]\nname = \"m\"\nkind = \"peak\"\nsignal = \"c.y\"\n", 6, "unknown variant `peak`, expected one of `transmissibility`, `rms`, `max_abs`, `fraction_true`"),
         ("stop = \"long\"\n", 4, "invalid type"),
         ("step = -1e-3\n", 4, "step = -0.001 must be a positive, finite number of seconds"),
         ("[[factor]]\nparameter = \"c.p\"\nvalues = [1.0]\ncolour = 3\n", 7, "unknown field `colour`"),
@@ -217,7 +217,7 @@ fn what_a_run_cannot_do_is_refused_by_the_check() {
             "[[factor]]\nparameters = [\"c.p\", \"c.p\"]\nvalues = [[1.0, 2.0]]\n",
             "sets it twice: c.p",
         ),
-        ("[[factor]]\nparameter = \"c.p\"\nvalues = [1.0]\nlabels = [\"one\"]\n", "sets it twice: c.p"),
+        ("[[factor]]\nparameter = \"c.p\"\nvalues = [1.0]\nlabels = [\"one\"]\n", "factor c.p: its labels go into a column of the factor's name"),
         (
             "[[factor]]\nparameter = \"c.seed\"\ndistribution = \"relative\"\nnominal = 3.0\npercent = 10.0\n[random]\nsamples = 2\n",
             "a random factor sets c.seed, which is Integer; it needs a Real parameter",

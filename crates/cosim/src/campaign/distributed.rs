@@ -85,7 +85,7 @@ pub fn run_case(campaign: &Campaign, id: i64, baselines: Option<&Baselines>) -> 
     let system = System::read(&campaign.system)?;
     let cache = FmuCache::default();
     let own = Baselines::default();
-    let baseline = baselines.unwrap_or(&own).of(&case).map_err(CampaignError::Baseline)?;
+    let baseline = baselines.unwrap_or(&own).of(&case).map_err(|e| CampaignError::Baseline(e.to_string()))?;
     Ok(Runner::new(campaign, &system, &cache, None).run(&case, baseline))
 }
 
@@ -242,8 +242,8 @@ fn check_case(campaign: &Campaign, record: &CaseRecord) -> Result<(), String> {
         // The evaluation the plan gives at that value, checked like any other case below.
         campaign.search_case(s, run / runs, run % runs, x.unwrap_or_default())
     };
-    if record.kind != expected.kind.name() {
-        return Err(format!("case {id} is a {}, not a {}", expected.kind.name(), record.kind));
+    if record.kind != expected.kind {
+        return Err(format!("case {id} is a {}, not a {}", expected.kind, record.kind));
     }
     if record.baseline != expected.baseline {
         return Err(format!("case {id} is compared with baseline {:?}, not {:?}", expected.baseline, record.baseline));

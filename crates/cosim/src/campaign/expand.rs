@@ -28,20 +28,40 @@ pub fn search_of_id(id: i64) -> Option<(usize, usize)> {
     (id >= SEARCH_ID_BLOCK).then(|| ((id / SEARCH_ID_BLOCK - 1) as usize, (id % SEARCH_ID_BLOCK) as usize))
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+/// What a case is for: a baseline, a case of the grid (its factors' levels and samples), or a
+/// run of a search. Stored and exchanged by its name ("baseline", "case", "search").
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, serde::Serialize, serde::Deserialize)]
 pub enum CaseKind {
+    #[serde(rename = "baseline")]
     Baseline,
+    #[serde(rename = "case")]
     Grid,
+    #[serde(rename = "search")]
     Search,
 }
 
 impl CaseKind {
+    pub const ALL: [CaseKind; 3] = [CaseKind::Baseline, CaseKind::Grid, CaseKind::Search];
+
     pub fn name(self) -> &'static str {
         match self {
             CaseKind::Baseline => "baseline",
             CaseKind::Grid => "case",
             CaseKind::Search => "search",
         }
+    }
+}
+
+impl std::str::FromStr for CaseKind {
+    type Err = String;
+    fn from_str(text: &str) -> Result<Self, String> {
+        CaseKind::ALL.into_iter().find(|k| k.name() == text).ok_or_else(|| format!("\"{text}\" is no kind of case"))
+    }
+}
+
+impl std::fmt::Display for CaseKind {
+    fn fmt(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+        f.write_str(self.name())
     }
 }
 

@@ -122,7 +122,10 @@ pub enum Distribution {
     },
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+/// How the random factors draw their samples (`[random] method`: "monte-carlo", the default,
+/// or "latin-hypercube").
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
+#[serde(rename_all = "kebab-case")]
 pub enum Sampling {
     #[default]
     MonteCarlo,
@@ -295,7 +298,7 @@ struct RawFactor {
     replace: Option<Spanned<String>>,
     fmus: Option<Vec<String>>,
     seeds: Option<usize>,
-    distribution: Option<Spanned<String>>,
+    distribution: Option<Spanned<DistributionKind>>,
     low: Option<f64>,
     high: Option<f64>,
     mean: Option<f64>,
@@ -312,14 +315,54 @@ struct RawFactor {
 struct RawRandom {
     samples: usize,
     #[serde(default)]
-    method: Option<String>,
+    method: Option<Sampling>,
+}
+
+/// The `distribution` of a random factor, as the file spells it.
+#[derive(Deserialize, Debug, Clone, Copy, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+enum DistributionKind {
+    Uniform,
+    Normal,
+    Relative,
+}
+
+impl DistributionKind {
+    fn as_str(self) -> &'static str {
+        match self {
+            DistributionKind::Uniform => "uniform",
+            DistributionKind::Normal => "normal",
+            DistributionKind::Relative => "relative",
+        }
+    }
+}
+
+/// The `kind` of a metric, as the file spells it.
+#[derive(Deserialize, Debug, Clone, Copy, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+enum MetricName {
+    Transmissibility,
+    Rms,
+    MaxAbs,
+    FractionTrue,
+}
+
+impl MetricName {
+    fn as_str(self) -> &'static str {
+        match self {
+            MetricName::Transmissibility => "transmissibility",
+            MetricName::Rms => "rms",
+            MetricName::MaxAbs => "max_abs",
+            MetricName::FractionTrue => "fraction_true",
+        }
+    }
 }
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawMetric {
     name: String,
-    kind: Spanned<String>,
+    kind: Spanned<MetricName>,
     input: Option<Spanned<String>>,
     output: Option<Spanned<String>>,
     signal: Option<Spanned<String>>,
@@ -441,6 +484,11 @@ impl Campaign {
 
     /// Parses `text` (the contents of `path`), with the system's catalogue from `catalogue`
     /// (given the system's path, relative names resolved against the campaign file's folder).
+    ///
+    /// # Errors
+    /// [`CampaignError::File`] with the line and the reason for the first thing refused: TOML
+    /// syntax, an unknown key, a name the system does not have, a value its variable does not
+    /// take, an inconsistent factor, metric, requirement or search (docs/campaigns.md).
     pub fn parse<C: Catalogue>(
         path: &Path,
         text: String,
@@ -459,301 +507,28 @@ impl Campaign {
         let catalogue = catalogue(&system)?;
         let checker = Checker { lines: &lines, catalogue: &catalogue, folder: &folder };
 
-        for (name, value, positive) in
-            [("start", &raw.start, false), ("stop", &raw.stop, true), ("step", &raw.step, true)]
-        {
-            if let Some(value) = value {
-                let v = *value.get_ref();
-                if !v.is_finite() || (positive && v <= 0.0) {
-                    let what = if positive { "a positive, finite" } else { "a finite" };
-                    return Err(lines.fail(value.span(), format!("{name} = {v} must be {what} number of seconds")));
-                }
-            }
-        }
-        let (start, stop, step) = (
-            raw.start.as_ref().map(|v| *v.get_ref()),
-            raw.stop.as_ref().map(|v| *v.get_ref()),
-            raw.step.as_ref().map(|v| *v.get_ref()),
-        );
-        let record_every = match &raw.record_interval {
-            None => 1,
-            Some(interval) => {
-                let step = step.ok_or_else(|| lines.fail(interval.span(), "record_interval needs step"))?;
-                let every = interval.get_ref() / step;
-                if !(every >= 0.5 && (every - every.round()).abs() < 1e-9 * every.max(1.0)) {
-                    return Err(lines.fail(
-                        interval.span(),
-                        format!("record_interval {} s is not a whole number of steps of {step} s", interval.get_ref()),
-                    ));
-                }
-                every.round() as usize
-            }
-        };
-        if raw.record.get_ref().is_empty() {
-            return Err(lines.fail(raw.record.span(), "record names no signal"));
-        }
-        let mut record = Vec::new();
-        for signal in raw.record.get_ref() {
-            let path = checker.path(signal)?;
-            checker.known(signal.span(), catalogue.recordable(&path.component, &path.variable), &path)?;
-            if record.contains(&path) {
-                return Err(lines.fail(signal.span(), format!("{path} is recorded twice")));
-            }
-            record.push(path);
-        }
-
+        let [start, stop, step] = checker.times(&raw)?;
+        let record_every = checker.record_every(raw.record_interval.as_ref(), step)?;
+        let record = checker.record(&raw.record)?;
         let base = checker.overrides(&raw.set, &raw.replace)?;
-        // The baselines as the file gives them; their `per` factors are resolved below.
-        let raw_baselines: Vec<(&RawBaseline, std::ops::Range<usize>)> = match &raw.baseline {
-            None => Vec::new(),
-            Some(spanned) => {
-                let RawBaselines(all, several) = spanned.get_ref();
-                if *several && all.iter().any(|b| b.name.is_none()) {
-                    return Err(lines.fail(spanned.span(), "each of several [[baseline]] tables needs a name"));
-                }
-                all.iter().map(|b| (b, spanned.span())).collect()
-            }
-        };
-        let mut baselines: Vec<NamedBaseline> = Vec::new();
-        for (b, at) in &raw_baselines {
-            let name = b.name.clone().unwrap_or_else(|| "baseline".into());
-            if baselines.iter().any(|other| other.name == name) {
-                return Err(lines.fail(at.clone(), format!("a second baseline is named {name}")));
-            }
-            baselines.push(NamedBaseline { name, overrides: checker.overrides(&b.set, &b.replace)?, per: Vec::new() });
-        }
-        let baseline_named = |baselines: &[NamedBaseline], name: &str, at: std::ops::Range<usize>| {
-            baselines.iter().position(|b| b.name == name).ok_or_else(|| {
-                let known: Vec<&str> = baselines.iter().map(|b| b.name.as_str()).collect();
-                lines.fail(at, format!("no baseline is named {name} (the baselines: {})", known.join(", ")))
-            })
-        };
-
-        let mut factors = Vec::new();
-        let mut baseline_factor: Option<(usize, Vec<usize>)> = None;
-        // Each column a factor sets (a parameter, a swapped component, a table's label), and the
-        // factor that sets it: two factors on one column would set it twice in every case.
-        let mut columns: BTreeMap<String, String> = BTreeMap::new();
-        for (k, factor) in raw.factor.iter().enumerate() {
-            let factor = checker.factor(factor, k)?;
-            if factors.iter().any(|f: &Factor| f.name() == factor.name()) {
-                return Err(lines.fail(raw.factor[k].span(), format!("a second factor is named {}", factor.name())));
-            }
-            for column in factor.columns() {
-                if let Some(first) = columns.insert(column.clone(), factor.name().to_string()) {
-                    let what = if first == factor.name() {
-                        "sets it twice".to_string()
-                    } else {
-                        format!("sets it, and so does factor {first}")
-                    };
-                    return Err(lines.fail(
-                        raw.factor[k].span(),
-                        format!(
-                            "factor {} {what}: {column} (each parameter, component or label is one factor's)",
-                            factor.name()
-                        ),
-                    ));
-                }
-            }
-            if let Some(names) = &raw.factor[k].get_ref().baselines {
-                let at = names.span();
-                let levels = match &factor {
-                    Factor::Levels { levels, .. } => levels.len(),
-                    _ => return Err(lines.fail(at, "baselines belong to a factor of listed levels (values)")),
-                };
-                if baseline_factor.is_some() {
-                    return Err(lines.fail(at, "only one factor may name its levels' baselines"));
-                }
-                if names.get_ref().len() != levels {
-                    return Err(lines.fail(at, format!("{} baselines for {levels} levels", names.get_ref().len())));
-                }
-                let picks = names
-                    .get_ref()
-                    .iter()
-                    .map(|n| baseline_named(&baselines, n, at.clone()))
-                    .collect::<Result<Vec<_>, _>>()?;
-                baseline_factor = Some((k, picks));
-            }
-            factors.push(factor);
-        }
+        let raw_baselines = checker.raw_baselines(raw.baseline.as_ref())?;
+        let mut baselines = checker.baselines(&raw_baselines)?;
+        let (factors, baseline_factor) = checker.factors(&raw.factor, &baselines)?;
         if baselines.len() > 1 && baseline_factor.is_none() {
             return Err(lines.fail(
                 raw.baseline.as_ref().map_or(0..0, |b| b.span()),
                 "with several baselines, one factor names the baseline of each of its levels (baselines = [...])",
             ));
         }
-        for (b, (raw_b, at)) in baselines.iter_mut().zip(&raw_baselines) {
-            for name in &raw_b.per {
-                let k = factors.iter().position(|f| f.name() == name).ok_or_else(|| {
-                    lines.fail(at.clone(), format!("baseline {}: per names no factor {name}", b.name))
-                })?;
-                if matches!(factors[k], Factor::Random { .. }) || baseline_factor.as_ref().is_some_and(|(f, _)| *f == k)
-                {
-                    return Err(lines.fail(
-                        at.clone(),
-                        format!("baseline {}: per {name}: a baseline follows a factor of levels, seeds or swaps that does not choose the baseline", b.name),
-                    ));
-                }
-                if b.per.contains(&k) {
-                    return Err(lines.fail(at.clone(), format!("baseline {}: per names {name} twice", b.name)));
-                }
-                b.per.push(k);
-            }
-        }
+        checker.resolve_per(&mut baselines, &raw_baselines, &factors, baseline_factor.as_ref())?;
         let realisations = realisations_factor(&lines, &raw.factor, &factors, baseline_factor.as_ref())?;
-        let random_factors = factors.iter().filter(|f| matches!(f, Factor::Random { .. })).count();
-        let (samples, sampling) = match &raw.random {
-            None if random_factors > 0 => {
-                return Err(lines.fail(0..0, "random factors need a [random] table with samples"));
-            }
-            None => (1, Sampling::MonteCarlo),
-            Some(random) => {
-                let r = random.get_ref();
-                if r.samples == 0 || random_factors == 0 {
-                    return Err(lines.fail(random.span(), "[random] needs samples >= 1 and at least one random factor"));
-                }
-                let sampling = match r.method.as_deref() {
-                    None | Some("monte-carlo") => Sampling::MonteCarlo,
-                    Some("latin-hypercube") => Sampling::LatinHypercube,
-                    Some(other) => {
-                        return Err(lines.fail(
-                            random.span(),
-                            format!("method \"{other}\": expected monte-carlo or latin-hypercube"),
-                        ))
-                    }
-                };
-                (r.samples, sampling)
-            }
-        };
-
-        // The count in u128, which the product of any factors of usize levels fits unless it
-        // exceeds 3.4e38; either way it is checked before anything is created.
-        let count =
-            factors.iter().try_fold(samples as u128, |count, factor| count.checked_mul(factor.level_count() as u128));
-        if count.is_none_or(|c| c > u128::from(MAX_CASES)) {
-            let levels: Vec<String> = factors.iter().map(|f| f.level_count().to_string()).collect();
-            let count = count.map_or("more than 3.4e38".to_string(), |c| c.to_string());
-            let at = raw.factor.last().map_or(0..0, |f| f.span());
-            return Err(lines.fail(
-                at,
-                format!(
-                    "the campaign has {count} cases ({} levels, {samples} samples), more than the {MAX_CASES} a campaign may have",
-                    if levels.is_empty() { "no".to_string() } else { levels.join(" x ") }
-                ),
-            ));
-        }
-
-        // The experiment every case runs, as the master will take it: the campaign's values,
-        // else the system's. What the master would refuse in every case is refused here.
-        let known = catalogue.experiment();
-        let [own_start, own_stop, own_step] = known.unwrap_or([None; 3]);
-        let run_start = start.or(own_start).unwrap_or(0.0);
-        let at = raw.stop.as_ref().or(raw.step.as_ref()).map_or(0..0, |v| v.span());
-        let steps = match (stop.or(own_stop), step.or(own_step)) {
-            (Some(stop), Some(step)) => Some(
-                crate::Experiment::count(run_start, stop, step).map_err(|e| lines.fail(at.clone(), e.to_string()))?.2,
-            ),
-            _ if known.is_none() => None,
-            (None, _) => {
-                return Err(lines.fail(at, "no stop time: give stop (the system's DefaultExperiment gives none)"))
-            }
-            (_, None) => {
-                return Err(lines.fail(at, "no step: give step (the system has no FixedStepAlgorithm annotation)"))
-            }
-        };
-        let recorded_samples = steps.map(|steps| (steps / record_every as u64) as f64 + 1.0);
-        let mut metrics: Vec<Metric> = Vec::new();
-        for m in &raw.metric {
-            let metric = checker.metric(m, &record, recorded_samples)?;
-            if metric.relative && baselines.is_empty() {
-                return Err(
-                    lines.fail(m.span(), format!("metric {} is relative, but there is no [baseline]", metric.name))
-                );
-            }
-            if metrics.iter().any(|other| other.name == metric.name) {
-                return Err(lines.fail(m.span(), format!("a second metric is named {}", metric.name)));
-            }
-            metrics.push(metric);
-        }
-        let mut requirements: Vec<Requirement> = Vec::new();
-        for r in &raw.requirement {
-            let requirement = checker.requirement(r, &metrics, !baselines.is_empty())?;
-            if requirements.iter().any(|other| other.name == requirement.name) {
-                return Err(lines.fail(r.span(), format!("a second requirement is named {}", requirement.name)));
-            }
-            requirements.push(requirement);
-        }
-        let mut searches: Vec<Search> = Vec::new();
-        for s in &raw.search {
-            let mut search = checker.search(s, &requirements)?;
-            search.baseline = match &s.get_ref().baseline {
-                Some(name) => Some(baseline_named(&baselines, name.get_ref(), name.span())?),
-                None if baselines.len() > 1 => {
-                    return Err(
-                        lines.fail(s.span(), format!("search {}: name its baseline (baseline = \"...\")", search.name))
-                    )
-                }
-                None => (!baselines.is_empty()).then_some(0),
-            };
-            if let Some(fraction) = &s.get_ref().fraction {
-                let f = *fraction.get_ref();
-                let Some(k) = realisations else {
-                    return Err(lines.fail(
-                        fraction.span(),
-                        format!(
-                            "search {}: fraction needs a factor of realisations (realisations = true)",
-                            search.name
-                        ),
-                    ));
-                };
-                if !(f > 0.0 && f <= 1.0) {
-                    return Err(
-                        lines.fail(fraction.span(), format!("search {}: fraction {f} must lie in (0, 1]", search.name))
-                    );
-                }
-                if let Some(column) = factors[k]
-                    .columns()
-                    .iter()
-                    .find(|c| search.overrides.values.iter().any(|(p, _)| p.to_string() == **c))
-                {
-                    return Err(lines.fail(
-                        fraction.span(),
-                        format!(
-                            "search {}: it sets {column}, which the realisations factor {} varies",
-                            search.name,
-                            factors[k].name()
-                        ),
-                    ));
-                }
-                search.fraction = Some(f);
-            }
-            if searches.iter().any(|other| other.name == search.name) {
-                return Err(lines.fail(s.span(), format!("a second search is named {}", search.name)));
-            }
-            searches.push(search);
-        }
-        let report_scenarios = match &raw.report {
-            None => Vec::new(),
-            Some(report) => {
-                let known: Vec<&String> = factors
-                    .iter()
-                    .filter_map(|f| match f {
-                        Factor::Levels { labels: Some(labels), .. } => Some(labels.iter()),
-                        _ => None,
-                    })
-                    .flatten()
-                    .collect();
-                for scenario in &report.get_ref().scenarios {
-                    if !known.contains(&scenario) {
-                        return Err(lines.fail(
-                            report.span(),
-                            format!("[report] scenarios: {scenario} is not the label of a level (labels = [...])"),
-                        ));
-                    }
-                }
-                report.get_ref().scenarios.clone()
-            }
-        };
+        let (samples, sampling) = checker.random(raw.random.as_ref(), &factors)?;
+        checker.case_count(&factors, samples, &raw.factor)?;
+        let recorded_samples = checker.recorded_samples(&raw, [start, stop, step], record_every)?;
+        let metrics = checker.metrics(&raw.metric, &record, recorded_samples, !baselines.is_empty())?;
+        let requirements = checker.requirements(&raw.requirement, &metrics, !baselines.is_empty())?;
+        let searches = checker.searches(&raw.search, &requirements, &baselines, &factors, realisations)?;
+        let report_scenarios = checker.report_scenarios(raw.report.as_ref(), &factors)?;
 
         let mut strata = BTreeMap::new();
         if sampling == Sampling::LatinHypercube {
@@ -790,6 +565,23 @@ impl Campaign {
             text,
         })
     }
+}
+
+/// A baseline as the file gives it, and where: its `per` factors are resolved once the factors
+/// are known.
+type RawBaselineAt<'a> = (&'a RawBaseline, std::ops::Range<usize>);
+
+/// The position of the baseline `name`, or why there is none.
+fn baseline_named(
+    lines: &Lines,
+    baselines: &[NamedBaseline],
+    name: &str,
+    at: std::ops::Range<usize>,
+) -> Result<usize, CampaignError> {
+    baselines.iter().position(|b| b.name == name).ok_or_else(|| {
+        let known: Vec<&str> = baselines.iter().map(|b| b.name.as_str()).collect();
+        lines.fail(at, format!("no baseline is named {name} (the baselines: {})", known.join(", ")))
+    })
 }
 
 /// The factor marked `realisations = true`, if any: at most one, of seeds or of the levels of
@@ -841,6 +633,375 @@ struct Checker<'a, C: Catalogue> {
 }
 
 impl<C: Catalogue> Checker<'_, C> {
+    /// start, stop and step, each finite (stop and step positive) where given.
+    fn times(&self, raw: &RawCampaign) -> Result<[Option<f64>; 3], CampaignError> {
+        for (name, value, positive) in
+            [("start", &raw.start, false), ("stop", &raw.stop, true), ("step", &raw.step, true)]
+        {
+            if let Some(value) = value {
+                let v = *value.get_ref();
+                if !v.is_finite() || (positive && v <= 0.0) {
+                    let what = if positive { "a positive, finite" } else { "a finite" };
+                    return Err(self
+                        .lines
+                        .fail(value.span(), format!("{name} = {v} must be {what} number of seconds")));
+                }
+            }
+        }
+        Ok([&raw.start, &raw.stop, &raw.step].map(|v| v.as_ref().map(|v| *v.get_ref())))
+    }
+
+    /// Every how many steps a case records: `record_interval` must be a whole number of steps.
+    fn record_every(&self, interval: Option<&Spanned<f64>>, step: Option<f64>) -> Result<usize, CampaignError> {
+        let Some(interval) = interval else { return Ok(1) };
+        let step = step.ok_or_else(|| self.lines.fail(interval.span(), "record_interval needs step"))?;
+        let every = interval.get_ref() / step;
+        if !(every >= 0.5 && (every - every.round()).abs() < 1e-9 * every.max(1.0)) {
+            return Err(self.lines.fail(
+                interval.span(),
+                format!("record_interval {} s is not a whole number of steps of {step} s", interval.get_ref()),
+            ));
+        }
+        Ok(every.round() as usize)
+    }
+
+    /// The recorded signals: at least one, each a variable of the system, none twice.
+    fn record(&self, signals: &Spanned<Vec<Spanned<String>>>) -> Result<Vec<VariablePath>, CampaignError> {
+        if signals.get_ref().is_empty() {
+            return Err(self.lines.fail(signals.span(), "record names no signal"));
+        }
+        let mut record = Vec::new();
+        for signal in signals.get_ref() {
+            let path = self.path(signal)?;
+            self.known(signal.span(), self.catalogue.recordable(&path.component, &path.variable), &path)?;
+            if record.contains(&path) {
+                return Err(self.lines.fail(signal.span(), format!("{path} is recorded twice")));
+            }
+            record.push(path);
+        }
+        Ok(record)
+    }
+
+    /// The baseline tables as the file gives them; several need a name each.
+    fn raw_baselines<'r>(
+        &self,
+        raw: Option<&'r Spanned<RawBaselines>>,
+    ) -> Result<Vec<RawBaselineAt<'r>>, CampaignError> {
+        let Some(spanned) = raw else { return Ok(Vec::new()) };
+        let RawBaselines(all, several) = spanned.get_ref();
+        if *several && all.iter().any(|b| b.name.is_none()) {
+            return Err(self.lines.fail(spanned.span(), "each of several [[baseline]] tables needs a name"));
+        }
+        Ok(all.iter().map(|b| (b, spanned.span())).collect())
+    }
+
+    fn baselines(&self, raw: &[RawBaselineAt]) -> Result<Vec<NamedBaseline>, CampaignError> {
+        let mut baselines: Vec<NamedBaseline> = Vec::new();
+        for (b, at) in raw {
+            let name = b.name.clone().unwrap_or_else(|| "baseline".into());
+            if baselines.iter().any(|other| other.name == name) {
+                return Err(self.lines.fail(at.clone(), format!("a second baseline is named {name}")));
+            }
+            baselines.push(NamedBaseline { name, overrides: self.overrides(&b.set, &b.replace)?, per: Vec::new() });
+        }
+        Ok(baselines)
+    }
+
+    /// The factors, each named once and setting columns no other factor sets, and the factor
+    /// that names its levels' baselines with the baseline of each level.
+    #[allow(clippy::type_complexity)]
+    fn factors(
+        &self,
+        raw: &[Spanned<RawFactor>],
+        baselines: &[NamedBaseline],
+    ) -> Result<(Vec<Factor>, Option<(usize, Vec<usize>)>), CampaignError> {
+        let mut factors = Vec::new();
+        let mut baseline_factor: Option<(usize, Vec<usize>)> = None;
+        // Each column a factor sets (a parameter, a swapped component, a table's label), and the
+        // factor that sets it: two factors on one column would set it twice in every case.
+        let mut columns: BTreeMap<String, String> = BTreeMap::new();
+        for (k, spanned) in raw.iter().enumerate() {
+            let factor = self.factor(spanned, k)?;
+            if factors.iter().any(|f: &Factor| f.name() == factor.name()) {
+                return Err(self.lines.fail(spanned.span(), format!("a second factor is named {}", factor.name())));
+            }
+            for column in factor.columns() {
+                if let Some(first) = columns.insert(column.clone(), factor.name().to_string()) {
+                    let what = if first == factor.name() {
+                        "sets it twice".to_string()
+                    } else {
+                        format!("sets it, and so does factor {first}")
+                    };
+                    return Err(self.lines.fail(
+                        spanned.span(),
+                        format!(
+                            "factor {} {what}: {column} (each parameter, component or label is one factor's)",
+                            factor.name()
+                        ),
+                    ));
+                }
+            }
+            if let Some(names) = &spanned.get_ref().baselines {
+                if baseline_factor.is_some() {
+                    return Err(self.lines.fail(names.span(), "only one factor may name its levels' baselines"));
+                }
+                baseline_factor = Some((k, self.level_baselines(names, &factor, baselines)?));
+            }
+            factors.push(factor);
+        }
+        Ok((factors, baseline_factor))
+    }
+
+    /// The baseline of each level of `factor`, by name.
+    fn level_baselines(
+        &self,
+        names: &Spanned<Vec<String>>,
+        factor: &Factor,
+        baselines: &[NamedBaseline],
+    ) -> Result<Vec<usize>, CampaignError> {
+        let at = names.span();
+        let levels = match factor {
+            Factor::Levels { levels, .. } => levels.len(),
+            _ => return Err(self.lines.fail(at, "baselines belong to a factor of listed levels (values)")),
+        };
+        if names.get_ref().len() != levels {
+            return Err(self.lines.fail(at, format!("{} baselines for {levels} levels", names.get_ref().len())));
+        }
+        names.get_ref().iter().map(|n| baseline_named(self.lines, baselines, n, at.clone())).collect()
+    }
+
+    /// Each baseline's `per` factors: factors of levels, seeds or swaps, none twice, not the one
+    /// that chooses the baselines.
+    fn resolve_per(
+        &self,
+        baselines: &mut [NamedBaseline],
+        raw: &[RawBaselineAt],
+        factors: &[Factor],
+        baseline_factor: Option<&(usize, Vec<usize>)>,
+    ) -> Result<(), CampaignError> {
+        for (b, (raw_b, at)) in baselines.iter_mut().zip(raw) {
+            for name in &raw_b.per {
+                let k = factors.iter().position(|f| f.name() == name).ok_or_else(|| {
+                    self.lines.fail(at.clone(), format!("baseline {}: per names no factor {name}", b.name))
+                })?;
+                if matches!(factors[k], Factor::Random { .. }) || baseline_factor.is_some_and(|(f, _)| *f == k) {
+                    return Err(self.lines.fail(
+                        at.clone(),
+                        format!("baseline {}: per {name}: a baseline follows a factor of levels, seeds or swaps that does not choose the baseline", b.name),
+                    ));
+                }
+                if b.per.contains(&k) {
+                    return Err(self.lines.fail(at.clone(), format!("baseline {}: per names {name} twice", b.name)));
+                }
+                b.per.push(k);
+            }
+        }
+        Ok(())
+    }
+
+    /// How many samples the random factors draw, and how: a `[random]` table exactly when there
+    /// are random factors.
+    fn random(&self, raw: Option<&Spanned<RawRandom>>, factors: &[Factor]) -> Result<(usize, Sampling), CampaignError> {
+        let random_factors = factors.iter().filter(|f| matches!(f, Factor::Random { .. })).count();
+        match raw {
+            None if random_factors > 0 => {
+                Err(self.lines.fail(0..0, "random factors need a [random] table with samples"))
+            }
+            None => Ok((1, Sampling::MonteCarlo)),
+            Some(random) => {
+                let r = random.get_ref();
+                if r.samples == 0 || random_factors == 0 {
+                    return Err(self
+                        .lines
+                        .fail(random.span(), "[random] needs samples >= 1 and at least one random factor"));
+                }
+                Ok((r.samples, r.method.unwrap_or_default()))
+            }
+        }
+    }
+
+    /// At most [`MAX_CASES`] cases, counted without overflow before anything is created.
+    fn case_count(&self, factors: &[Factor], samples: usize, raw: &[Spanned<RawFactor>]) -> Result<(), CampaignError> {
+        // The count in u128, which the product of any factors of usize levels fits unless it
+        // exceeds 3.4e38; either way it is checked before anything is created.
+        let count =
+            factors.iter().try_fold(samples as u128, |count, factor| count.checked_mul(factor.level_count() as u128));
+        if count.is_some_and(|c| c <= u128::from(MAX_CASES)) {
+            return Ok(());
+        }
+        let levels: Vec<String> = factors.iter().map(|f| f.level_count().to_string()).collect();
+        let count = count.map_or("more than 3.4e38".to_string(), |c| c.to_string());
+        let at = raw.last().map_or(0..0, |f| f.span());
+        Err(self.lines.fail(
+            at,
+            format!(
+                "the campaign has {count} cases ({} levels, {samples} samples), more than the {MAX_CASES} a campaign may have",
+                if levels.is_empty() { "no".to_string() } else { levels.join(" x ") }
+            ),
+        ))
+    }
+
+    /// The samples every case records, where the campaign or the system gives the experiment:
+    /// the experiment as the master will take it (the campaign's values, else the system's);
+    /// what the master would refuse in every case is refused here.
+    fn recorded_samples(
+        &self,
+        raw: &RawCampaign,
+        [start, stop, step]: [Option<f64>; 3],
+        record_every: usize,
+    ) -> Result<Option<f64>, CampaignError> {
+        let known = self.catalogue.experiment();
+        let [own_start, own_stop, own_step] = known.unwrap_or([None; 3]);
+        let run_start = start.or(own_start).unwrap_or(0.0);
+        let at = raw.stop.as_ref().or(raw.step.as_ref()).map_or(0..0, |v| v.span());
+        let steps = match (stop.or(own_stop), step.or(own_step)) {
+            (Some(stop), Some(step)) => {
+                crate::Experiment::count(run_start, stop, step)
+                    .map_err(|e| self.lines.fail(at.clone(), e.to_string()))?
+                    .2
+            }
+            _ if known.is_none() => return Ok(None),
+            (None, _) => {
+                return Err(self.lines.fail(at, "no stop time: give stop (the system's DefaultExperiment gives none)"))
+            }
+            (_, None) => {
+                return Err(self.lines.fail(at, "no step: give step (the system has no FixedStepAlgorithm annotation)"))
+            }
+        };
+        Ok(Some((steps / record_every as u64) as f64 + 1.0))
+    }
+
+    fn metrics(
+        &self,
+        raw: &[Spanned<RawMetric>],
+        record: &[VariablePath],
+        recorded_samples: Option<f64>,
+        has_baseline: bool,
+    ) -> Result<Vec<Metric>, CampaignError> {
+        let mut metrics: Vec<Metric> = Vec::new();
+        for m in raw {
+            let metric = self.metric(m, record, recorded_samples)?;
+            if metric.relative && !has_baseline {
+                return Err(self
+                    .lines
+                    .fail(m.span(), format!("metric {} is relative, but there is no [baseline]", metric.name)));
+            }
+            if metrics.iter().any(|other| other.name == metric.name) {
+                return Err(self.lines.fail(m.span(), format!("a second metric is named {}", metric.name)));
+            }
+            metrics.push(metric);
+        }
+        Ok(metrics)
+    }
+
+    fn requirements(
+        &self,
+        raw: &[Spanned<RawRequirement>],
+        metrics: &[Metric],
+        has_baseline: bool,
+    ) -> Result<Vec<Requirement>, CampaignError> {
+        let mut requirements: Vec<Requirement> = Vec::new();
+        for r in raw {
+            let requirement = self.requirement(r, metrics, has_baseline)?;
+            if requirements.iter().any(|other| other.name == requirement.name) {
+                return Err(self.lines.fail(r.span(), format!("a second requirement is named {}", requirement.name)));
+            }
+            requirements.push(requirement);
+        }
+        Ok(requirements)
+    }
+
+    fn searches(
+        &self,
+        raw: &[Spanned<RawSearch>],
+        requirements: &[Requirement],
+        baselines: &[NamedBaseline],
+        factors: &[Factor],
+        realisations: Option<usize>,
+    ) -> Result<Vec<Search>, CampaignError> {
+        let mut searches: Vec<Search> = Vec::new();
+        for s in raw {
+            let mut search = self.search(s, requirements)?;
+            search.baseline = match &s.get_ref().baseline {
+                Some(name) => Some(baseline_named(self.lines, baselines, name.get_ref(), name.span())?),
+                None if baselines.len() > 1 => {
+                    return Err(self
+                        .lines
+                        .fail(s.span(), format!("search {}: name its baseline (baseline = \"...\")", search.name)))
+                }
+                None => (!baselines.is_empty()).then_some(0),
+            };
+            if let Some(fraction) = &s.get_ref().fraction {
+                search.fraction = Some(self.search_fraction(fraction, &search, factors, realisations)?);
+            }
+            if searches.iter().any(|other| other.name == search.name) {
+                return Err(self.lines.fail(s.span(), format!("a second search is named {}", search.name)));
+            }
+            searches.push(search);
+        }
+        Ok(searches)
+    }
+
+    /// A search's fraction of realisations: in (0, 1], with a realisations factor whose
+    /// parameters the search does not set.
+    fn search_fraction(
+        &self,
+        fraction: &Spanned<f64>,
+        search: &Search,
+        factors: &[Factor],
+        realisations: Option<usize>,
+    ) -> Result<f64, CampaignError> {
+        let f = *fraction.get_ref();
+        let Some(k) = realisations else {
+            return Err(self.lines.fail(
+                fraction.span(),
+                format!("search {}: fraction needs a factor of realisations (realisations = true)", search.name),
+            ));
+        };
+        if !(f > 0.0 && f <= 1.0) {
+            return Err(self
+                .lines
+                .fail(fraction.span(), format!("search {}: fraction {f} must lie in (0, 1]", search.name)));
+        }
+        let varied = factors[k].columns();
+        if let Some(column) = varied.iter().find(|c| search.overrides.values.iter().any(|(p, _)| p.to_string() == **c))
+        {
+            return Err(self.lines.fail(
+                fraction.span(),
+                format!(
+                    "search {}: it sets {column}, which the realisations factor {} varies",
+                    search.name,
+                    factors[k].name()
+                ),
+            ));
+        }
+        Ok(f)
+    }
+
+    /// The scenarios `[report]` draws one by one: each the label of a level.
+    fn report_scenarios(
+        &self,
+        raw: Option<&Spanned<RawReport>>,
+        factors: &[Factor],
+    ) -> Result<Vec<String>, CampaignError> {
+        let Some(report) = raw else { return Ok(Vec::new()) };
+        let known: Vec<&String> = factors
+            .iter()
+            .filter_map(|f| match f {
+                Factor::Levels { labels: Some(labels), .. } => Some(labels.iter()),
+                _ => None,
+            })
+            .flatten()
+            .collect();
+        if let Some(scenario) = report.get_ref().scenarios.iter().find(|s| !known.contains(s)) {
+            return Err(self.lines.fail(
+                report.span(),
+                format!("[report] scenarios: {scenario} is not the label of a level (labels = [...])"),
+            ));
+        }
+        Ok(report.get_ref().scenarios.clone())
+    }
+
     fn path(&self, text: &Spanned<String>) -> Result<VariablePath, CampaignError> {
         VariablePath::parse(text.get_ref()).map_err(|e| self.lines.fail(text.span(), e.to_string()))
     }
@@ -948,7 +1109,6 @@ impl<C: Catalogue> Checker<'_, C> {
         let at = spanned.span();
         let f = spanned.get_ref();
         let fail = |reason: String| self.lines.fail(at.clone(), reason);
-        let name_of = |fallback: String| f.name.clone().unwrap_or(fallback);
         let kinds = [f.replace.is_some(), f.seeds.is_some(), f.distribution.is_some(), f.parameters.is_some()];
         if kinds.iter().filter(|&&k| k).count() > 1
             || (f.parameter.is_some() && (f.replace.is_some() || f.parameters.is_some()))
@@ -959,17 +1119,7 @@ impl<C: Catalogue> Checker<'_, C> {
             )));
         }
         if let Some(component) = &f.replace {
-            let files = f
-                .fmus
-                .as_ref()
-                .filter(|l| !l.is_empty())
-                .ok_or_else(|| fail("a swap factor needs fmus = [...]".into()))?;
-            let fmus = files.iter().map(|file| self.fmu(component, file)).collect::<Result<Vec<_>, _>>()?;
-            return Ok(Factor::Swap {
-                name: name_of(format!("{}.fmu", component.get_ref())),
-                component: component.get_ref().clone(),
-                fmus,
-            });
+            return self.swap_factor(f, component, &fail);
         }
         if f.fmus.is_some() {
             return Err(fail("fmus belongs to a swap factor (replace = \"component\")".into()));
@@ -981,73 +1131,15 @@ impl<C: Catalogue> Checker<'_, C> {
                 return Err(fail("a seeds factor has seeds >= 1 and neither values nor a distribution".into()));
             }
             let parameter_path = self.parameter_of_kind(parameter, None, ValueKind::Integer, "a seeds factor")?;
-            return Ok(Factor::Seeds { name: name_of(parameter.get_ref().clone()), parameter: parameter_path, count });
+            let name = f.name.clone().unwrap_or_else(|| parameter.get_ref().clone());
+            return Ok(Factor::Seeds { name, parameter: parameter_path, count });
         }
         if let Some(kind) = &f.distribution {
             let parameter =
                 f.parameter.as_ref().ok_or_else(|| fail("a random factor needs the parameter it sets".into()))?;
             let parameter_path = self.parameter_of_kind(parameter, None, ValueKind::Real, "a random factor")?;
-            let need = |value: Option<f64>, what: &str| {
-                value.filter(|v| v.is_finite()).ok_or_else(|| {
-                    self.lines.fail(kind.span(), format!("distribution {} needs a finite {what}", kind.get_ref()))
-                })
-            };
-            let distribution = match kind.get_ref().as_str() {
-                "uniform" => {
-                    let (low, high) = (need(f.low, "low")?, need(f.high, "high")?);
-                    if low >= high {
-                        return Err(self
-                            .lines
-                            .fail(kind.span(), format!("uniform from {low} to {high}: low must be below high")));
-                    }
-                    if !(high - low).is_finite() {
-                        return Err(self.lines.fail(
-                            kind.span(),
-                            format!("uniform from {low} to {high}: its width is beyond the largest number"),
-                        ));
-                    }
-                    Distribution::Uniform { low, high }
-                }
-                "normal" => {
-                    let (mean, deviation) = (need(f.mean, "mean")?, need(f.deviation, "deviation")?);
-                    if deviation <= 0.0 {
-                        return Err(self
-                            .lines
-                            .fail(kind.span(), format!("normal deviation {deviation} must be positive")));
-                    }
-                    // The quantile reaches 8.2 deviations at the smallest sample.
-                    if !(mean.abs() + 9.0 * deviation).is_finite() {
-                        return Err(self.lines.fail(
-                            kind.span(),
-                            format!("normal of mean {mean} and deviation {deviation}: its tails are beyond the largest number"),
-                        ));
-                    }
-                    Distribution::Normal { mean, deviation }
-                }
-                "relative" => {
-                    let (nominal, percent) = (need(f.nominal, "nominal")?, need(f.percent, "percent")?);
-                    if !(percent > 0.0 && percent < 100.0) {
-                        return Err(self.lines.fail(kind.span(), format!("percent {percent} must lie in (0, 100)")));
-                    }
-                    if !(nominal.abs() * 2.0).is_finite() {
-                        return Err(self.lines.fail(
-                            kind.span(),
-                            format!("relative to {nominal}: its upper end is beyond the largest number"),
-                        ));
-                    }
-                    Distribution::Relative { nominal, percent }
-                }
-                other => {
-                    return Err(self
-                        .lines
-                        .fail(kind.span(), format!("distribution \"{other}\": expected uniform, normal or relative")))
-                }
-            };
-            return Ok(Factor::Random {
-                name: name_of(parameter.get_ref().clone()),
-                parameter: parameter_path,
-                distribution,
-            });
+            let name = f.name.clone().unwrap_or_else(|| parameter.get_ref().clone());
+            return Ok(Factor::Random { name, parameter: parameter_path, distribution: self.distribution(kind, f)? });
         }
         if f.parameter.is_none() && f.parameters.is_none() {
             return Err(fail(format!(
@@ -1055,6 +1147,74 @@ impl<C: Catalogue> Checker<'_, C> {
                 index + 1
             )));
         }
+        self.levels_factor(f, &fail)
+    }
+
+    fn swap_factor(
+        &self,
+        f: &RawFactor,
+        component: &Spanned<String>,
+        fail: &dyn Fn(String) -> CampaignError,
+    ) -> Result<Factor, CampaignError> {
+        let files =
+            f.fmus.as_ref().filter(|l| !l.is_empty()).ok_or_else(|| fail("a swap factor needs fmus = [...]".into()))?;
+        let fmus = files.iter().map(|file| self.fmu(component, file)).collect::<Result<Vec<_>, _>>()?;
+        Ok(Factor::Swap {
+            name: f.name.clone().unwrap_or_else(|| format!("{}.fmu", component.get_ref())),
+            component: component.get_ref().clone(),
+            fmus,
+        })
+    }
+
+    /// A random factor's distribution, with the parameters its kind needs, each finite, and
+    /// every value it can draw a finite number.
+    fn distribution(&self, kind: &Spanned<DistributionKind>, f: &RawFactor) -> Result<Distribution, CampaignError> {
+        let fail = |reason: String| self.lines.fail(kind.span(), reason);
+        let need = |value: Option<f64>, what: &str| {
+            value
+                .filter(|v| v.is_finite())
+                .ok_or_else(|| fail(format!("distribution {} needs a finite {what}", kind.get_ref().as_str())))
+        };
+        match kind.get_ref() {
+            DistributionKind::Uniform => {
+                let (low, high) = (need(f.low, "low")?, need(f.high, "high")?);
+                if low >= high {
+                    return Err(fail(format!("uniform from {low} to {high}: low must be below high")));
+                }
+                if !(high - low).is_finite() {
+                    return Err(fail(format!("uniform from {low} to {high}: its width is beyond the largest number")));
+                }
+                Ok(Distribution::Uniform { low, high })
+            }
+            DistributionKind::Normal => {
+                let (mean, deviation) = (need(f.mean, "mean")?, need(f.deviation, "deviation")?);
+                if deviation <= 0.0 {
+                    return Err(fail(format!("normal deviation {deviation} must be positive")));
+                }
+                // The quantile reaches 8.2 deviations at the smallest sample.
+                if !(mean.abs() + 9.0 * deviation).is_finite() {
+                    return Err(fail(format!(
+                        "normal of mean {mean} and deviation {deviation}: its tails are beyond the largest number"
+                    )));
+                }
+                Ok(Distribution::Normal { mean, deviation })
+            }
+            DistributionKind::Relative => {
+                let (nominal, percent) = (need(f.nominal, "nominal")?, need(f.percent, "percent")?);
+                if !(percent > 0.0 && percent < 100.0) {
+                    return Err(fail(format!("percent {percent} must lie in (0, 100)")));
+                }
+                if !(nominal.abs() * 2.0).is_finite() {
+                    return Err(fail(format!("relative to {nominal}: its upper end is beyond the largest number")));
+                }
+                Ok(Distribution::Relative { nominal, percent })
+            }
+        }
+    }
+
+    /// Listed levels: of one parameter, or rows of paired values of several, with optional
+    /// labels (one per level, each once).
+    fn levels_factor(&self, f: &RawFactor, fail: &dyn Fn(String) -> CampaignError) -> Result<Factor, CampaignError> {
         let values = f
             .values
             .as_ref()
@@ -1075,18 +1235,22 @@ impl<C: Catalogue> Checker<'_, C> {
                     .fail(labels.span(), format!("{} labels for {} levels", labels.get_ref().len(), values.len())))
             }
         };
+        if let (Some(_), Some(parameter), None) = (&labels, &f.parameter, &f.name) {
+            // The labels go into a column of the factor's name, which is by default its
+            // parameter's: the two columns would be one.
+            return Err(fail(format!(
+                "factor {}: its labels go into a column of the factor's name, which is its parameter's without a name: give it a name",
+                parameter.get_ref()
+            )));
+        }
         if let Some(parameter) = &f.parameter {
             let path = self.parameter(parameter, None)?;
             let levels = values
                 .iter()
                 .map(|v| Ok(vec![self.value_for(&path, None, v)?]))
                 .collect::<Result<Vec<_>, CampaignError>>()?;
-            return Ok(Factor::Levels {
-                name: name_of(parameter.get_ref().clone()),
-                parameters: vec![path],
-                levels,
-                labels,
-            });
+            let name = f.name.clone().unwrap_or_else(|| parameter.get_ref().clone());
+            return Ok(Factor::Levels { name, parameters: vec![path], levels, labels });
         }
         let names =
             f.parameters.as_ref().filter(|p| !p.is_empty()).ok_or_else(|| fail("parameters is empty".into()))?;
@@ -1110,7 +1274,7 @@ impl<C: Catalogue> Checker<'_, C> {
             levels.push(texts);
         }
         let joined = names.iter().map(|n| n.get_ref().as_str()).collect::<Vec<_>>().join("+");
-        Ok(Factor::Levels { name: name_of(joined), parameters, levels, labels })
+        Ok(Factor::Levels { name: f.name.clone().unwrap_or(joined), parameters, levels, labels })
     }
 
     fn metric(
@@ -1120,104 +1284,30 @@ impl<C: Catalogue> Checker<'_, C> {
         recorded_samples: Option<f64>,
     ) -> Result<Metric, CampaignError> {
         let m = spanned.get_ref();
-        let signal = |text: &Option<Spanned<String>>, what: &str| -> Result<VariablePath, CampaignError> {
-            let text = text.as_ref().ok_or_else(|| {
-                self.lines
-                    .fail(spanned.span(), format!("metric {}: a {} metric needs {what}", m.name, m.kind.get_ref()))
-            })?;
-            let path = self.path(text)?;
-            if !record.contains(&path) {
-                return Err(self.lines.fail(text.span(), format!("{path} is not recorded (add it to record)")));
-            }
-            Ok(path)
-        };
-        let kind = match m.kind.get_ref().as_str() {
-            "transmissibility" => {
-                let at = match (m.at, m.band) {
-                    (Some(f), None) if f.is_finite() && f >= 0.0 => Frequencies::At(f),
-                    (None, Some([low, high])) if low.is_finite() && high.is_finite() && 0.0 <= low && low < high => {
-                        Frequencies::PeakIn(low, high)
-                    }
-                    _ => {
-                        return Err(self.lines.fail(
-                            spanned.span(),
-                            format!("metric {}: give at = frequency or band = [low, high] (Hz, low < high)", m.name),
-                        ))
-                    }
-                };
-                let segment = m.segment.unwrap_or(mvms_signal::estimate::STUDY_SEGMENT);
-                if segment < 16 {
-                    return Err(self
-                        .lines
-                        .fail(spanned.span(), format!("metric {}: segment {segment} is too short", m.name)));
-                }
-                // A segment longer than the record would fail every case (and is allocated first).
-                let most = recorded_samples.unwrap_or(MAX_SEGMENT as f64).min(MAX_SEGMENT as f64);
-                if segment as f64 > most {
-                    return Err(self.lines.fail(
-                        spanned.span(),
-                        format!(
-                            "metric {}: segment {segment} is longer than the {most} samples a case records{}",
-                            m.name,
-                            if recorded_samples.is_some() { "" } else { " at the most" }
-                        ),
-                    ));
-                }
-                MetricKind::Transmissibility {
-                    input: signal(&m.input, "input")?,
-                    output: signal(&m.output, "output")?,
-                    segment,
-                    at,
-                }
-            }
-            "rms" => MetricKind::Rms(signal(&m.signal, "signal")?),
-            "max_abs" => MetricKind::MaxAbs(signal(&m.signal, "signal")?),
-            "fraction_true" => MetricKind::FractionTrue(signal(&m.signal, "signal")?),
-            other => {
-                return Err(self.lines.fail(
-                    m.kind.span(),
-                    format!("metric kind \"{other}\": expected transmissibility, rms, max_abs or fraction_true"),
-                ))
-            }
-        };
+        let kind = self.metric_kind(spanned, record, recorded_samples)?;
+        let fail = |reason: String| self.lines.fail(spanned.span(), format!("metric {}: {reason}", m.name));
         for (name, bound) in [("from", m.from), ("to", m.to)] {
             if bound.is_some_and(|t| !t.is_finite()) {
-                return Err(self.lines.fail(
-                    spanned.span(),
-                    format!("metric {}: {name} = {} s is not a finite time", m.name, bound.unwrap_or_default()),
-                ));
+                return Err(fail(format!("{name} = {} s is not a finite time", bound.unwrap_or_default())));
             }
         }
         if let (Some(from), Some(to)) = (m.from, m.to) {
             if from >= to || from.is_nan() || to.is_nan() {
-                return Err(self
-                    .lines
-                    .fail(spanned.span(), format!("metric {}: from {from} s is not before to {to} s", m.name)));
+                return Err(fail(format!("from {from} s is not before to {to} s")));
             }
         }
         if !m.offset.is_finite() {
-            return Err(self.lines.fail(spanned.span(), format!("metric {}: offset must be finite", m.name)));
+            return Err(fail("offset must be finite".into()));
         }
         if m.decibels && !matches!(kind, MetricKind::Rms(_) | MetricKind::MaxAbs(_)) {
-            return Err(self.lines.fail(
-                spanned.span(),
-                format!("metric {}: decibels applies to rms and max_abs (a transmissibility is in dB already)", m.name),
-            ));
+            return Err(fail("decibels applies to rms and max_abs (a transmissibility is in dB already)".into()));
         }
         if m.envelope && matches!(kind, MetricKind::Transmissibility { .. }) {
-            return Err(self.lines.fail(
-                spanned.span(),
-                format!("metric {}: envelope keeps a signal's history (rms, max_abs, fraction_true)", m.name),
-            ));
+            return Err(fail("envelope keeps a signal's history (rms, max_abs, fraction_true)".into()));
         }
         let limit = match &m.limit {
             None => None,
-            Some(_) if !m.envelope => {
-                return Err(self.lines.fail(
-                    spanned.span(),
-                    format!("metric {}: limit is drawn beside the envelope (envelope = true)", m.name),
-                ))
-            }
+            Some(_) if !m.envelope => return Err(fail("limit is drawn beside the envelope (envelope = true)".into())),
             Some(text) => Some(self.parameter_of_kind(text, None, ValueKind::Real, "a metric's limit")?),
         };
         Ok(Metric {
@@ -1230,6 +1320,58 @@ impl<C: Catalogue> Checker<'_, C> {
             offset: m.offset,
             envelope: m.envelope,
             limit,
+        })
+    }
+
+    /// What a metric computes, on signals the campaign records.
+    fn metric_kind(
+        &self,
+        spanned: &Spanned<RawMetric>,
+        record: &[VariablePath],
+        recorded_samples: Option<f64>,
+    ) -> Result<MetricKind, CampaignError> {
+        let m = spanned.get_ref();
+        let fail = |reason: String| self.lines.fail(spanned.span(), format!("metric {}: {reason}", m.name));
+        let signal = |text: &Option<Spanned<String>>, what: &str| -> Result<VariablePath, CampaignError> {
+            let text =
+                text.as_ref().ok_or_else(|| fail(format!("a {} metric needs {what}", m.kind.get_ref().as_str())))?;
+            let path = self.path(text)?;
+            if !record.contains(&path) {
+                return Err(self.lines.fail(text.span(), format!("{path} is not recorded (add it to record)")));
+            }
+            Ok(path)
+        };
+        Ok(match m.kind.get_ref() {
+            MetricName::Transmissibility => {
+                let at = match (m.at, m.band) {
+                    (Some(f), None) if f.is_finite() && f >= 0.0 => Frequencies::At(f),
+                    (None, Some([low, high])) if low.is_finite() && high.is_finite() && 0.0 <= low && low < high => {
+                        Frequencies::PeakIn(low, high)
+                    }
+                    _ => return Err(fail("give at = frequency or band = [low, high] (Hz, low < high)".into())),
+                };
+                let segment = m.segment.unwrap_or(mvms_signal::estimate::STUDY_SEGMENT);
+                if segment < 16 {
+                    return Err(fail(format!("segment {segment} is too short")));
+                }
+                // A segment longer than the record would fail every case (and is allocated first).
+                let most = recorded_samples.unwrap_or(MAX_SEGMENT as f64).min(MAX_SEGMENT as f64);
+                if segment as f64 > most {
+                    return Err(fail(format!(
+                        "segment {segment} is longer than the {most} samples a case records{}",
+                        if recorded_samples.is_some() { "" } else { " at the most" }
+                    )));
+                }
+                MetricKind::Transmissibility {
+                    input: signal(&m.input, "input")?,
+                    output: signal(&m.output, "output")?,
+                    segment,
+                    at,
+                }
+            }
+            MetricName::Rms => MetricKind::Rms(signal(&m.signal, "signal")?),
+            MetricName::MaxAbs => MetricKind::MaxAbs(signal(&m.signal, "signal")?),
+            MetricName::FractionTrue => MetricKind::FractionTrue(signal(&m.signal, "signal")?),
         })
     }
 
@@ -1308,5 +1450,459 @@ impl<C: Catalogue> Checker<'_, C> {
             baseline: None,
             fraction: None,
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A system of one component `c`: Real parameters p and q, an Integer seed, a Boolean flag,
+    /// recordable outputs y and u; and the default experiment `experiment` gives.
+    struct Bench {
+        experiment: Option<[Option<f64>; 3]>,
+    }
+
+    impl Catalogue for Bench {
+        fn settable(&self, component: &str, _fmu: Option<&Path>, variable: &str) -> Option<Result<(), String>> {
+            let known = ["p", "q", "seed", "flag"].contains(&variable);
+            (component == "c").then(|| if known { Ok(()) } else { Err(format!("has no variable {variable}")) })
+        }
+        fn recordable(&self, component: &str, variable: &str) -> Option<Result<(), String>> {
+            let known = ["y", "u", "flag"].contains(&variable);
+            (component == "c").then(|| if known { Ok(()) } else { Err(format!("has no variable {variable}")) })
+        }
+        fn swappable(&self, component: &str, fmu: &Path) -> Option<Result<(), String>> {
+            let fits = fmu.file_name().is_some_and(|n| n != "wrong.fmu");
+            (component == "c").then(|| if fits { Ok(()) } else { Err("another model".into()) })
+        }
+        fn kind(&self, _component: &str, _fmu: Option<&Path>, variable: &str) -> Option<ValueKind> {
+            Some(match variable {
+                "seed" => ValueKind::Integer,
+                "flag" => ValueKind::Boolean,
+                _ => ValueKind::Real,
+            })
+        }
+        fn experiment(&self) -> Option<[Option<f64>; 3]> {
+            self.experiment
+        }
+        fn accepts(&self, _component: &str, _fmu: Option<&Path>, variable: &str, value: &str) -> Result<(), String> {
+            match variable {
+                "flag" if !["true", "false"].contains(&value) => Err(format!("{value} is not a Boolean")),
+                _ => Ok(()),
+            }
+        }
+    }
+
+    const HEAD: &str = "system = \"system.ssd\"\nrecord = [\"c.y\", \"c.u\", \"c.flag\"]\nseed = 7\n";
+
+    fn parse_with(text: &str, experiment: Option<[Option<f64>; 3]>) -> Result<Campaign, CampaignError> {
+        let folder = std::env::temp_dir().join(format!("mvms-campaign-file-{}", std::process::id()));
+        std::fs::create_dir_all(&folder).unwrap();
+        std::fs::write(folder.join("system.ssd"), "").unwrap();
+        Campaign::parse(&folder.join("campaign.toml"), text.to_string(), &|_: &Path| Ok(Bench { experiment }))
+    }
+
+    /// Refuses `text` with a message containing `reason`, at the line where the last line of
+    /// `at` is, where `at` first occurs (a table is refused at its header, a key at its line).
+    fn assert_refused_with(text: &str, experiment: Option<[Option<f64>; 3]>, at: &str, reason: &str) {
+        let start = text.find(at).unwrap_or_else(|| panic!("{at:?} is not in the text"));
+        let line = text[..start].matches('\n').count() + at.trim_end().matches('\n').count() + 1;
+        match parse_with(text, experiment) {
+            Ok(_) => panic!("accepted:\n{text}"),
+            Err(CampaignError::File { line: got, reason: message, .. }) => {
+                assert!(message.contains(reason), "{text}\n=> {message}\n(expected {reason:?})");
+                assert_eq!(got, line, "{text}\n=> {message}");
+            }
+            Err(other) => panic!("{text}\n=> not a file error: {other}"),
+        }
+    }
+
+    /// HEAD and `body`, refused at the first line of `at`.
+    fn assert_refused(body: &str, at: &str, reason: &str) {
+        assert_refused_with(&format!("{HEAD}{body}"), None, at, reason);
+    }
+
+    #[test]
+    fn a_whole_campaign_reads_into_its_parts() {
+        let c = parse_with(
+            &format!(
+                "{HEAD}stop = 1.0\nstep = 1e-3\nrecord_interval = 2e-3\n[set]\n\"c.q\" = 2.0\n\
+                 [baseline]\nset = {{ \"c.flag\" = false }}\nper = [\"seed\"]\n\
+                 [[factor]]\nname = \"seed\"\nparameter = \"c.seed\"\nseeds = 3\nrealisations = true\n\
+                 [[factor]]\nparameter = \"c.p\"\ndistribution = \"normal\"\nmean = 1.0\ndeviation = 0.1\n\
+                 [random]\nsamples = 4\nmethod = \"latin-hypercube\"\n\
+                 [[metric]]\nname = \"level\"\nkind = \"rms\"\nsignal = \"c.y\"\ndecibels = true\nrelative = true\n\
+                 [[requirement]]\nname = \"quiet\"\nmetric = \"level\"\nmax = -20.0\nrelative = true\n\
+                 [[search]]\nname = \"edge\"\nparameter = \"c.q\"\nbracket = [0.0, 4.0]\ntolerance = 0.01\n\
+                 requirement = \"quiet\"\nfraction = 0.5\n"
+            ),
+            None,
+        )
+        .unwrap();
+        assert_eq!((c.start, c.stop, c.step, c.record_every), (None, Some(1.0), Some(1e-3), 2));
+        assert_eq!(c.record.len(), 3);
+        assert_eq!(c.base.values.len(), 1);
+        assert_eq!(c.baselines.len(), 1);
+        assert_eq!(c.baselines[0].per, vec![0]);
+        assert_eq!(c.realisations, Some(0));
+        assert_eq!((c.samples, c.sampling), (4, Sampling::LatinHypercube));
+        assert!(
+            matches!(c.factors[1], Factor::Random { distribution: Distribution::Normal { mean, deviation }, .. } if mean == 1.0 && deviation == 0.1)
+        );
+        assert_eq!(c.strata["c.p"].len(), 4);
+        assert_eq!(c.metrics[0].kind, MetricKind::Rms(VariablePath::parse("c.y").unwrap()));
+        assert_eq!((c.requirements[0].bound, c.requirements[0].limit), (Bound::AtMost, -20.0));
+        assert_eq!((c.searches[0].baseline, c.searches[0].fraction), (Some(0), Some(0.5)));
+    }
+
+    #[test]
+    fn the_experiment_and_the_record_are_refused_where_they_are_wrong() {
+        assert_refused("start = inf\n", "start", "start = inf must be a finite number of seconds");
+        assert_refused("stop = 0.0\n", "stop", "stop = 0 must be a positive, finite number of seconds");
+        assert_refused("record_interval = 0.01\n", "record_interval", "record_interval needs step");
+        assert_refused("step = 1e-3\nrecord_interval = 0.0015\n", "record_interval", "is not a whole number of steps");
+        let record = |list: &str| format!("system = \"system.ssd\"\nseed = 1\nrecord = {list}\n");
+        assert_refused_with(&record("[]"), None, "record", "record names no signal");
+        assert_refused_with(&record("[\"c.y\", \"c.y\"]"), None, "record", "c.y is recorded twice");
+        assert_refused_with(&record("[\"c.v\"]"), None, "record", "c.v: has no variable v");
+        assert_refused_with(&record("[\"d.y\"]"), None, "record", "the system has no component d");
+        assert_refused_with(&record("[\"cy\"]"), None, "record", "cy");
+        let missing = "system = \"elsewhere.ssd\"\nseed = 1\nrecord = [\"c.y\"]\n";
+        assert_refused_with(missing, None, "system", "does not exist");
+        assert_refused("colour = 1\n", "colour", "unknown field `colour`");
+    }
+
+    #[test]
+    fn the_system_s_own_experiment_must_give_what_the_campaign_does_not() {
+        let stop_only = Some([None, Some(1.0), None]);
+        assert_refused_with(&format!("{HEAD}stop = 1.0\n"), stop_only, "stop", "no step: give step");
+        let step_only = Some([None, None, Some(1e-3)]);
+        assert_refused_with(&format!("{HEAD}step = 1e-3\n"), step_only, "step", "no stop time: give stop");
+        // With both known, a campaign without them reads, and its segment is checked against the
+        // samples a case records: 1 s at 1 ms is 1001.
+        let both = Some([None, Some(1.0), Some(1e-3)]);
+        let metric = "[[metric]]\nname = \"t\"\nkind = \"transmissibility\"\ninput = \"c.u\"\noutput = \"c.y\"\nat = 1.0\nsegment = 2048\n";
+        assert_refused_with(
+            &format!("{HEAD}{metric}"),
+            both,
+            "[[metric]]",
+            "longer than the 1001 samples a case records",
+        );
+        assert!(parse_with(&format!("{HEAD}{}", metric.replace("2048", "1000")), both).is_ok());
+    }
+
+    #[test]
+    fn values_and_swaps_are_refused_at_their_key() {
+        assert_refused("[set]\n\"c.r\" = 1.0\n", "\"c.r\"", "c.r: has no variable r");
+        assert_refused("[set]\n\"c.p\" = [1.0]\n", "[1.0]", "a value must be a number, a Boolean or an item name");
+        assert_refused("[set]\n\"c.p\" = nan\n", "nan", "NaN is not a finite value");
+        assert_refused("[replace]\nc = \"wrong.fmu\"\n", "\nc = ", "cannot replace c: another model");
+        assert_refused("[replace]\nd = \"other.fmu\"\n", "\nd = ", "the system has no component d");
+    }
+
+    #[test]
+    fn baselines_are_refused_where_they_are_inconsistent() {
+        let two = "[[baseline]]\nname = \"a\"\n[[baseline]]\nname = \"b\"\n";
+        assert_refused(
+            "[[baseline]]\nname = \"a\"\n[[baseline]]\n",
+            "[[baseline]]",
+            "each of several [[baseline]] tables needs a name",
+        );
+        assert_refused(
+            "[[baseline]]\nname = \"a\"\n[[baseline]]\nname = \"a\"\n",
+            "[[baseline]]",
+            "a second baseline is named a",
+        );
+        assert_refused(
+            two,
+            "[[baseline]]",
+            "with several baselines, one factor names the baseline of each of its levels",
+        );
+        let factor = |rest: &str| format!("{two}[[factor]]\nparameter = \"c.p\"\nvalues = [1.0, 2.0]\n{rest}");
+        assert_refused(&factor("baselines = [\"a\"]\n"), "baselines = ", "1 baselines for 2 levels");
+        assert_refused(
+            &factor("baselines = [\"a\", \"c\"]\n"),
+            "baselines = ",
+            "no baseline is named c (the baselines: a, b)",
+        );
+        let seeds = format!("{two}[[factor]]\nparameter = \"c.seed\"\nseeds = 2\nbaselines = [\"a\", \"b\"]\n");
+        assert_refused(&seeds, "baselines = ", "baselines belong to a factor of listed levels (values)");
+        let both = factor("baselines = [\"a\", \"b\"]\n[[factor]]\nparameter = \"c.q\"\nvalues = [1.0, 2.0]\nbaselines = [\"a\", \"b\"]\n");
+        assert_refused(
+            &both,
+            "\"c.q\"\nvalues = [1.0, 2.0]\nbaselines",
+            "only one factor may name its levels' baselines",
+        );
+        let per = |per: &str, factor: &str| format!("[baseline]\nper = [{per}]\n{factor}");
+        let seeds = "[[factor]]\nname = \"s\"\nparameter = \"c.seed\"\nseeds = 2\n";
+        assert_refused(&per("\"t\"", seeds), "[baseline]", "baseline baseline: per names no factor t");
+        assert_refused(&per("\"s\", \"s\"", seeds), "[baseline]", "baseline baseline: per names s twice");
+        let random = "[[factor]]\nname = \"r\"\nparameter = \"c.p\"\ndistribution = \"uniform\"\nlow = 0.0\nhigh = 1.0\n[random]\nsamples = 2\n";
+        assert_refused(
+            &per("\"r\"", random),
+            "[baseline]",
+            "per r: a baseline follows a factor of levels, seeds or swaps",
+        );
+    }
+
+    #[test]
+    fn factors_are_refused_at_their_table_or_key() {
+        let mixed = "[[factor]]\nparameter = \"c.seed\"\nseeds = 2\ndistribution = \"normal\"\n";
+        assert_refused(mixed, "[[factor]]", "factor 1 mixes kinds");
+        assert_refused("[[factor]]\nfmus = [\"a.fmu\"]\n", "[[factor]]", "fmus belongs to a swap factor");
+        assert_refused("[[factor]]\nreplace = \"c\"\nfmus = []\n", "[[factor]]", "a swap factor needs fmus = [...]");
+        assert_refused(
+            "[[factor]]\nreplace = \"c\"\nfmus = [\"wrong.fmu\"]\n",
+            "replace",
+            "cannot replace c: another model",
+        );
+        assert_refused("[[factor]]\nseeds = 2\n", "[[factor]]", "a seeds factor needs the parameter it sets");
+        assert_refused(
+            "[[factor]]\nparameter = \"c.seed\"\nseeds = 0\n",
+            "[[factor]]",
+            "a seeds factor has seeds >= 1",
+        );
+        assert_refused(
+            "[[factor]]\nparameter = \"c.p\"\nseeds = 2\n",
+            "parameter",
+            "a seeds factor sets c.p, which is Real; it needs an Integer parameter",
+        );
+        assert_refused(
+            "[[factor]]\ndistribution = \"uniform\"\n",
+            "[[factor]]",
+            "a random factor needs the parameter it sets",
+        );
+        assert_refused("[[factor]]\nname = \"n\"\n", "[[factor]]", "factor 1: give parameter and values");
+        assert_refused(
+            "[[factor]]\nparameter = \"c.p\"\nvalues = []\n",
+            "[[factor]]",
+            "values must list at least one level",
+        );
+        assert_refused(
+            "[[factor]]\nparameter = \"c.p\"\nvalues = [1.0]\nlabels = [\"a\", \"b\"]\n",
+            "labels",
+            "2 labels for 1 levels",
+        );
+        assert_refused(
+            "[[factor]]\nparameter = \"c.p\"\nvalues = [1.0, 2.0]\nlabels = [\"a\", \"a\"]\n",
+            "labels",
+            "the label a names two levels",
+        );
+        let unnamed = "[[factor]]\nparameter = \"c.p\"\nvalues = [1.0]\nlabels = [\"a\"]\n";
+        assert_refused(unnamed, "[[factor]]", "factor c.p: its labels go into a column of the factor's name");
+        assert!(parse_with(&format!("{HEAD}{}", unnamed.replace("[[factor]]\n", "[[factor]]\nname = \"n\"\n")), None)
+            .is_ok());
+        assert_refused("[[factor]]\nparameter = \"c.flag\"\nvalues = [true, \"x\"]\n", "values", "x is not a Boolean");
+        assert_refused("[[factor]]\nparameters = []\nvalues = [1.0]\n", "[[factor]]", "parameters is empty");
+        assert_refused(
+            "[[factor]]\nparameters = [\"c.p\", \"c.q\"]\nvalues = [1.0]\n",
+            "1.0]",
+            "each level of paired parameters is a list of 2 values",
+        );
+        assert_refused(
+            "[[factor]]\nparameters = [\"c.p\", \"c.p\"]\nvalues = [[1.0, 2.0]]\n",
+            "[[factor]]",
+            "factor c.p+c.p sets it twice: c.p",
+        );
+        let two = "[[factor]]\nparameter = \"c.p\"\nvalues = [1.0]\n[[factor]]\nname = \"other\"\nparameter = \"c.p\"\nvalues = [2.0]\n";
+        assert_refused(two, "[1.0]\n[[factor]]", "factor other sets it, and so does factor c.p: c.p");
+        let same = "[[factor]]\nparameter = \"c.p\"\nvalues = [1.0]\n[[factor]]\nname = \"c.p\"\nparameter = \"c.q\"\nvalues = [2.0]\n";
+        assert_refused(same, "[1.0]\n[[factor]]", "a second factor is named c.p");
+    }
+
+    #[test]
+    fn distributions_are_refused_at_their_name() {
+        let random = |rest: &str| format!("[[factor]]\nparameter = \"c.p\"\n{rest}\n[random]\nsamples = 2\n");
+        let refused = |rest: &str, reason: &str| assert_refused(&random(rest), "distribution", reason);
+        refused("distribution = \"uniform\"\nlow = 1.0\nhigh = 1.0", "uniform from 1 to 1: low must be below high");
+        refused("distribution = \"uniform\"\nlow = -1e308\nhigh = 1e308", "its width is beyond the largest number");
+        refused("distribution = \"uniform\"\nlow = 0.0", "distribution uniform needs a finite high");
+        refused("distribution = \"normal\"\nmean = 0.0\ndeviation = 0.0", "normal deviation 0 must be positive");
+        refused(
+            "distribution = \"normal\"\nmean = 1e308\ndeviation = 1e307",
+            "its tails are beyond the largest number",
+        );
+        refused("distribution = \"normal\"\nmean = inf\ndeviation = 1.0", "distribution normal needs a finite mean");
+        refused("distribution = \"relative\"\nnominal = 1.0\npercent = 100.0", "percent 100 must lie in (0, 100)");
+        refused(
+            "distribution = \"relative\"\nnominal = 1e308\npercent = 10.0",
+            "its upper end is beyond the largest number",
+        );
+        refused("distribution = \"gamma\"", "unknown variant `gamma`, expected one of `uniform`, `normal`, `relative`");
+    }
+
+    #[test]
+    fn realisations_and_samples_are_refused_where_they_are_inconsistent() {
+        let seeds = |name: &str| {
+            format!("[[factor]]\nname = \"{name}\"\nparameter = \"c.seed\"\nseeds = 2\nrealisations = true\n")
+        };
+        let twice = format!("{}[[factor]]\nparameter = \"c.p\"\nvalues = [1.0]\nrealisations = true\n", seeds("s"));
+        assert_refused(&twice, "realisations = true\n[[factor]]", "only one factor may hold the realisations");
+        let swap = "[[factor]]\nreplace = \"c\"\nfmus = [\"a.fmu\"]\nrealisations = true\n";
+        assert_refused(swap, "[[factor]]", "factor c.fmu: realisations are the seeds or the levels of one parameter");
+        let labelled =
+            "[[factor]]\nname = \"l\"\nparameter = \"c.p\"\nvalues = [1.0]\nlabels = [\"a\"]\nrealisations = true\n";
+        assert_refused(
+            labelled,
+            "[[factor]]",
+            "realisations are the seeds or the levels of one parameter, without labels",
+        );
+        let choosing = "[[baseline]]\nname = \"a\"\n[[baseline]]\nname = \"b\"\n[[factor]]\nparameter = \"c.p\"\nvalues = [1.0, 2.0]\nbaselines = [\"a\", \"b\"]\nrealisations = true\n";
+        assert_refused(choosing, "[[factor]]", "factor c.p: the realisations cannot choose the baselines");
+        let random = "[[factor]]\nparameter = \"c.p\"\ndistribution = \"uniform\"\nlow = 0.0\nhigh = 1.0\n";
+        assert_refused_with(
+            &format!("{HEAD}{random}"),
+            None,
+            "system",
+            "random factors need a [random] table with samples",
+        );
+        assert_refused(&format!("{random}[random]\nsamples = 0\n"), "[random]", "[random] needs samples >= 1");
+        assert_refused("[random]\nsamples = 2\n", "[random]", "at least one random factor");
+        assert_refused(
+            &format!("{random}[random]\nsamples = 2\nmethod = \"sobol\"\n"),
+            "\"sobol\"",
+            "unknown variant `sobol`, expected `monte-carlo` or `latin-hypercube`",
+        );
+        assert_refused(
+            "[[factor]]\nparameter = \"c.seed\"\nseeds = 1000001\n",
+            "[[factor]]",
+            "the campaign has 1000001 cases (1000001 levels, 1 samples)",
+        );
+    }
+
+    #[test]
+    fn metrics_are_refused_at_their_table_or_signal() {
+        let metric = |kind: &str, rest: &str| format!("[[metric]]\nname = \"m\"\nkind = \"{kind}\"\n{rest}\n");
+        let refused = |kind: &str, rest: &str, reason: &str| assert_refused(&metric(kind, rest), "[[metric]]", reason);
+        refused("rms", "", "metric m: a rms metric needs signal");
+        refused("rms", "signal = \"c.y\"\nrelative = true", "metric m is relative, but there is no [baseline]");
+        refused(
+            "transmissibility",
+            "input = \"c.u\"\noutput = \"c.y\"",
+            "metric m: give at = frequency or band = [low, high]",
+        );
+        refused(
+            "transmissibility",
+            "input = \"c.u\"\noutput = \"c.y\"\nband = [2.0, 1.0]",
+            "give at = frequency or band",
+        );
+        refused(
+            "transmissibility",
+            "input = \"c.u\"\noutput = \"c.y\"\nat = 1.0\nsegment = 8",
+            "metric m: segment 8 is too short",
+        );
+        let long = format!("input = \"c.u\"\noutput = \"c.y\"\nat = 1.0\nsegment = {}", MAX_SEGMENT + 1);
+        refused("transmissibility", &long, "samples a case records at the most");
+        refused("transmissibility", "output = \"c.y\"\nat = 1.0", "a transmissibility metric needs input");
+        refused("max_abs", "signal = \"c.y\"\nfrom = inf", "metric m: from = inf s is not a finite time");
+        refused("max_abs", "signal = \"c.y\"\nfrom = 2.0\nto = 1.0", "metric m: from 2 s is not before to 1 s");
+        refused("max_abs", "signal = \"c.y\"\noffset = nan", "metric m: offset must be finite");
+        refused("fraction_true", "signal = \"c.flag\"\ndecibels = true", "decibels applies to rms and max_abs");
+        refused(
+            "transmissibility",
+            "input = \"c.u\"\noutput = \"c.y\"\nat = 1.0\nenvelope = true",
+            "envelope keeps a signal's history",
+        );
+        refused("rms", "signal = \"c.y\"\nlimit = \"c.p\"", "limit is drawn beside the envelope (envelope = true)");
+        assert_refused(
+            &metric("rms", "signal = \"c.y\"\nenvelope = true\nlimit = \"c.seed\""),
+            "limit",
+            "a metric's limit sets c.seed, which is Integer",
+        );
+        assert_refused(&metric("rms", "signal = \"c.p\""), "signal", "c.p is not recorded (add it to record)");
+        assert_refused(&metric("peak", ""), "\"peak\"", "unknown variant `peak`");
+        let twice = format!("{}{}", metric("rms", "signal = \"c.y\""), metric("max_abs", "signal = \"c.y\""));
+        assert_refused(&twice, "signal = \"c.y\"\n[[metric]]", "a second metric is named m");
+    }
+
+    #[test]
+    fn requirements_and_searches_are_refused_at_their_table_or_key() {
+        let metric = "[[metric]]\nname = \"m\"\nkind = \"rms\"\nsignal = \"c.y\"\n";
+        let requirement = |rest: &str| format!("{metric}[[requirement]]\nname = \"r\"\n{rest}\n");
+        assert_refused(&requirement("metric = \"n\"\nmax = 1.0"), "metric = \"n\"", "requirement r: no metric named n");
+        assert_refused(&requirement("metric = \"m\""), "[[requirement]]", "requirement r: give one finite max or min");
+        assert_refused(
+            &requirement("metric = \"m\"\nmax = 1.0\nmin = 0.0"),
+            "[[requirement]]",
+            "give one finite max or min",
+        );
+        assert_refused(
+            &requirement("metric = \"m\"\nmin = 1.0\nrelative = true"),
+            "[[requirement]]",
+            "requirement r is relative, but there is no [baseline]",
+        );
+        let twice = format!(
+            "{}[[requirement]]\nname = \"r\"\nmetric = \"m\"\nmax = 2.0\n",
+            requirement("metric = \"m\"\nmax = 1.0")
+        );
+        assert_refused(&twice, "max = 1.0\n[[requirement]]", "a second requirement is named r");
+        let base = requirement("metric = \"m\"\nmax = 1.0");
+        let search = |rest: &str| format!("{base}[[search]]\nname = \"s\"\nparameter = \"c.q\"\n{rest}\n");
+        let interval = "bracket = [0.0, 1.0]\ntolerance = 0.01\nrequirement = \"r\"";
+        assert_refused(
+            &search("bracket = [1.0, 1.0]\ntolerance = 0.01\nrequirement = \"r\""),
+            "bracket",
+            "search s: bracket [1, 1] is not an interval",
+        );
+        assert_refused(
+            &search("bracket = [0.0, 1.0]\ntolerance = 2.0\nrequirement = \"r\""),
+            "[[search]]",
+            "tolerance 2 must be positive and below the bracket's width 1",
+        );
+        assert_refused(
+            &search("bracket = [0.0, 1.0]\ntolerance = 1e-16\nrequirement = \"r\""),
+            "[[search]]",
+            "is finer than the numbers resolve",
+        );
+        assert_refused(
+            &search("bracket = [0.0, 1.0]\ntolerance = 0.01\nrequirement = \"x\""),
+            "requirement = \"x\"",
+            "search s: no requirement named x",
+        );
+        assert_refused(
+            &search(&format!("{interval}\nfraction = 0.5")),
+            "fraction",
+            "search s: fraction needs a factor of realisations",
+        );
+        let seeds = "[[factor]]\nparameter = \"c.seed\"\nseeds = 2\nrealisations = true\n";
+        assert_refused(
+            &format!("{seeds}{}", search(&format!("{interval}\nfraction = 1.5"))),
+            "fraction",
+            "search s: fraction 1.5 must lie in (0, 1]",
+        );
+        let sets_seed =
+            format!("{seeds}{}", search(&format!("{interval}\nfraction = 0.5\nset = {{ \"c.seed\" = 3 }}")));
+        assert_refused(&sets_seed, "fraction", "search s: it sets c.seed, which the realisations factor c.seed varies");
+        let two_baselines = "[[baseline]]\nname = \"a\"\n[[baseline]]\nname = \"b\"\n[[factor]]\nparameter = \"c.p\"\nvalues = [1.0, 2.0]\nbaselines = [\"a\", \"b\"]\n";
+        assert_refused(
+            &format!("{two_baselines}{}", search(interval)),
+            "[[search]]",
+            "search s: name its baseline (baseline = \"...\")",
+        );
+        assert_refused(
+            &format!("{two_baselines}{}", search(&format!("{interval}\nbaseline = \"z\""))),
+            "baseline = \"z\"",
+            "no baseline is named z",
+        );
+        let twice = format!("{}[[search]]\nname = \"s\"\nparameter = \"c.p\"\n{interval}\n", search(interval));
+        assert_refused(&twice, "requirement = \"r\"\n[[search]]", "a second search is named s");
+        assert_refused(
+            &search("bracket = [0.0, 1.0]\ntolerance = 0.01\nrequirement = \"r\"").replace("c.q", "c.seed"),
+            "parameter = \"c.seed\"",
+            "a search sets c.seed, which is Integer; it needs a Real parameter",
+        );
+    }
+
+    #[test]
+    fn the_report_draws_only_labelled_scenarios() {
+        let table =
+            "[[factor]]\nname = \"load\"\nparameter = \"c.p\"\nvalues = [1.0, 2.0]\nlabels = [\"low\", \"high\"]\n";
+        assert!(parse_with(&format!("{HEAD}{table}[report]\nscenarios = [\"high\"]\n"), None).is_ok());
+        assert_refused(
+            &format!("{table}[report]\nscenarios = [\"mid\"]\n"),
+            "[report]",
+            "[report] scenarios: mid is not the label of a level",
+        );
     }
 }

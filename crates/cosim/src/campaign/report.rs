@@ -14,6 +14,7 @@ use std::path::{Path, PathBuf};
 
 use plotters::prelude::*;
 
+use super::expand::CaseKind;
 use super::store::{table_of, SearchRecord, Store, StoredCase};
 use super::summary::{design_points, spread_text, DesignPoint, Layout, Spread};
 use super::CampaignError;
@@ -630,6 +631,10 @@ fn remove_stale_plots(out: &Path, html: &str) {
 }
 
 /// Writes DIR/report/index.html and its plots; returns the page's path.
+///
+/// # Errors
+/// The folder holds no results database of this layout, or the page or a plot cannot be
+/// written.
 pub fn write_report(folder: &Path) -> Result<PathBuf, CampaignError> {
     let store = Store::open_existing(folder)?;
     mvms_plot::register_fonts()
@@ -637,14 +642,46 @@ pub fn write_report(folder: &Path) -> Result<PathBuf, CampaignError> {
     let cases = store.cases()?;
     let searches = store.searches()?;
     let layout = Layout::from_store(&store)?;
-    let (header, rows) = table_of(&cases);
     let digest = store.campaign_value("digest")?.unwrap_or_default();
     let out = folder.join("report");
     std::fs::create_dir_all(&out).map_err(|e| CampaignError::Output { path: out.clone(), reason: e.to_string() })?;
 
-    let grid: Vec<&StoredCase> = cases.iter().filter(|c| c.kind == "case").collect();
+    let grid: Vec<&StoredCase> = cases.iter().filter(|c| c.kind == CaseKind::Grid).collect();
     let points = design_points(&cases, &layout);
-    let grid_points: Vec<&DesignPoint> = points.iter().filter(|p| p.kind == "case").collect();
+    let grid_points: Vec<&DesignPoint> = points.iter().filter(|p| p.kind == CaseKind::Grid).collect();
+    let (metrics, requirements) = names_of_results(&cases);
+    let page =
+        Page { out: &out, cases: &cases, grid: &grid, layout: &layout, metrics: &metrics, requirements: &requirements };
+
+    let mut html = String::new();
+    page.head(&mut html, &digest);
+    page.requirements_table(&mut html);
+    searches_table(&mut html, &searches);
+    if !grid_points.is_empty() && !layout.metrics.is_empty() {
+        design_table(&mut html, &grid_points, &layout);
+    }
+    page.scenarios(&mut html, &grid_points)?;
+    let curve_metrics = page.curve_metrics();
+    for (k, sweep) in sweeps(&grid, &layout).iter().enumerate() {
+        page.sweep(&mut html, k, sweep, &curve_metrics)?;
+    }
+    html.push_str("<h2>Every case</h2>\n");
+    let (header, rows) = table_of(&cases);
+    table(&mut html, &header, &rows);
+    let failed: BTreeMap<i64, &str> = cases.iter().filter_map(|c| Some((c.id, c.message.as_deref()?))).collect();
+    if !failed.is_empty() {
+        let _ = writeln!(html, "<p>{} cases failed; their messages are in the last column.</p>", failed.len());
+    }
+    html.push_str("</body>\n</html>\n");
+    let index = out.join("index.html");
+    write(&index, html.as_bytes())?;
+    remove_stale_plots(&out, &html);
+    Ok(index)
+}
+
+/// The names of the metrics and of the requirements the cases' results hold, in the order
+/// they first come.
+fn names_of_results(cases: &[StoredCase]) -> (Vec<String>, Vec<String>) {
     let mut metrics: Vec<String> = Vec::new();
     let mut requirements: Vec<String> = Vec::new();
     for results in cases.iter().filter_map(|c| c.results.as_ref()) {
@@ -659,43 +696,48 @@ pub fn write_report(folder: &Path) -> Result<PathBuf, CampaignError> {
             }
         }
     }
-    // One curve plot per transmissibility (input, output), whichever of its metrics keeps it.
-    let mut curve_metrics: Vec<&String> = Vec::new();
-    let mut seen_pairs: Vec<&(String, String)> = Vec::new();
-    for m in &metrics {
-        if !grid.iter().any(|c| c.results.as_ref().is_some_and(|r| r.curves.contains_key(m))) {
-            continue;
-        }
-        match layout.metrics.iter().find(|l| &l.name == m).and_then(|l| l.transmissibility.as_ref()) {
-            Some(pair) if seen_pairs.contains(&pair) => {}
-            Some(pair) => {
-                seen_pairs.push(pair);
-                curve_metrics.push(m);
-            }
-            None => curve_metrics.push(m),
-        }
+    (metrics, requirements)
+}
+
+/// What every section of the page draws on.
+struct Page<'a> {
+    /// The report's folder, where the plots go.
+    out: &'a Path,
+    cases: &'a [StoredCase],
+    grid: &'a [&'a StoredCase],
+    layout: &'a Layout,
+    metrics: &'a [String],
+    requirements: &'a [String],
+}
+
+impl Page<'_> {
+    fn head(&self, html: &mut String, digest: &str) {
+        let cases = self.cases;
+        let _ = write!(
+            html,
+            "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<link rel=\"icon\" href=\"data:,\">\n<title>Campaign report</title>\n<style>\n\
+             body {{ font-family: sans-serif; margin: 2em; }} table {{ border-collapse: collapse; margin: 1em 0; }}\n\
+             th, td {{ border: 1px solid #bbb; padding: 0.2em 0.5em; text-align: right; }} th {{ background: #eee; }}\n\
+             td.pass {{ color: #060; }} td.fail {{ color: #b00; font-weight: bold; }} img {{ display: block; margin: 1em 0; }}\n\
+             </style>\n</head>\n<body>\n<h1>Campaign report</h1>\n<p>Campaign file digest {}. {} cases: {} done, {} failed.</p>\n",
+            escape(digest),
+            cases.len(),
+            cases.iter().filter(|c| c.done).count(),
+            cases.iter().filter(|c| !c.done).count()
+        );
     }
 
-    let mut html = String::new();
-    let _ = write!(
-        html,
-        "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<link rel=\"icon\" href=\"data:,\">\n<title>Campaign report</title>\n<style>\n\
-         body {{ font-family: sans-serif; margin: 2em; }} table {{ border-collapse: collapse; margin: 1em 0; }}\n\
-         th, td {{ border: 1px solid #bbb; padding: 0.2em 0.5em; text-align: right; }} th {{ background: #eee; }}\n\
-         td.pass {{ color: #060; }} td.fail {{ color: #b00; font-weight: bold; }} img {{ display: block; margin: 1em 0; }}\n\
-         </style>\n</head>\n<body>\n<h1>Campaign report</h1>\n<p>Campaign file digest {}. {} cases: {} done, {} failed.</p>\n",
-        escape(&digest),
-        cases.len(),
-        cases.iter().filter(|c| c.done).count(),
-        cases.iter().filter(|c| !c.done).count()
-    );
-
-    if !requirements.is_empty() {
+    /// Each requirement: how many grid cases pass it, and the smallest margin.
+    fn requirements_table(&self, html: &mut String) {
+        if self.requirements.is_empty() {
+            return;
+        }
         html.push_str("<h2>Requirements</h2>\n");
-        let rows: Vec<Vec<String>> = requirements
+        let rows: Vec<Vec<String>> = self
+            .requirements
             .iter()
             .map(|r| {
-                let verdicts: Vec<_> = grid.iter().filter_map(|c| c.results.as_ref()?.verdicts.get(r)).collect();
+                let verdicts: Vec<_> = self.grid.iter().filter_map(|c| c.results.as_ref()?.verdicts.get(r)).collect();
                 let passed = verdicts.iter().filter(|v| v.pass).count();
                 let worst = verdicts.iter().map(|v| v.margin).fold(f64::INFINITY, f64::min);
                 vec![
@@ -705,103 +747,118 @@ pub fn write_report(folder: &Path) -> Result<PathBuf, CampaignError> {
                 ]
             })
             .collect();
-        table(&mut html, &["requirement", "grid cases that pass", "smallest margin"].map(String::from), &rows);
-    }
-    searches_table(&mut html, &searches);
-    if !grid_points.is_empty() && !layout.metrics.is_empty() {
-        design_table(&mut html, &grid_points, &layout);
+        table(html, &["requirement", "grid cases that pass", "smallest margin"].map(String::from), &rows);
     }
 
-    // Each selected scenario as the study draws a design.
-    let chosen = selected(&grid_points, &layout);
-    if !chosen.is_empty() {
+    /// One curve plot per transmissibility (input, output), whichever of its metrics keeps it.
+    fn curve_metrics(&self) -> Vec<&String> {
+        let mut curve_metrics: Vec<&String> = Vec::new();
+        let mut seen_pairs: Vec<&(String, String)> = Vec::new();
+        for m in self.metrics {
+            if !self.grid.iter().any(|c| c.results.as_ref().is_some_and(|r| r.curves.contains_key(m))) {
+                continue;
+            }
+            match self.layout.metrics.iter().find(|l| &l.name == m).and_then(|l| l.transmissibility.as_ref()) {
+                Some(pair) if seen_pairs.contains(&pair) => {}
+                Some(pair) => {
+                    seen_pairs.push(pair);
+                    curve_metrics.push(m);
+                }
+                None => curve_metrics.push(m),
+            }
+        }
+        curve_metrics
+    }
+
+    /// Each selected scenario as the study draws a design: its transmissibilities against the
+    /// open loop and the target, and the histories of its enveloped metrics.
+    fn scenarios(&self, html: &mut String, grid_points: &[&DesignPoint]) -> Result<(), CampaignError> {
+        let layout = self.layout;
+        let chosen = selected(grid_points, layout);
+        if chosen.is_empty() {
+            if layout.factors.iter().any(|f| f.label.is_some()) {
+                html.push_str("<p>Name scenarios in the campaign file's <code>[report] scenarios = [...]</code> to draw each one against its open loop.</p>\n");
+            }
+            return Ok(());
+        }
         html.push_str("<h2>Scenarios</h2>\n");
-    }
-    let mut pairs: Vec<((String, String), Vec<&super::summary::MetricLayout>)> = Vec::new();
-    for m in &layout.metrics {
-        if let Some(pair) = &m.transmissibility {
-            match pairs.iter_mut().find(|(p, _)| p == pair) {
-                Some((_, list)) => list.push(m),
-                None => pairs.push((pair.clone(), vec![m])),
+        let mut pairs: Vec<((String, String), Vec<&super::summary::MetricLayout>)> = Vec::new();
+        for m in &layout.metrics {
+            if let Some(pair) = &m.transmissibility {
+                match pairs.iter_mut().find(|(p, _)| p == pair) {
+                    Some((_, list)) => list.push(m),
+                    None => pairs.push((pair.clone(), vec![m])),
+                }
             }
         }
-    }
-    for (k, point) in chosen.iter().enumerate() {
-        let _ = writeln!(html, "<h3>{}</h3>", escape(&point.label));
-        let baselines: BTreeSet<i64> = point.cases.iter().filter_map(|c| c.baseline).collect();
-        let open: Vec<&StoredCase> = cases.iter().filter(|c| baselines.contains(&c.id) && c.done).collect();
-        for (j, (pair, list)) in pairs.iter().enumerate() {
-            let file = out.join(format!("scenario{}-{}-{}.svg", k + 1, j + 1, slug(&pair.1)));
-            if design_plot(&file, point, &open, pair, list)? {
-                image(
-                    &mut html,
-                    &file,
-                    &format!("{}: {} -> {}, open and closed loop, target", point.label, pair.0, pair.1),
-                );
+        for (k, point) in chosen.iter().enumerate() {
+            let _ = writeln!(html, "<h3>{}</h3>", escape(&point.label));
+            let baselines: BTreeSet<i64> = point.cases.iter().filter_map(|c| c.baseline).collect();
+            let open: Vec<&StoredCase> = self.cases.iter().filter(|c| baselines.contains(&c.id) && c.done).collect();
+            for (j, (pair, list)) in pairs.iter().enumerate() {
+                let file = self.out.join(format!("scenario{}-{}-{}.svg", k + 1, j + 1, slug(&pair.1)));
+                if design_plot(&file, point, &open, pair, list)? {
+                    let alt = format!("{}: {} -> {}, open and closed loop, target", point.label, pair.0, pair.1);
+                    image(html, &file, &alt);
+                }
+            }
+            for (j, m) in layout.metrics.iter().filter(|m| m.envelope.is_some()).enumerate() {
+                let file = self.out.join(format!("scenario{}-history{}-{}.svg", k + 1, j + 1, slug(&m.name)));
+                if history_plot(&file, point, m)? {
+                    image(html, &file, &format!("{}: history of {}", point.label, m.name));
+                }
             }
         }
-        for (j, m) in layout.metrics.iter().filter(|m| m.envelope.is_some()).enumerate() {
-            let file = out.join(format!("scenario{}-history{}-{}.svg", k + 1, j + 1, slug(&m.name)));
-            if history_plot(&file, point, m)? {
-                image(&mut html, &file, &format!("{}: history of {}", point.label, m.name));
-            }
-        }
-    }
-    if chosen.is_empty() && layout.factors.iter().any(|f| f.label.is_some()) {
-        html.push_str("<p>Name scenarios in the campaign file's <code>[report] scenarios = [...]</code> to draw each one against its open loop.</p>\n");
+        Ok(())
     }
 
-    for (k, sweep) in sweeps(&grid, &layout).iter().enumerate() {
+    /// One factor's sweep: the study's table (each metric's mean and deviation over the other
+    /// factors, each requirement's passes, per level) and its plots.
+    fn sweep(
+        &self,
+        html: &mut String,
+        k: usize,
+        sweep: &Sweep,
+        curve_metrics: &[&String],
+    ) -> Result<(), CampaignError> {
         let _ = writeln!(html, "<h2>By {}</h2>", escape(&sweep.title));
-        // The study's tables: each metric (mean over the other factors) and each margin per level.
         let mut header = vec![sweep.column.clone(), "cases".into()];
-        for m in &metrics {
+        for m in self.metrics {
             header.push(format!("{m} (mean)"));
             header.push(format!("{m} (std)"));
         }
-        header.extend(requirements.iter().map(|r| format!("{r}: passes")));
+        header.extend(self.requirements.iter().map(|r| format!("{r}: passes")));
         let mut rows = Vec::new();
         for (level, at) in &sweep.levels {
             let mut row = vec![level.clone(), at.len().to_string()];
-            for m in &metrics {
+            for m in self.metrics {
                 let values: Vec<f64> =
                     at.iter().filter_map(|c| c.results.as_ref()?.metrics.get(m).map(|v| v.1)).collect();
                 let spread = Spread::of(&values, None);
                 row.push(spread.map(|s| number(s.mean)).unwrap_or_default());
                 row.push(spread.and_then(|s| s.deviation).map(number).unwrap_or_default());
             }
-            for r in &requirements {
+            for r in self.requirements {
                 let verdicts: Vec<bool> =
                     at.iter().filter_map(|c| c.results.as_ref()?.verdicts.get(r).map(|v| v.pass)).collect();
                 row.push(format!("{} of {}", verdicts.iter().filter(|&&p| p).count(), verdicts.len()));
             }
             rows.push(row);
         }
-        table(&mut html, &header, &rows);
+        table(html, &header, &rows);
         let stem = format!("s{}-{}", k + 1, slug(&sweep.column));
         if sweep.numeric {
-            for m in &metrics {
-                let file = out.join(format!("{stem}-{}.svg", slug(m)));
+            for m in self.metrics {
+                let file = self.out.join(format!("{stem}-{}.svg", slug(m)));
                 metric_plot(&file, sweep, m)?;
-                image(&mut html, &file, &format!("{m} against {}", sweep.title));
+                image(html, &file, &format!("{m} against {}", sweep.title));
             }
         }
-        for m in &curve_metrics {
-            for file in curve_plots(&out, &format!("{stem}-curves-{}", slug(m)), sweep, m)? {
-                image(&mut html, &file, &format!("transmissibility of {m} by {}", sweep.title));
+        for m in curve_metrics {
+            for file in curve_plots(self.out, &format!("{stem}-curves-{}", slug(m)), sweep, m)? {
+                image(html, &file, &format!("transmissibility of {m} by {}", sweep.title));
             }
         }
+        Ok(())
     }
-
-    html.push_str("<h2>Every case</h2>\n");
-    table(&mut html, &header, &rows);
-    let failed: BTreeMap<i64, &str> = cases.iter().filter_map(|c| Some((c.id, c.message.as_deref()?))).collect();
-    if !failed.is_empty() {
-        let _ = writeln!(html, "<p>{} cases failed; their messages are in the last column.</p>", failed.len());
-    }
-    html.push_str("</body>\n</html>\n");
-    let page = out.join("index.html");
-    write(&page, html.as_bytes())?;
-    remove_stale_plots(&out, &html);
-    Ok(page)
 }

@@ -9,9 +9,9 @@ use std::sync::{mpsc, Mutex};
 use std::time::Instant;
 
 use super::expand::{search_case_id, Case};
-use super::file::{Campaign, Factor};
+use super::file::{Campaign, Factor, Search};
 use super::metrics::{judge, measure, value};
-use super::store::{CaseRecord, CaseResults, OverRealisations, SearchRecord, Store};
+use super::store::{CaseError, CaseRecord, CaseResults, OverRealisations, SearchRecord, Store};
 use super::{CampaignError, SystemCatalogue};
 use crate::fmu::read_description;
 use crate::{Algorithm, CsvWriter, FmuCache, History, Observer, Options, Setting, Simulation, System};
@@ -84,12 +84,10 @@ impl Baselines {
     }
 
     /// The baseline a case is compared with: none for a baseline case (its own).
-    pub fn of(&self, case: &Case) -> Result<Option<&Baseline>, String> {
+    pub fn of(&self, case: &Case) -> Result<Option<&Baseline>, CaseError> {
         match case.baseline {
             None => Ok(None),
-            Some(id) => {
-                self.0.get(&id).map(Some).ok_or_else(|| format!("the results of baseline case {id} are missing"))
-            }
+            Some(id) => self.0.get(&id).map(Some).ok_or(CaseError::MissingBaseline(id)),
         }
     }
 }
@@ -112,10 +110,8 @@ impl<'a> Runner<'a> {
     /// Without a baseline, the case is its own (as the baseline case is).
     pub fn run(&self, case: &Case, baseline: Option<&Baseline>) -> CaseRecord {
         let begin = Instant::now();
-        let outcome =
-            std::panic::catch_unwind(AssertUnwindSafe(|| self.evaluate(case, baseline))).unwrap_or_else(|payload| {
-                Err(format!("internal error (a bug; please report it): {}", panic_text(payload)))
-            });
+        let outcome = std::panic::catch_unwind(AssertUnwindSafe(|| self.evaluate(case, baseline)))
+            .unwrap_or_else(|payload| Err(CaseError::Internal(panic_text(payload))));
         record(case, outcome, begin.elapsed().as_secs_f64())
     }
 
@@ -128,7 +124,7 @@ impl<'a> Runner<'a> {
         }
     }
 
-    fn evaluate(&self, case: &Case, baseline: Option<&Baseline>) -> Result<CaseResults, String> {
+    fn evaluate(&self, case: &Case, baseline: Option<&Baseline>) -> Result<CaseResults, CaseError> {
         let campaign = self.campaign;
         let options = Options {
             start: campaign.start,
@@ -150,19 +146,21 @@ impl<'a> Runner<'a> {
             // The runner keeps the cores busy with cases, one thread each.
             threads: 1,
         };
-        let mut simulation = Simulation::with_fmus(self.system, &options, self.cache).map_err(|e| e.to_string())?;
+        let simulation_failed = |e: crate::CosimError| CaseError::Simulation(e.to_string());
+        let mut simulation = Simulation::with_fmus(self.system, &options, self.cache).map_err(simulation_failed)?;
         let sampling_frequency = 1.0 / (simulation.step_size() * campaign.record_every as f64);
         let mut history = History { names: simulation.recorded_names.clone(), ..History::default() };
-        simulation.run(&mut history, &mut |_| {}).map_err(|e| e.to_string())?;
+        simulation.run(&mut history, &mut |_| {}).map_err(simulation_failed)?;
         drop(simulation);
         if let Some(folder) = &self.histories {
-            write_history(&folder.join(format!("case-{}.csv", case.id)), &history).map_err(|e| e.to_string())?;
+            write_history(&folder.join(format!("case-{}.csv", case.id)), &history)
+                .map_err(|e| CaseError::History(e.to_string()))?;
         }
 
         let mut results = CaseResults::default();
         let mut raw = BTreeMap::new();
         for metric in &campaign.metrics {
-            let measured = measure(metric, &history, sampling_frequency)?;
+            let measured = measure(metric, &history, sampling_frequency).map_err(CaseError::Evaluation)?;
             raw.insert(metric.name.clone(), measured.raw);
             if let Some(curve) = measured.curve {
                 results.curves.insert(metric.name.clone(), curve);
@@ -182,23 +180,24 @@ impl<'a> Runner<'a> {
         let mut values = BTreeMap::new();
         for metric in &campaign.metrics {
             let measured = raw[&metric.name];
-            let v = value(metric, measured, reference_raw)?;
+            let v = value(metric, measured, reference_raw).map_err(CaseError::Evaluation)?;
             values.insert(metric.name.clone(), v);
             results.metrics.insert(metric.name.clone(), (measured, v));
         }
         let reference_values = baseline.map_or(&values, |b| &b.values);
         for requirement in &campaign.requirements {
-            results.verdicts.insert(requirement.name.clone(), judge(requirement, &values, reference_values)?);
+            let verdict = judge(requirement, &values, reference_values).map_err(CaseError::Evaluation)?;
+            results.verdicts.insert(requirement.name.clone(), verdict);
         }
         Ok(results)
     }
 }
 
 /// The record of a finished case.
-fn record(case: &Case, outcome: Result<CaseResults, String>, wall_seconds: f64) -> CaseRecord {
+fn record(case: &Case, outcome: Result<CaseResults, CaseError>, wall_seconds: f64) -> CaseRecord {
     CaseRecord {
         id: case.id,
-        kind: case.kind.name().into(),
+        kind: case.kind,
         label: case.label.clone(),
         columns: case.columns.clone(),
         outcome,
@@ -465,16 +464,15 @@ fn run_all(runner: &Runner, cases: &[Case], baselines: &Baselines, jobs: usize) 
         .into_iter()
         .zip(cases)
         .map(|(slot, case)| {
-            slot.into_inner().unwrap_or_else(|poisoned| poisoned.into_inner()).unwrap_or_else(|| {
-                record(case, Err("internal error (a bug; please report it): the run left no record".into()), 0.0)
-            })
+            slot.into_inner()
+                .unwrap_or_else(|poisoned| poisoned.into_inner())
+                .unwrap_or_else(|| record(case, Err(CaseError::Internal("the run left no record".into())), 0.0))
         })
         .collect()
 }
 
-/// The boundary of a search's requirement by bisection. The requirement must pass at one end
-/// of the bracket and fail at the other; the bracket then halves, keeping that so, until it is
-/// no wider than the tolerance. The boundary reported is the passing end.
+/// The boundary of a search's requirement by bisection ([`bisect_bracket`]), each value
+/// evaluated by running the system.
 ///
 /// A search over realisations runs every realisation at each value (on up to `jobs` threads),
 /// and a value passes when the requirement passes in at least `fraction` of them: the
@@ -490,20 +488,129 @@ pub fn bisect(
     let campaign = runner.campaign;
     let search = &campaign.searches[s];
     let runs = campaign.runs_per_evaluation(s);
-    // The fewest passing runs that make a value pass.
-    let needed = match search.fraction {
+    let needed = needed_passes(search.fraction, runs);
+    let mut evaluations = 0;
+    let mut passing = |value: f64| {
+        let evaluation = SearchEvaluation { runner, search: s, index: evaluations, value, runs };
+        evaluations += 1;
+        evaluation.passing_runs(baselines, evaluated, jobs, record)
+    };
+    let outcome = bisect_bracket(search, runs, needed, &mut passing);
+    let over = match (search.fraction, runs > 1, &outcome) {
+        (Some(fraction), true, Ok(bracket)) => Some(OverRealisations {
+            realisations: runs,
+            passing_count: bracket.passing_count,
+            failing_count: bracket.failing_count,
+            fraction,
+        }),
+        _ => None,
+    };
+    SearchRecord {
+        name: search.name.clone(),
+        parameter: search.parameter.to_string(),
+        outcome: outcome.map(|b| (b.passing_end, b.failing_end)),
+        evaluations: evaluations * runs,
+        over,
+    }
+}
+
+/// The fewest of `runs` passing runs that make a value pass: all of them, or with a
+/// `fraction` of realisations at least that fraction (and at least one).
+pub fn needed_passes(fraction: Option<f64>, runs: usize) -> usize {
+    match fraction {
+        // The small allowance keeps 0.3 of 10 at 3 although 0.3 * 10 rounds above 3.
         Some(fraction) if runs > 1 => ((fraction * runs as f64) - 1e-9).ceil().max(1.0) as usize,
         _ => runs,
-    };
-    let mut evaluations = 0;
-    // How many runs pass at `value`.
-    let mut passing = |value: f64, evaluations: &mut usize| -> Result<usize, String> {
-        let k = *evaluations;
-        *evaluations += 1;
-        let cases: Vec<Case> = (0..runs).map(|r| campaign.search_case(s, k, r, value)).collect();
+    }
+}
+
+/// The final bracket of a bisection: its passing and failing ends, and how many runs passed
+/// at each.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Bracket {
+    pub passing_end: f64,
+    pub failing_end: f64,
+    pub passing_count: usize,
+    pub failing_count: usize,
+}
+
+/// Bisection on the search's bracket: `passing(value)` says how many of `runs` runs pass at a
+/// value, and a value passes with `needed` of them. The requirement must pass at one end of
+/// the bracket and fail at the other; the bracket then halves, keeping that so, until it is no
+/// wider than the tolerance. An evaluation's error ends the search, naming the value.
+pub fn bisect_bracket(
+    search: &Search,
+    runs: usize,
+    needed: usize,
+    passing: &mut dyn FnMut(f64) -> Result<usize, String>,
+) -> Result<Bracket, String> {
+    let mut count_at = |value: f64| passing(value).map_err(|e| format!("at {} = {value}: {e}", search.parameter));
+    let at_low = count_at(search.low)?;
+    let at_high = count_at(search.high)?;
+    let (low_passes, high_passes) = (at_low >= needed, at_high >= needed);
+    if low_passes == high_passes {
+        let counted = if runs > 1 {
+            format!(
+                " (it passes in {at_low} of {runs} realisations at {}, in {at_high} at {}; a value passes with {needed})",
+                search.low, search.high
+            )
+        } else {
+            String::new()
+        };
+        return Err(format!(
+            "requirement {} {} at both ends of [{}, {}]: the bracket holds no boundary{counted}",
+            search.requirement,
+            if low_passes { "passes" } else { "fails" },
+            search.low,
+            search.high
+        ));
+    }
+    // Invariant: the verdict at `low` is `low_passes`, at `high` the other.
+    let (mut low, mut high) = (search.low, search.high);
+    let (mut count_low, mut count_high) = (at_low, at_high);
+    while high - low > search.tolerance {
+        let middle = 0.5 * (low + high);
+        let count = count_at(middle)?;
+        if (count >= needed) == low_passes {
+            (low, count_low) = (middle, count);
+        } else {
+            (high, count_high) = (middle, count);
+        }
+    }
+    Ok(if low_passes {
+        Bracket { passing_end: low, failing_end: high, passing_count: count_low, failing_count: count_high }
+    } else {
+        Bracket { passing_end: high, failing_end: low, passing_count: count_high, failing_count: count_low }
+    })
+}
+
+/// One evaluation of a search: its runs (one per realisation) at one value.
+struct SearchEvaluation<'r, 'a> {
+    runner: &'r Runner<'a>,
+    search: usize,
+    /// The how-manieth evaluation of the search (it names the runs' case ids).
+    index: usize,
+    value: f64,
+    runs: usize,
+}
+
+impl SearchEvaluation<'_, '_> {
+    /// How many runs pass at the value: the ones `evaluated` knows (a resumed search) are not
+    /// run again; each new one is handed to `record`, which stops the search by returning false.
+    fn passing_runs(
+        &self,
+        baselines: &Baselines,
+        evaluated: &HashMap<i64, Result<bool, String>>,
+        jobs: usize,
+        record: &mut dyn FnMut(CaseRecord) -> bool,
+    ) -> Result<usize, String> {
+        let campaign = self.runner.campaign;
+        let requirement = &campaign.searches[self.search].requirement;
+        let cases: Vec<Case> =
+            (0..self.runs).map(|r| campaign.search_case(self.search, self.index, r, self.value)).collect();
         let known: Vec<Option<Result<bool, String>>> = cases.iter().map(|c| evaluated.get(&c.id).cloned()).collect();
         let todo: Vec<Case> = cases.iter().zip(&known).filter(|(_, k)| k.is_none()).map(|(c, _)| c.clone()).collect();
-        let mut fresh = run_all(runner, &todo, baselines, jobs).into_iter();
+        let mut fresh = run_all(self.runner, &todo, baselines, jobs).into_iter();
         let mut count = 0;
         let mut failure = None;
         for (case, known) in cases.iter().zip(known) {
@@ -512,8 +619,8 @@ pub fn bisect(
                 None => {
                     let Some(result) = fresh.next() else { return Err("the run was stopped".into()) };
                     let pass = match &result.outcome {
-                        Ok(r) => Ok(r.verdicts.get(&search.requirement).is_some_and(|v| v.pass)),
-                        Err(message) => Err(message.clone()),
+                        Ok(r) => Ok(r.verdicts.get(requirement).is_some_and(|v| v.pass)),
+                        Err(error) => Err(error.to_string()),
                     };
                     if !record(result) {
                         return Err("the run was stopped".into());
@@ -524,70 +631,12 @@ pub fn bisect(
             match pass {
                 Ok(pass) => count += usize::from(pass),
                 Err(message) if failure.is_none() => {
-                    failure = Some(if runs > 1 { format!("{}: {message}", case.label) } else { message })
+                    failure = Some(if self.runs > 1 { format!("{}: {message}", case.label) } else { message })
                 }
                 Err(_) => {}
             }
         }
         failure.map_or(Ok(count), Err)
-    };
-    let mut counts = (0, 0);
-    let outcome = (|| -> Result<(f64, f64), String> {
-        let at_low = passing(search.low, &mut evaluations)
-            .map_err(|e| format!("at {} = {}: {e}", search.parameter, search.low))?;
-        let at_high = passing(search.high, &mut evaluations)
-            .map_err(|e| format!("at {} = {}: {e}", search.parameter, search.high))?;
-        let (low_passes, high_passes) = (at_low >= needed, at_high >= needed);
-        if low_passes == high_passes {
-            let counted = if runs > 1 {
-                format!(
-                    " (it passes in {at_low} of {runs} realisations at {}, in {at_high} at {}; a value passes with {needed})",
-                    search.low, search.high
-                )
-            } else {
-                String::new()
-            };
-            return Err(format!(
-                "requirement {} {} at both ends of [{}, {}]: the bracket holds no boundary{counted}",
-                search.requirement,
-                if low_passes { "passes" } else { "fails" },
-                search.low,
-                search.high
-            ));
-        }
-        // Invariant: the verdict at `low` is `low_passes`, at `high` the other.
-        let (mut low, mut high) = (search.low, search.high);
-        let (mut count_low, mut count_high) = (at_low, at_high);
-        while high - low > search.tolerance {
-            let middle = 0.5 * (low + high);
-            let count =
-                passing(middle, &mut evaluations).map_err(|e| format!("at {} = {middle}: {e}", search.parameter))?;
-            if (count >= needed) == low_passes {
-                (low, count_low) = (middle, count);
-            } else {
-                (high, count_high) = (middle, count);
-            }
-        }
-        Ok(if low_passes {
-            counts = (count_low, count_high);
-            (low, high)
-        } else {
-            counts = (count_high, count_low);
-            (high, low)
-        })
-    })();
-    let over = match (search.fraction, runs > 1, &outcome) {
-        (Some(fraction), true, Ok(_)) => {
-            Some(OverRealisations { realisations: runs, passing_count: counts.0, failing_count: counts.1, fraction })
-        }
-        _ => None,
-    };
-    SearchRecord {
-        name: search.name.clone(),
-        parameter: search.parameter.to_string(),
-        outcome,
-        evaluations: evaluations * runs,
-        over,
     }
 }
 
@@ -596,5 +645,98 @@ fn panic_text(payload: Box<dyn std::any::Any + Send>) -> String {
     match payload.downcast::<String>() {
         Ok(text) => *text,
         Err(payload) => payload.downcast_ref::<&str>().map_or_else(|| "unknown panic".into(), |s| (*s).to_owned()),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::VariablePath;
+
+    fn search(low: f64, high: f64, tolerance: f64) -> Search {
+        Search {
+            name: "edge".into(),
+            parameter: VariablePath::parse("controller.gain").unwrap(),
+            low,
+            high,
+            tolerance,
+            requirement: "quiet".into(),
+            overrides: Default::default(),
+            baseline: None,
+            fraction: None,
+        }
+    }
+
+    #[test]
+    fn the_needed_passes_are_the_fraction_rounded_up() {
+        assert_eq!(needed_passes(None, 10), 10);
+        assert_eq!(needed_passes(Some(0.5), 1), 1);
+        assert_eq!(needed_passes(Some(0.5), 10), 5);
+        assert_eq!(needed_passes(Some(0.3), 10), 3);
+        assert_eq!(needed_passes(Some(0.55), 10), 6);
+        assert_eq!(needed_passes(Some(0.01), 10), 1);
+        assert_eq!(needed_passes(Some(1.0), 20), 20);
+    }
+
+    /// A requirement that passes below 0.3 finds 0.3 within the tolerance, from either side,
+    /// with the passing end on the passing side, in the evaluations `most_evaluations` counts.
+    #[test]
+    fn bisection_brackets_the_boundary_within_the_tolerance() {
+        for passes_below in [true, false] {
+            let s = search(0.0, 1.0, 1e-3);
+            let mut evaluations = 0;
+            let mut passing = |x: f64| {
+                evaluations += 1;
+                Ok(usize::from((x < 0.3) == passes_below))
+            };
+            let bracket = bisect_bracket(&s, 1, 1, &mut passing).unwrap();
+            assert!((bracket.passing_end - bracket.failing_end).abs() <= 1e-3);
+            assert!(bracket.passing_end.min(bracket.failing_end) <= 0.3);
+            assert!(bracket.passing_end.max(bracket.failing_end) >= 0.3);
+            assert_eq!(bracket.passing_end < 0.3, passes_below);
+            assert_eq!((bracket.passing_count, bracket.failing_count), (1, 0));
+            // Both ends, then one per halving of 1 to 1e-3: 2 + ceil(log2(1000)) = 12.
+            assert_eq!(evaluations, 12);
+        }
+    }
+
+    #[test]
+    fn over_realisations_a_value_passes_with_the_needed_count() {
+        // Of 4 realisations, 4 - floor(4 x) pass at x: with 2 needed, the boundary is x = 0.75.
+        let s = search(0.0, 1.0, 1e-4);
+        let mut passing = |x: f64| Ok(4 - ((4.0 * x).floor() as usize).min(4));
+        let bracket = bisect_bracket(&s, 4, 2, &mut passing).unwrap();
+        assert!(bracket.passing_end < 0.75 && bracket.failing_end >= 0.75 && bracket.failing_end - 0.75 <= 1e-4);
+        assert_eq!((bracket.passing_count, bracket.failing_count), (2, 1));
+    }
+
+    #[test]
+    fn a_bracket_without_a_boundary_and_a_failed_evaluation_are_refused_by_name() {
+        let s = search(0.0, 1.0, 0.1);
+        let refused = bisect_bracket(&s, 1, 1, &mut |_| Ok(1)).unwrap_err();
+        assert_eq!(refused, "requirement quiet passes at both ends of [0, 1]: the bracket holds no boundary");
+        let refused = bisect_bracket(&s, 3, 2, &mut |_| Ok(0)).unwrap_err();
+        assert!(
+            refused.contains("fails at both ends") && refused.contains("it passes in 0 of 3 realisations at 0"),
+            "{refused}"
+        );
+        let mut calls = 0;
+        let mut failing_in_the_middle = |x: f64| {
+            calls += 1;
+            if calls == 3 {
+                Err("the FMU refused".to_string())
+            } else {
+                Ok(usize::from(x < 0.3))
+            }
+        };
+        let refused = bisect_bracket(&s, 1, 1, &mut failing_in_the_middle).unwrap_err();
+        assert_eq!(refused, "at controller.gain = 0.5: the FMU refused");
+    }
+
+    #[test]
+    fn a_caught_panic_keeps_its_message() {
+        assert_eq!(panic_text(Box::new("a &str")), "a &str");
+        assert_eq!(panic_text(Box::new(String::from("a String"))), "a String");
+        assert_eq!(panic_text(Box::new(42)), "unknown panic");
     }
 }

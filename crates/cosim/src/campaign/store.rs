@@ -10,6 +10,7 @@ use std::path::{Path, PathBuf};
 
 use rusqlite::{params, Connection, OptionalExtension};
 
+use super::expand::CaseKind;
 use super::metrics::{Curve, Envelope, Verdict};
 use super::CampaignError;
 
@@ -55,12 +56,11 @@ CREATE TABLE IF NOT EXISTS searches (
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct CaseRecord {
     pub id: i64,
-    /// baseline, case or search.
-    pub kind: String,
+    pub kind: CaseKind,
     pub label: String,
     pub columns: Vec<(String, String)>,
-    /// Err: why the case failed.
-    pub outcome: Result<CaseResults, String>,
+    /// Err: why the case failed (stored as its text).
+    pub outcome: Result<CaseResults, CaseError>,
     pub wall_seconds: f64,
     /// The id of the baseline case it was compared with.
     #[serde(default)]
@@ -78,11 +78,31 @@ pub struct CaseResults {
     pub envelopes: BTreeMap<String, Envelope>,
 }
 
+/// Why a case failed. The store keeps its text, which is all a case read back from it has.
+#[derive(Debug, Clone, PartialEq, thiserror::Error, serde::Serialize, serde::Deserialize)]
+pub enum CaseError {
+    /// The master refused the case or failed running it: a value an FMU refuses, a failed step.
+    #[error("{0}")]
+    Simulation(String),
+    /// Its recorded histories could not be written (`histories = true`).
+    #[error("{0}")]
+    History(String),
+    /// A metric or a requirement cannot be evaluated on what the case recorded.
+    #[error("{0}")]
+    Evaluation(String),
+    /// The baseline case it is compared with has no results.
+    #[error("the results of baseline case {0} are missing")]
+    MissingBaseline(i64),
+    /// A panic in the master or a model, caught: a bug.
+    #[error("internal error (a bug; please report it): {0}")]
+    Internal(String),
+}
+
 /// A case as the database holds it.
 #[derive(Debug, Clone, PartialEq)]
 pub struct StoredCase {
     pub id: i64,
-    pub kind: String,
+    pub kind: CaseKind,
     pub label: String,
     pub done: bool,
     pub message: Option<String>,
@@ -412,11 +432,11 @@ impl Store {
         let tx = self.connection.unchecked_transaction().map_err(|e| self.fail(e))?;
         let (status, message) = match &case.outcome {
             Ok(_) => ("done", None),
-            Err(message) => ("failed", Some(message.as_str())),
+            Err(error) => ("failed", Some(error.to_string())),
         };
         tx.execute(
             "INSERT INTO cases (id, kind, label, status, message, wall_seconds, baseline) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7)",
-            params![case.id, case.kind, case.label, status, message, case.wall_seconds, case.baseline],
+            params![case.id, case.kind.name(), case.label, status, message, case.wall_seconds, case.baseline],
         )
         .map_err(|e| self.fail(e))?;
         for (position, (name, value)) in case.columns.iter().enumerate() {
@@ -570,6 +590,10 @@ impl Store {
             .map_err(|e| self.fail(e))?;
         let mut cases = Vec::with_capacity(heads.len());
         for (id, kind, label, status, message, wall_seconds, baseline) in heads {
+            let kind = kind.parse::<CaseKind>().map_err(|reason| CampaignError::Store {
+                path: self.path.clone(),
+                reason: format!("case {id}: {reason}"),
+            })?;
             let columns = values
                 .query_map([id], |r| Ok((r.get::<_, String>(0)?, r.get::<_, String>(1)?)))
                 .map_err(|e| self.fail(e))?
@@ -668,7 +692,8 @@ pub fn table_of(cases: &[StoredCase]) -> (Vec<String>, Vec<Vec<String>>) {
         .map(|case| {
             let results = case.results.as_ref().unwrap_or(&empty);
             let status = if case.done { "done" } else { "failed" };
-            let mut row = vec![case.id.to_string(), case.kind.clone(), case.label.clone(), status.to_string()];
+            let mut row =
+                vec![case.id.to_string(), case.kind.name().to_string(), case.label.clone(), status.to_string()];
             row.extend(value_names.iter().map(|(_, n)| {
                 case.columns.iter().find(|(name, _)| name == n).map(|(_, v)| v.clone()).unwrap_or_default()
             }));
@@ -687,4 +712,188 @@ pub fn table_of(cases: &[StoredCase]) -> (Vec<String>, Vec<Vec<String>>) {
         })
         .collect();
     (header, rows)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A fresh folder for one test.
+    fn folder(name: &str) -> PathBuf {
+        let folder = std::env::temp_dir().join(format!("mvms-store-{}-{name}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&folder);
+        folder
+    }
+
+    fn done_case(id: i64) -> CaseRecord {
+        let mut results = CaseResults::default();
+        results.metrics.insert("level".into(), (0.5, -6.02));
+        results.verdicts.insert("quiet".into(), Verdict { pass: true, margin: 1.25 });
+        results.curves.insert("t".into(), Curve { frequency: vec![0.5, 1.0], magnitude_db: vec![-3.0, -9.5] });
+        let envelope = Envelope { time: vec![0.0, 0.5], low: vec![-1.0, -2.0], high: vec![1.0, 2.0], limit: Some(3.0) };
+        results.envelopes.insert("level".into(), envelope);
+        CaseRecord {
+            id,
+            kind: CaseKind::Grid,
+            label: format!("c.p={id}"),
+            // Not in alphabetical order: the store keeps the factors' order.
+            columns: vec![("c.p".into(), id.to_string()), ("b.q".into(), "x".into())],
+            outcome: Ok(results),
+            wall_seconds: 0.25,
+            baseline: Some(0),
+        }
+    }
+
+    #[test]
+    fn a_case_reads_back_as_it_was_written_and_a_failed_one_keeps_its_reason() {
+        let dir = folder("round-trip");
+        let store = Store::open(&dir, "d1", "text", false).unwrap();
+        let baseline = CaseRecord {
+            id: 0,
+            kind: CaseKind::Baseline,
+            label: "baseline".into(),
+            columns: Vec::new(),
+            outcome: Err(CaseError::MissingBaseline(7)),
+            wall_seconds: 0.0,
+            baseline: None,
+        };
+        store.insert_case(&baseline).unwrap();
+        let case = done_case(3);
+        store.insert_case(&case).unwrap();
+        let finished = store.finished().unwrap();
+        assert_eq!(finished, HashMap::from([(0, false), (3, true)]));
+        assert_eq!(store.results(0).unwrap(), Some(Err("the results of baseline case 7 are missing".into())));
+        assert_eq!(store.results(3).unwrap(), Some(Ok(case.outcome.clone().unwrap())));
+        assert_eq!(store.results(4).unwrap(), None);
+        let cases = store.cases().unwrap();
+        assert_eq!(cases.len(), 2);
+        let stored = &cases[1];
+        assert_eq!((stored.id, stored.kind, stored.label.as_str(), stored.done), (3, CaseKind::Grid, "c.p=3", true));
+        assert_eq!(stored.columns, case.columns);
+        assert_eq!(stored.results.as_ref(), case.outcome.as_ref().ok());
+        assert_eq!((stored.wall_seconds, stored.baseline), (0.25, Some(0)));
+        assert_eq!(cases[0].message.as_deref(), Some("the results of baseline case 7 are missing"));
+        // A case is written once: a second write of the same id is refused, and changes nothing.
+        assert!(store.insert_case(&case).is_err());
+        assert_eq!(store.cases().unwrap(), cases);
+        drop(store);
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn the_table_has_the_factors_in_their_order_then_metrics_and_verdicts() {
+        let dir = folder("table");
+        let store = Store::open(&dir, "d1", "text", false).unwrap();
+        store.insert_case(&done_case(1)).unwrap();
+        let (header, rows) = store.table().unwrap();
+        assert_eq!(
+            header,
+            [
+                "case",
+                "kind",
+                "label",
+                "status",
+                "c.p",
+                "b.q",
+                "level",
+                "quiet.pass",
+                "quiet.margin",
+                "wall_seconds",
+                "message"
+            ]
+        );
+        assert_eq!(rows, vec![vec!["1", "case", "c.p=1", "done", "1", "x", "-6.02", "true", "1.25", "0.25", ""]]);
+        drop(store);
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn another_campaign_file_another_layout_and_a_rebuilt_fmu_are_refused() {
+        let dir = folder("refusals");
+        let store = Store::open(&dir, "d1", "text", false).unwrap();
+        store.record_fmus(&[("a.fmu".into(), "{1}".into(), "A".into())]).unwrap();
+        store.record_fmus(&[("a.fmu".into(), "{1}".into(), "A".into())]).unwrap();
+        let refused = store.record_fmus(&[("a.fmu".into(), "{2}".into(), "A".into())]).err().unwrap().to_string();
+        assert!(refused.contains("holds results of a.fmu with GUID {1}, which is now {2}"), "{refused}");
+        store.insert_case(&done_case(1)).unwrap();
+        drop(store);
+        let refused = Store::open(&dir, "d2", "text", false).err().unwrap().to_string();
+        assert!(refused.contains("another version of the campaign file (digest d1, the file now d2)"), "{refused}");
+        // --restart empties it for the new file.
+        let store = Store::open(&dir, "d2", "text", true).unwrap();
+        assert!(store.cases().unwrap().is_empty());
+        store.set_campaign_value("format", "1").unwrap();
+        drop(store);
+        let refused = Store::open(&dir, "d2", "text", false).err().unwrap().to_string();
+        assert!(refused.contains("holds results in layout 1; this build reads layout 2"), "{refused}");
+        let refused = Store::open_existing(&dir).err().unwrap().to_string();
+        assert!(refused.contains("layout 1"), "{refused}");
+        std::fs::remove_dir_all(&dir).unwrap();
+        let refused = Store::open_existing(&dir).err().unwrap().to_string();
+        assert!(refused.contains("does not exist (run the campaign first)"), "{refused}");
+    }
+
+    #[test]
+    fn one_writer_at_a_time_holds_the_folder() {
+        let dir = folder("lock");
+        let store = Store::open(&dir, "d1", "text", false).unwrap();
+        let refused = Store::open(&dir, "d1", "text", false).err().unwrap().to_string();
+        assert!(refused.contains(&format!("is in use by process {}", std::process::id())), "{refused}");
+        // A reader does not need the lock.
+        assert!(Store::open_existing(&dir).is_ok());
+        drop(store);
+        assert!(Store::open(&dir, "d1", "text", false).is_ok());
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn a_damaged_curve_or_envelope_is_refused_naming_the_case_and_the_metric() {
+        let dir = folder("damage");
+        let store = Store::open(&dir, "d1", "text", false).unwrap();
+        store.insert_case(&done_case(5)).unwrap();
+        store.connection.execute("UPDATE curves SET magnitude_db = x'0102030405' WHERE case_id = 5", []).unwrap();
+        let refused = store.cases().err().unwrap().to_string();
+        assert!(refused.contains("case 5: the curve of metric t: its magnitudes: holds 5 bytes"), "{refused}");
+        store.connection.execute("DELETE FROM curves", []).unwrap();
+        let backwards = blob(&[1.0, 0.0]);
+        store.connection.execute("UPDATE envelopes SET time = ?1 WHERE case_id = 5", [backwards]).unwrap();
+        let refused = store.cases().err().unwrap().to_string();
+        assert!(refused.contains("case 5: the envelope of metric level: its times do not increase"), "{refused}");
+        drop(store);
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn searches_read_back_with_their_counts_over_realisations() {
+        let dir = folder("searches");
+        let store = Store::open(&dir, "d1", "text", false).unwrap();
+        let over = OverRealisations { realisations: 10, passing_count: 6, failing_count: 4, fraction: 0.5 };
+        let found = SearchRecord {
+            name: "b".into(),
+            parameter: "c.p".into(),
+            outcome: Ok((0.25, 0.26)),
+            evaluations: 40,
+            over: Some(over),
+        };
+        let failed = SearchRecord {
+            name: "a".into(),
+            parameter: "c.q".into(),
+            outcome: Err("why".into()),
+            evaluations: 2,
+            over: None,
+        };
+        store.insert_search(&found).unwrap();
+        store.insert_search(&failed).unwrap();
+        assert!(store.search_finished("a").unwrap() && !store.search_finished("c").unwrap());
+        // By name.
+        assert_eq!(store.searches().unwrap(), vec![failed, found]);
+        drop(store);
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn the_binomial_standard_error_is_sqrt_p_q_over_n() {
+        assert_eq!(OverRealisations::standard_error(5, 20), (0.25f64 * 0.75 / 20.0).sqrt());
+        assert_eq!(OverRealisations::standard_error(0, 20), 0.0);
+    }
 }

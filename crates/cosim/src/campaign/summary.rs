@@ -159,7 +159,7 @@ impl Spread {
 #[derive(Debug, Clone)]
 pub struct DesignPoint<'a> {
     /// baseline, case or search.
-    pub kind: String,
+    pub kind: super::expand::CaseKind,
     /// The cases' label without the realisation.
     pub label: String,
     /// The factor values, without the realisations' column.
@@ -188,7 +188,7 @@ pub fn design_points<'a>(cases: &'a [StoredCase], layout: &Layout) -> Vec<Design
     let realisation = layout.realisations.as_ref();
     let mut points: Vec<DesignPoint<'a>> = Vec::new();
     // (kind, label or id, columns) -> the point's index.
-    type Key = (String, String, Vec<(String, String)>);
+    type Key = (super::expand::CaseKind, String, Vec<(String, String)>);
     let mut index: std::collections::HashMap<Key, usize> = Default::default();
     for case in cases {
         let is_realisation = |name: &String| realisation.is_some_and(|r| &r.column == name);
@@ -203,10 +203,10 @@ pub fn design_points<'a>(cases: &'a [StoredCase], layout: &Layout) -> Vec<Design
             _ => case.label.clone(),
         };
         // Without a realisation, a case is its own design point.
-        let key = (case.kind.clone(), if own.is_some() { label.clone() } else { case.id.to_string() }, columns.clone());
+        let key = (case.kind, if own.is_some() { label.clone() } else { case.id.to_string() }, columns.clone());
         let at = *index.entry(key).or_insert_with(|| {
             points.push(DesignPoint {
-                kind: case.kind.clone(),
+                kind: case.kind,
                 label,
                 columns,
                 cases: Vec::new(),
@@ -286,7 +286,7 @@ pub fn statistics_table(points: &[DesignPoint]) -> (Vec<String>, Vec<Vec<String>
     let rows = points
         .iter()
         .map(|point| {
-            let mut row = vec![point.kind.clone(), point.label.clone()];
+            let mut row = vec![point.kind.name().to_string(), point.label.clone()];
             row.extend(columns.iter().map(|c| point.value_of(c).unwrap_or_default().to_string()));
             row.extend([point.cases.len().to_string(), point.failed().to_string()]);
             for m in &metrics {
@@ -325,7 +325,7 @@ mod tests {
         results.metrics.insert("m".into(), (value, value));
         StoredCase {
             id,
-            kind: "case".into(),
+            kind: crate::campaign::expand::CaseKind::Grid,
             label: format!("g=1, ground.seed={seed}"),
             done: true,
             message: None,
