@@ -7,29 +7,37 @@
 //! transfers. Time is counted in integer nanoseconds, as libcosim counts it, so the instants
 //! passed to the FMUs are libcosim's to the bit.
 
+mod algorithms;
 pub mod archive;
 pub mod campaign;
+mod experiment;
 pub mod fmu;
+mod loading;
 mod observers;
 mod order;
 mod parallel;
 pub mod scratch;
 pub mod ssd;
 mod values;
+mod wiring;
 pub mod xml;
 
+pub use experiment::Experiment;
+use experiment::NANOSECONDS;
+pub use loading::FmuCache;
 pub use observers::{CsvWriter, History, Observer};
 pub use values::{parse_value, Value};
 
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
-use std::sync::Arc;
 
-use fmi2_schema::{Causality, ValueType};
-use fmu::{Fmu, Instance, ScalarVariable};
+use fmi2_schema::ValueType;
+use fmu::Instance;
+use loading::instantiate;
 use order::Graph;
 use ssd::{SsdError, SystemStructure};
 use values::assign_values;
+use wiring::{index_of, recording, Channels, Lookup, Route, Wiring};
 
 /// Why a system cannot be loaded, set up or run. Every message names the file or the
 /// component and variable concerned.
@@ -212,93 +220,6 @@ pub fn refuse_overwriting(output: &Path, option: &str, inputs: &[PathBuf]) -> Re
     }
 }
 
-/// The connected or recorded variables of one component, by type, with one buffer each so
-/// that one fmi2Get/Set call moves them all.
-#[derive(Default)]
-struct Channels {
-    real: (Vec<u32>, Vec<f64>),
-    integer: (Vec<u32>, Vec<i32>),
-    boolean: (Vec<u32>, Vec<i32>),
-    /// For messages: the name of each Real, in order.
-    real_names: Vec<String>,
-    /// The slot of each value reference already added, by type.
-    slots: HashMap<(ValueType, u32), usize>,
-}
-
-impl Channels {
-    /// The index of `v` in its type's buffer, added if new.
-    fn slot(&mut self, v: &ScalarVariable) -> (ValueType, usize) {
-        let (list, kind) = match v.value_type {
-            ValueType::Real => (&mut self.real.0, ValueType::Real),
-            ValueType::Boolean => (&mut self.boolean.0, ValueType::Boolean),
-            _ => (&mut self.integer.0, ValueType::Integer),
-        };
-        if let Some(&i) = self.slots.get(&(kind, v.value_reference)) {
-            return (kind, i);
-        }
-        self.slots.insert((kind, v.value_reference), list.len());
-        list.push(v.value_reference);
-        match kind {
-            ValueType::Real => {
-                self.real.1.push(0.0);
-                self.real_names.push(v.name.clone());
-            }
-            ValueType::Boolean => self.boolean.1.push(0),
-            _ => self.integer.1.push(0),
-        }
-        (kind, list.len() - 1)
-    }
-
-    fn value(&self, (kind, i): (ValueType, usize)) -> f64 {
-        match kind {
-            ValueType::Real => self.real.1[i],
-            ValueType::Boolean => f64::from(self.boolean.1[i]),
-            _ => f64::from(self.integer.1[i]),
-        }
-    }
-
-    fn read(&mut self, instance: &mut Instance) -> Result<(), CosimError> {
-        if !self.real.0.is_empty() {
-            instance.get_real(&self.real.0, &mut self.real.1)?;
-        }
-        if !self.integer.0.is_empty() {
-            instance.get_integer(&self.integer.0, &mut self.integer.1)?;
-        }
-        if !self.boolean.0.is_empty() {
-            instance.get_boolean(&self.boolean.0, &mut self.boolean.1)?;
-        }
-        Ok(())
-    }
-
-    fn write(&self, instance: &mut Instance) -> Result<(), CosimError> {
-        if !self.real.0.is_empty() {
-            instance.set_real(&self.real.0, &self.real.1)?;
-        }
-        if !self.integer.0.is_empty() {
-            instance.set_integer(&self.integer.0, &self.integer.1)?;
-        }
-        if !self.boolean.0.is_empty() {
-            instance.set_boolean(&self.boolean.0, &self.boolean.1)?;
-        }
-        Ok(())
-    }
-
-    /// The first Real that is not finite.
-    fn non_finite(&self) -> Option<(&str, f64)> {
-        self.real.1.iter().position(|v| !v.is_finite()).map(|i| (self.real_names[i].as_str(), self.real.1[i]))
-    }
-}
-
-/// One connection, resolved to buffer slots: y = factor x + offset.
-struct Route {
-    from: (usize, (ValueType, usize)),
-    to: (usize, (ValueType, usize)),
-    factor: f64,
-    offset: f64,
-}
-
-const NANOSECONDS: f64 = 1e9;
-
 /// A system instantiated and initialised, ready to step.
 pub struct Simulation {
     names: Vec<String>,
@@ -323,19 +244,11 @@ pub struct Simulation {
     step_ns: i64,
     steps: u64,
     record_every: u64,
+    /// The recorded points are the means over each interval of `record_every` steps
+    /// ([`observers::IntervalMean`]).
     record_mean: bool,
     threads: usize,
     row: Vec<f64>,
-    /// The sums of the points since the last row, when recording means.
-    sums: Vec<f64>,
-}
-
-fn seconds_to_ns(what: &str, seconds: f64) -> Result<i64, CosimError> {
-    let ns = (seconds * NANOSECONDS).round();
-    if !seconds.is_finite() || ns.abs() > 9.0e18 {
-        return Err(CosimError::Wiring(format!("{what} = {seconds} s is not a time this master counts")));
-    }
-    Ok(ns as i64)
 }
 
 impl Simulation {
@@ -399,7 +312,6 @@ impl Simulation {
             record_mean: options.record_mean,
             threads: options.threads.max(1),
             row: Vec::new(),
-            sums: Vec::new(),
         };
         simulation.propagate_initial_outputs()?;
         for instance in &mut simulation.instances {
@@ -443,20 +355,7 @@ impl Simulation {
 
     /// Carries connection r's output to its input; returns whether the input's value changed.
     fn route(&mut self, r: usize) -> bool {
-        let route = &self.routes[r];
-        let x = self.outputs[route.from.0].value(route.from.1);
-        let target = &mut self.inputs[route.to.0];
-        let (kind, i) = route.to.1;
-        match kind {
-            ValueType::Real => {
-                let y = route.factor * x + route.offset;
-                let changed = target.real.1[i].to_bits() != y.to_bits();
-                target.real.1[i] = y;
-                changed
-            }
-            ValueType::Boolean => std::mem::replace(&mut target.boolean.1[i], x as i32) != x as i32,
-            _ => std::mem::replace(&mut target.integer.1[i], x as i32) != x as i32,
-        }
+        self.routes[r].carry(&self.outputs, &mut self.inputs)
     }
 
     /// Initial outputs travel along every chain of the structure, through the outputs that
@@ -513,45 +412,9 @@ impl Simulation {
         Ok(())
     }
 
-    /// One Gauss-Seidel step: each component in turn, its new outputs passed on at once.
-    fn gauss_seidel_step(&mut self, time: f64, step: f64, reached: f64) -> Result<(), CosimError> {
-        for i in 0..self.order.len() {
-            let k = self.order[i];
-            self.instances[k].do_step(time, step)?;
-            self.read_outputs(k, Some(reached))?;
-            for j in 0..self.routes_from[k].len() {
-                self.route(self.routes_from[k][j]);
-            }
-            for j in 0..self.targets_of[k].len() {
-                let target = self.targets_of[k][j];
-                self.inputs[target].write(&mut self.instances[target])?;
-            }
-        }
-        Ok(())
-    }
-
     fn sample(&mut self, k: u64, observer: &mut dyn Observer) -> Result<(), CosimError> {
         self.read_row(k)?;
         observer.record(self.time(k), &self.row)
-    }
-
-    /// Adds point k to the sums, and at every `record_every`-th point records their mean
-    /// (each point of the interval (t - interval, t] counted once).
-    fn accumulate(&mut self, k: u64, observer: &mut dyn Observer) -> Result<(), CosimError> {
-        self.read_row(k)?;
-        self.sums.resize(self.row.len(), 0.0);
-        for (sum, &value) in self.sums.iter_mut().zip(&self.row) {
-            *sum += value;
-        }
-        if k.is_multiple_of(self.record_every) {
-            let count = self.record_every as f64;
-            for (value, sum) in self.row.iter_mut().zip(self.sums.iter_mut()) {
-                *value = *sum / count;
-                *sum = 0.0;
-            }
-            observer.record(self.time(k), &self.row)?;
-        }
-        Ok(())
     }
 
     /// The recorded values at point k into `row`, refusing a value that is not finite.
@@ -583,6 +446,21 @@ impl Simulation {
     pub fn run(&mut self, observer: &mut dyn Observer, progress: &mut dyn FnMut(f64)) -> Result<(), CosimError> {
         self.sample(0, observer)?;
         self.transfer(Some(self.time(0)))?;
+        if self.means_recorded() {
+            // Every point after the first goes into the means.
+            let mut means = observers::IntervalMean::new(observer, self.record_every as usize);
+            self.run_steps(&mut means, progress)
+        } else {
+            self.run_steps(observer, progress)
+        }
+    }
+
+    fn means_recorded(&self) -> bool {
+        self.record_mean && self.record_every > 1
+    }
+
+    /// Steps 1 to the last, on this thread or on lanes.
+    fn run_steps(&mut self, observer: &mut dyn Observer, progress: &mut dyn FnMut(f64)) -> Result<(), CosimError> {
         let parallel = self.algorithm == Algorithm::Jacobi && self.threads > 1 && self.instances.len() > 1;
         if !parallel {
             self.run_serial(1, self.steps, None, observer, progress)?;
@@ -623,26 +501,13 @@ impl Simulation {
         progress: &mut dyn FnMut(f64),
     ) -> Result<f64, CosimError> {
         let (mut timed_steps, mut wall) = (0u64, 0.0);
+        let algorithm = self.algorithm.stepping();
         for k in first..=last {
-            let (time, step) = (self.time(k - 1), self.step_size());
             let timed = costs.is_some() && k > parallel::WARM_UP_STEPS;
             let begin = timed.then(std::time::Instant::now);
-            match self.algorithm {
-                Algorithm::Jacobi => {
-                    for (c, instance) in self.instances.iter_mut().enumerate() {
-                        let started = timed.then(std::time::Instant::now);
-                        instance.do_step(time, step)?;
-                        if let (Some(costs), Some(started)) = (costs.as_deref_mut(), started) {
-                            costs[c] += started.elapsed().as_secs_f64();
-                        }
-                    }
-                }
-                Algorithm::GaussSeidel => self.gauss_seidel_step(time, step, self.time(k))?,
-            }
+            algorithm.step(self, k, if timed { costs.as_deref_mut() } else { None })?;
             self.after_step(k, observer)?;
-            if self.algorithm == Algorithm::Jacobi {
-                self.transfer(Some(self.time(k)))?;
-            }
+            algorithm.after_recording(self, k)?;
             progress(self.time(k));
             if let Some(begin) = begin {
                 wall += begin.elapsed().as_secs_f64();
@@ -655,9 +520,7 @@ impl Simulation {
     /// What follows the step to point k: as libcosim's observers, the values right after the
     /// step, before any input moves.
     fn after_step(&mut self, k: u64, observer: &mut dyn Observer) -> Result<(), CosimError> {
-        if self.record_mean && self.record_every > 1 {
-            self.accumulate(k, observer)
-        } else if k.is_multiple_of(self.record_every) {
+        if self.means_recorded() || k.is_multiple_of(self.record_every) {
             self.sample(k, observer)
         } else {
             Ok(())
@@ -735,207 +598,44 @@ impl Simulation {
     }
 }
 
-/// Start, step and number of steps, in libcosim's integer nanoseconds.
-pub struct Experiment {
-    start: f64,
-    start_ns: i64,
-    step_ns: i64,
-    steps: u64,
-}
+#[cfg(test)]
+mod tests {
+    use super::*;
 
-impl Experiment {
-    fn of(system: &System, options: &Options) -> Result<Experiment, CosimError> {
-        let structure = &system.structure;
-        let start = options.start.or(structure.start_time).unwrap_or(0.0);
-        let stop = options.stop.or(structure.stop_time).ok_or_else(|| {
-            CosimError::Wiring(format!(
-                "{}: no stop time (the SSD's DefaultExperiment gives none); give --stop",
-                system.path.display()
-            ))
-        })?;
-        let step = options.step.or(structure.step_size).ok_or_else(|| {
-            CosimError::Wiring(format!(
-                "{}: no step size (the SSD has no FixedStepAlgorithm annotation); give --step",
-                system.path.display()
-            ))
-        })?;
-        let (start_ns, step_ns, steps) = Experiment::count(start, stop, step)?;
-        Ok(Experiment { start, start_ns, step_ns, steps })
-    }
-
-    /// The start and the step in nanoseconds, and the number of steps from start to stop, as
-    /// the master counts them (what a campaign's check asks too).
-    pub fn count(start: f64, stop: f64, step: f64) -> Result<(i64, i64, u64), CosimError> {
-        let (start_ns, stop_ns, step_ns) =
-            (seconds_to_ns("start", start)?, seconds_to_ns("stop", stop)?, seconds_to_ns("step", step)?);
-        if step_ns <= 0 {
-            return Err(CosimError::Wiring(format!("the step {step} s is not a positive number of nanoseconds")));
+    #[test]
+    fn a_variable_path_is_component_dot_variable_split_at_the_first_dot() {
+        let path = VariablePath::parse("plant.f_c_ACT_VB_L_+X").unwrap();
+        assert_eq!((path.component.as_str(), path.variable.as_str()), ("plant", "f_c_ACT_VB_L_+X"));
+        // A variable's own name may hold dots (structured names): only the first one splits.
+        assert_eq!(VariablePath::parse("c.a.b").unwrap().variable, "a.b");
+        assert_eq!(path.to_string(), "plant.f_c_ACT_VB_L_+X");
+        for bad in ["plant", ".y", "plant.", ""] {
+            let refused = VariablePath::parse(bad).unwrap_err().to_string();
+            assert_eq!(refused, format!("\"{bad}\" is not Component.variable"));
         }
-        if stop_ns < start_ns {
-            return Err(CosimError::Wiring(format!("the stop time {stop} s is before the start {start} s")));
-        }
-        if (stop_ns - start_ns) % step_ns != 0 {
-            return Err(CosimError::Wiring(format!(
-                "from {start} s to {stop} s is not a whole number of steps of {step} s"
-            )));
-        }
-        Ok((start_ns, step_ns, ((stop_ns - start_ns) / step_ns) as u64))
-    }
-}
-
-fn index_of(names: &[String], index: &HashMap<&str, usize>, name: &str, what: &str) -> Result<usize, CosimError> {
-    index.get(name).copied().ok_or_else(|| {
-        // A system of thousands of components is named by its first few.
-        let shown: Vec<&str> = names.iter().take(12).map(String::as_str).collect();
-        let more =
-            if names.len() > shown.len() { format!(" and {} more", names.len() - shown.len()) } else { String::new() };
-        CosimError::Wiring(format!("{what}: the system has no component {name} (it has {}{more})", shown.join(", ")))
-    })
-}
-
-/// One instance per component; a file that several components use is loaded once.
-fn instantiate(
-    names: &[String],
-    sources: &[PathBuf],
-    quiet: bool,
-    cache: &FmuCache,
-) -> Result<Vec<Instance>, CosimError> {
-    let mut instances = Vec::with_capacity(names.len());
-    for (name, source) in names.iter().zip(sources) {
-        instances.push(Instance::new(&cache.load(source)?, name, quiet)?);
-    }
-    Ok(instances)
-}
-
-/// Loaded FMUs by file, shared between simulations (and threads). An FMU that may be
-/// instantiated only once per process is loaded afresh for each use instead: each copy is
-/// unpacked into its own folder, so its library is a library of its own.
-#[derive(Default)]
-pub struct FmuCache {
-    loaded: std::sync::Mutex<HashMap<PathBuf, Arc<Fmu>>>,
-}
-
-impl FmuCache {
-    pub fn load(&self, path: &Path) -> Result<Arc<Fmu>, CosimError> {
-        if let Some(fmu) = self.loaded.lock().map_err(|_| CosimError::Poisoned)?.get(path) {
-            return Ok(fmu.clone());
-        }
-        let fmu = Fmu::load(path)?;
-        if !fmu.description.instantiate_once {
-            self.loaded.lock().map_err(|_| CosimError::Poisoned)?.insert(path.to_path_buf(), fmu.clone());
-        }
-        Ok(fmu)
-    }
-}
-
-/// Finds components and their variables, with messages that name them.
-struct Lookup<'a> {
-    names: &'a [String],
-    index: &'a HashMap<&'a str, usize>,
-    fmus: Vec<Arc<Fmu>>,
-}
-
-impl Lookup<'_> {
-    fn component(&self, name: &str, what: &str) -> Result<usize, CosimError> {
-        index_of(self.names, self.index, name, what)
     }
 
-    fn variable(&self, component: usize, name: &str) -> Result<ScalarVariable, CosimError> {
-        let fmu = &self.fmus[component];
-        fmu.description.variable(name).cloned().ok_or_else(|| {
-            CosimError::Wiring(format!(
-                "component {} ({}) has no variable {name}",
-                self.names[component],
-                fmu.path.file_name().map(|f| f.to_string_lossy().into_owned()).unwrap_or_default()
-            ))
-        })
+    #[test]
+    fn a_setting_is_a_path_and_a_value_around_the_first_equals_sign() {
+        let s = Setting::parse(" skyhook.g = 824.83 ").unwrap();
+        assert_eq!((s.target.to_string(), s.value.as_str()), ("skyhook.g".to_string(), "824.83"));
+        assert_eq!(Setting::parse("c.mode=a=b").unwrap().value, "a=b");
+        assert!(Setting::parse("skyhook.g").unwrap_err().to_string().contains("is not Component.variable=value"));
+        assert!(Setting::parse("g=1").unwrap_err().to_string().contains("\"g\" is not Component.variable"));
     }
-}
 
-/// The connections checked against the FMUs and resolved to buffer slots.
-struct Wiring {
-    outputs: Vec<Channels>,
-    inputs: Vec<Channels>,
-    routes: Vec<Route>,
-    /// Each driven input, with the connection that drives it (as shown in messages).
-    connected_inputs: HashMap<(usize, u32), String>,
-}
-
-impl Wiring {
-    fn of(lookup: &Lookup, structure: &SystemStructure) -> Result<Wiring, CosimError> {
-        let count = lookup.names.len();
-        let mut wiring = Wiring {
-            outputs: (0..count).map(|_| Channels::default()).collect(),
-            inputs: (0..count).map(|_| Channels::default()).collect(),
-            routes: Vec::new(),
-            connected_inputs: HashMap::new(),
-        };
-        for c in &structure.connections {
-            let shown = format!("{}.{} -> {}.{}", c.start_element, c.start_connector, c.end_element, c.end_connector);
-            let (from, to) = (lookup.component(&c.start_element, &shown)?, lookup.component(&c.end_element, &shown)?);
-            let (output, input) = (lookup.variable(from, &c.start_connector)?, lookup.variable(to, &c.end_connector)?);
-            let refuse = |why: String| Err(CosimError::Wiring(format!("connection {shown}: {why}")));
-            if output.causality != Causality::Output {
-                return refuse(format!("{}.{} is {}, not an output", c.start_element, output.name, output.causality));
-            }
-            if input.causality != Causality::Input {
-                return refuse(format!("{}.{} is {}, not an input", c.end_element, input.name, input.causality));
-            }
-            if !output.value_type.connects_to(input.value_type) || output.value_type == ValueType::String {
-                return refuse(format!("a {} output cannot drive a {} input", output.value_type, input.value_type));
-            }
-            if output.value_type != ValueType::Real && (c.factor != 1.0 || c.offset != 0.0) {
-                return refuse("a linear transformation applies to Real connections only".into());
-            }
-            if let Some(earlier) = wiring.connected_inputs.insert((to, input.value_reference), shown.clone()) {
-                return refuse(format!("{}.{} is already driven by {earlier}", c.end_element, input.name));
-            }
-            wiring.routes.push(Route {
-                from: (from, wiring.outputs[from].slot(&output)),
-                to: (to, wiring.inputs[to].slot(&input)),
-                factor: c.factor,
-                offset: c.offset,
-            });
-        }
-        Ok(wiring)
+    #[test]
+    fn an_output_that_is_an_input_under_another_name_is_refused() {
+        let folder = std::env::temp_dir().join(format!("mvms-cosim-lib-{}", std::process::id()));
+        std::fs::create_dir_all(folder.join("sub")).unwrap();
+        let input = folder.join("system.ssd");
+        std::fs::write(&input, "").unwrap();
+        let same = folder.join("sub/../system.ssd");
+        assert!(same_file(&input, &same));
+        let refused = refuse_overwriting(&same, "--output", std::slice::from_ref(&input)).unwrap_err().to_string();
+        assert!(refused.contains("--output names") && refused.contains("which this run reads"), "{refused}");
+        // A file that does not exist yet is no input.
+        assert!(refuse_overwriting(&folder.join("run.csv"), "--output", &[input]).is_ok());
+        std::fs::remove_dir_all(&folder).unwrap();
     }
-}
-
-type RecordSlots = Vec<(usize, (ValueType, usize))>;
-
-/// The recorded variables (default: every connected output): their names, per-component
-/// buffers and slots.
-fn recording(
-    lookup: &Lookup,
-    structure: &SystemStructure,
-    options: &Options,
-) -> Result<(Vec<VariablePath>, Vec<Channels>, RecordSlots), CosimError> {
-    let wanted: Vec<VariablePath> = match &options.record {
-        Some(list) => list.clone(),
-        None => {
-            let mut all = Vec::new();
-            let mut seen = std::collections::HashSet::new();
-            for c in &structure.connections {
-                if seen.insert((c.start_element.as_str(), c.start_connector.as_str())) {
-                    all.push(VariablePath { component: c.start_element.clone(), variable: c.start_connector.clone() });
-                }
-            }
-            all
-        }
-    };
-    let mut asked = std::collections::HashSet::new();
-    if let Some(twice) = wanted.iter().find(|p| !asked.insert(*p)) {
-        return Err(CosimError::Wiring(format!("--record {twice} is asked for twice")));
-    }
-    let mut recorded: Vec<Channels> = (0..lookup.names.len()).map(|_| Channels::default()).collect();
-    let mut slots = Vec::with_capacity(wanted.len());
-    for p in &wanted {
-        let component = lookup.component(&p.component, &format!("--record {p}"))?;
-        let v = lookup.variable(component, &p.variable)?;
-        if v.value_type == ValueType::String {
-            return Err(CosimError::Wiring(format!("--record {p}: String variables cannot be recorded")));
-        }
-        slots.push((component, recorded[component].slot(&v)));
-    }
-    Ok((wanted, recorded, slots))
 }

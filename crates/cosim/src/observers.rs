@@ -29,6 +29,44 @@ impl Observer for History {
     }
 }
 
+/// Hands `inner` the mean of every `every` points it is given, at the time of the last: each
+/// point of the interval (t - every h, t] counted once (`mvms simulate --record-mean`,
+/// docs/simulate.md). Points left over at the end of a run, fewer than `every`, are dropped.
+pub struct IntervalMean<'a> {
+    inner: &'a mut dyn Observer,
+    every: usize,
+    count: usize,
+    sums: Vec<f64>,
+    means: Vec<f64>,
+}
+
+impl<'a> IntervalMean<'a> {
+    pub fn new(inner: &'a mut dyn Observer, every: usize) -> Self {
+        IntervalMean { inner, every: every.max(1), count: 0, sums: Vec::new(), means: Vec::new() }
+    }
+}
+
+impl Observer for IntervalMean<'_> {
+    fn record(&mut self, time: f64, values: &[f64]) -> Result<(), CosimError> {
+        self.sums.resize(values.len(), 0.0);
+        for (sum, &value) in self.sums.iter_mut().zip(values) {
+            *sum += value;
+        }
+        self.count += 1;
+        if self.count < self.every {
+            return Ok(());
+        }
+        let count = self.every as f64;
+        self.means.clear();
+        for sum in &mut self.sums {
+            self.means.push(*sum / count);
+            *sum = 0.0;
+        }
+        self.count = 0;
+        self.inner.record(time, &self.means)
+    }
+}
+
 /// Writes the recorded values as CSV: `time`, then one column per variable named
 /// `Component.variable` (quoted, and guarded against spreadsheet formulas, as `io::csv` does);
 /// every number in the shortest form that reads back to the same bits.
@@ -133,5 +171,25 @@ mod tests {
             assert_eq!(line.parse::<f64>().unwrap().to_bits(), v.to_bits(), "{line}");
             assert!(line.len() < 26, "{line}");
         }
+    }
+
+    #[test]
+    fn the_interval_mean_hands_on_the_mean_of_each_interval_at_its_end() {
+        let mut history = History::default();
+        {
+            let mut means = IntervalMean::new(&mut history, 3);
+            for k in 1..=7 {
+                let x = k as f64;
+                means.record(0.1 * x, &[x, x * x]).unwrap();
+            }
+        }
+        // (1 + 2 + 3) / 3, (4 + 5 + 6) / 3; (1 + 4 + 9) / 3, (16 + 25 + 36) / 3; the seventh
+        // point opens an interval that never closes.
+        assert_eq!(history.time, vec![0.1 * 3.0, 0.1 * 6.0]);
+        assert_eq!(history.columns, vec![vec![2.0, 5.0], vec![14.0 / 3.0, 77.0 / 3.0]]);
+        // An interval of one point is the point itself.
+        let mut every = History::default();
+        IntervalMean::new(&mut every, 1).record(1.0, &[4.5]).unwrap();
+        assert_eq!(every.columns, vec![vec![4.5]]);
     }
 }

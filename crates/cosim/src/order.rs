@@ -10,7 +10,8 @@ use fmi2_schema::Causality;
 
 use super::fmu::{self, Fmu};
 use super::ssd::SystemStructure;
-use super::{CosimError, Lookup};
+use super::wiring::Lookup;
+use super::CosimError;
 
 /// A variable of one component: (component, position in its FMU's description).
 pub(crate) type Node = (usize, usize);

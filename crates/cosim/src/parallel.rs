@@ -21,7 +21,8 @@
 use std::sync::atomic::{AtomicPtr, AtomicU64, Ordering};
 use std::sync::Mutex;
 
-use super::{Channels, CosimError, Instance};
+use super::wiring::Channels;
+use super::{CosimError, Instance};
 
 /// How many steps run on one thread first, each component's step timed after the first
 /// [`WARM_UP_STEPS`], to split them.

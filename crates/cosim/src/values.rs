@@ -8,7 +8,8 @@ use fmi2_schema::ValueType;
 
 use super::fmu::{self, Instance, ScalarVariable};
 use super::ssd::{self, ParameterValue, SystemStructure};
-use super::{CosimError, Lookup, Options, VariablePath};
+use super::wiring::Lookup;
+use super::{CosimError, Options, VariablePath};
 
 /// Sets the values, each later one winning: the SSD's bindings, the parameter sets, the
 /// settings (which may not name a connected input).
