@@ -445,3 +445,99 @@ pub fn c_header(spec: &ModelSpec) -> Result<String, DescribeError> {
     text.push_str(&format!("\n#endif /* {prefix}_H */\n"));
     Ok(text)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use quick_xml::events::Event;
+
+    /// The attributes of every element called `name`, in document order, read with quick-xml's
+    /// event reader (not the serialiser that wrote them).
+    fn elements(xml: &str, name: &str) -> Vec<std::collections::HashMap<String, String>> {
+        let mut reader = quick_xml::Reader::from_str(xml);
+        let mut found = Vec::new();
+        loop {
+            match reader.read_event().unwrap() {
+                Event::Start(e) | Event::Empty(e) if e.name().as_ref() == name.as_bytes() => {
+                    found.push(
+                        e.attributes()
+                            .map(|a| {
+                                let a = a.unwrap();
+                                let key = String::from_utf8(a.key.as_ref().to_vec()).unwrap();
+                                (key, a.unescape_value().unwrap().into_owned())
+                            })
+                            .collect(),
+                    );
+                }
+                Event::Eof => return found,
+                _ => {}
+            }
+        }
+    }
+
+    /// Every description: spellings the schema crate reads, value references of the table, and
+    /// a ModelStructure whose outputs are the outputs and depend on inputs only (FMI 2.0 2.2.8).
+    #[test]
+    fn every_description_has_a_model_structure_of_its_outputs_on_its_inputs() {
+        for spec in crate::models::catalogue() {
+            let xml = model_description(spec).unwrap();
+            let variables = elements(&xml, "ScalarVariable");
+            let table = (spec.variables)();
+            assert_eq!(variables.len(), table.len(), "{}", spec.identifier);
+            let mut causalities = Vec::new();
+            for (v, declared) in variables.iter().zip(table.variables()) {
+                assert_eq!(v["name"], declared.name);
+                assert_eq!(v["valueReference"], declared.vr.to_string());
+                let causality: fmi2_schema::Causality = v["causality"].parse().unwrap();
+                let _: fmi2_schema::Variability = v["variability"].parse().unwrap();
+                causalities.push(causality);
+            }
+            let unknowns = elements(&xml, "Unknown");
+            let outputs: Vec<usize> =
+                (0..causalities.len()).filter(|&k| causalities[k] == fmi2_schema::Causality::Output).collect();
+            // Outputs, then InitialUnknowns: the same outputs, without dependencies.
+            assert_eq!(unknowns.len(), 2 * outputs.len(), "{}", spec.identifier);
+            for (unknown, &k) in unknowns.iter().zip(&outputs) {
+                assert_eq!(unknown["index"], (k + 1).to_string());
+                for index in unknown["dependencies"].split_whitespace() {
+                    let on: usize = index.parse().unwrap();
+                    assert_eq!(causalities[on - 1], fmi2_schema::Causality::Input, "{}: {unknown:?}", spec.identifier);
+                }
+            }
+            for (unknown, &k) in unknowns[outputs.len()..].iter().zip(&outputs) {
+                assert_eq!(unknown["index"], (k + 1).to_string());
+                assert!(!unknown.contains_key("dependencies"));
+            }
+        }
+    }
+
+    #[test]
+    fn each_model_has_its_own_stable_guid_and_is_found_by_it() {
+        let mut seen = std::collections::HashSet::new();
+        for spec in crate::models::catalogue() {
+            let g = guid(spec).unwrap();
+            assert_eq!(g, guid(spec).unwrap());
+            // {8-4-4-4-12} hexadecimal, version 5.
+            let parts: Vec<&str> = g.trim_matches(|c| c == '{' || c == '}').split('-').collect();
+            assert_eq!(parts.iter().map(|p| p.len()).collect::<Vec<_>>(), [8, 4, 4, 4, 12], "{g}");
+            assert!(parts[2].starts_with('5'), "{g}");
+            assert!(seen.insert(g.clone()), "{g} twice");
+            assert_eq!(find_by_guid(&g).map(|s| s.identifier), Some(spec.identifier));
+            assert!(model_description(spec).unwrap().contains(&format!("guid=\"{g}\"")));
+        }
+        assert!(find_by_guid("{00000000-0000-5000-8000-000000000000}").is_none());
+    }
+
+    #[test]
+    fn c_names_are_upper_case_with_signs_spelt_out() {
+        assert_eq!(c_name("f_c_ACT_VB_L_+X-Y"), "F_C_ACT_VB_L_PXMY");
+        assert_eq!(c_name("seismometer1.x"), "SEISMOMETER1_X");
+        let header = c_header(&crate::models::skyhook_feedback::SPEC).unwrap();
+        assert!(header.contains("#define SKYHOOKFEEDBACK_VR_G "));
+        assert!(header.starts_with("/*") && header.trim_end().ends_with("#endif /* SKYHOOKFEEDBACK_H */"));
+        // No description can close a comment early: one `*/` per line, at its end.
+        for line in header.lines().filter(|l| l.starts_with("#define SKYHOOKFEEDBACK_VR_")) {
+            assert_eq!(line.matches("*/").count(), 1, "{line}");
+        }
+    }
+}

@@ -432,3 +432,145 @@ pub fn is_boolean(kind: &Kind) -> bool {
 pub fn is_string(_: &Kind) -> bool {
     false
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::models::skyhook_feedback::{vr, SPEC};
+
+    /// A SkyhookFeedback instance without a logger callback.
+    fn instance() -> Instance {
+        let logger = Logger::new(None, std::ptr::null_mut(), "skyhook", false);
+        Instance::new(&SPEC, "{guid}".into(), None, logger).unwrap()
+    }
+
+    fn stepping() -> Instance {
+        let mut i = instance();
+        i.setup_experiment(0.0, None).unwrap();
+        i.enter_initialization_mode().unwrap();
+        i.exit_initialization_mode().unwrap();
+        i
+    }
+
+    fn message(result: CallResult) -> String {
+        result.err().map(|r| r.message).unwrap_or_else(|| "accepted".into())
+    }
+
+    /// A value as the instance holds it (fmi2GetReal is not allowed before initialisation).
+    fn held(i: &Instance, v: ValueReference) -> f64 {
+        i.values.get(v)
+    }
+
+    fn real(i: &mut Instance, v: ValueReference) -> f64 {
+        let mut out = [0.0];
+        i.get("fmi2GetReal", &[v], &mut out, is_real, |x| x).unwrap();
+        out[0]
+    }
+
+    #[test]
+    fn calls_outside_their_phase_are_refused_and_change_nothing() {
+        let mut i = instance();
+        assert!(message(i.do_step(0.0, 1e-3)).starts_with("fmi2DoStep"));
+        assert!(message(i.exit_initialization_mode()).starts_with("fmi2ExitInitializationMode"));
+        assert_eq!(i.phase, Phase::Instantiated);
+        let mut i = stepping();
+        assert!(message(i.setup_experiment(0.0, None)).starts_with("fmi2SetupExperiment"));
+        assert!(message(i.enter_initialization_mode()).starts_with("fmi2EnterInitializationMode"));
+        assert_eq!(i.phase, Phase::StepComplete);
+        i.terminate().unwrap();
+        assert!(message(i.do_step(0.0, 1e-3)).starts_with("fmi2DoStep"));
+    }
+
+    #[test]
+    fn an_experiment_needs_finite_times_in_order() {
+        let mut i = instance();
+        assert!(message(i.setup_experiment(f64::NAN, None)).contains("start time NaN is not finite"));
+        assert!(message(i.setup_experiment(1.0, Some(0.5))).contains("stop time 0.5 is before the start time 1"));
+        assert!(message(i.setup_experiment(1.0, Some(f64::NAN))).contains("stop time NaN"));
+        i.setup_experiment(1.0, Some(2.0)).unwrap();
+        assert_eq!(i.time(), 1.0);
+    }
+
+    #[test]
+    fn a_set_is_checked_whole_before_anything_is_stored() {
+        let mut i = instance();
+        let g = held(&i, vr::G);
+        // The second value is below xi's minimum: neither is stored.
+        let refused = message(i.set("fmi2SetReal", &[vr::G, vr::XI], &[1.0, -1.0], is_real));
+        assert!(refused.starts_with("fmi2SetReal: ") && refused.contains("xi"), "{refused}");
+        assert_eq!(held(&i, vr::G), g);
+        let refused = message(i.set("fmi2SetReal", &[vr::F_C], &[1.0], is_real));
+        assert_eq!(refused, "fmi2SetReal: f_c is an output and cannot be set");
+        let refused = message(i.set("fmi2SetReal", &[999], &[1.0], is_real));
+        assert!(refused.contains("unknown value reference 999 (this model has 0 to"), "{refused}");
+        let refused = message(i.set("fmi2SetInteger", &[vr::G], &[1.0], is_integer));
+        assert!(refused.contains("value reference") && refused.contains("is g, which is"), "{refused}");
+        // After initialisation, a fixed parameter is refused and a tunable one is taken.
+        let mut i = stepping();
+        let refused = message(i.set("fmi2SetReal", &[vr::XI], &[0.5], is_real));
+        assert!(refused.contains("xi is a fixed parameter"), "{refused}");
+        i.set("fmi2SetReal", &[vr::G], &[100.0], is_real).unwrap();
+        assert_eq!(real(&mut i, vr::G), 100.0);
+    }
+
+    #[test]
+    fn a_step_must_start_where_the_instance_is_and_advance_time() {
+        let mut i = stepping();
+        assert!(message(i.do_step(0.0, 0.0)).contains("communication step size 0 refused"));
+        assert!(message(i.do_step(0.0, f64::INFINITY)).contains("must be positive and finite"));
+        assert!(
+            message(i.do_step(0.5, 1e-3)).contains("communication point 0.5 s is out of sequence, the FMU is at 0 s")
+        );
+        i.do_step(0.0, 0.25).unwrap();
+        assert_eq!(i.time(), 0.25);
+        // A master's clock may be off by rounding, not by a skipped step.
+        i.do_step(0.25 + 1e-12, 0.25).unwrap();
+        assert!(message(i.do_step(0.75, 0.25)).contains("out of sequence"));
+        let mut late = stepping();
+        late.do_step(0.0, 1e9).unwrap();
+        assert!(message(late.do_step(1e9, 1e-9)).contains("below the resolution of the time"));
+    }
+
+    #[test]
+    fn a_snapshot_restores_the_instance_and_a_foreign_or_bad_one_is_refused() {
+        let mut i = stepping();
+        i.set("fmi2SetReal", &[vr::A_MEAS], &[1e-4], is_real).unwrap();
+        i.do_step(0.0, 0.01).unwrap();
+        let saved = i.snapshot().unwrap();
+        let at_snapshot = real(&mut i, vr::F_C);
+        for k in 1..10 {
+            i.do_step(0.01 * k as f64, 0.01).unwrap();
+        }
+        assert_ne!(real(&mut i, vr::F_C), at_snapshot);
+        i.restore(&saved).unwrap();
+        assert_eq!((i.time(), real(&mut i, vr::F_C)), (0.01, at_snapshot));
+        // The same steps again give the same bits.
+        let mut again = stepping();
+        again.set("fmi2SetReal", &[vr::A_MEAS], &[1e-4], is_real).unwrap();
+        again.do_step(0.0, 0.01).unwrap();
+        i.do_step(0.01, 0.01).unwrap();
+        again.do_step(0.01, 0.01).unwrap();
+        assert_eq!(real(&mut i, vr::F_C).to_bits(), real(&mut again, vr::F_C).to_bits());
+
+        let foreign = Snapshot { guid: "{other}".into(), ..saved.clone() };
+        assert!(message(i.restore(&foreign)).contains("belongs to a model with GUID {other}"));
+        let mut bad = saved.clone();
+        bad.values[vr::F_C as usize] = f64::NAN;
+        assert!(message(i.restore(&bad)).contains("output f_c = NaN is not finite"));
+        let backwards = Snapshot { time: -1.0, ..saved.clone() };
+        assert!(message(i.restore(&backwards)).contains("is not a finite time at or after its start"));
+        let short = Snapshot { values: vec![0.0], ..saved };
+        assert!(message(i.restore(&short)).contains("the state holds 1 variables"));
+        assert_eq!(i.time(), 0.02, "the refusals changed nothing");
+    }
+
+    #[test]
+    fn a_reset_returns_to_the_start_values() {
+        let mut i = stepping();
+        let g = real(&mut i, vr::G);
+        i.set("fmi2SetReal", &[vr::G], &[1.0], is_real).unwrap();
+        i.do_step(0.0, 0.1).unwrap();
+        i.reset().unwrap();
+        assert_eq!((i.phase, i.time(), held(&i, vr::G)), (Phase::Instantiated, 0.0, g));
+    }
+}

@@ -97,6 +97,12 @@ struct Pending {
     entries: BTreeMap<(Dof, Dof), (f64, usize)>,
 }
 
+/// Every DMIG matrix of a bulk-data or punch file's text; `origin` names it in errors.
+///
+/// # Errors
+/// [`MatrixFileError`] naming the line: a header or a column card that is malformed (a field
+/// that is not a number, a form or a type this reader does not take, a component out of 0 to
+/// 6), a column before its header, an entry given twice, a symmetric matrix with both triangles.
 pub fn parse(text: &str, origin: &str) -> Result<Vec<DmigMatrix>, MatrixFileError> {
     let mut pending: BTreeMap<String, Pending> = BTreeMap::new();
     let mut order: Vec<String> = Vec::new();
@@ -104,122 +110,154 @@ pub fn parse(text: &str, origin: &str) -> Result<Vec<DmigMatrix>, MatrixFileErro
         if !card.fields[0].eq_ignore_ascii_case("DMIG") {
             continue;
         }
-        let at = format!("line {}", card.line);
-        let err = |reason: String| MatrixFileError::format(origin, at.clone(), reason);
-        let field = |k: usize| card.fields.get(k).map(String::as_str).unwrap_or("");
-        let integer = |k: usize, what: &str| -> Result<u64, MatrixFileError> {
-            field(k)
-                .parse::<u64>()
-                .map_err(|_| err(format!("{what} \"{}\" (field {}) is not a non-negative integer", field(k), k + 1)))
-        };
-        let name = field(1).to_string();
+        let card = CardFields { card: &card, origin };
+        let name = card.field(1).to_string();
         if name.is_empty() {
-            return Err(err("a DMIG card without a matrix name".into()));
+            return Err(card.error("a DMIG card without a matrix name".into()));
         }
-        // Numbers that name a form or a component are small: one that does not fit is
-        // refused, not cut to its low bits.
-        let small = |k: usize, what: &str| -> Result<u32, MatrixFileError> {
-            let value = integer(k, what)?;
-            u32::try_from(value).map_err(|_| err(format!("{what} = {value} (field {}) is out of range", k + 1)))
-        };
-        if field(2) == "0" {
-            let form = small(3, "IFO")?;
-            if ![1, 2, 6, 9].contains(&form) {
-                return Err(err(format!("IFO = {form} is not supported (1 square, 2 or 9 rectangular, 6 symmetric)")));
-            }
-            let tin = integer(4, "TIN")?;
-            if tin != 1 && tin != 2 {
-                return Err(err(format!("TIN = {tin}: complex matrices are not supported (1 or 2, real)")));
-            }
-            let ncol = if field(8).is_empty() { 0 } else { integer(8, "NCOL")? };
-            if ncol > super::matrix::MAX_DIMENSION as u64 {
-                return Err(err(format!(
-                    "NCOL = {ncol} is more than the {} columns a reader accepts",
-                    super::matrix::MAX_DIMENSION
-                )));
-            }
-            let ncol = ncol as usize;
+        if card.field(2) == "0" {
             if pending.contains_key(&name) {
-                return Err(err(format!("matrix {name} has a second header")));
+                return Err(card.error(format!("matrix {name} has a second header")));
             }
             order.push(name.clone());
-            pending.insert(name, Pending { form, ncol, header_line: card.line, entries: BTreeMap::new() });
-            continue;
+            pending.insert(name, card.header()?);
+        } else {
+            let matrix = pending
+                .get_mut(&name)
+                .ok_or_else(|| card.error(format!("a column of matrix {name} before its header card")))?;
+            card.column(&name, matrix)?;
         }
-        let matrix =
-            pending.get_mut(&name).ok_or_else(|| err(format!("a column of matrix {name} before its header card")))?;
-        let column: Dof = (integer(2, "GJ")?, small(3, "CJ")?);
+    }
+    order.into_iter().map(|name| assemble(origin, &pending[&name], name)).collect()
+}
+
+/// One DMIG card and the checks of its fields.
+struct CardFields<'a> {
+    card: &'a Card,
+    origin: &'a str,
+}
+
+impl CardFields<'_> {
+    fn error(&self, reason: String) -> MatrixFileError {
+        MatrixFileError::format(self.origin, format!("line {}", self.card.line), reason)
+    }
+
+    fn field(&self, k: usize) -> &str {
+        self.card.fields.get(k).map(String::as_str).unwrap_or("")
+    }
+
+    fn integer(&self, k: usize, what: &str) -> Result<u64, MatrixFileError> {
+        self.field(k).parse::<u64>().map_err(|_| {
+            self.error(format!("{what} \"{}\" (field {}) is not a non-negative integer", self.field(k), k + 1))
+        })
+    }
+
+    /// Numbers that name a form or a component are small: one that does not fit is refused,
+    /// not cut to its low bits.
+    fn small(&self, k: usize, what: &str) -> Result<u32, MatrixFileError> {
+        let value = self.integer(k, what)?;
+        u32::try_from(value).map_err(|_| self.error(format!("{what} = {value} (field {}) is out of range", k + 1)))
+    }
+
+    /// A header card (GJ = 0): the matrix's form, type and column count.
+    fn header(&self) -> Result<Pending, MatrixFileError> {
+        let form = self.small(3, "IFO")?;
+        if ![1, 2, 6, 9].contains(&form) {
+            return Err(
+                self.error(format!("IFO = {form} is not supported (1 square, 2 or 9 rectangular, 6 symmetric)"))
+            );
+        }
+        let tin = self.integer(4, "TIN")?;
+        if tin != 1 && tin != 2 {
+            return Err(self.error(format!("TIN = {tin}: complex matrices are not supported (1 or 2, real)")));
+        }
+        let ncol = if self.field(8).is_empty() { 0 } else { self.integer(8, "NCOL")? };
+        if ncol > super::matrix::MAX_DIMENSION as u64 {
+            return Err(self.error(format!(
+                "NCOL = {ncol} is more than the {} columns a reader accepts",
+                super::matrix::MAX_DIMENSION
+            )));
+        }
+        Ok(Pending { form, ncol: ncol as usize, header_line: self.card.line, entries: BTreeMap::new() })
+    }
+
+    /// A column card: the groups (G, C, A, B) from field 6 on, each an entry of `matrix`.
+    fn column(&self, name: &str, matrix: &mut Pending) -> Result<(), MatrixFileError> {
+        let column: Dof = (self.integer(2, "GJ")?, self.small(3, "CJ")?);
         // Groups of (G, C, A, B) from field 6 (index 5) on.
         let mut k = 5;
         let mut groups = 0;
-        while k < card.fields.len() {
-            if field(k).is_empty() && field(k + 1).is_empty() && field(k + 2).is_empty() {
+        while k < self.card.fields.len() {
+            if self.field(k).is_empty() && self.field(k + 1).is_empty() && self.field(k + 2).is_empty() {
                 k += 4;
                 continue;
             }
-            let row: Dof = (integer(k, "G")?, small(k + 1, "C")?);
+            let row: Dof = (self.integer(k, "G")?, self.small(k + 1, "C")?);
             if row.1 > 6 || column.1 > 6 {
-                return Err(err(format!("component {} is not 0 to 6", row.1.max(column.1))));
+                return Err(self.error(format!("component {} is not 0 to 6", row.1.max(column.1))));
             }
-            let value = fortran_real(field(k + 2))
-                .ok_or_else(|| err(format!("A \"{}\" (field {}) is not a number", field(k + 2), k + 3)))?;
+            let value = fortran_real(self.field(k + 2))
+                .ok_or_else(|| self.error(format!("A \"{}\" (field {}) is not a number", self.field(k + 2), k + 3)))?;
             if !value.is_finite() {
-                return Err(err(format!("A = {value} is not finite")));
+                return Err(self.error(format!("A = {value} is not finite")));
             }
-            if matrix.entries.insert((column, row), (value, card.line)).is_some() {
-                return Err(err(format!("entry (row {row:?}, column {column:?}) of {name} is given twice")));
+            if matrix.entries.insert((column, row), (value, self.card.line)).is_some() {
+                return Err(self.error(format!("entry (row {row:?}, column {column:?}) of {name} is given twice")));
             }
             groups += 1;
             k += 4;
         }
         if groups == 0 {
-            return Err(err(format!("the column {column:?} of {name} has no entries")));
+            return Err(self.error(format!("the column {column:?} of {name} has no entries")));
+        }
+        Ok(())
+    }
+}
+
+/// A matrix from its cards: rows and columns indexed by the DoFs its entries name (square
+/// forms over the union of both; form 9 over the columns 1..NCOL), a symmetric form mirrored.
+fn assemble(origin: &str, p: &Pending, name: String) -> Result<DmigMatrix, MatrixFileError> {
+    let at = format!("line {}", p.header_line);
+    let row_set: BTreeSet<Dof> = p.entries.keys().map(|(_, r)| *r).collect();
+    let col_set: BTreeSet<Dof> = p.entries.keys().map(|(c, _)| *c).collect();
+    let (rows, cols): (Vec<Dof>, Vec<Dof>) = match p.form {
+        1 | 6 => {
+            let all: BTreeSet<Dof> = row_set.union(&col_set).copied().collect();
+            let all: Vec<Dof> = all.into_iter().collect();
+            (all.clone(), all)
+        }
+        9 => {
+            let cols: Vec<Dof> = (1..=p.ncol as u64).map(|j| (j, 0)).collect();
+            if let Some(bad) = col_set.iter().find(|c| c.0 == 0 || c.0 as usize > p.ncol) {
+                let reason = format!("{name}: column {} outside 1..NCOL = {}", bad.0, p.ncol);
+                return Err(MatrixFileError::format(origin, at, reason));
+            }
+            (row_set.into_iter().collect(), cols)
+        }
+        _ => (row_set.into_iter().collect(), col_set.into_iter().collect()),
+    };
+    let row_index: BTreeMap<Dof, usize> = rows.iter().enumerate().map(|(i, d)| (*d, i)).collect();
+    let col_index: BTreeMap<Dof, usize> = cols.iter().enumerate().map(|(i, d)| (*d, i)).collect();
+    super::matrix::check_dimensions(origin, &at, rows.len(), cols.len())?;
+    let mut matrix = Triplets::new(rows.len(), cols.len());
+    for ((c, r), (v, line)) in &p.entries {
+        let c9 = if p.form == 9 { (c.0, 0) } else { *c };
+        let (i, j) = (row_index[r], col_index[&c9]);
+        matrix.entries.push((i, j, *v));
+        if p.form == 6 && i != j {
+            if p.entries.contains_key(&(*r, *c)) {
+                return Err(MatrixFileError::format(
+                    origin,
+                    format!("line {line}"),
+                    format!(
+                        "{name} is symmetric (IFO 6) but gives both ({r:?}, {c:?}) and its mirror: give one triangle"
+                    ),
+                ));
+            }
+            matrix.entries.push((j, i, *v));
         }
     }
-    order
-        .into_iter()
-        .map(|name| {
-            let p = &pending[&name];
-            let at = format!("line {}", p.header_line);
-            let row_set: BTreeSet<Dof> = p.entries.keys().map(|(_, r)| *r).collect();
-            let col_set: BTreeSet<Dof> = p.entries.keys().map(|(c, _)| *c).collect();
-            let (rows, cols): (Vec<Dof>, Vec<Dof>) = match p.form {
-                1 | 6 => {
-                    let all: BTreeSet<Dof> = row_set.union(&col_set).copied().collect();
-                    let all: Vec<Dof> = all.into_iter().collect();
-                    (all.clone(), all)
-                }
-                9 => {
-                    let cols: Vec<Dof> = (1..=p.ncol as u64).map(|j| (j, 0)).collect();
-                    if let Some(bad) = col_set.iter().find(|c| c.0 == 0 || c.0 as usize > p.ncol) {
-                        return Err(MatrixFileError::format(origin, at, format!("{name}: column {} outside 1..NCOL = {}", bad.0, p.ncol)));
-                    }
-                    (row_set.into_iter().collect(), cols)
-                }
-                _ => (row_set.into_iter().collect(), col_set.into_iter().collect()),
-            };
-            let row_index: BTreeMap<Dof, usize> = rows.iter().enumerate().map(|(i, d)| (*d, i)).collect();
-            let col_index: BTreeMap<Dof, usize> = cols.iter().enumerate().map(|(i, d)| (*d, i)).collect();
-            super::matrix::check_dimensions(origin, &at, rows.len(), cols.len())?;
-            let mut matrix = Triplets::new(rows.len(), cols.len());
-            for ((c, r), (v, line)) in &p.entries {
-                let c9 = if p.form == 9 { (c.0, 0) } else { *c };
-                let (i, j) = (row_index[r], col_index[&c9]);
-                matrix.entries.push((i, j, *v));
-                if p.form == 6 && i != j {
-                    if p.entries.contains_key(&(*r, *c)) {
-                        return Err(MatrixFileError::format(
-                            origin,
-                            format!("line {line}"),
-                            format!("{name} is symmetric (IFO 6) but gives both ({r:?}, {c:?}) and its mirror: give one triangle"),
-                        ));
-                    }
-                    matrix.entries.push((j, i, *v));
-                }
-            }
-            Ok(DmigMatrix { name, form: p.form, rows, cols, matrix })
-        })
-        .collect()
+    Ok(DmigMatrix { name, form: p.form, rows, cols, matrix })
 }
 
 #[cfg(test)]

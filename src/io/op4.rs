@@ -298,15 +298,19 @@ fn parse_binary(bytes: &[u8], origin: &str, big_endian: bool) -> Result<Vec<Op4M
         if ncol < 0 || nrow == 0 {
             return Err(records.error(format!("{ncol} columns and {nrow} rows")));
         }
-        let bigmat = nrow < 0;
-        let words_per_value = if kind == 2 { 2 } else { 1 };
         super::matrix::check_dimensions(
             origin,
             &format!("record {}", records.record),
             nrow.unsigned_abs() as usize,
             ncol as usize,
         )?;
-        let mut matrix = Triplets::new(nrow.unsigned_abs() as usize, ncol as usize);
+        let mut matrix = BinaryMatrix {
+            matrix: Triplets::new(nrow.unsigned_abs() as usize, ncol as usize),
+            bigmat: nrow < 0,
+            double: kind == 2,
+            big_endian,
+            origin,
+        };
         loop {
             let record = records.next()?.ok_or_else(|| {
                 records.error(format!("the file ends inside matrix {name} (no closing column {})", ncol + 1))
@@ -325,72 +329,96 @@ fn parse_binary(bytes: &[u8], origin: &str, big_endian: bool) -> Result<Vec<Op4M
             if icol < 1 || icol > ncol {
                 return Err(records.error(format!("column {icol} is outside 1..{ncol}")));
             }
-            let col = (icol - 1) as usize;
-            let data = &record[12..];
-            let value_at = |k: usize| -> f64 {
-                if kind == 2 {
-                    let mut b = [0u8; 8];
-                    b.copy_from_slice(&data[4 * k..4 * k + 8]);
-                    if big_endian {
-                        f64::from_be_bytes(b)
-                    } else {
-                        f64::from_le_bytes(b)
-                    }
-                } else {
-                    let w = [data[4 * k], data[4 * k + 1], data[4 * k + 2], data[4 * k + 3]];
-                    (if big_endian { f32::from_be_bytes(w) } else { f32::from_le_bytes(w) }) as f64
-                }
-            };
-            let location = format!("record {}", records.record);
             if irow < 0 {
                 return Err(records.error(format!("the column's first row {irow} is not positive")));
             }
-            if irow != 0 {
-                if !words.is_multiple_of(words_per_value) {
-                    return Err(records.error(format!("{words} words do not hold whole values")));
-                }
-                for v in 0..words / words_per_value {
-                    push(&mut matrix, (irow - 1) as usize + v, col, value_at(v * words_per_value), origin, &location)?;
-                }
-                continue;
-            }
-            // Sparse strings.
-            let mut k = 0;
-            while k < words {
-                let (count_plus_one, row) = if bigmat {
-                    if k + 2 > words {
-                        return Err(records.error("a BIGMAT string header is cut off"));
-                    }
-                    let pair = (records.int(data, k), records.int(data, k + 1));
-                    k += 2;
-                    pair
-                } else {
-                    let is = records.int(data, k);
-                    k += 1;
-                    (is / 65536, is % 65536)
-                };
-                let string_words = (count_plus_one - 1).max(0) as usize;
-                if row < 1 || k + string_words > words || !string_words.is_multiple_of(words_per_value) {
-                    return Err(records.error(format!(
-                        "a string at row {row} of {string_words} words does not fit the column's {words} words"
-                    )));
-                }
-                for v in 0..string_words / words_per_value {
-                    push(
-                        &mut matrix,
-                        (row - 1) as usize + v,
-                        col,
-                        value_at(k + v * words_per_value),
-                        origin,
-                        &location,
-                    )?;
-                }
-                k += string_words;
-            }
+            matrix.column(&records, (icol - 1) as usize, irow, &record[12..])?;
         }
-        matrices.push(Op4Matrix { name, form, matrix });
+        matrices.push(Op4Matrix { name, form, matrix: matrix.matrix });
     }
     Ok(matrices)
+}
+
+/// A binary matrix as its column records fill it.
+struct BinaryMatrix<'a> {
+    matrix: Triplets,
+    /// Rows beyond 65535: the sparse strings' headers are two words.
+    bigmat: bool,
+    /// Values are 8-byte doubles (type 2), else 4-byte singles.
+    double: bool,
+    big_endian: bool,
+    origin: &'a str,
+}
+
+impl BinaryMatrix<'_> {
+    fn words_per_value(&self) -> usize {
+        if self.double {
+            2
+        } else {
+            1
+        }
+    }
+
+    /// The value that starts at word `k` of a column's data.
+    fn value_at(&self, data: &[u8], k: usize) -> f64 {
+        if self.double {
+            let mut b = [0u8; 8];
+            b.copy_from_slice(&data[4 * k..4 * k + 8]);
+            if self.big_endian {
+                f64::from_be_bytes(b)
+            } else {
+                f64::from_le_bytes(b)
+            }
+        } else {
+            let w = [data[4 * k], data[4 * k + 1], data[4 * k + 2], data[4 * k + 3]];
+            (if self.big_endian { f32::from_be_bytes(w) } else { f32::from_le_bytes(w) }) as f64
+        }
+    }
+
+    /// One column's record: dense from row `irow`, or (`irow` = 0) sparse strings, each a
+    /// header (its length and first row) and its values.
+    fn column(&mut self, records: &Records, col: usize, irow: i32, data: &[u8]) -> Result<(), MatrixFileError> {
+        let words = data.len() / 4;
+        let per_value = self.words_per_value();
+        let location = format!("record {}", records.record);
+        if irow != 0 {
+            if !words.is_multiple_of(per_value) {
+                return Err(records.error(format!("{words} words do not hold whole values")));
+            }
+            for v in 0..words / per_value {
+                let value = self.value_at(data, v * per_value);
+                push(&mut self.matrix, (irow - 1) as usize + v, col, value, self.origin, &location)?;
+            }
+            return Ok(());
+        }
+        let mut k = 0;
+        while k < words {
+            let (count_plus_one, row) = if self.bigmat {
+                if k + 2 > words {
+                    return Err(records.error("a BIGMAT string header is cut off"));
+                }
+                let pair = (records.int(data, k), records.int(data, k + 1));
+                k += 2;
+                pair
+            } else {
+                let is = records.int(data, k);
+                k += 1;
+                (is / 65536, is % 65536)
+            };
+            let string_words = (count_plus_one - 1).max(0) as usize;
+            if row < 1 || k + string_words > words || !string_words.is_multiple_of(per_value) {
+                return Err(records.error(format!(
+                    "a string at row {row} of {string_words} words does not fit the column's {words} words"
+                )));
+            }
+            for v in 0..string_words / per_value {
+                let value = self.value_at(data, k + v * per_value);
+                push(&mut self.matrix, (row - 1) as usize + v, col, value, self.origin, &location)?;
+            }
+            k += string_words;
+        }
+        Ok(())
+    }
 }
 
 #[cfg(test)]

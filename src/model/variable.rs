@@ -99,7 +99,7 @@ pub struct Variable {
     /// For outputs: the inputs the output depends on at the same instant (direct
     /// feedthrough), in value-reference order; the ModelStructure declares them so that
     /// masters can find algebraic loops. The test suite checks them against what the model
-    /// does, in every configuration (tests/python/test_declarations.py).
+    /// does, in every configuration (tests/python/fmi_interface/test_declarations.py).
     pub depends_on: Vec<ValueReference>,
 }
 

@@ -176,25 +176,34 @@ impl EquivalentModel {
     ///
     /// States: the mechanical coordinates q and their rates q', then (relative excitation)
     /// ground displacement and velocity, then (voltage actuators) the two coil currents.
+    ///
+    /// # Errors
+    /// [`StructureError`] when a parameter is out of its range (`validate`).
     pub fn state_space(&self) -> Result<StateSpace, StructureError> {
         self.validate()?;
-        let (m_rel, k_rel, c_rel) = {
-            let (m, k) = self.relative_mass_stiffness();
-            (m, k, self.relative_damping())
-        };
-        // Mechanical matrices, the load column of a0, and the actuator pattern (+1 on the
-        // coil DoF, -1 on the body DoF, [2.25]).
-        let (nq, mass, damping, stiffness, ground_load, pattern) = match self.excitation {
-            Excitation::Relative => {
-                let mass = DMatrix::from_fn(2, 2, |i, j| m_rel[(i, j)]);
-                let damping = DMatrix::from_fn(2, 2, |i, j| c_rel[(i, j)]);
-                let stiffness = DMatrix::from_fn(2, 2, |i, j| k_rel[(i, j)]);
+        let mechanics = self.mechanics();
+        let states = States::of(self, mechanics.coordinates);
+        let (a, b) = self.state_equations(&mechanics, &states);
+        let (c, d) = observations(&a, &b, &states);
+        Ok(StateSpace::new(a, b, c, d)?)
+    }
+
+    /// The mechanical matrices, the load column of a0, and the actuator pattern (+1 on the
+    /// coil DoF, -1 on the body DoF, [2.25]) in the excitation's coordinates.
+    fn mechanics(&self) -> Mechanics {
+        let (m_rel, k_rel) = self.relative_mass_stiffness();
+        let c_rel = self.relative_damping();
+        match self.excitation {
+            Excitation::Relative => Mechanics {
+                coordinates: 2,
+                mass: DMatrix::from_fn(2, 2, |i, j| m_rel[(i, j)]),
+                damping: DMatrix::from_fn(2, 2, |i, j| c_rel[(i, j)]),
+                stiffness: DMatrix::from_fn(2, 2, |i, j| k_rel[(i, j)]),
                 // [3.7]: -m_i a0 on each mass.
-                let ground_load = vec![-self.m1, -self.m2];
+                ground_load: vec![-self.m1, -self.m2],
                 // Actuator 1's body is the ground, which is not a coordinate here.
-                let pattern = DMatrix::from_row_slice(2, 2, &[1.0, -1.0, 0.0, 1.0]);
-                (2, mass, damping, stiffness, ground_load, pattern)
-            }
+                pattern: DMatrix::from_row_slice(2, 2, &[1.0, -1.0, 0.0, 1.0]),
+            },
             Excitation::LargeMass { mass_ratio, ground_spring } => {
                 let m0 = mass_ratio * (self.m1 + self.m2);
                 // E maps [u1, u2, u0] to the relative coordinates [u1 - u0, u2 - u0].
@@ -205,40 +214,36 @@ impl EquivalentModel {
                 };
                 let mut stiffness = lift(&k_rel);
                 stiffness[(2, 2)] += ground_spring;
-                let damping = lift(&c_rel);
-                let mass = DMatrix::from_diagonal(&nalgebra::DVector::from_vec(vec![self.m1, self.m2, m0]));
-                let ground_load = vec![0.0, 0.0, m0];
-                let pattern = DMatrix::from_row_slice(3, 2, &[1.0, -1.0, 0.0, 1.0, -1.0, 0.0]);
-                (3, mass, damping, stiffness, ground_load, pattern)
+                Mechanics {
+                    coordinates: 3,
+                    mass: DMatrix::from_diagonal(&nalgebra::DVector::from_vec(vec![self.m1, self.m2, m0])),
+                    damping: lift(&c_rel),
+                    stiffness,
+                    ground_load: vec![0.0, 0.0, m0],
+                    pattern: DMatrix::from_row_slice(3, 2, &[1.0, -1.0, 0.0, 1.0, -1.0, 0.0]),
+                }
             }
-        };
-        let relative = matches!(self.excitation, Excitation::Relative);
-        let ground_states = if relative { 2 } else { 0 };
-        let (current_states, voltage) = match self.actuators {
-            Actuators::Force => (0, None),
-            Actuators::Voltage { inductance, resistance, force_constant } => {
-                (2, Some((inductance, resistance, force_constant)))
-            }
-        };
-        let ground = 2 * nq; // index of u0 in relative mode
-        let current = 2 * nq + ground_states; // index of i1 in voltage mode
-        let n = current + current_states;
+        }
+    }
 
+    /// A and B: M q'' + C q' + K q = loads, then the ground's and the coils' states.
+    fn state_equations(&self, mechanics: &Mechanics, states: &States) -> (DMatrix<f64>, DMatrix<f64>) {
+        let States { coordinates: nq, ground, current, count: n, relative, voltage } = *states;
         // The mass matrix is diagonal with positive entries (validated above).
-        let mass_inverse = DMatrix::from_diagonal(&mass.diagonal().map(|m| 1.0 / m));
+        let mass_inverse = DMatrix::from_diagonal(&mechanics.mass.diagonal().map(|m| 1.0 / m));
         let mut a = DMatrix::<f64>::zeros(n, n);
         let mut b = DMatrix::<f64>::zeros(n, input::COUNT);
         for i in 0..nq {
             a[(i, nq + i)] = 1.0;
         }
-        a.view_mut((nq, 0), (nq, nq)).copy_from(&(-&mass_inverse * &stiffness));
-        a.view_mut((nq, nq), (nq, nq)).copy_from(&(-&mass_inverse * &damping));
-        let ground_column = &mass_inverse * nalgebra::DVector::from_vec(ground_load);
+        a.view_mut((nq, 0), (nq, nq)).copy_from(&(-&mass_inverse * &mechanics.stiffness));
+        a.view_mut((nq, nq), (nq, nq)).copy_from(&(-&mass_inverse * &mechanics.damping));
+        let ground_column = &mass_inverse * nalgebra::DVector::from_vec(mechanics.ground_load.clone());
         b.view_mut((nq, input::GROUND_ACCELERATION), (nq, 1)).copy_from(&ground_column);
         // The IUT force acts on m2 (coordinate 1).
         let iut_column = mass_inverse.column(1).into_owned();
         b.view_mut((nq, input::IUT_FORCE), (nq, 1)).copy_from(&iut_column);
-        let actuator_gain = &mass_inverse * &pattern;
+        let actuator_gain = &mass_inverse * &mechanics.pattern;
         match voltage {
             None => {
                 b.view_mut((nq, input::ACTUATOR1), (nq, 2)).copy_from(&actuator_gain);
@@ -250,7 +255,7 @@ impl EquivalentModel {
                     b[(current + j, input::ACTUATOR1 + j)] = 1.0 / inductance;
                     // Back-EMF: mu (v_coil - v_body) = mu pattern[:, j]^T q'.
                     for i in 0..nq {
-                        a[(current + j, nq + i)] = -mu * pattern[(i, j)] / inductance;
+                        a[(current + j, nq + i)] = -mu * mechanics.pattern[(i, j)] / inductance;
                     }
                 }
             }
@@ -259,46 +264,96 @@ impl EquivalentModel {
             a[(ground, ground + 1)] = 1.0;
             b[(ground + 1, input::GROUND_ACCELERATION)] = 1.0;
         }
-
-        let mut c = DMatrix::<f64>::zeros(output::COUNT, n);
-        let mut d = DMatrix::<f64>::zeros(output::COUNT, input::COUNT);
-        for (mass_index, (acc, vel, disp)) in
-            [(output::A1, output::V1, output::U1), (output::A2, output::V2, output::U2)].into_iter().enumerate()
-        {
-            c.row_mut(acc).copy_from(&a.row(nq + mass_index));
-            d.row_mut(acc).copy_from(&b.row(nq + mass_index));
-            c[(vel, nq + mass_index)] = 1.0;
-            c[(disp, mass_index)] = 1.0;
-            if relative {
-                // Absolute = relative + ground motion.
-                d[(acc, input::GROUND_ACCELERATION)] += 1.0;
-                c[(vel, ground + 1)] = 1.0;
-                c[(disp, ground)] = 1.0;
-            }
-        }
-        c[(output::D_MPLAT, 1)] = 1.0;
-        c[(output::D_MPLAT, 0)] = -1.0;
-        for j in 0..2 {
-            match voltage {
-                None => d[(output::F_ACT1 + j, input::ACTUATOR1 + j)] = 1.0,
-                Some((_, _, mu)) => {
-                    c[(output::F_ACT1 + j, current + j)] = mu;
-                    c[(output::I1 + j, current + j)] = 1.0;
-                }
-            }
-        }
-        if relative {
-            c[(output::U0, ground)] = 1.0;
-            c[(output::V0, ground + 1)] = 1.0;
-            d[(output::A0, input::GROUND_ACCELERATION)] = 1.0;
-        } else {
-            c[(output::U0, 2)] = 1.0;
-            c[(output::V0, nq + 2)] = 1.0;
-            c.row_mut(output::A0).copy_from(&a.row(nq + 2));
-            d.row_mut(output::A0).copy_from(&b.row(nq + 2));
-        }
-        Ok(StateSpace::new(a, b, c, d)?)
+        (a, b)
     }
+}
+
+/// The matrices of M q'' + C q' + K q = loads in the excitation's coordinates.
+struct Mechanics {
+    /// 2 (relative: u1 - u0, u2 - u0) or 3 (large mass: u1, u2, u0).
+    coordinates: usize,
+    mass: DMatrix<f64>,
+    damping: DMatrix<f64>,
+    stiffness: DMatrix<f64>,
+    /// The load of a unit ground acceleration on each coordinate.
+    ground_load: Vec<f64>,
+    /// Each actuator's force pattern over the coordinates.
+    pattern: DMatrix<f64>,
+}
+
+/// Where the states beyond q and q' are.
+#[derive(Clone, Copy)]
+struct States {
+    /// The mechanical coordinates (q; q' follows).
+    coordinates: usize,
+    /// The ground's displacement (relative excitation; its velocity follows).
+    ground: usize,
+    /// The first coil current (voltage actuators).
+    current: usize,
+    count: usize,
+    relative: bool,
+    /// Voltage actuators: inductance, resistance, force constant.
+    voltage: Option<(f64, f64, f64)>,
+}
+
+impl States {
+    fn of(model: &EquivalentModel, nq: usize) -> States {
+        let relative = matches!(model.excitation, Excitation::Relative);
+        let ground_states = if relative { 2 } else { 0 };
+        let (current_states, voltage) = match model.actuators {
+            Actuators::Force => (0, None),
+            Actuators::Voltage { inductance, resistance, force_constant } => {
+                (2, Some((inductance, resistance, force_constant)))
+            }
+        };
+        let current = 2 * nq + ground_states;
+        States { coordinates: nq, ground: 2 * nq, current, count: current + current_states, relative, voltage }
+    }
+}
+
+/// C and D of the outputs [`output`], from the state equations: absolute motions of the two
+/// masses and the ground, the MPLAT's displacement relative to the VIBISIO, the coil forces and
+/// currents.
+fn observations(a: &DMatrix<f64>, b: &DMatrix<f64>, states: &States) -> (DMatrix<f64>, DMatrix<f64>) {
+    let States { coordinates: nq, ground, current, count: n, relative, voltage } = *states;
+    let mut c = DMatrix::<f64>::zeros(output::COUNT, n);
+    let mut d = DMatrix::<f64>::zeros(output::COUNT, input::COUNT);
+    for (mass_index, (acc, vel, disp)) in
+        [(output::A1, output::V1, output::U1), (output::A2, output::V2, output::U2)].into_iter().enumerate()
+    {
+        c.row_mut(acc).copy_from(&a.row(nq + mass_index));
+        d.row_mut(acc).copy_from(&b.row(nq + mass_index));
+        c[(vel, nq + mass_index)] = 1.0;
+        c[(disp, mass_index)] = 1.0;
+        if relative {
+            // Absolute = relative + ground motion.
+            d[(acc, input::GROUND_ACCELERATION)] += 1.0;
+            c[(vel, ground + 1)] = 1.0;
+            c[(disp, ground)] = 1.0;
+        }
+    }
+    c[(output::D_MPLAT, 1)] = 1.0;
+    c[(output::D_MPLAT, 0)] = -1.0;
+    for j in 0..2 {
+        match voltage {
+            None => d[(output::F_ACT1 + j, input::ACTUATOR1 + j)] = 1.0,
+            Some((_, _, mu)) => {
+                c[(output::F_ACT1 + j, current + j)] = mu;
+                c[(output::I1 + j, current + j)] = 1.0;
+            }
+        }
+    }
+    if relative {
+        c[(output::U0, ground)] = 1.0;
+        c[(output::V0, ground + 1)] = 1.0;
+        d[(output::A0, input::GROUND_ACCELERATION)] = 1.0;
+    } else {
+        c[(output::U0, 2)] = 1.0;
+        c[(output::V0, nq + 2)] = 1.0;
+        c.row_mut(output::A0).copy_from(&a.row(nq + 2));
+        d.row_mut(output::A0).copy_from(&b.row(nq + 2));
+    }
+    (c, d)
 }
 
 #[cfg(test)]

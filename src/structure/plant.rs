@@ -283,45 +283,56 @@ fn physical_damping(
     })
 }
 
-impl StructuralPlant {
-    /// The plant of `data` with the options' damping, large masses, actuators and outputs, in
-    /// modal coordinates (docs/models.md 2.3, 2.4, 2.7): checks, ties the ground, finds the
-    /// undamped modes, then writes the state equations and the observations.
-    pub fn build(data: &PlantData, options: &PlantOptions) -> Result<Self, StructureError> {
-        check_options(data, options)?;
-        let ports = data.ports.len();
-        let tied = tie_ground(data);
-        let size = tied.mass.nrows();
-        let groups = data.ground.len();
-        let ground_row = |g: usize| tied.free + g;
-        let port = |p: usize| tied.tie.transpose() * &data.ports[p].vector;
+/// The plant in modal coordinates, as the state equations and the observations are written
+/// from it: the tied plant, its undamped modes with the large masses on the ground rows, and
+/// the modal damping.
+struct ModalPlant<'a> {
+    data: &'a PlantData,
+    options: &'a PlantOptions,
+    tied: TiedPlant,
+    modes: UndampedModes,
+    modal_damping: DMatrix<f64>,
+    large_mass: Vec<f64>,
+    /// The size of the tied plant, and its ground groups.
+    size: usize,
+    groups: usize,
+    /// The states of the coil currents (voltage mode: one per actuator), and the actuators'
+    /// force constant.
+    currents: usize,
+    force_constant: f64,
+}
 
-        let structure_mass = structure_masses(&tied, groups)?;
-        let large_mass: Vec<f64> = structure_mass.iter().map(|m| m * options.mass_ratio).collect();
-        let physical_damping = physical_damping(data, &tied, &options.damping)?;
-        let (mut mass, mut stiffness) = (tied.mass.clone(), tied.stiffness.clone());
-        for g in 0..groups {
-            mass[(ground_row(g), ground_row(g))] += large_mass[g];
-            stiffness[(ground_row(g), ground_row(g))] += options.ground_spring;
-        }
-        let UndampedModes { phi, omega2, omega, scale } = UndampedModes::of(&mass, &stiffness)?;
-        let modal_damping = match (&options.damping, physical_damping) {
-            (PlantDamping::Modal { xi }, _) => {
-                DMatrix::from_diagonal(&DVector::from_iterator(size, omega.iter().map(|w| 2.0 * xi * w)))
-            }
-            (_, Some(c)) => phi.transpose() * c * &phi,
-            (_, None) => DMatrix::zeros(size, size),
-        };
+impl ModalPlant<'_> {
+    fn ground_row(&self, g: usize) -> usize {
+        self.tied.free + g
+    }
 
-        // The state equations: x = [q; q'; currents] with q the modal displacements scaled by omega.
+    /// The modal participation of a physical force pattern (tied coordinates).
+    fn modal(&self, v: &DVector<f64>) -> DVector<f64> {
+        self.modes.phi.transpose() * v
+    }
+
+    /// A port's vector in tied coordinates, modal.
+    fn port(&self, p: usize) -> DVector<f64> {
+        self.modal(&(self.tied.tie.transpose() * &self.data.ports[p].vector))
+    }
+
+    /// The unit vector of one tied row, modal.
+    fn row(&self, row: usize) -> DVector<f64> {
+        let mut e = DVector::zeros(self.size);
+        e[row] = 1.0;
+        self.modal(&e)
+    }
+
+    /// A and B of x' = A x + B u with x = [q; q'; currents], q the modal displacements scaled
+    /// by omega, u = [ground accelerations; actuators; loads] (docs/models.md 2.3, 2.7).
+    fn state_equations(&self) -> (DMatrix<f64>, DMatrix<f64>) {
+        let (size, groups) = (self.size, self.groups);
+        let options = self.options;
+        let UndampedModes { omega2, scale, .. } = &self.modes;
         let na = options.actuator_ports.len();
-        let nl = options.load_ports.len();
-        let (currents, force_constant) = match options.actuators {
-            Actuators::Force => (0, 0.0),
-            Actuators::Voltage { force_constant, .. } => (na, force_constant),
-        };
-        let n = 2 * size + currents;
-        let inputs = groups + na + nl;
+        let n = 2 * size + self.currents;
+        let inputs = groups + na + options.load_ports.len();
         let (velocity, current) = (size, 2 * size);
         let mut a = DMatrix::zeros(n, n);
         let mut b = DMatrix::zeros(n, inputs);
@@ -329,25 +340,19 @@ impl StructuralPlant {
             a[(i, velocity + i)] = scale[i];
             a[(velocity + i, i)] = -omega2[i] / scale[i];
         }
-        a.view_mut((velocity, velocity), (size, size)).copy_from(&(-&modal_damping));
-        // Modal participation of a physical force pattern (tied coordinates).
-        let modal = |v: &DVector<f64>| phi.transpose() * v;
-        let unit = |row: usize| {
-            let mut e = DVector::zeros(size);
-            e[row] = 1.0;
-            e
-        };
-        for (g, &m0) in large_mass.iter().enumerate() {
-            let column = modal(&unit(ground_row(g))) * m0;
+        a.view_mut((velocity, velocity), (size, size)).copy_from(&(-&self.modal_damping));
+        for (g, &m0) in self.large_mass.iter().enumerate() {
+            let column = self.row(self.ground_row(g)) * m0;
             b.view_mut((velocity, g), (size, 1)).copy_from(&column);
         }
-        let actuator_modal: Vec<DVector<f64>> = options.actuator_ports.iter().map(|&p| modal(&port(p))).collect();
-        for (j, pattern) in actuator_modal.iter().enumerate() {
+        for (j, &p) in options.actuator_ports.iter().enumerate() {
+            let pattern = self.port(p);
             match options.actuators {
-                Actuators::Force => b.view_mut((velocity, groups + j), (size, 1)).copy_from(pattern),
+                Actuators::Force => b.view_mut((velocity, groups + j), (size, 1)).copy_from(&pattern),
                 Actuators::Voltage { inductance, resistance, .. } => {
                     // docs/models.md 2.3: the coil pushes with mu i; L di/dt = e - R i - mu v_rel.
-                    a.view_mut((velocity, current + j), (size, 1)).copy_from(&(pattern * force_constant));
+                    let force_constant = self.force_constant;
+                    a.view_mut((velocity, current + j), (size, 1)).copy_from(&(&pattern * force_constant));
                     a.view_mut((current + j, velocity), (1, size))
                         .copy_from(&(pattern.transpose() * (-force_constant / inductance)));
                     a[(current + j, current + j)] = -resistance / inductance;
@@ -356,13 +361,20 @@ impl StructuralPlant {
             }
         }
         for (k, &p) in options.load_ports.iter().enumerate() {
-            b.view_mut((velocity, groups + na + k), (size, 1)).copy_from(&modal(&port(p)));
+            b.view_mut((velocity, groups + na + k), (size, 1)).copy_from(&self.port(p));
         }
+        (a, b)
+    }
 
-        let p = options.outputs.len();
-        let mut c = DMatrix::zeros(p, n);
-        let mut d = DMatrix::zeros(p, inputs);
-        for (row, observation) in options.outputs.iter().enumerate() {
+    /// C and D of the options' outputs, given the state equations.
+    fn observations(&self, a: &DMatrix<f64>, b: &DMatrix<f64>) -> Result<(DMatrix<f64>, DMatrix<f64>), StructureError> {
+        let (size, groups, ports) = (self.size, self.groups, self.data.ports.len());
+        let na = self.options.actuator_ports.len();
+        let (velocity, current) = (size, 2 * size);
+        let outputs = &self.options.outputs;
+        let mut c = DMatrix::zeros(outputs.len(), a.nrows());
+        let mut d = DMatrix::zeros(outputs.len(), b.ncols());
+        for (row, observation) in outputs.iter().enumerate() {
             let (shape, derivative) = match *observation {
                 Observation::Port(k, derivative) => {
                     if k >= ports {
@@ -370,7 +382,7 @@ impl StructuralPlant {
                             "output along port {k}, the plant has {ports} ports"
                         )));
                     }
-                    (modal(&port(k)), derivative)
+                    (self.port(k), derivative)
                 }
                 Observation::Ground(g, derivative) => {
                     if g >= groups {
@@ -378,20 +390,20 @@ impl StructuralPlant {
                             "output of ground group {g}, the plant has {groups}"
                         )));
                     }
-                    (modal(&unit(ground_row(g))), derivative)
+                    (self.row(self.ground_row(g)), derivative)
                 }
                 Observation::Current(j) | Observation::Force(j) if j >= na => {
                     return Err(StructureError::Interface(format!("output of actuator {j}, the plant has {na}")));
                 }
                 Observation::Current(j) => {
-                    if currents > 0 {
+                    if self.currents > 0 {
                         c[(row, current + j)] = 1.0;
                     }
                     continue;
                 }
                 Observation::Force(j) => {
-                    if currents > 0 {
-                        c[(row, current + j)] = force_constant;
+                    if self.currents > 0 {
+                        c[(row, current + j)] = self.force_constant;
                     } else {
                         d[(row, groups + j)] = 1.0;
                     }
@@ -401,21 +413,72 @@ impl StructuralPlant {
             match derivative {
                 Derivative::Displacement => {
                     for i in 0..size {
-                        c[(row, i)] = shape[i] / scale[i];
+                        c[(row, i)] = shape[i] / self.modes.scale[i];
                     }
                 }
                 Derivative::Velocity => c.view_mut((row, velocity), (1, size)).copy_from(&shape.transpose()),
                 Derivative::Acceleration => {
                     // q'' is the velocity rows of the state equation.
-                    let acceleration_rows = a.rows(velocity, size);
-                    c.row_mut(row).copy_from(&(shape.transpose() * acceleration_rows));
+                    c.row_mut(row).copy_from(&(shape.transpose() * a.rows(velocity, size)));
                     d.row_mut(row).copy_from(&(shape.transpose() * b.rows(velocity, size)));
                 }
             }
         }
+        Ok((c, d))
+    }
+}
+
+impl StructuralPlant {
+    /// The plant of `data` with the options' damping, large masses, actuators and outputs, in
+    /// modal coordinates (docs/models.md 2.3, 2.4, 2.7): checks, ties the ground, finds the
+    /// undamped modes, then writes the state equations and the observations.
+    ///
+    /// # Errors
+    /// [`StructureError`] when the options do not fit the plant (a port, a ground group or an
+    /// actuator it does not have, damping from a matrix it lacks) or its modes cannot be found.
+    pub fn build(data: &PlantData, options: &PlantOptions) -> Result<Self, StructureError> {
+        check_options(data, options)?;
+        let tied = tie_ground(data);
+        let size = tied.mass.nrows();
+        let groups = data.ground.len();
+        let structure_mass = structure_masses(&tied, groups)?;
+        let large_mass: Vec<f64> = structure_mass.iter().map(|m| m * options.mass_ratio).collect();
+        let physical_damping = physical_damping(data, &tied, &options.damping)?;
+        let (mut mass, mut stiffness) = (tied.mass.clone(), tied.stiffness.clone());
+        for (g, m0) in large_mass.iter().enumerate() {
+            let row = tied.free + g;
+            mass[(row, row)] += m0;
+            stiffness[(row, row)] += options.ground_spring;
+        }
+        let modes = UndampedModes::of(&mass, &stiffness)?;
+        let modal_damping = match (&options.damping, physical_damping) {
+            (PlantDamping::Modal { xi }, _) => {
+                DMatrix::from_diagonal(&DVector::from_iterator(size, modes.omega.iter().map(|w| 2.0 * xi * w)))
+            }
+            (_, Some(c)) => modes.phi.transpose() * c * &modes.phi,
+            (_, None) => DMatrix::zeros(size, size),
+        };
+        let (currents, force_constant) = match options.actuators {
+            Actuators::Force => (0, 0.0),
+            Actuators::Voltage { force_constant, .. } => (options.actuator_ports.len(), force_constant),
+        };
+        let plant = ModalPlant {
+            data,
+            options,
+            tied,
+            modes,
+            modal_damping,
+            large_mass,
+            size,
+            groups,
+            currents,
+            force_constant,
+        };
+        let (a, b) = plant.state_equations();
+        let (c, d) = plant.observations(&a, &b)?;
         let system = StateSpace::new(a, b, c, d)?;
-        let frequencies = omega.iter().map(|w| w / (2.0 * std::f64::consts::PI)).collect();
-        Ok(StructuralPlant { system, frequencies, structure_mass, large_mass })
+        let frequencies = plant.modes.omega.iter().map(|w| w / (2.0 * std::f64::consts::PI)).collect();
+        Ok(StructuralPlant { system, frequencies, structure_mass, large_mass: plant.large_mass })
     }
 }
 
