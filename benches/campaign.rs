@@ -37,7 +37,7 @@ fn main() {
 
     let python = root.join("target/venv/bin/python");
     let sample = 2;
-    match Command::new(&python).arg(root.join("benches/campaign_peer.py")).arg(sample.to_string()).output() {
+    match Command::new(&python).arg(root.join("tests/peers/campaign_peer.py")).arg(sample.to_string()).output() {
         Ok(out) if out.status.success() => {
             let text = String::from_utf8_lossy(&out.stdout);
             let numbers: Vec<f64> = text.split_whitespace().filter_map(|s| s.parse().ok()).collect();
@@ -61,7 +61,7 @@ fn main() {
     let (Ok(cases), Ok(layout)) = (store.cases(), Layout::from_store(&store)) else { return };
     let wanted = ["a1_first", "a1_second", "a2_first", "a2_second", "force_peak"];
     println!("\n  {:<46} {}", "scenario", wanted.map(|w| format!("{w:>22}")).join(" "));
-    for point in design_points(&cases, &layout).iter().filter(|p| p.kind == "case") {
+    for point in design_points(&cases, &layout).iter().filter(|p| p.kind == mvms_cosim::campaign::CaseKind::Grid) {
         let cells = wanted.map(|w| format!("{:>22}", point.metrics.get(w).map(spread_text).unwrap_or_default()));
         println!("  {:<46} {}", point.label, cells.join(" "));
     }

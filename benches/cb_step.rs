@@ -16,7 +16,7 @@ use fmi::traits::FmiImport;
 const STEPS: usize = 200_000;
 const STEP: f64 = 1e-4;
 
-/// The inputs at step k, the formula of benches/cb_dlsim_peer.py.
+/// The inputs at step k, the formula of tests/peers/cb_dlsim_peer.py.
 fn input(k: usize, j: usize) -> f64 {
     1e-3 * ((k + j) as f64 * 1e-3).sin()
 }
@@ -182,7 +182,7 @@ fn main() {
     );
 
     let python = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("target/venv/bin/python");
-    let script = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("benches/cb_dlsim_peer.py");
+    let script = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/peers/cb_dlsim_peer.py");
     match Command::new(&python).arg(&script).arg(STEPS.to_string()).output() {
         Ok(out) if out.status.success() => {
             let text = String::from_utf8_lossy(&out.stdout);

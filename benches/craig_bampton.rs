@@ -83,7 +83,7 @@ fn main() {
 
     let python = root.join("target/venv/bin/python");
     let output = Command::new(&python)
-        .arg(root.join("benches/craig_bampton_peer.py"))
+        .arg(root.join("tests/peers/craig_bampton_peer.py"))
         .arg(&folder)
         .arg(options.max_frequency.to_string())
         .output();

@@ -72,7 +72,7 @@ fn main() {
     let input = dir.join("problems.json");
     std::fs::write(&input, serde_json::to_string(&payload).unwrap()).unwrap();
     let python = root.join("target/venv/bin/python");
-    let output = Command::new(&python).arg(root.join("benches/hinf_peer.py")).arg(&input).output();
+    let output = Command::new(&python).arg(root.join("tests/peers/hinf_peer.py")).arg(&input).output();
     let peer: Vec<serde_json::Value> = match output {
         Ok(out) if out.status.success() => serde_json::from_slice(&out.stdout).unwrap_or_default(),
         _ => {

@@ -90,11 +90,11 @@ fn main() {
     }
 }
 
-/// libcosim on the same .ssp over 10 s and the FMPy master over 1 s (benches/six_dof_peer.py),
+/// libcosim on the same .ssp over 10 s and the FMPy master over 1 s (tests/peers/six_dof_peer.py),
 /// each scaled to 1000 s, beside `whole`.
 fn peer(root: &std::path::Path, name: &str, record: (&str, &str), whole: f64) {
     let python = root.join("target/venv/bin/python");
-    let script = root.join("benches/six_dof_peer.py");
+    let script = root.join("tests/peers/six_dof_peer.py");
     match Command::new(&python).arg(&script).args([name, record.0, record.1]).output() {
         Ok(out) if out.status.success() => {
             let text = String::from_utf8_lossy(&out.stdout);
@@ -105,7 +105,7 @@ fn peer(root: &std::path::Path, name: &str, record: (&str, &str), whole: f64) {
                 println!("  mvms simulate is {:.0}x faster than libcosim", scaled / whole);
                 let scaled = fmpy * 1000.0;
                 println!(
-                    "  the FMPy master (tests/python/masters.py), 1 s: {fmpy:.2} s, so about {scaled:.0} s for 1000 s"
+                    "  the FMPy master (tests/python/support/masters.py), 1 s: {fmpy:.2} s, so about {scaled:.0} s for 1000 s"
                 );
                 println!("  mvms simulate is {:.0}x faster than the FMPy master", scaled / whole);
             }

@@ -15,7 +15,7 @@ use fmi::traits::FmiImport;
 const STEPS: usize = 1_000_000;
 const STEP: f64 = 1e-4;
 
-/// The input sequence, the same formula as benches/dlsim_peer.py.
+/// The input sequence, the same formula as tests/peers/dlsim_peer.py.
 fn inputs(k: usize) -> [f64; 4] {
     let t = k as f64 * STEP;
     [1e-3 * (7.0 * t).sin(), 0.5 * (3.0 * t).sin(), 0.2 * (11.0 * t).cos(), 0.01 * (29.0 * t).sin()]
@@ -106,7 +106,7 @@ fn loop_share(python: &std::path::Path) {
     ];
     println!("\nActuator-mode loop (6 FMUs), 1000 s at h = 1e-3 s");
     let (inside, ours) = our_master("ActuatorMode", &components, steps, 1e-3);
-    let script = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("benches/loops.py");
+    let script = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/peers/loops_peer.py");
     match Command::new(python).arg(&script).output() {
         Ok(out) if out.status.success() => {
             let text = String::from_utf8_lossy(&out.stdout);
@@ -190,7 +190,7 @@ fn simulate_seconds(name: &str, stop: f64) -> f64 {
 }
 
 fn peer_dlsim(python: &std::path::Path, ns_per_step: f64, checksum: f64) {
-    let script = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("benches/dlsim_peer.py");
+    let script = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/peers/dlsim_peer.py");
     match Command::new(python).arg(&script).arg(STEPS.to_string()).output() {
         Ok(out) if out.status.success() => {
             let text = String::from_utf8_lossy(&out.stdout);

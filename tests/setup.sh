@@ -18,7 +18,7 @@ cd "$(dirname "$0")/.."
 # chromium, chromium-driver: the headless browser that opens `mvms campaign report`'s page.
 DEBIAN_PACKAGES=(libclang-dev binutils gcc g++ chromium chromium-driver)
 # wine, gcc-mingw-w64-x86-64, binutils-mingw-w64-x86-64: the win64 FMUs and mvms.exe run under
-#   wine, driven by a C program that MinGW compiles (tests/python/test_windows.py); without
+#   wine, driven by a C program that MinGW compiles (tests/python/distribution/test_windows.py); without
 #   their recommendations (wine's would pull the 32-bit half, which no test uses).
 LEAN_DEBIAN_PACKAGES=(wine wine64 gcc-mingw-w64-x86-64 binutils-mingw-w64-x86-64)
 

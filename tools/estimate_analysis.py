@@ -1,7 +1,7 @@
 """Where the rigid-body six-DoF IUT wrench estimate errs, on the plant's own matrices
 (docs/models.md 4.3, "Why the rigid-body estimate falls short"): prints the figures that section
 quotes. MplatController now uses the estimate fitted on the plant instead (its check against the
-plant's response is tests/python/test_six_dof.py); `rigid_estimate = true` gives this one back.
+plant's response is tests/python/loops/test_six_dof.py); `rigid_estimate = true` gives this one back.
 
 The model is the one `MvmsCB` steps (data/mvms_cb.plant, its feet on the large masses, 5 % damping
 on every mode), in the frequency domain, with two idealisations of the loops:

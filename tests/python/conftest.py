@@ -9,10 +9,17 @@ nothing behind in /tmp however it ends, and a machine that runs the tests many t
 fill its disk.
 """
 import os
+import pathlib
 import shutil
+import sys
 import tempfile
 
 import pytest
+
+# The tests are grouped in folders by what they protect (README, "Tests"); what they share is in
+# support/: the FMPy harness, the FMPy master, the closed forms, the plant file's reader and the
+# helpers of more than one group.
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent / "support"))
 
 
 @pytest.fixture(scope="session", autouse=True)

@@ -8,8 +8,8 @@ import sys
 import time
 import tomllib
 
-ROOT = pathlib.Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT / "tests" / "python"))
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(ROOT / "tests" / "python" / "support"))
 from masters import SystemStructure, run_libcosim  # noqa: E402
 
 count = int(sys.argv[1]) if len(sys.argv) > 1 else 3

@@ -8,38 +8,14 @@ import shutil
 import control as ct
 import numpy as np
 import pytest
-from fmpy import extract, read_model_description
-from fmpy.fmi2 import FMU2Slave
+from fmpy import extract
 from scipy import signal
 
-from harness import Logbook, Slave, call_status, fmu_path
+from blocks import (assert_close, controller_fmu, inputs, refused_instantiation, seismometer_tf,
+                    state_space_file, zoh_response)
+from harness import Slave, call_status, fmu_path
 
 TWO_PI = 2 * np.pi
-
-
-def zoh_response(system, u, step):
-    """SciPy's exact zero-order-hold simulation of a python-control system, y[k] with u[k]."""
-    ss = ct.ss(system)
-    discrete = signal.cont2discrete((ss.A, ss.B, ss.C, ss.D), step, method="zoh")
-    return signal.dlsim(discrete[:4] + (step,), u)[1]
-
-
-def inputs(n, step, columns=1):
-    """A step in the first half, a sine in the second: the two responses the issue asks for."""
-    t = np.arange(n) * step
-    u = np.where(t < t[n // 2], 1.0, np.sin(TWO_PI * 3.0 * t))
-    return np.column_stack([u * (1 + 0.5 * j) for j in range(columns)])
-
-
-def assert_close(actual, expected, tolerance=1e-9):
-    scale = np.max(np.abs(expected), axis=0)
-    error = np.max(np.abs(actual - expected), axis=0) / scale
-    assert error.max() < tolerance, error
-
-
-def seismometer_tf(f_low=0.01, f_high=100.0):
-    a, b = TWO_PI * f_low, TWO_PI * f_high
-    return ct.tf([b, 0], [1, a + b, a * b])   # [3.38] s/(s+a) b/(s+b)
 
 
 def test_seismometer_matches_its_transfer_function():
@@ -110,21 +86,6 @@ def test_disturbance_feedforward_matches_its_transfer_function():
     assert_close(y[:, 0], zoh_response(feedforward, u, step)[:, 0])
 
 
-def controller_fmu(tmp_path, content):
-    """HinfController unpacked with `content` as its controller file."""
-    directory = extract(fmu_path("HinfController"), unzipdir=str(tmp_path / "hinf"))
-    (pathlib.Path(directory) / "resources" / "hinf_controller.json").write_text(content)
-    return directory
-
-
-def state_space_file(system, description="written by python-control"):
-    ss = ct.ss(system)
-    return json.dumps({
-        "format": "mvms-lti-controller", "version": 1, "description": description,
-        "state_space": {"A": ss.A.tolist(), "B": ss.B.tolist(), "C": ss.C.tolist(), "D": ss.D.tolist()},
-    })
-
-
 def test_controller_with_direct_feedthrough_is_refused_by_name(tmp_path):
     """HinfController declares f_c independent of d_meas at the same instant, so a controller
     whose D is not zero would make that declaration false: it is refused at instantiation."""
@@ -135,9 +96,17 @@ def test_controller_with_direct_feedthrough_is_refused_by_name(tmp_path):
 
 def test_controller_fmu_runs_a_controller_written_by_python_control(tmp_path):
     rng = np.random.default_rng(11)
-    controller = ct.rss(5, 1, 1, strictly_proper=True)
-    while np.max(np.real(ct.poles(controller))) > -0.1:   # a clearly stable random controller
+    # python-control's rss draws from NumPy's global generator, which nothing seeded: each run
+    # tested another controller, and one of them missed the 1e-9 of assert_close (by 2.1e-9,
+    # through its own conditioning). Seeded here, and the generator given back as it was.
+    saved = np.random.get_state()
+    np.random.seed(11)
+    try:
         controller = ct.rss(5, 1, 1, strictly_proper=True)
+        while np.max(np.real(ct.poles(controller))) > -0.1:   # a clearly stable random controller
+            controller = ct.rss(5, 1, 1, strictly_proper=True)
+    finally:
+        np.random.set_state(saved)
     directory = controller_fmu(tmp_path, state_space_file(controller))
     s = Slave("HinfController", {"f_sat": 0.0}, unzip_dir=directory)
     step, n = 1e-3, 20_000
@@ -174,16 +143,6 @@ def test_shipped_controller_is_the_h_infinity_design_and_stabilises_the_plant(tm
             g_control, g_iut = plant(s_)[0, 0], plant(s_)[0, 1]
             closed = g_iut / (1 - g_control * interferometer(s_) * K(s_))           # f_iut -> d
             assert abs(g_iut) / abs(closed) > 100, (damping, f, abs(g_iut / closed))
-
-
-def refused_instantiation(directory):
-    """Instantiating HinfController from `directory` fails; returns the logged errors."""
-    logbook = Logbook()
-    guid = read_model_description(fmu_path("HinfController")).guid
-    fmu = FMU2Slave(guid=guid, unzipDirectory=directory, modelIdentifier="HinfController", instanceName="bad")
-    with pytest.raises(Exception):
-        fmu.instantiate(callbacks=logbook.callbacks)
-    return logbook.errors()
 
 
 @pytest.mark.parametrize("content,mentions", [

@@ -16,6 +16,7 @@ from masters import NANOSECONDS, FmpyMaster, SystemStructure
 ALL_FMUS = sorted(FMU_DIR.glob("*.fmu"))
 
 
+@pytest.mark.libcosim
 @pytest.mark.parametrize("name,step", [("ActuatorMode", 1e-3), ("SensorMode", 1e-4)])
 def test_libcosim_runs_the_shipped_ssp_with_its_own_step_size(name, step):
     """`CosimExecution.from_ssp_file(path)` with no step size: libcosim takes the structure's
@@ -74,6 +75,7 @@ def libcosim_parameters(path):
     return set(done.stdout.split())
 
 
+@pytest.mark.libcosim
 @pytest.mark.parametrize("path", ALL_FMUS, ids=lambda p: p.stem)
 def test_libcosim_sees_every_parameter(path):
     description = read_model_description(str(path))
@@ -82,6 +84,7 @@ def test_libcosim_sees_every_parameter(path):
     assert not missing, f"variables libcosim cannot see: {missing}"
 
 
+@pytest.mark.libcosim
 def test_voltage_actuators_set_through_libcosim_give_what_fmpy_gives():
     """Mvms2Dof with `actuators` = 2 (voltage) set as an initial value in libcosim and 1 V on
     the VIBISIO coil: the same history as FMPy with the same settings, bit for bit."""

@@ -24,7 +24,7 @@ from fmpy.fmi2 import (
     fmi2ValueReference,
 )
 
-ROOT = pathlib.Path(__file__).resolve().parents[2]
+ROOT = pathlib.Path(__file__).resolve().parents[3]
 FMU_DIR = ROOT / "fmu"
 
 

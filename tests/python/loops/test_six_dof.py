@@ -156,6 +156,7 @@ def check_same_histories(tmp_path, name, step, stop, record):
             assert np.array_equal(lanes[f"{c}.{v}"], ours[f"{c}.{v}"]), (threads, c, v)
 
 
+@pytest.mark.libcosim
 def test_the_actuator_mode_cb_loop_gives_the_same_histories_in_libcosim_fmpy_and_mvms_simulate(tmp_path):
     check_same_histories(tmp_path, "ActuatorModeCB", 1e-3, 2.0,
                          [("plant", "a_vibisio_z"), ("plant", "a_top_plate_x"), ("plant", "a_vibisio_ry"),
@@ -167,7 +168,7 @@ def test_the_seismometer_array_is_twelve_band_passes_on_the_velocity():
     leaks into another (SciPy's zero-order hold on the same transfer function)."""
     import control as ct
     from harness import Slave
-    from test_blocks import assert_close, inputs, seismometer_tf, zoh_response
+    from blocks import assert_close, inputs, seismometer_tf, zoh_response
 
     step, n = 1e-4, 20_000
     channels = [f"seismometer{k}_{a}" for k in range(1, 5) for a in "xyz"]
@@ -188,7 +189,7 @@ def test_the_vibisio_controller_is_a_skyhook_per_dof_through_the_geometry():
     import json
     import control as ct
     from harness import Slave
-    from test_blocks import assert_close, zoh_response
+    from blocks import assert_close, zoh_response
 
     geometry = json.loads((ROOT / "data" / "mvms_cb.geometry.json").read_text())
     to_motion = np.array(geometry["seismometers"]["matrix"])            # 6 x 9
@@ -234,6 +235,7 @@ def phasors(t, signals, frequencies):
     return (fit[1::2] + 1j * fit[2::2]).T
 
 
+@pytest.mark.slow
 def test_the_2dof_sensor_mode_measures_the_iut_force_from_0_03_to_10_hz(tmp_path):
     """Issue 15, delivery 3 on Mvms2Dof: HinfController's f_iut_est (the coil force plus the
     MPLAT's inertial force from the VIBISIO seismometer and the interferometer) against the
@@ -324,6 +326,7 @@ def test_the_fitted_wrench_estimate_reads_the_plants_own_response(tmp_path):
     assert worst["rigid"] > 1.0
 
 
+@pytest.mark.slow
 def test_the_cb_sensor_mode_measures_the_iut_wrench_in_six_components(tmp_path):
     """Issue 15, delivery 3 on MvmsCB: an IUT wrench whose six components are multisines of
     eight sines each between 0.03 and 10 Hz, at frequencies of their own (every sixth of 48
@@ -390,6 +393,7 @@ def test_the_cb_sensor_mode_measures_the_iut_wrench_in_six_components(tmp_path):
     assert not failures, failures
 
 
+@pytest.mark.libcosim
 def test_the_sensor_mode_cb_loop_gives_the_same_histories_in_libcosim_fmpy_and_mvms_simulate(tmp_path):
     check_same_histories(tmp_path, "SensorModeCB", 1e-4, 0.2,
                          [("plant", "d_interferometer1"), ("plant", "d_interferometer5"), ("mplat", "f_c_ACT_MP_L_+X"),

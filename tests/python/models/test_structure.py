@@ -12,7 +12,7 @@ import scipy.io
 import scipy.linalg
 import scipy.sparse.linalg
 
-ROOT = pathlib.Path(__file__).resolve().parents[2]
+ROOT = pathlib.Path(__file__).resolve().parents[3]
 MVMS = str(ROOT / "target/release/mvms")
 
 

@@ -105,7 +105,7 @@ def pynastran_write(tmp_path, kind, matrices):
             for name, m in matrices.items()}
     job = tmp_path / f"{kind}.json"
     job.write_text(json.dumps({"kind": kind, "path": str(path), "matrices": spec}))
-    done = subprocess.run([str(NASTRAN_PYTHON), str(ROOT / "tests/python/nastran_writer.py"), str(job)],
+    done = subprocess.run([str(NASTRAN_PYTHON), str(ROOT / "tests/python/support/nastran_writer.py"), str(job)],
                           capture_output=True, text=True, timeout=300)
     assert done.returncode == 0, done.stderr
     return path
@@ -115,6 +115,7 @@ def structural(n, seed):
     return stiffness(n, seed).toarray()
 
 
+@pytest.mark.nastran
 @pytest.mark.parametrize("kind", ["op4_dense", "op4_sparse", "op4_bigmat"])
 def test_op4_ascii_from_pynastran(tmp_path, kind):
     matrices = {"KAA": structural(30, 5), "MAA": np.diag(np.arange(1.0, 31.0)), "PHI": np.random.default_rng(6).normal(size=(30, 4))}
@@ -125,6 +126,7 @@ def test_op4_ascii_from_pynastran(tmp_path, kind):
         assert np.array_equal(read_back(tmp_path / f"{name}.mtx"), expected), (kind, name)
 
 
+@pytest.mark.nastran
 def test_op4_ascii_single_precision_from_pynastran(tmp_path):
     m = np.random.default_rng(7).normal(size=(6, 5)).astype(np.float32)
     path = pynastran_write(tmp_path, "op4_dense_single", {"A": m.astype(float)})
@@ -266,6 +268,7 @@ def expected_dmig(dofs, k, lower_only):
     return entries
 
 
+@pytest.mark.nastran
 @pytest.mark.parametrize("style", ["pynastran_large", "small", "free"])
 def test_dmig_from_pynastran_and_hand_written_cards(tmp_path, style):
     import json
@@ -281,7 +284,7 @@ def test_dmig_from_pynastran_and_hand_written_cards(tmp_path, style):
                        "entries": [[rect_rows.index(di), rect_cols.index(dj), v] for dj, di, v in rect_entries]}}
         job = tmp_path / "dmig.json"
         job.write_text(json.dumps({"kind": "dmig", "path": str(path), "matrices": spec}))
-        done = subprocess.run([str(NASTRAN_PYTHON), str(ROOT / "tests/python/nastran_writer.py"), str(job)],
+        done = subprocess.run([str(NASTRAN_PYTHON), str(ROOT / "tests/python/support/nastran_writer.py"), str(job)],
                               capture_output=True, text=True, timeout=300)
         assert done.returncode == 0, done.stderr
         tolerance = 1e-9        # pyNastran's large field keeps 11 significant digits

@@ -5,7 +5,7 @@ two wall times in seconds."""
 import pathlib
 import sys
 
-sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[1] / "tests" / "python"))
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[2] / "tests" / "python" / "support"))
 from masters import FmpyMaster, SystemStructure, run_libcosim  # noqa: E402
 
 structure = SystemStructure("ActuatorMode")

@@ -8,7 +8,7 @@ import time
 import numpy as np
 from scipy import signal
 
-sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[1] / "tests" / "python"))
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[2] / "tests" / "python" / "support"))
 from reference import OUTPUTS, STUDY, plant  # noqa: E402
 
 steps, h = int(sys.argv[1]), 1e-4

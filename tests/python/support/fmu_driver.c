@@ -1,7 +1,7 @@
 /* Drives one FMI 2.0 Co-Simulation FMU through the whole call sequence and writes every output
  * it reads, as raw little-endian doubles, so that two builds of the same FMU (the linux64 .so
  * compiled with gcc, the win64 .dll compiled with MinGW and run under wine) can be compared
- * bit for bit. The same source is compiled for both platforms (tests/python/test_windows.py).
+ * bit for bit. The same source is compiled for both platforms (tests/python/distribution/test_windows.py).
  *
  *   fmu_driver LIBRARY PLAN RESOURCE_URI OUTPUT
  *

@@ -80,6 +80,7 @@ def test_the_plant_files_hold_what_the_fmus_expect():
         assert sorted(cb.ports[label][cb.ports[label] != 0]) == [-1.0, 1.0]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("identifier", PLANTS)
 def test_vertical_time_responses_agree_with_the_matrices_frequency_responses(identifier):
     """White ground acceleration through FMPy for 3000 s at 1 ms; the Welch H1 estimate of each
@@ -179,6 +180,8 @@ def ground_noise_run(fmu, step, steps, record, seed=1):
     return history, wall
 
 
+@pytest.mark.slow
+@pytest.mark.libcosim
 def test_1000_s_of_the_full_cb_plant_at_0_1_ms_driven_by_ground_noise():
     """10^7 steps of MvmsCB (voltage mode, coils shorted) fed by GroundNoise through FMPy: no
     NaN, a bounded response, and the VIBISIO and MPLAT vertical transmissibilities peak within
@@ -208,6 +211,7 @@ def test_1000_s_of_the_full_cb_plant_at_0_1_ms_driven_by_ground_noise():
     print("\n" + "\n".join(report))
 
 
+@pytest.mark.slow
 def test_the_skyhook_loop_attenuates_the_condensed_plant_as_the_2dof_plant():
     """ssp/ActuatorMode.ssd with its plant swapped for MvmsCondensedCB (same connector names),
     modal damping 0.05 on both plants, feedforward off: the sky-hook feedback lowers T1 = a1/a0
@@ -281,11 +285,12 @@ def reference_matrices(tmp_path_factory):
     dense = lambda m: {"rows": m.shape[0], "cols": m.shape[1], "entries": [[int(i), int(j), float(m[i, j])] for i, j in zip(*np.nonzero(m))]}
     job = folder / "op4.json"
     job.write_text(json.dumps({"kind": "op4_dense", "path": str(folder / "cb.op4"), "matrices": {"KAA": dense(plant.stiffness), "MAA": dense(plant.mass)}}))
-    done = subprocess.run([str(NASTRAN_PYTHON), str(ROOT / "tests/python/nastran_writer.py"), str(job)], capture_output=True, text=True)
+    done = subprocess.run([str(NASTRAN_PYTHON), str(ROOT / "tests/python/support/nastran_writer.py"), str(job)], capture_output=True, text=True)
     assert done.returncode == 0, done.stderr
     return folder, plant
 
 
+@pytest.mark.libcosim
 @pytest.mark.parametrize("kind", ["mat", "op4"])
 def test_export_plant_on_matrices_written_by_scipy_and_pynastran_behaves_as_the_shipped_plant(reference_matrices, tmp_path, kind):
     folder, plant = reference_matrices
@@ -410,6 +415,7 @@ def test_a_wrench_estimate_over_other_signals_is_refused_at_instantiation():
         cleanup(folder)
 
 
+@pytest.mark.slow
 def test_the_condensed_design_holds_the_mplat_of_the_condensed_plant_in_sensor_mode():
     """ssp/SensorMode.ssd with its plant swapped for MvmsCondensedCB and HinfController on its
     second design (design = 2, the project's design for the condensed plant), through the FMPy
@@ -612,6 +618,7 @@ def test_the_reference_plants_own_map_exports_the_shipped_plant_bit_for_bit_with
         and "as many weights as rows" in done.stderr and not (tmp_path / "short").exists(), done.stderr
 
 
+@pytest.mark.slow
 def test_a_full_fe_model_exports_to_the_shipped_six_dof_plant_geometry_and_controllers(tmp_path):
     """`mvms reference` writes the full FE model (2,163 DoFs) with a DOF map that names every
     port at its node, the skewed lateral actuators and beams with their axes. export-plant

@@ -22,7 +22,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-ROOT = Path(__file__).resolve().parents[2]
+ROOT = Path(__file__).resolve().parents[3]
 MVMS = str(ROOT / "target/release/mvms")
 FMU_DIR = ROOT / "fmu"
 
@@ -584,7 +584,7 @@ def test_the_report_terminates_on_extreme_stored_numbers(finished, tmp_path):
 @pytest.mark.parametrize("body,words", [
     ('[[factor]]\nparameter = "skyhook.g"\nvalues = [1.0]\n[[factor]]\nname = "again"\nparameter = "skyhook.g"\n'
      'values = [2.0]\n', "sets it, and so does factor skyhook.g"),
-    ('[[factor]]\nparameter = "skyhook.g"\nvalues = [1.0, 2.0]\nlabels = ["a", "b"]\n', "sets it twice"),
+    ('[[factor]]\nparameter = "skyhook.g"\nvalues = [1.0, 2.0]\nlabels = ["a", "b"]\n', "its labels go into a column of the factor's name"),
     ('[[factor]]\nparameter = "ground.seed"\ndistribution = "relative"\nnominal = 3.0\npercent = 10.0\n'
      '[random]\nsamples = 2\n', "it needs a Real parameter"),
     ('[[factor]]\nparameter = "skyhook.g"\ndistribution = "uniform"\nlow = -1e308\nhigh = 1e308\n'
@@ -645,6 +645,7 @@ def test_a_signal_during_simulate_leaves_no_unpacked_fmu_and_no_half_written_out
     assert [p.name for p in tmp_path.iterdir() if p.name.endswith(".partial")] == []
 
 
+@pytest.mark.slow
 def test_a_signal_during_a_campaign_run_leaves_nothing_and_the_store_resumes(tmp_path):
     folder, env = own_tmp(tmp_path)
     path = campaign(tmp_path, SMALL.replace("values = [0.0, 400.0]", "values = [0.0, 100.0, 200.0, 400.0]"))

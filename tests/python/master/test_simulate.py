@@ -36,6 +36,8 @@ def read_csv(path):
     return names, data
 
 
+@pytest.mark.slow
+@pytest.mark.libcosim
 @pytest.mark.parametrize("name,step,stop", [("ActuatorMode", 1e-3, 100.0), ("SensorMode", 1e-4, 100.0)])
 def test_the_shipped_loops_give_libcosims_histories_bit_for_bit(tmp_path, name, step, stop):
     structure = SystemStructure(name)
@@ -67,6 +69,7 @@ def unpacked_ssd(tmp_path, name):
     return folder / f"{name}.ssd"
 
 
+@pytest.mark.libcosim
 @pytest.mark.parametrize("case", ["set", "enumeration", "replace"])
 def test_an_ssd_with_overrides_gives_the_fmpy_masters_histories(tmp_path, case):
     """--set of a Real and an Integer, a choice (the plant's damping, an Integer with items since
@@ -166,6 +169,7 @@ def test_a_corrupt_ssp_is_refused(tmp_path):
     assert done.returncode == 1 and "SystemStructure.ssd" in done.stderr, done.stderr
 
 
+@pytest.mark.libcosim
 @pytest.mark.parametrize("threads", [1, 2])
 def test_a_failing_fmu_stops_the_run_and_keeps_every_good_point(tmp_path, threads):
     """An IUT force of 1e306 N drives the loop until the controller's force overflows; the
@@ -342,7 +346,7 @@ def fmpy_in_a_child(folder, result):
     script = textwrap.dedent(f"""
         import os, sys, types
         import numpy as np
-        sys.path.insert(0, {str(ROOT / "tests" / "python")!r})
+        sys.path.insert(0, {str(ROOT / "tests" / "python" / "support")!r})
         from masters import FmpyMaster
         structure = types.SimpleNamespace(
             components={{"ground": ("GroundNoise", {{}}), "gain": ({str(folder / "Gain.fmu")!r}, {{"k": 3.0}}),

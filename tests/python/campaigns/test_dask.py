@@ -13,10 +13,8 @@ from pathlib import Path
 
 import pytest
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-from test_campaign import MVMS, assert_same_as_a_clean_run, campaign_file  # noqa: E402
+from campaign_files import MVMS, assert_same_as_a_clean_run, campaign_file
 
-ROOT = Path(__file__).resolve().parents[2]
 VENV = Path(sys.executable).parent
 DASK = str(VENV / "dask")
 CLIENT = str(VENV / "mvms-campaign")
@@ -77,6 +75,8 @@ def cluster(tmp_path):
             process.kill()
 
 
+@pytest.mark.slow
+@pytest.mark.dask
 def test_a_campaign_on_a_dask_cluster_survives_a_killed_worker_and_matches_the_local_run(tmp_path, cluster):
     address, workers = cluster
     path = campaign_file(tmp_path, stop=300.0, gains=[100.0 * k for k in range(10)], seeds=2)
@@ -94,6 +94,7 @@ def test_a_campaign_on_a_dask_cluster_survives_a_killed_worker_and_matches_the_l
     assert_same_as_a_clean_run(tmp_path, path, database, grid_cases=20)
 
 
+@pytest.mark.dask
 def test_without_a_scheduler_it_starts_a_local_cluster(tmp_path):
     path = campaign_file(tmp_path, gains=(0.0, 824.83), seeds=1)
     done = subprocess.run([CLIENT, "run", str(path), "--output", str(tmp_path / "dask"), "--workers", "2",
@@ -102,6 +103,7 @@ def test_without_a_scheduler_it_starts_a_local_cluster(tmp_path):
     assert_same_as_a_clean_run(tmp_path, path, tmp_path / "dask/results.db", grid_cases=2)
 
 
+@pytest.mark.dask
 def test_a_client_without_an_mvms_binary_says_why_before_it_starts_a_cluster(tmp_path):
     path = campaign_file(tmp_path, gains=(0.0,), seeds=1)
     environment = {k: v for k, v in os.environ.items() if k != "MVMS"}

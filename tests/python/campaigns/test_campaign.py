@@ -7,96 +7,15 @@ import signal
 import sqlite3
 import subprocess
 import time
-from pathlib import Path
 
 import numpy as np
 import pytest
 from scipy import signal as sps
 
-ROOT = Path(__file__).resolve().parents[2]
-MVMS = str(ROOT / "target/release/mvms")
+from campaign_files import (MVMS, ROOT, assert_same_as_a_clean_run, campaign_file, contents,
+                            db_search_evaluations, run)
+
 EXAMPLE = ROOT / "campaigns/skyhook_sweep.toml"
-
-
-def campaign_file(tmp_path, stop=100.0, gains=(0.0, 300.0, 600.0, 824.83), seeds=2, extra=""):
-    text = f"""
-system = "{ROOT / 'fmu/ActuatorMode.ssp'}"
-stop = {stop}
-step = 1e-3
-record = ["ground.a0", "plant.a1", "skyhook.f_c", "skyhook.saturated"]
-record_interval = 0.01
-seed = 99
-{extra}
-[baseline]
-set = {{ "skyhook.g" = 0.0 }}
-
-[[factor]]
-parameter = "skyhook.g"
-values = {list(gains)}
-
-[[factor]]
-parameter = "ground.seed"
-seeds = {seeds}
-
-[[metric]]
-name = "a1_first"
-kind = "transmissibility"
-input = "ground.a0"
-output = "plant.a1"
-segment = 2048
-band = [0.3, 1.5]
-relative = true
-offset = 20.0
-
-[[metric]]
-name = "f_rms"
-kind = "rms"
-signal = "skyhook.f_c"
-from = 10.0
-
-[[metric]]
-name = "saturated"
-kind = "fraction_true"
-signal = "skyhook.saturated"
-
-[[requirement]]
-name = "isolation"
-metric = "a1_first"
-max = 0.0
-
-[[requirement]]
-name = "never_saturates"
-metric = "saturated"
-max = 0.0
-
-[[search]]
-name = "largest_gain"
-parameter = "skyhook.g"
-bracket = [0.0, 4000.0]
-tolerance = 100.0
-requirement = "never_saturates"
-"""
-    path = tmp_path / "campaign.toml"
-    path.write_text(text)
-    return path
-
-
-def run(*arguments, check=True):
-    done = subprocess.run([MVMS, "campaign", *map(str, arguments)], capture_output=True, text=True, timeout=600)
-    if check:
-        assert done.returncode == 0, done.stderr
-    return done
-
-
-def contents(database):
-    """Every table's rows, sorted, without the wall times (the one column that may differ)."""
-    with sqlite3.connect(database) as db:
-        tables = [r[0] for r in db.execute("SELECT name FROM sqlite_master WHERE type = 'table' ORDER BY name")]
-        out = {}
-        for table in tables:
-            columns = [r[1] for r in db.execute(f"PRAGMA table_info({table})") if r[1] != "wall_seconds"]
-            out[table] = sorted(db.execute(f"SELECT {', '.join(columns)} FROM {table}").fetchall(), key=repr)
-        return out
 
 
 def test_a_campaign_run_twice_and_with_one_or_two_jobs_gives_the_same_database(tmp_path):
@@ -122,6 +41,7 @@ def test_a_rerun_skips_finished_cases_and_a_changed_file_is_refused_unless_resta
     assert "0 done before" in restarted.stderr, restarted.stderr
 
 
+@pytest.mark.slow
 def test_sigkill_in_the_middle_loses_no_finished_case_and_the_rerun_does_each_case_once(tmp_path):
     path = campaign_file(tmp_path, stop=200.0, gains=[100.0 * k for k in range(12)], seeds=2)
     database = tmp_path / "killed/results.db"
@@ -151,16 +71,6 @@ def test_sigkill_in_the_middle_loses_no_finished_case_and_the_rerun_does_each_ca
     # Every surviving case is skipped (those of a finished search are not even looked at).
     assert f" {survived - finished_search} done before" in resumed.stderr, resumed.stderr
     assert_same_as_a_clean_run(tmp_path, path, database, grid_cases=24)
-
-
-def assert_same_as_a_clean_run(tmp_path, path, database, grid_cases):
-    """The database equals that of a clean `mvms campaign run` of the same file (every column
-    but the wall time), and holds each case once."""
-    run("run", path, "--output", tmp_path / "clean")
-    got, clean = contents(database), contents(tmp_path / "clean/results.db")
-    assert got == clean
-    ids = [row[0] for row in got["cases"]]
-    assert len(ids) == len(set(ids)) == 1 + grid_cases + db_search_evaluations(database)
 
 
 def test_metrics_agree_with_scipy_on_the_recorded_histories(tmp_path):
@@ -245,11 +155,6 @@ def test_the_shipped_example_is_the_one_the_documentation_shows_and_it_runs(tmp_
     assert statuses == [("done", 1 + 9 * 2 + db_search_evaluations(tmp_path / "out/results.db"))]
 
 
-def db_search_evaluations(database):
-    with sqlite3.connect(database) as db:
-        return db.execute("SELECT SUM(evaluations) FROM searches").fetchone()[0]
-
-
 @contextlib.contextmanager
 def chromium_page(tmp_path, folder):
     """index.html of `folder`, served on localhost and opened by Debian's chromium through
@@ -292,6 +197,7 @@ def open_in_chromium(tmp_path, folder):
         return page_images_and_errors(driver)
 
 
+@pytest.mark.browser
 def test_the_report_opens_in_headless_chromium_with_every_image_and_table(tmp_path):
     """`mvms campaign report`, opened in headless Chromium (chromium_page): every image loads,
     the tables are there, the console stays clean, and the per-level table holds the means
@@ -343,13 +249,14 @@ def one_seed_study(tmp_path):
     return study_copy(tmp_path, [1], searches=False)
 
 
+@pytest.mark.slow
 def test_the_study_campaign_sky_hook_sweeps_agree_with_the_closed_form_loop(tmp_path):
     """campaigns/study.toml on its first seed: the sky-hook sweeps without the feedforward (on
     Rayleigh damping) and with it (on viscous damping) give, at the open-loop resonances, the
     closed-form T1 and T2 of docs/models.md 3.1 of the study's loop (the feedforward reads a0
     itself) on the same damping, as the Welch estimator sees them (test_loops.as_estimated),
     within 0.5 dB; every case runs, each relative metric against its own plant's open loop."""
-    from test_loops import FS, SEGMENT, as_estimated, closed_loop
+    from loop_forms import FS, SEGMENT, as_estimated, closed_loop
     study = one_seed_study(tmp_path)
     done = run("run", study, "--output", tmp_path / "study")
     print("\n" + done.stderr)
@@ -652,6 +559,8 @@ def legend_entries(svg):
     return count
 
 
+@pytest.mark.slow
+@pytest.mark.browser
 def test_the_study_report_draws_each_selected_design_against_its_open_loop_and_target(tmp_path):
     """The study campaign on three seeds of 200 s, reported: no SVG draws more than 12 curves;
     each scenario of [report] scenarios has its a0->a1 and a0->a2 plots with the closed loop,

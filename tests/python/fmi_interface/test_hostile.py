@@ -13,7 +13,7 @@ import pytest
 from fmpy import extract
 
 from harness import FMU_DIR, Slave, call_status, cleanup, fmu_path
-from test_blocks import controller_fmu, refused_instantiation, state_space_file
+from blocks import controller_fmu, refused_instantiation, state_space_file
 
 ERROR = 3
 

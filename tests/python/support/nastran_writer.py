@@ -1,5 +1,5 @@
 """Run under target/venv-nastran (pyNastran needs numpy < 2.4): writes the OP4 and DMIG files
-that tests/python/test_readers.py reads back with our readers. Arguments: a JSON file of
+that tests/python/readers/test_readers.py reads back with our readers. Arguments: a JSON file of
 {"kind": ..., "path": ..., "matrices": {name: {"rows", "cols", "entries": [[i, j, v], ...]}}}."""
 
 import json

@@ -1,13 +1,12 @@
 """The distribution build (tools/build-dist.sh, run by the test command before the tests):
 dist/ holds the same FMUs and system structures as fmu/, with a linux64 binary that loads on
 glibc 2.17 and later, and behaves bit for bit as the host build's; the shipped binaries are
-stripped; and tools/dist.py merges the builds of several platforms into one FMU. The win64
+stripped; and `mvms dist merge` merges the builds of several platforms into one FMU. The win64
 binaries are tested under wine (test_windows.py)."""
 
 import pathlib
 import re
 import subprocess
-import sys
 import zipfile
 
 import numpy as np
@@ -88,7 +87,7 @@ def test_portable_ssp_carries_the_portable_fmus():
 
 
 def run_merge(*arguments):
-    return subprocess.run([sys.executable, str(ROOT / "tools" / "dist.py"), "merge", *map(str, arguments)],
+    return subprocess.run([str(ROOT / "target" / "release" / "mvms"), "dist", "merge", *map(str, arguments)],
                           capture_output=True, text=True)
 
 

@@ -66,7 +66,7 @@ def programs(tmp_path_factory):
     """The driver for Linux (gcc) and for Windows (MinGW), the ProcessPrng shim beside the
     latter, and a wine prefix of the test's own."""
     folder = tmp_path_factory.mktemp("programs")
-    source = ROOT / "tests/python/fmu_driver.c"
+    source = ROOT / "tests/python/support/fmu_driver.c"
     subprocess.run(["gcc", "-O1", "-std=c99", "-Wall", "-Werror", "-I", str(FMI_HEADERS), str(source), "-o",
                     str(folder / "fmu_driver"), "-ldl"], check=True)
     windows = folder / "windows"
@@ -129,6 +129,7 @@ def test_the_windows_command_imports_only_windows_dlls():
     assert all(d in WINDOWS_DLLS or d.startswith("api-ms-win-") for d in imports), imports
 
 
+@pytest.mark.wine
 @pytest.mark.parametrize("fmu", FMUS, ids=lambda p: p.stem)
 def test_each_win64_fmu_under_wine_gives_the_linux64_outputs(fmu, programs, tmp_path):
     folder, windows, environment = programs
@@ -164,6 +165,7 @@ def test_each_win64_fmu_under_wine_gives_the_linux64_outputs(fmu, programs, tmp_
                               f"{np.max(np.abs(a - b) / np.maximum(np.abs(a), 1e-300)):.2e} relative")
 
 
+@pytest.mark.wine
 @pytest.mark.parametrize("name", ["ActuatorMode", "SensorMode"])
 def test_mvms_exe_under_wine_simulates_the_loops_as_the_linux_build(name, programs, tmp_path):
     folder, windows, environment = programs

@@ -1,11 +1,12 @@
 """The README's Python example runs as written and prints what it says."""
 
+import pytest
 import pathlib
 import re
 import subprocess
 import sys
 
-ROOT = pathlib.Path(__file__).resolve().parents[2]
+ROOT = pathlib.Path(__file__).resolve().parents[3]
 
 
 def test_readme_example_runs():
@@ -21,6 +22,7 @@ def test_readme_example_runs():
     assert u1 > 0
 
 
+@pytest.mark.libcosim
 def test_readme_libcosim_example_runs():
     readme = (ROOT / "README.md").read_text()
     block = [b for b in re.findall(r"```python\n(.*?)```", readme, re.S) if "libcosimpy" in b][0]

@@ -9,11 +9,11 @@ from scipy import signal
 
 from harness import ROOT
 from masters import FmpyMaster, SystemStructure, run_libcosim
-from reference import STUDY, closed_form_paths
+from loop_forms import FS, SEGMENT, as_estimated, closed_loop
+from reference import STUDY
 
 TWO_PI = 2 * np.pi
 STEP, STOP = 1e-3, 1000.0
-FS, SEGMENT = 100.0, 8192
 RECORD = [("ground", "a0"), ("plant", "a1"), ("plant", "a2"), ("skyhook", "f_demand"), ("skyhook", "f_c")]
 
 
@@ -23,37 +23,6 @@ def tfestimate(x, y):
     f, pxy = signal.csd(x, y, fs=FS, window=window, noverlap=SEGMENT // 2, detrend=False)
     _, pxx = signal.welch(x, fs=FS, window=window, noverlap=SEGMENT // 2, detrend=False)
     return f, pxy / pxx
-
-
-def closed_loop(f, g, feedforward, damping="viscous", measured_ground=True):
-    """T1 = a1/a0 and T2 = a2/a0 of docs/models.md 3.1 with the seismometer H(s) on the
-    VIBISIO's acceleration and, in the facility's loop (`measured_ground`), on the ground's:
-    f_c = FF H a0 - g H~ H a1; the study's loop reads a0 itself: f_c = FF a0 - g H~ H a1."""
-    P1, P2, S1, S2 = closed_form_paths(f, STUDY, damping)
-    s = 2j * np.pi * f
-    a, b = TWO_PI * 0.01, TWO_PI * 100.0
-    H = s / (s + a) * b / (s + b)                                   # [3.38]
-    w = TWO_PI * 0.01
-    FB = g * s / (s * s + 2 * 0.707 * w * s + w * w)                # [3.41]
-    alpha = TWO_PI * 0.209
-    FF = -1 / (s + alpha) * (92.3824 + 2500.0 / (s + alpha)) if feedforward else 0 * s   # [3.54]
-    FF = FF * H if measured_ground else FF
-    T1 = (P1 + S1 * FF) / (1 + S1 * FB * H)
-    T2 = P2 + S2 * FF - S2 * FB * H * T1
-    return T1, T2
-
-
-def as_estimated(response, f_bins):
-    """What the Welch H1 estimator returns, on average, for a system `response(f)` driven by
-    white noise: the response averaged over the spectral window |W(f_k - f)|^2 of the Hann
-    segment. At the lightly damped open-loop resonance this averaging alone lowers the peak
-    by about 1 dB, so the closed forms are compared as the estimator sees them."""
-    window = signal.windows.hann(SEGMENT, sym=True)
-    offsets = np.linspace(-8, 8, 641) * FS / SEGMENT          # +-8 bins around each bin
-    n = np.arange(SEGMENT)
-    kernel = np.abs(np.exp(-2j * np.pi * np.outer(offsets / FS, n)) @ window) ** 2
-    kernel /= kernel.sum()
-    return np.array([np.sum(response(fk + offsets) * kernel) for fk in f_bins])
 
 
 def overrides(g, feedforward, f_sat=0.0):
@@ -70,6 +39,8 @@ def at_100_hz(history):
 CASES = [(g, ff) for ff in (False, True) for g in (0.0, 200.0, 400.0, 824.83)]
 
 
+@pytest.mark.slow
+@pytest.mark.libcosim
 @pytest.mark.parametrize("g,feedforward", CASES, ids=[f"g{g:g}-{'ff' if ff else 'noff'}" for g, ff in CASES])
 def test_actuator_mode_transmissibility_in_both_masters(g, feedforward):
     structure = SystemStructure("ActuatorMode")
@@ -104,6 +75,8 @@ def test_actuator_mode_transmissibility_in_both_masters(g, feedforward):
     print("\n" + "\n".join(report))
 
 
+@pytest.mark.slow
+@pytest.mark.libcosim
 @pytest.mark.parametrize("feedforward", [False, True], ids=["noff", "ff"])
 def test_actuator_mode_saturation_holds_the_force_within_3_newton(feedforward):
     structure = SystemStructure("ActuatorMode")
@@ -136,6 +109,8 @@ def test_our_tfestimate_agrees_with_scipy(tmp_path):
     assert np.max(np.abs(H_ours - H)[1:]) <= 1e-9 * np.max(np.abs(H))
 
 
+@pytest.mark.slow
+@pytest.mark.libcosim
 def test_sensor_mode_loop_holds_the_mplat_and_measures_the_iut_force():
     """docs/models.md 4 through libcosim and the FMPy master: IutDisturbance, Mvms2Dof, Interferometer
     and the shipped H-infinity HinfController at 1e-4 s for 100 s."""

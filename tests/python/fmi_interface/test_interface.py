@@ -222,7 +222,7 @@ def test_serialized_state_continues_bit_identically_in_a_new_process(tmp_path):
     s.free()
     (tmp_path / "state.bin").write_bytes(blob)
     np.save(tmp_path / "u.npy", u[1500:])
-    subprocess.run([sys.executable, "-c", RESTORE_SCRIPT, str(pathlib.Path(__file__).parent),
+    subprocess.run([sys.executable, "-c", RESTORE_SCRIPT, str(pathlib.Path(__file__).parents[1] / "support"),
                     str(tmp_path / "state.bin"), str(tmp_path / "u.npy"), str(tmp_path / "y.npy"), repr(1500 * 1e-3)],
                    check=True)
     there = np.load(tmp_path / "y.npy")
