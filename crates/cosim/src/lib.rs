@@ -70,6 +70,10 @@ pub struct VariablePath {
 }
 
 impl VariablePath {
+    /// `Component.variable`, split at the first dot (a variable's name may hold dots).
+    ///
+    /// # Errors
+    /// [`CosimError::Wiring`] for a text without a dot or with an empty side.
     pub fn parse(text: &str) -> Result<Self, CosimError> {
         match text.split_once('.') {
             Some((component, variable)) if !component.is_empty() && !variable.is_empty() => {
@@ -96,6 +100,10 @@ pub struct Setting {
 
 impl Setting {
     /// `Component.variable=value`.
+    ///
+    /// # Errors
+    /// [`CosimError::Wiring`] for a text without `=` or whose target is not
+    /// `Component.variable`.
     pub fn parse(text: &str) -> Result<Self, CosimError> {
         let (target, value) = text
             .split_once('=')
@@ -162,6 +170,12 @@ pub struct System {
 }
 
 impl System {
+    /// Reads an SSD, or an `.ssp` unpacked into a scratch folder that lives as long as the
+    /// system, with the parameter sets its bindings name.
+    ///
+    /// # Errors
+    /// [`CosimError::System`] naming the file and the place for an archive or SSD that cannot
+    /// be read or does not follow docs/simulate.md; the SSD reader's errors for its contents.
     pub fn read(path: &Path) -> Result<System, CosimError> {
         let fail = |reason: String| CosimError::System { path: path.to_path_buf(), reason };
         let is_ssp = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("ssp"));
@@ -254,6 +268,11 @@ pub struct Simulation {
 impl Simulation {
     /// Loads every FMU (each file once), checks every connection, setting and record request
     /// against the FMUs' descriptions, instantiates and initialises.
+    ///
+    /// # Errors
+    /// Every refusal of docs/simulate.md: an FMU that cannot be loaded, a connection, setting
+    /// or record request its description does not allow, an instance that refuses to
+    /// instantiate or initialise, each naming the component and the variable.
     pub fn new(system: &System, options: &Options) -> Result<Simulation, CosimError> {
         Simulation::with_fmus(system, options, &FmuCache::default())
     }
@@ -443,6 +462,10 @@ impl Simulation {
     /// Runs from start to stop, handing the recorded values to `observer` at the start and
     /// after every `record_every`-th step (their means over the interval, with `record_mean`);
     /// `progress` is called with the time after each step. On a failure the observer holds every communication point up to the last good one.
+    ///
+    /// # Errors
+    /// The first FMU call that fails (naming the component, the call and the time), a value
+    /// that is not finite, or the observer's own error.
     pub fn run(&mut self, observer: &mut dyn Observer, progress: &mut dyn FnMut(f64)) -> Result<(), CosimError> {
         self.sample(0, observer)?;
         self.transfer(Some(self.time(0)))?;

@@ -8,6 +8,10 @@ use std::sync::atomic::{AtomicU64, Ordering};
 /// Where a file is written before it takes its name: a hidden name beside `path` that no other
 /// writer uses, the process id, a counter of this process and the clock in it, opened with
 /// `create_new` so that a name in use is never shared. The file is open for writing.
+///
+/// # Errors
+/// The folder's error when a file cannot be created in it (it does not exist, it is not
+/// writable).
 pub fn temporary_beside(path: &Path) -> std::io::Result<(PathBuf, std::fs::File)> {
     static COUNTER: AtomicU64 = AtomicU64::new(0);
     let folder = match path.parent() {
@@ -37,6 +41,10 @@ pub fn is_special(path: &Path) -> bool {
 /// over `path` (atomic on one file system). On error the temporary file is removed and `path`
 /// is as it was. A `path` that is a device or a pipe (`/dev/stdout`, a FIFO) is written to
 /// directly: renaming over it would replace the device with a file.
+///
+/// # Errors
+/// The first I/O error of creating, writing, syncing or renaming the temporary file, or of
+/// writing the device; `path` then holds what it held before (a device may hold part).
 pub fn write_atomically(path: &Path, content: &[u8]) -> std::io::Result<()> {
     if is_special(path) {
         let mut target = std::fs::OpenOptions::new().write(true).open(path)?;

@@ -42,6 +42,10 @@ fn kind(metadata: &std::fs::Metadata) -> &'static str {
 
 /// Opens `path` for reading if it is a regular file (after following links), refusing any
 /// other kind before opening it: opening a FIFO for reading blocks until a writer comes.
+///
+/// # Errors
+/// [`BoundedReadError::NotRegular`] naming the kind of file found, or
+/// [`BoundedReadError::Io`] when it cannot be looked at or opened.
 pub fn open_regular(path: &Path) -> Result<std::fs::File, BoundedReadError> {
     let metadata = std::fs::metadata(path).map_err(|e| BoundedReadError::Io(e.to_string()))?;
     if !metadata.is_file() {
@@ -57,6 +61,9 @@ pub fn open_regular(path: &Path) -> Result<std::fs::File, BoundedReadError> {
 }
 
 /// The bytes of the regular file `path`, at most `limit` of them.
+///
+/// # Errors
+/// As [`open_regular`], and [`BoundedReadError::TooLarge`] for a file over `limit`.
 pub fn read_bytes(path: &Path, limit: u64) -> Result<Vec<u8>, BoundedReadError> {
     let file = open_regular(path)?;
     let size = file.metadata().map_err(|e| BoundedReadError::Io(e.to_string()))?.len();
@@ -67,11 +74,17 @@ pub fn read_bytes(path: &Path, limit: u64) -> Result<Vec<u8>, BoundedReadError> 
 }
 
 /// The text of the regular file `path`, at most `limit` bytes of UTF-8.
+///
+/// # Errors
+/// As [`read_bytes`], and [`BoundedReadError::NotText`] for bytes that are not UTF-8.
 pub fn read_text(path: &Path, limit: u64) -> Result<String, BoundedReadError> {
     String::from_utf8(read_bytes(path, limit)?).map_err(|_| BoundedReadError::NotText)
 }
 
 /// Everything `source` gives, refusing it once it gives more than `limit` bytes.
+///
+/// # Errors
+/// [`BoundedReadError::TooLarge`] past `limit`, [`BoundedReadError::Io`] if `source` fails.
 pub fn read_at_most(source: impl Read, limit: u64) -> Result<Vec<u8>, BoundedReadError> {
     let mut bytes = Vec::new();
     source.take(limit.saturating_add(1)).read_to_end(&mut bytes).map_err(|e| BoundedReadError::Io(e.to_string()))?;

@@ -65,6 +65,9 @@ pub enum PlotError {
 
 /// Makes DejaVu Sans plotters' "sans-serif", once per process (plotters keeps its fonts in one
 /// table for the process). Every plot of the crate calls it before it draws text.
+///
+/// # Errors
+/// [`PlotError::Font`] if plotters refuses the embedded font (the same answer on every call).
 pub fn register_fonts() -> Result<(), PlotError> {
     static REGISTERED: OnceLock<Result<(), String>> = OnceLock::new();
     REGISTERED
