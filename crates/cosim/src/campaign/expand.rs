@@ -192,7 +192,8 @@ impl Factor {
                 labels.iter().map(|_| name.clone()).chain(parameters.iter().map(|p| p.to_string())).collect()
             }
             Factor::Swap { component, .. } => vec![format!("{component}.fmu")],
-            Factor::Seeds { parameter, .. } | Factor::Random { parameter, .. } => vec![parameter.to_string()],
+            Factor::Seeds { parameters, .. } => parameters.iter().map(|p| p.to_string()).collect(),
+            Factor::Random { parameter, .. } => vec![parameter.to_string()],
         }
     }
 
@@ -254,11 +255,15 @@ impl Campaign {
                 level.columns.push((format!("{component}.fmu"), file_name(&fmus[pick])));
                 level.label.push(format!("{component}={}", file_name(&fmus[pick])));
             }
-            Factor::Seeds { name, parameter, .. } => {
-                let seed = derived_seed(self.seed, name, pick).to_string();
-                level.values.push((parameter.clone(), seed.clone()));
-                level.columns.push((parameter.to_string(), seed.clone()));
-                level.label.push(format!("{parameter}={seed}"));
+            Factor::Seeds { name, parameters, .. } => {
+                // Parameter j of level k takes sample k P + j of the factor's stream: one
+                // parameter keeps the seeds it always had, and no two draws are shared.
+                for (j, parameter) in parameters.iter().enumerate() {
+                    let seed = derived_seed(self.seed, name, pick * parameters.len() + j).to_string();
+                    level.values.push((parameter.clone(), seed.clone()));
+                    level.columns.push((parameter.to_string(), seed.clone()));
+                    level.label.push(format!("{parameter}={seed}"));
+                }
             }
             Factor::Random { name, parameter, distribution } => {
                 let strata = self.strata.get(name).map(Vec::as_slice).unwrap_or(&[]);

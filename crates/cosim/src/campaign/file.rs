@@ -29,6 +29,10 @@ pub struct Campaign {
     pub step: Option<f64>,
     /// Record every this many steps (from `record_interval`; 1 without it).
     pub record_every: usize,
+    /// The metrics see the means over each record interval rather than every record_every-th
+    /// point (`record_mean = true`): a signal with noise above the recorded band, such as the
+    /// six-DoF wrench estimate, is not folded into it (docs/simulate.md, `--record-mean`).
+    pub record_mean: bool,
     pub record: Vec<VariablePath>,
     pub seed: u64,
     /// Write each case's recorded histories to DIR/histories/.
@@ -88,8 +92,10 @@ pub enum Factor {
     Levels { name: String, parameters: Vec<VariablePath>, levels: Vec<Vec<String>>, labels: Option<Vec<String>> },
     /// Another FMU in a component's place.
     Swap { name: String, component: String, fmus: Vec<PathBuf> },
-    /// `count` seeds for an Integer parameter, derived from the campaign seed and the level.
-    Seeds { name: String, parameter: VariablePath, count: usize },
+    /// `count` seeds for one or several Integer parameters, derived from the campaign seed, the
+    /// factor's name and the level; each parameter of a level gets a seed of its own (the six
+    /// components of the IUT wrench, say).
+    Seeds { name: String, parameters: Vec<VariablePath>, count: usize },
     /// One value per sample of the random factors.
     Random { name: String, parameter: VariablePath, distribution: Distribution },
 }
@@ -221,6 +227,7 @@ struct RawCampaign {
     step: Option<Spanned<f64>>,
     record: Spanned<Vec<Spanned<String>>>,
     record_interval: Option<Spanned<f64>>,
+    record_mean: Option<Spanned<bool>>,
     seed: u64,
     #[serde(default)]
     histories: bool,
@@ -509,6 +516,7 @@ impl Campaign {
 
         let [start, stop, step] = checker.times(&raw)?;
         let record_every = checker.record_every(raw.record_interval.as_ref(), step)?;
+        let record_mean = checker.record_mean(raw.record_mean.as_ref(), raw.record_interval.as_ref())?;
         let record = checker.record(&raw.record)?;
         let base = checker.overrides(&raw.set, &raw.replace)?;
         let raw_baselines = checker.raw_baselines(raw.baseline.as_ref())?;
@@ -547,6 +555,7 @@ impl Campaign {
             stop,
             step,
             record_every,
+            record_mean,
             record,
             seed: raw.seed,
             histories: raw.histories,
@@ -663,6 +672,20 @@ impl<C: Catalogue> Checker<'_, C> {
             ));
         }
         Ok(every.round() as usize)
+    }
+
+    /// Whether the metrics see interval means: only with a record interval to average over.
+    fn record_mean(
+        &self,
+        mean: Option<&Spanned<bool>>,
+        interval: Option<&Spanned<f64>>,
+    ) -> Result<bool, CampaignError> {
+        match (mean, interval) {
+            (Some(mean), None) if *mean.get_ref() => {
+                Err(self.lines.fail(mean.span(), "record_mean needs the record_interval it averages over"))
+            }
+            (mean, _) => Ok(mean.is_some_and(|m| *m.get_ref())),
+        }
     }
 
     /// The recorded signals: at least one, each a variable of the system, none twice.
@@ -1109,7 +1132,9 @@ impl<C: Catalogue> Checker<'_, C> {
         let at = spanned.span();
         let f = spanned.get_ref();
         let fail = |reason: String| self.lines.fail(at.clone(), reason);
-        let kinds = [f.replace.is_some(), f.seeds.is_some(), f.distribution.is_some(), f.parameters.is_some()];
+        // `parameters` goes with `values` (paired) or with `seeds` (a seed for each).
+        let paired = f.parameters.is_some() && f.seeds.is_none();
+        let kinds = [f.replace.is_some(), f.seeds.is_some(), f.distribution.is_some(), paired];
         if kinds.iter().filter(|&&k| k).count() > 1
             || (f.parameter.is_some() && (f.replace.is_some() || f.parameters.is_some()))
         {
@@ -1125,14 +1150,7 @@ impl<C: Catalogue> Checker<'_, C> {
             return Err(fail("fmus belongs to a swap factor (replace = \"component\")".into()));
         }
         if let Some(count) = f.seeds {
-            let parameter =
-                f.parameter.as_ref().ok_or_else(|| fail("a seeds factor needs the parameter it sets".into()))?;
-            if count == 0 || f.values.is_some() || f.distribution.is_some() {
-                return Err(fail("a seeds factor has seeds >= 1 and neither values nor a distribution".into()));
-            }
-            let parameter_path = self.parameter_of_kind(parameter, None, ValueKind::Integer, "a seeds factor")?;
-            let name = f.name.clone().unwrap_or_else(|| parameter.get_ref().clone());
-            return Ok(Factor::Seeds { name, parameter: parameter_path, count });
+            return self.seeds_factor(f, count, &fail);
         }
         if let Some(kind) = &f.distribution {
             let parameter =
@@ -1148,6 +1166,44 @@ impl<C: Catalogue> Checker<'_, C> {
             )));
         }
         self.levels_factor(f, &fail)
+    }
+
+    /// `parameter` or `parameters` with `seeds = N`. Several parameters need a `name`: the
+    /// seeds are keyed by it, and no parameter's name stands for the others.
+    fn seeds_factor(
+        &self,
+        f: &RawFactor,
+        count: usize,
+        fail: &dyn Fn(String) -> CampaignError,
+    ) -> Result<Factor, CampaignError> {
+        let listed: Vec<&Spanned<String>> = match (&f.parameter, &f.parameters) {
+            (Some(one), None) => vec![one],
+            (None, Some(several)) if !several.is_empty() => several.iter().collect(),
+            _ => {
+                return Err(fail(
+                    "a seeds factor needs the parameter it sets (parameter, or parameters = [...])".into(),
+                ))
+            }
+        };
+        if count == 0 || f.values.is_some() || f.distribution.is_some() {
+            return Err(fail("a seeds factor has seeds >= 1 and neither values nor a distribution".into()));
+        }
+        let mut parameters = Vec::with_capacity(listed.len());
+        for parameter in &listed {
+            let path = self.parameter_of_kind(parameter, None, ValueKind::Integer, "a seeds factor")?;
+            if parameters.contains(&path) {
+                return Err(fail(format!("a seeds factor sets {path} twice")));
+            }
+            parameters.push(path);
+        }
+        let name = match (&f.name, listed.as_slice()) {
+            (Some(name), _) => name.clone(),
+            (None, [one]) => one.get_ref().clone(),
+            (None, _) => {
+                return Err(fail("a seeds factor of several parameters needs a name: its seeds are keyed by it".into()))
+            }
+        };
+        Ok(Factor::Seeds { name, parameters, count })
     }
 
     fn swap_factor(
@@ -1457,7 +1513,7 @@ impl<C: Catalogue> Checker<'_, C> {
 mod tests {
     use super::*;
 
-    /// A system of one component `c`: Real parameters p and q, an Integer seed, a Boolean flag,
+    /// A system of one component `c`: Real parameters p and q, Integers seed and seed2, a Boolean flag,
     /// recordable outputs y and u; and the default experiment `experiment` gives.
     struct Bench {
         experiment: Option<[Option<f64>; 3]>,
@@ -1465,7 +1521,7 @@ mod tests {
 
     impl Catalogue for Bench {
         fn settable(&self, component: &str, _fmu: Option<&Path>, variable: &str) -> Option<Result<(), String>> {
-            let known = ["p", "q", "seed", "flag"].contains(&variable);
+            let known = ["p", "q", "seed", "seed2", "flag"].contains(&variable);
             (component == "c").then(|| if known { Ok(()) } else { Err(format!("has no variable {variable}")) })
         }
         fn recordable(&self, component: &str, variable: &str) -> Option<Result<(), String>> {
@@ -1478,7 +1534,7 @@ mod tests {
         }
         fn kind(&self, _component: &str, _fmu: Option<&Path>, variable: &str) -> Option<ValueKind> {
             Some(match variable {
-                "seed" => ValueKind::Integer,
+                "seed" | "seed2" => ValueKind::Integer,
                 "flag" => ValueKind::Boolean,
                 _ => ValueKind::Real,
             })
@@ -1527,7 +1583,7 @@ mod tests {
     fn a_whole_campaign_reads_into_its_parts() {
         let c = parse_with(
             &format!(
-                "{HEAD}stop = 1.0\nstep = 1e-3\nrecord_interval = 2e-3\n[set]\n\"c.q\" = 2.0\n\
+                "{HEAD}stop = 1.0\nstep = 1e-3\nrecord_interval = 2e-3\nrecord_mean = true\n[set]\n\"c.q\" = 2.0\n\
                  [baseline]\nset = {{ \"c.flag\" = false }}\nper = [\"seed\"]\n\
                  [[factor]]\nname = \"seed\"\nparameter = \"c.seed\"\nseeds = 3\nrealisations = true\n\
                  [[factor]]\nparameter = \"c.p\"\ndistribution = \"normal\"\nmean = 1.0\ndeviation = 0.1\n\
@@ -1540,7 +1596,7 @@ mod tests {
             None,
         )
         .unwrap();
-        assert_eq!((c.start, c.stop, c.step, c.record_every), (None, Some(1.0), Some(1e-3), 2));
+        assert_eq!((c.start, c.stop, c.step, c.record_every, c.record_mean), (None, Some(1.0), Some(1e-3), 2, true));
         assert_eq!(c.record.len(), 3);
         assert_eq!(c.base.values.len(), 1);
         assert_eq!(c.baselines.len(), 1);
@@ -1561,6 +1617,7 @@ mod tests {
         assert_refused("start = inf\n", "start", "start = inf must be a finite number of seconds");
         assert_refused("stop = 0.0\n", "stop", "stop = 0 must be a positive, finite number of seconds");
         assert_refused("record_interval = 0.01\n", "record_interval", "record_interval needs step");
+        assert_refused("record_mean = true\n", "record_mean", "record_mean needs the record_interval it averages over");
         assert_refused("step = 1e-3\nrecord_interval = 0.0015\n", "record_interval", "is not a whole number of steps");
         let record = |list: &str| format!("system = \"system.ssd\"\nseed = 1\nrecord = {list}\n");
         assert_refused_with(&record("[]"), None, "record", "record names no signal");
@@ -1643,6 +1700,69 @@ mod tests {
             &per("\"r\"", random),
             "[baseline]",
             "per r: a baseline follows a factor of levels, seeds or swaps",
+        );
+    }
+
+    /// The seeds a campaign's case sets, by parameter.
+    fn seeds_of(campaign: &Campaign, id: i64) -> Vec<(String, i64)> {
+        let case = campaign.case(id).unwrap();
+        case.columns.iter().map(|(column, value)| (column.clone(), value.parse().unwrap())).collect()
+    }
+
+    #[test]
+    fn a_seeds_factor_of_several_parameters_gives_each_its_own_seed() {
+        let factor =
+            |parameters: &str| format!("[[factor]]\nname = \"noise\"\n{parameters}\nseeds = 3\nrealisations = true\n");
+        let both = parse_with(&format!("{HEAD}{}", factor("parameters = [\"c.seed\", \"c.seed2\"]")), None).unwrap();
+        let one = parse_with(&format!("{HEAD}{}", factor("parameter = \"c.seed\"")), None).unwrap();
+        assert_eq!(both.case_count(), 3);
+        let mut seen = Vec::new();
+        for id in 1..=3 {
+            let seeds = seeds_of(&both, id);
+            let columns: Vec<&str> = seeds.iter().map(|(c, _)| c.as_str()).collect();
+            assert_eq!(columns, ["c.seed", "c.seed2"]);
+            for (_, seed) in &seeds {
+                assert!((0..=i64::from(i32::MAX)).contains(seed), "{seed} is not a non-negative Integer");
+                assert!(!seen.contains(seed), "seed {seed} drawn twice");
+                seen.push(*seed);
+            }
+        }
+        // Parameter j of level k is draw k P + j of the factor's stream: with one parameter,
+        // draw k is level k, so a factor of one parameter keeps the seeds it always had.
+        let mut one_parameter = Vec::new();
+        for id in 1..=3 {
+            one_parameter.extend(seeds_of(&one, id).into_iter().map(|(_, seed)| seed));
+        }
+        assert_eq!(one_parameter, seen[..3]);
+    }
+
+    #[test]
+    fn a_seeds_factor_of_several_parameters_is_refused_where_it_is_wrong() {
+        let seeds = |keys: &str| format!("[[factor]]\n{keys}\nseeds = 2\n");
+        assert_refused(
+            &seeds("parameters = [\"c.seed\", \"c.seed2\"]"),
+            "[[factor]]",
+            "a seeds factor of several parameters needs a name",
+        );
+        assert_refused(
+            &seeds("name = \"n\"\nparameters = [\"c.seed\", \"c.seed\"]"),
+            "[[factor]]",
+            "a seeds factor sets c.seed twice",
+        );
+        assert_refused(
+            &seeds("name = \"n\"\nparameters = [\"c.seed\", \"c.q\"]"),
+            "\"c.q\"",
+            "a seeds factor sets c.q, which is Real; it needs an Integer parameter",
+        );
+        assert_refused(
+            &seeds("name = \"n\"\nparameters = []"),
+            "[[factor]]",
+            "a seeds factor needs the parameter it sets",
+        );
+        assert_refused(
+            &seeds("parameter = \"c.seed\"\nparameters = [\"c.seed2\"]"),
+            "[[factor]]",
+            "factor 1 mixes kinds",
         );
     }
 

@@ -140,7 +140,7 @@ impl<'a> Runner<'a> {
             replacements: case.overrides.replacements.clone(),
             record: Some(campaign.record.clone()),
             record_every: campaign.record_every,
-            record_mean: false,
+            record_mean: campaign.record_mean,
             quiet: true,
             algorithm: Algorithm::Jacobi,
             // The runner keeps the cores busy with cases, one thread each.
