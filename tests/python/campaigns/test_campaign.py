@@ -312,7 +312,7 @@ def test_the_study_campaign_sky_hook_sweeps_agree_with_the_closed_form_loop(tmp_
             assert value == pytest.approx(raw - own + 20.0, abs=1e-9)
 
 
-@pytest.mark.parametrize("name", ["skyhook_sweep", "study", "sensor_mode"])
+@pytest.mark.parametrize("name", ["skyhook_sweep", "study", "sensor_mode", "sensor_mode_cb"])
 def test_every_shipped_campaign_checks_and_counts_the_cases_its_factors_give(name):
     """`mvms campaign check` on each file of campaigns/: the case count is the product of the
     factors' levels as Python's own TOML reader counts them."""
@@ -365,6 +365,30 @@ parameter = "ground.seed\"""")
                               capture_output=True, text=True, timeout=300)
         assert done.returncode == 0, done.stderr
         assert out.read_text() == (tmp_path / f"out/histories/case-{case_id}.csv").read_text()
+
+
+def test_record_mean_gives_the_metrics_the_interval_means_that_mvms_simulate_records(tmp_path):
+    """`record_mean = true`: a case's recorded history is the one `mvms simulate --record-mean`
+    writes for the same settings (itself checked against NumPy's means in test_simulate.py), bit
+    for bit, and not the sampled one."""
+    path = campaign_file(tmp_path, stop=20.0, gains=(600.0,), seeds=1, extra="histories = true\nrecord_mean = true")
+    path.write_text(path.read_text().replace("segment = 2048", "segment = 512"))
+    run("run", path, "--output", tmp_path / "out")
+    with sqlite3.connect(tmp_path / "out/results.db") as db:
+        seed = db.execute("SELECT value FROM case_values WHERE case_id = 1 AND name = 'ground.seed'").fetchone()[0]
+    histories = {}
+    for how, extra in (("mean", ["--record-mean"]), ("sampled", [])):
+        out = tmp_path / f"simulate-{how}.csv"
+        done = subprocess.run([MVMS, "simulate", str(ROOT / "fmu/ActuatorMode.ssp"), "--stop", "20", "--step", "1e-3",
+                               "--set", "skyhook.g=600.0", "--set", f"ground.seed={seed}", "--record-interval", "0.01",
+                               "--record", "ground.a0", "--record", "plant.a1", "--record", "skyhook.f_c",
+                               "--record", "skyhook.saturated", "--output", str(out), "--quiet", *extra],
+                              capture_output=True, text=True, timeout=300)
+        assert done.returncode == 0, done.stderr
+        histories[how] = out.read_text()
+    case = (tmp_path / "out/histories/case-1.csv").read_text()
+    assert case == histories["mean"]
+    assert case != histories["sampled"]
 
 
 NAMED_BASELINES = """
