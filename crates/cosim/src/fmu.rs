@@ -255,6 +255,10 @@ pub struct Fmu {
 
 /// The modelDescription.xml of an FMU file, read without unpacking or loading anything else
 /// (what a campaign checks its names against).
+///
+/// # Errors
+/// [`CosimError::Fmu`] for a file that is not a zip archive within the limits, has no
+/// modelDescription.xml, or whose description is not FMI 2.0 Co-Simulation as the schema reads it.
 pub fn read_description(path: &Path) -> Result<ModelDescription, CosimError> {
     let fail = |reason: String| CosimError::Fmu { path: path.to_path_buf(), reason };
     let bytes =
@@ -264,6 +268,12 @@ pub fn read_description(path: &Path) -> Result<ModelDescription, CosimError> {
 }
 
 impl Fmu {
+    /// Unpacks the FMU into a scratch folder and loads its binary for this platform.
+    ///
+    /// # Errors
+    /// [`CosimError::Fmu`] naming the FMU for an archive that cannot be unpacked, a description
+    /// that cannot be read, no binary for this platform, a library that cannot be loaded or that
+    /// lacks an FMI 2.0 function.
     pub fn load(path: &Path) -> Result<Arc<Fmu>, CosimError> {
         let fail = |reason: String| CosimError::Fmu { path: path.to_path_buf(), reason };
         // The description first, from the archive: an FMU that cannot run is refused before it
@@ -410,6 +420,12 @@ pub struct Instance {
 unsafe impl Send for Instance {}
 
 impl Instance {
+    /// Instantiates the FMU as component `name` (Co-Simulation, visible = false).
+    ///
+    /// # Errors
+    /// [`CosimError::Fmu`] for a second instance of an FMU that can be instantiated only once
+    /// per process; [`CosimError::Refused`] when `fmi2Instantiate` returns no instance (the
+    /// FMU's log says why).
     pub fn new(fmu: &Arc<Fmu>, name: &str, quiet: bool) -> Result<Instance, CosimError> {
         {
             let mut count = fmu.instances.lock().map_err(|_| CosimError::Poisoned)?;

@@ -224,6 +224,9 @@ pub fn same_file(a: &Path, b: &Path) -> bool {
 }
 
 /// Refuses an output file that would overwrite one of `inputs`.
+///
+/// # Errors
+/// [`CosimError::Output`] naming the option and the input it would overwrite.
 pub fn refuse_overwriting(output: &Path, option: &str, inputs: &[PathBuf]) -> Result<(), CosimError> {
     match inputs.iter().find(|input| same_file(output, input)) {
         Some(input) => Err(CosimError::Output {
@@ -279,6 +282,9 @@ impl Simulation {
 
     /// As [`Simulation::new`], taking FMUs already loaded from `cache` (and leaving there those
     /// it loads): a campaign unpacks each FMU once, not once a case.
+    ///
+    /// # Errors
+    /// As [`Simulation::new`].
     pub fn with_fmus(system: &System, options: &Options, cache: &FmuCache) -> Result<Simulation, CosimError> {
         let structure = &system.structure;
         let experiment = Experiment::of(system, options)?;

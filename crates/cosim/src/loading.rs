@@ -31,6 +31,10 @@ pub struct FmuCache {
 }
 
 impl FmuCache {
+    /// The FMU at `path`, loaded once and shared.
+    ///
+    /// # Errors
+    /// As [`crate::fmu::Fmu::load`].
     pub fn load(&self, path: &Path) -> Result<Arc<Fmu>, CosimError> {
         if let Some(fmu) = self.loaded.lock().map_err(|_| CosimError::Poisoned)?.get(path) {
             return Ok(fmu.clone());

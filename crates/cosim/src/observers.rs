@@ -85,6 +85,11 @@ pub struct CsvWriter {
 }
 
 impl CsvWriter {
+    /// A CSV file at `path` (written under a temporary name until [`CsvWriter::finish`]) with a
+    /// header of `time` and `names`.
+    ///
+    /// # Errors
+    /// [`CosimError::Output`] naming the file when it cannot be created or the header written.
     pub fn create(path: &Path, names: &[VariablePath]) -> Result<Self, CosimError> {
         let fail = |e: std::io::Error| CosimError::Output { path: path.to_path_buf(), reason: e.to_string() };
         let (partial, file) = if mvms_files::atomic::is_special(path) {
@@ -114,6 +119,10 @@ impl CsvWriter {
     }
 
     /// Flushes and moves the file into place.
+    ///
+    /// # Errors
+    /// [`CosimError::Output`] naming the file when it cannot be flushed, synced or renamed; the
+    /// temporary file is then removed.
     pub fn finish(mut self) -> Result<(), CosimError> {
         use std::io::Write;
         let fail =

@@ -94,6 +94,10 @@ fn identifier(fmu: &Archive) -> Result<String, DistError> {
 
 /// `fmu` with `binaries/<platform>/<id><suffix>` set to each library: a platform it has keeps
 /// its place, another is added at the end.
+///
+/// # Errors
+/// [`DistError::NoBinary`] for an archive without a binary to name the libraries after;
+/// [`DistError::SecondLibrary`] for a platform given twice.
 pub fn with_libraries(fmu: &Archive, libraries: &[(Platform, Vec<u8>)]) -> Result<Archive, DistError> {
     let identifier = identifier(fmu)?;
     let mut result = fmu.clone();
@@ -109,6 +113,9 @@ pub fn with_libraries(fmu: &Archive, libraries: &[(Platform, Vec<u8>)]) -> Resul
 }
 
 /// Checks that no platform is given twice.
+///
+/// # Errors
+/// [`DistError::SecondLibrary`] naming the platform.
 pub fn check_libraries(libraries: &[(Platform, Vec<u8>)]) -> Result<(), DistError> {
     for (k, (platform, _)) in libraries.iter().enumerate() {
         if libraries[..k].iter().any(|(p, _)| p == platform) {
@@ -143,6 +150,10 @@ fn files_with_extension(folder: &Path, extension: &str) -> Result<Vec<PathBuf>, 
 /// Each `<id>.fmu` and `<name>.ssp` of `source` with the libraries put in (the FMUs inside a
 /// system too), written to `output`; the headers of `source/include` are copied beside them.
 /// Every file is written under a temporary name first.
+///
+/// # Errors
+/// [`DistError::NoFmu`] for a `source` without FMUs, [`DistError::Io`] naming the file that
+/// cannot be read or written, and the errors of [`with_libraries`] for each FMU.
 pub fn package(source: &Path, output: &Path, libraries: &[(Platform, Vec<u8>)]) -> Result<Packaged, DistError> {
     check_libraries(libraries)?;
     let fmus = files_with_extension(source, "fmu")?;
@@ -191,6 +202,10 @@ pub fn package(source: &Path, output: &Path, libraries: &[(Platform, Vec<u8>)]) 
 
 /// One FMU from the builds of it on several platforms: every entry of every part, sorted by
 /// name. Refused unless the parts are builds of the same FMU (the module's doc).
+///
+/// # Errors
+/// [`DistError::TooFew`] without parts; [`DistError::Differs`] or [`DistError::OtherFiles`]
+/// naming the entry where a part is not a build of the same FMU as the first.
 pub fn merge_fmus(parts: &[Archive]) -> Result<Archive, DistError> {
     let first = parts.first().ok_or(DistError::TooFew)?;
     let outside_binaries =
@@ -241,6 +256,11 @@ pub fn merge_fmus(parts: &[Archive]) -> Result<Archive, DistError> {
 
 /// One `.ssp` from the builds of it on several platforms: the same entries, each FMU merged
 /// by [`merge_fmus`], every other entry the same in all.
+///
+/// # Errors
+/// [`DistError::TooFew`] without parts; [`DistError::OtherSystem`] for a part with other
+/// entries, [`DistError::Differs`] for an entry that is not an FMU and differs; the errors of
+/// [`merge_fmus`] for the FMUs inside.
 pub fn merge_systems(parts: &[Archive]) -> Result<Archive, DistError> {
     let first = parts.first().ok_or(DistError::TooFew)?;
     let mut names: Vec<&str> = first.names().collect();
@@ -282,6 +302,10 @@ pub fn merge_systems(parts: &[Archive]) -> Result<Archive, DistError> {
 
 /// Merges the files `inputs` (all FMUs or all `.ssp` files) into `output`, written under a
 /// temporary name first: nothing is written when they are refused.
+///
+/// # Errors
+/// [`DistError::TooFew`] for fewer than two inputs, [`DistError::Mixed`] for FMUs and `.ssp`
+/// files together, the errors of reading them and of [`merge_fmus`] or [`merge_systems`].
 pub fn merge_files(inputs: &[PathBuf], output: &Path) -> Result<(), DistError> {
     if inputs.len() < 2 {
         return Err(DistError::TooFew);

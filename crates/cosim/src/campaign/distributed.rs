@@ -40,6 +40,9 @@ pub enum Message {
 }
 
 /// Opens (or creates) the store as `campaign run` does and says what is left.
+///
+/// # Errors
+/// The system cannot be read, or the errors of [`super::run::open_store`].
 pub fn plan(campaign: &Campaign, output: &Path, restart: bool) -> Result<Plan, CampaignError> {
     let store = open_store(campaign, &System::read(&campaign.system)?, output, restart)?;
     let finished = store.finished()?;
@@ -68,6 +71,10 @@ fn needs_baselines(campaign: &Campaign, baselines: Option<&Baselines>) -> Result
 }
 
 /// Runs case `id` (0, -1, ...: a baseline) where this process is.
+///
+/// # Errors
+/// An id the campaign has no case for, a system that cannot be read, or a campaign with
+/// baselines whose results are not passed or do not hold the case's. The case's own failure is in the record, not an error.
 pub fn run_case(campaign: &Campaign, id: i64, baselines: Option<&Baselines>) -> Result<CaseRecord, CampaignError> {
     let case = if id <= 0 { campaign.baseline_case(id) } else { campaign.case(id) };
     let case = case.ok_or_else(|| CampaignError::File {
@@ -90,6 +97,10 @@ pub fn run_case(campaign: &Campaign, id: i64, baselines: Option<&Baselines>) -> 
 }
 
 /// Runs search `s` from its start where this process is: its evaluations, then its result.
+///
+/// # Errors
+/// A search the campaign does not have, a system that cannot be read, or a campaign with
+/// baselines whose results are not passed.
 pub fn run_search(campaign: &Campaign, s: usize, baselines: Option<&Baselines>) -> Result<Vec<Message>, CampaignError> {
     if s >= campaign.searches.len() {
         return Err(CampaignError::File {
@@ -120,6 +131,10 @@ pub fn run_search(campaign: &Campaign, s: usize, baselines: Option<&Baselines>) 
 /// a search the campaign has, within its bracket and its most evaluations. A record that fails
 /// the check refuses the whole input, naming the line. A case or search already there (a task
 /// that ran twice after a worker was lost) is skipped. Returns how many were written.
+///
+/// # Errors
+/// [`CampaignError::File`] naming the record that does not fit the plan (nothing is then
+/// written); [`CampaignError::Store`] when the store cannot be opened or written.
 pub fn ingest(campaign: &Campaign, folder: &Path, messages: &[Message]) -> Result<usize, CampaignError> {
     let store = Store::open_existing_locked(folder)?;
     let held = store.campaign_value("digest")?.unwrap_or_default();

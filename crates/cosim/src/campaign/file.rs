@@ -480,6 +480,11 @@ fn value_text(value: &toml::Value) -> Option<String> {
 }
 
 impl Campaign {
+    /// Reads and checks a campaign file against its system (docs/campaigns.md).
+    ///
+    /// # Errors
+    /// [`CampaignError::File`] naming the file, the line and the problem for every refusal of
+    /// docs/campaigns.md; [`CampaignError::System`] when the system it names cannot be read.
     pub fn read(path: &Path) -> Result<Campaign, CampaignError> {
         let text = mvms_files::bounded::read_text(path, MAX_FILE_BYTES).map_err(|e| CampaignError::File {
             path: path.to_path_buf(),

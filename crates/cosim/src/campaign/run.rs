@@ -245,6 +245,11 @@ pub fn most_runs(campaign: &Campaign, s: usize) -> usize {
 
 /// Runs the campaign into `options.output`, resuming what the store holds; `progress` hears
 /// of every finished case.
+///
+/// # Errors
+/// The system cannot be read, the store cannot be opened (another campaign's without
+/// `restart`, a folder another run holds) or written, or the baseline case failed. A case
+/// that fails is not an error: it is stored as failed, with its reason.
 pub fn run(
     campaign: &Campaign,
     options: &RunOptions,

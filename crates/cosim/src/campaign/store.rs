@@ -240,6 +240,10 @@ impl Store {
 
     /// Opens (or creates) DIR/results.db for the campaign whose file has `digest`. A database
     /// of another campaign file is refused unless `restart`, which empties it.
+    ///
+    /// # Errors
+    /// [`CampaignError::Store`] for a database of another campaign file (without `restart`),
+    /// of another layout version, held by another run, or that SQLite cannot open or create.
     pub fn open(folder: &Path, digest: &str, text: &str, restart: bool) -> Result<Store, CampaignError> {
         let path = folder.join("results.db");
         let fail = |reason: String| CampaignError::Store { path: path.clone(), reason };
@@ -615,6 +619,10 @@ impl Store {
     }
 
     /// Opens an existing results database for reading (`export`, `report`).
+    ///
+    /// # Errors
+    /// [`CampaignError::Store`] for a folder without a results database or with one that is not
+    /// a campaign's (no layout version) or of another layout.
     pub fn open_existing(folder: &Path) -> Result<Store, CampaignError> {
         let path = folder.join("results.db");
         if !path.is_file() {
@@ -641,6 +649,9 @@ impl Store {
     }
 
     /// Opens an existing results database for writing (`ingest`), holding the folder's lock.
+    ///
+    /// # Errors
+    /// As [`Store::open_existing`], and when another run holds the folder.
     pub fn open_existing_locked(folder: &Path) -> Result<Store, CampaignError> {
         if !folder.join("results.db").is_file() {
             return Store::open_existing(folder);
