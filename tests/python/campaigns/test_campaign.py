@@ -523,6 +523,64 @@ fraction = 0.8
 """
 
 
+WRENCH_REALISATIONS = """
+system = "{system}"
+stop = 1.0
+step = 1e-4
+record = ["iut_x.f_iut", "iut_y.f_iut", "mplat.saturated"]
+seed = 3
+
+[[factor]]
+parameter = "iut_x.f_max"
+values = [0.1, 0.2]
+
+[[factor]]
+name = "wrench"
+parameters = ["iut_x.seed", "iut_y.seed"]
+seeds = 3
+realisations = true
+
+[[metric]]
+name = "fx_rms"
+kind = "rms"
+signal = "iut_x.f_iut"
+
+[[metric]]
+name = "fy_rms"
+kind = "rms"
+signal = "iut_y.f_iut"
+"""
+
+
+def test_a_realisation_of_several_seeds_is_one_draw_and_no_part_of_a_design_point(tmp_path):
+    """The six-DoF sensor loop with a seeds factor of two IUT components as its realisations:
+    each case gets two distinct seeds, the cases of one f_max are one design point of three
+    realisations (not one point a case), and `export --statistics` gives NumPy's mean and
+    sample deviation of `export --csv`'s rows."""
+    import pandas as pd
+    path = tmp_path / "wrench.toml"
+    path.write_text(WRENCH_REALISATIONS.format(system=ROOT / "fmu/SensorModeCB.ssp"))
+    run("run", path, "--output", tmp_path / "out")
+    run("export", tmp_path / "out", "--csv", tmp_path / "cases.csv", "--statistics", tmp_path / "stats.csv")
+    cases = pd.read_csv(tmp_path / "cases.csv")
+    stats = pd.read_csv(tmp_path / "stats.csv")
+    grid = cases[cases["kind"] == "case"]
+    assert len(grid) == 6
+    draws = set(zip(grid["iut_x.seed"], grid["iut_y.seed"]))
+    assert len(draws) == 3 and all(x != y for x, y in draws)
+    rows = stats[stats["kind"] == "case"]
+    assert "iut_x.seed" not in stats.columns and "iut_y.seed" not in stats.columns
+    rows = rows.set_index("iut_x.f_max")
+    assert list(rows.index) == [0.1, 0.2]
+    assert (rows["realisations"] == 3).all()
+    for f_max, at in grid.groupby("iut_x.f_max"):
+        assert set(zip(at["iut_x.seed"], at["iut_y.seed"])) == draws
+        for metric in ("fx_rms", "fy_rms"):
+            values = at[metric].to_numpy()
+            assert rows.loc[f_max, f"{metric}.mean"] == pytest.approx(np.mean(values), rel=1e-12)
+            assert rows.loc[f_max, f"{metric}.std"] == pytest.approx(np.std(values, ddof=1), rel=1e-9)
+
+
 def test_statistics_over_realisations_agree_with_numpy_on_the_exported_rows(tmp_path):
     """A factor of five seeds marked as realisations: `export --statistics` gives, per gain,
     each metric's mean and sample standard deviation over the seeds and its value at the first

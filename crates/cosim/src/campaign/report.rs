@@ -65,7 +65,7 @@ fn sweep_of<'a>(title: String, column: &str, cases: impl Iterator<Item = &'a Sto
 /// levels in which the factor's other columns are fixed. The realisations factor is no sweep:
 /// its spread is in every table.
 fn sweeps<'a>(grid: &[&'a StoredCase], layout: &Layout) -> Vec<Sweep<'a>> {
-    let realisations = layout.realisations.as_ref().map(|r| r.column.as_str());
+    let is_realisation = |column: &str| layout.realisations.as_ref().is_some_and(|r| r.sets(column));
     let mut factors: Vec<(Vec<String>, Option<String>)> =
         layout.factors.iter().map(|f| (f.columns.clone(), f.label.clone())).collect();
     if factors.is_empty() {
@@ -83,8 +83,8 @@ fn sweeps<'a>(grid: &[&'a StoredCase], layout: &Layout) -> Vec<Sweep<'a>> {
     let mut out = Vec::new();
     for (columns, label) in &factors {
         let values: Vec<&String> =
-            columns.iter().filter(|c| Some(c.as_str()) != realisations && Some(*c) != label.as_ref()).collect();
-        if values.is_empty() || columns.iter().any(|c| Some(c.as_str()) == realisations) {
+            columns.iter().filter(|c| !is_realisation(c) && Some(*c) != label.as_ref()).collect();
+        if values.is_empty() || columns.iter().any(|c| is_realisation(c)) {
             continue;
         }
         if let [column] = values[..] {

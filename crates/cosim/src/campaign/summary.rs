@@ -41,6 +41,18 @@ pub struct RealisationsLayout {
     /// The first level's value in `column`: the reference realisation.
     pub reference: String,
     pub count: usize,
+    /// The factor's other columns (a seeds factor of several parameters: the six components
+    /// of the IUT wrench): they change with `column`, so they are no part of a design point.
+    /// Absent in a store written before they were kept.
+    #[serde(default)]
+    pub others: Vec<String>,
+}
+
+impl RealisationsLayout {
+    /// Whether the realisations factor sets `name`.
+    pub fn sets(&self, name: &str) -> bool {
+        self.column == name || self.others.iter().any(|other| other == name)
+    }
 }
 
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -72,11 +84,13 @@ impl Layout {
         let realisations = campaign.realisations.and_then(|k| {
             let (column, reference) = campaign.reference_realisation()?;
             let factor = &campaign.factors[k];
+            let others = factor.columns().into_iter().filter(|other| *other != column).collect();
             Some(RealisationsLayout {
                 factor: factor.name().to_string(),
                 column,
                 reference,
                 count: factor.level_count(),
+                others,
             })
         });
         let metrics = campaign
@@ -191,16 +205,23 @@ pub fn design_points<'a>(cases: &'a [StoredCase], layout: &Layout) -> Vec<Design
     type Key = (super::expand::CaseKind, String, Vec<(String, String)>);
     let mut index: std::collections::HashMap<Key, usize> = Default::default();
     for case in cases {
-        let is_realisation = |name: &String| realisation.is_some_and(|r| &r.column == name);
-        let own = case.columns.iter().find(|(name, _)| is_realisation(name)).map(|(_, value)| value.clone());
+        let is_realisation = |name: &String| realisation.is_some_and(|r| r.sets(name));
+        let own = realisation
+            .and_then(|r| case.columns.iter().find(|(name, _)| *name == r.column))
+            .map(|(_, value)| value.clone());
         let columns: Vec<(String, String)> =
             case.columns.iter().filter(|(name, _)| !is_realisation(name)).cloned().collect();
-        let label = match (&own, realisation) {
-            (Some(value), Some(r)) => {
-                let piece = format!("{}={value}", r.column);
-                case.label.split(", ").filter(|p| *p != piece).collect::<Vec<_>>().join(", ")
-            }
-            _ => case.label.clone(),
+        let label = if own.is_some() {
+            // The label less the realisation's pieces, each `column=value` as expand.rs writes it.
+            let pieces: Vec<String> = case
+                .columns
+                .iter()
+                .filter(|(name, _)| is_realisation(name))
+                .map(|(name, value)| format!("{name}={value}"))
+                .collect();
+            case.label.split(", ").filter(|p| !pieces.iter().any(|piece| piece == p)).collect::<Vec<_>>().join(", ")
+        } else {
+            case.label.clone()
         };
         // Without a realisation, a case is its own design point.
         let key = (case.kind, if own.is_some() { label.clone() } else { case.id.to_string() }, columns.clone());
@@ -344,6 +365,7 @@ mod tests {
                 column: "ground.seed".into(),
                 reference: "7".into(),
                 count: 3,
+                others: Vec::new(),
             }),
             ..Layout::default()
         };
@@ -358,5 +380,43 @@ mod tests {
         assert_eq!(spread.deviation, Some(7.0f64.sqrt()));
         // Without a realisations factor, each case is its own point.
         assert_eq!(design_points(&cases, &Layout::default()).len(), 3);
+    }
+
+    #[test]
+    fn a_realisations_factor_of_several_columns_leaves_none_of_them_in_a_design_point() {
+        // Two seeds a realisation (a seeds factor of two parameters), at two gains.
+        let case = |id: i64, g: &str, seeds: [&str; 2], value: f64| {
+            let mut c = case(id, seeds[0], value);
+            c.label = format!("g={g}, a.seed={}, b.seed={}", seeds[0], seeds[1]);
+            c.columns =
+                vec![("g".into(), g.into()), ("a.seed".into(), seeds[0].into()), ("b.seed".into(), seeds[1].into())];
+            c
+        };
+        let cases = [
+            case(1, "1", ["5", "6"], 1.0),
+            case(2, "1", ["7", "8"], 3.0),
+            case(3, "2", ["5", "6"], 10.0),
+            case(4, "2", ["7", "8"], 20.0),
+        ];
+        let layout = Layout {
+            realisations: Some(RealisationsLayout {
+                factor: "noise".into(),
+                column: "a.seed".into(),
+                reference: "5".into(),
+                count: 2,
+                others: vec!["b.seed".into()],
+            }),
+            ..Layout::default()
+        };
+        let points = design_points(&cases, &layout);
+        let labels: Vec<&str> = points.iter().map(|p| p.label.as_str()).collect();
+        assert_eq!(labels, ["g=1", "g=2"]);
+        assert_eq!(points[1].columns, vec![("g".to_string(), "2".to_string())]);
+        let spread = points[1].metrics["m"];
+        assert_eq!((spread.count, spread.mean, spread.reference), (2, 15.0, Some(10.0)));
+        // A layout from before `others` was kept reads with none.
+        let old: RealisationsLayout =
+            serde_json::from_str(r#"{"factor": "seed", "column": "a.seed", "reference": "5", "count": 2}"#).unwrap();
+        assert!(old.others.is_empty() && old.sets("a.seed") && !old.sets("b.seed"));
     }
 }
