@@ -71,7 +71,24 @@ fn run() -> Result<(), Failure> {
     let binary = fs::read(&library)?;
     for model in &models {
         write_if_changed(&description_dir.join(format!("{}.xml", model.identifier)), model.description.as_bytes())?;
-        package(model, &binary, platform, &data_dir, &fmu_dir.join(format!("{}.fmu", model.identifier)))?;
+        package(
+            model,
+            &model.description,
+            &binary,
+            platform,
+            &data_dir,
+            &fmu_dir.join(format!("{}.fmu", model.identifier)),
+        )?;
+    }
+    // The FMI 3.0 twins: the same binary (it exports both standards' functions) under FMI 3.0's
+    // platform tuple, with the FMI 3.0 description.
+    let platform_tuple = platform_tuple()?;
+    fs::create_dir_all(fmu_dir.join("fmi3"))?;
+    for model in &models {
+        let name = format!("{}.xml", model.identifier);
+        write_if_changed(&description_dir.join("fmi3").join(name), model.fmi3_description.as_bytes())?;
+        let target = fmu_dir.join("fmi3").join(format!("{}.fmu", model.identifier));
+        package(model, &model.fmi3_description, &binary, platform_tuple, &data_dir, &target)?;
     }
     package_system_structures(&manifest_dir.join("ssp"), &fmu_dir)?;
     // One header per FMU; the FMI types and functions are the standard headers' (an earlier
@@ -175,6 +192,7 @@ fn nested_build(manifest_dir: &Path, target_dir: &Path) -> Result<PathBuf, Failu
 struct ModelInfo {
     identifier: String,
     description: String,
+    fmi3_description: String,
     resource_files: Vec<String>,
     c_header: String,
 }
@@ -204,6 +222,7 @@ fn read_models(library: &Path) -> Result<Vec<ModelInfo>, Failure> {
                     description: text(i, 1)?,
                     resource_files: text(i, 2)?.lines().map(str::to_owned).collect(),
                     c_header: text(i, 3)?,
+                    fmi3_description: text(i, 4)?,
                 })
             })
             .collect()
@@ -220,6 +239,22 @@ fn platform_folder() -> Result<&'static str, Failure> {
         ("windows", "64") => "win64",
         ("windows", _) => "win32",
         _ => return Err(format!("no FMI 2.0 platform folder for {os}").into()),
+    })
+}
+
+/// FMI 3.0's platform tuple, `<architecture>-<operating system>`.
+fn platform_tuple() -> Result<&'static str, Failure> {
+    let arch = env::var("CARGO_CFG_TARGET_ARCH")?;
+    let os = env::var("CARGO_CFG_TARGET_OS")?;
+    Ok(match (arch.as_str(), os.as_str()) {
+        ("x86_64", "linux") => "x86_64-linux",
+        ("x86", "linux") => "x86-linux",
+        ("aarch64", "linux") => "aarch64-linux",
+        ("x86_64", "windows") => "x86_64-windows",
+        ("x86", "windows") => "x86-windows",
+        ("x86_64", "macos") => "x86_64-darwin",
+        ("aarch64", "macos") => "aarch64-darwin",
+        _ => return Err(format!("no FMI 3.0 platform tuple for {arch} {os}").into()),
     })
 }
 
@@ -244,10 +279,17 @@ fn write_if_changed(path: &Path, content: &[u8]) -> Result<(), Failure> {
     Ok(())
 }
 
-/// fmu/<id>.fmu: the description, the binary under binaries/<platform>/, the resources.
-fn package(model: &ModelInfo, binary: &[u8], platform: &str, data_dir: &Path, target: &Path) -> Result<(), Failure> {
+/// An FMU: the description, the binary under binaries/<platform>/, the resources.
+fn package(
+    model: &ModelInfo,
+    description: &str,
+    binary: &[u8],
+    platform: &str,
+    data_dir: &Path,
+    target: &Path,
+) -> Result<(), Failure> {
     let mut fmu = Archive::new(Compression::Deflated);
-    fmu.add("modelDescription.xml", model.description.as_bytes().to_vec())?;
+    fmu.add("modelDescription.xml", description.as_bytes().to_vec())?;
     fmu.add(format!("binaries/{platform}/{}{}", model.identifier, library_suffix()?), binary.to_vec())?;
     for file in &model.resource_files {
         let content = fs::read(data_dir.join(file)).map_err(|e| format!("data/{file}: {e}"))?;

@@ -1,10 +1,11 @@
 //! MVMS FMUs: the dynamic models and controllers of ESA's 6-DoF Micro Vibrations Measurement
-//! System as FMI 2.0 Co-Simulation FMUs.
+//! System as FMI 2.0 and FMI 3.0 Co-Simulation FMUs.
 //!
 //! Layers, each depending only on those below it (ARCHITECTURE.md draws them and follows one
 //! fmi2DoStep through them; docs/ holds the physics and the catalogue):
-//! - [`fmi2`]: the C interface, the state machine, logging, snapshots, modelDescription.xml
-//!   and the GUID;
+//! - [`fmi2`], [`fmi3`]: the C interface of each standard, its modelDescription.xml (and for
+//!   FMI 2.0 the GUID, which FMI 3.0 uses as its instantiation token);
+//! - [`fmi`]: what both standards share: the state machine, logging, snapshots;
 //! - [`models`]: the catalogue, one file per FMU, and the adapters they share;
 //! - [`model`]: the `Model` trait, the values of an instance and the variable declarations;
 //! - [`io`]: file formats;
@@ -12,7 +13,9 @@
 //! - [`lti`], [`sparse`], [`validate`]: the numerics, free of FMI.
 
 pub mod control;
+pub mod fmi;
 pub mod fmi2;
+pub mod fmi3;
 pub mod io;
 pub mod lti;
 pub mod model;

@@ -13,6 +13,8 @@ pub const INFO_MODEL_DESCRIPTION: u32 = 1;
 pub const INFO_RESOURCE_FILES: u32 = 2;
 /// The C header of the model's value references (`describe::c_header`).
 pub const INFO_C_HEADER: u32 = 3;
+/// The model's FMI 3.0 modelDescription.xml (`fmi3::describe::model_description`).
+pub const INFO_FMI3_MODEL_DESCRIPTION: u32 = 4;
 
 /// The number of registered models.
 #[no_mangle]
@@ -35,6 +37,7 @@ pub unsafe extern "C" fn mvms_model_info(index: usize, what: u32, buffer: *mut c
             INFO_MODEL_DESCRIPTION => crate::fmi2::describe::model_description(spec).ok(),
             INFO_RESOURCE_FILES => Some(spec.resource_files.join("\n")),
             INFO_C_HEADER => crate::fmi2::describe::c_header(spec).ok(),
+            INFO_FMI3_MODEL_DESCRIPTION => crate::fmi3::describe::model_description(spec).ok(),
             _ => None,
         }
     });

@@ -48,8 +48,12 @@ const MODULES: &[(&str, &[&str])] = &[
     ("io", &["structure", "sparse", "lti", "validate"]),
     ("model", &["validate"]),
     ("models", &["model", "io", "control", "structure", "sensors", "lti", "sparse", "validate"]),
-    ("fmi2", &["model", "models", "lib"]),
-    ("packaging", &["fmi2", "models"]),
+    ("fmi", &["model"]),
+    ("fmi2", &["fmi", "model", "models", "lib"]),
+    // FMI 3.0 takes FMI 2.0's GUID as its instantiation token, and the description parts the
+    // standards share (units, categories, the default experiment) from fmi2::describe.
+    ("fmi3", &["fmi", "fmi2", "model"]),
+    ("packaging", &["fmi2", "fmi3", "models"]),
 ];
 
 /// Items at the crate's root and the module they belong to: the declaration macros of `model`

@@ -3,12 +3,12 @@
 
 use std::path::PathBuf;
 
-#[test]
-fn committed_model_descriptions_are_current() {
-    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("modelDescription");
+/// The committed descriptions of one standard in `dir` are those `describe` generates, and
+/// there are no others.
+fn check_committed(dir: &std::path::Path, describe: fn(&mvms::model::ModelSpec) -> String) {
     let mut stale = Vec::new();
     for spec in mvms::models::catalogue() {
-        let generated = mvms::fmi2::describe::model_description(spec).expect("description");
+        let generated = describe(spec);
         let path = dir.join(format!("{}.xml", spec.identifier));
         match std::fs::read_to_string(&path) {
             Ok(committed) if committed == generated => {}
@@ -16,8 +16,18 @@ fn committed_model_descriptions_are_current() {
         }
     }
     assert!(stale.is_empty(), "stale or missing (run `cargo build --release` and commit): {stale:?}");
-    let files = std::fs::read_dir(&dir).expect("modelDescription/").count();
-    assert_eq!(files, mvms::models::catalogue().len(), "modelDescription/ holds files of models that no longer exist");
+    let files = std::fs::read_dir(dir)
+        .expect("the descriptions' folder")
+        .filter(|e| e.as_ref().is_ok_and(|e| e.path().extension().is_some_and(|x| x == "xml")))
+        .count();
+    assert_eq!(files, mvms::models::catalogue().len(), "{} holds files of models that no longer exist", dir.display());
+}
+
+#[test]
+fn committed_model_descriptions_are_current() {
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("modelDescription");
+    check_committed(&dir, |spec| mvms::fmi2::describe::model_description(spec).expect("description"));
+    check_committed(&dir.join("fmi3"), |spec| mvms::fmi3::describe::model_description(spec).expect("description"));
 }
 
 #[test]

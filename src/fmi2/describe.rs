@@ -3,7 +3,7 @@
 
 use serde::Serialize;
 
-use super::logging::LOG_CATEGORIES;
+use crate::fmi::logging::LOG_CATEGORIES;
 use crate::model::{Causality, Kind, ModelSpec, Unit, Variability, VariableTable};
 
 /// The communication step of every DefaultExperiment, s: the actuator time constant L/R.
@@ -79,13 +79,13 @@ struct CoSimulationXml<'a> {
 }
 
 #[derive(Serialize)]
-struct UnitDefinitionsXml {
+pub(crate) struct UnitDefinitionsXml {
     #[serde(rename = "Unit")]
     units: Vec<UnitXml>,
 }
 
 #[derive(Serialize)]
-struct UnitXml {
+pub(crate) struct UnitXml {
     #[serde(rename = "@name")]
     name: &'static str,
     #[serde(rename = "BaseUnit")]
@@ -93,7 +93,7 @@ struct UnitXml {
 }
 
 #[derive(Serialize)]
-struct BaseUnitXml {
+pub(crate) struct BaseUnitXml {
     #[serde(rename = "@kg", skip_serializing_if = "is_zero")]
     kg: i8,
     #[serde(rename = "@m", skip_serializing_if = "is_zero")]
@@ -111,21 +111,21 @@ fn is_zero(x: &i8) -> bool {
 }
 
 #[derive(Serialize)]
-struct LogCategoriesXml {
+pub(crate) struct LogCategoriesXml {
     #[serde(rename = "Category")]
-    categories: Vec<CategoryXml>,
+    pub categories: Vec<CategoryXml>,
 }
 
 #[derive(Serialize)]
-struct CategoryXml {
+pub(crate) struct CategoryXml {
     #[serde(rename = "@name")]
-    name: &'static str,
+    pub name: &'static str,
     #[serde(rename = "@description")]
-    description: &'static str,
+    pub description: String,
 }
 
 #[derive(Serialize)]
-struct DefaultExperimentXml {
+pub(crate) struct DefaultExperimentXml {
     #[serde(rename = "@startTime")]
     start_time: f64,
     #[serde(rename = "@stopTime")]
@@ -208,7 +208,7 @@ struct UnknownXml {
 
 /// The model's causality as FMI names it. The model layer keeps its own three-valued enum, so
 /// that it knows nothing of FMI; the spelling is the schema's, which the master reads.
-fn fmi_causality(c: Causality) -> fmi2_schema::Causality {
+pub(crate) fn fmi_causality(c: Causality) -> fmi2_schema::Causality {
     match c {
         Causality::Parameter => fmi2_schema::Causality::Parameter,
         Causality::Input => fmi2_schema::Causality::Input,
@@ -217,7 +217,7 @@ fn fmi_causality(c: Causality) -> fmi2_schema::Causality {
 }
 
 /// The model's variability as FMI names it (see [`fmi_causality`]).
-fn fmi_variability(v: Variability) -> fmi2_schema::Variability {
+pub(crate) fn fmi_variability(v: Variability) -> fmi2_schema::Variability {
     match v {
         Variability::Fixed => fmi2_schema::Variability::Fixed,
         Variability::Tunable => fmi2_schema::Variability::Tunable,
@@ -259,17 +259,34 @@ fn variable_description(var: &crate::model::Variable) -> String {
     }
 }
 
-fn document<'a>(spec: &'a ModelSpec, table: &VariableTable, guid: &'a str) -> ModelDescriptionXml<'a> {
-    let vars = table.variables();
-    let mut units: Vec<Unit> = vars
+/// The units of a variable table's Reals and of `more`, each once, by name: the same
+/// UnitDefinitions in both standards (FMI 3.0 adds the second of its time variable).
+pub(crate) fn unit_definitions(table: &VariableTable, more: &[Unit]) -> UnitDefinitionsXml {
+    let mut units: Vec<Unit> = table
+        .variables()
         .iter()
         .filter_map(|v| match v.kind {
             Kind::Real(u) => Some(u),
             _ => None,
         })
+        .chain(more.iter().copied())
         .collect();
     units.sort_by_key(|u| u.name);
     units.dedup();
+    UnitDefinitionsXml {
+        units: units
+            .into_iter()
+            .map(|u| UnitXml { name: u.name, base_unit: BaseUnitXml { kg: u.kg, m: u.m, s: u.s, a: u.a, rad: u.rad } })
+            .collect(),
+    }
+}
+
+pub(crate) fn default_experiment(spec: &ModelSpec) -> DefaultExperimentXml {
+    DefaultExperimentXml { start_time: 0.0, stop_time: spec.default_stop_time, step_size: DEFAULT_STEP }
+}
+
+fn document<'a>(spec: &'a ModelSpec, table: &VariableTable, guid: &'a str) -> ModelDescriptionXml<'a> {
+    let vars = table.variables();
 
     // ModelStructure: each output with the inputs it depends on at the same instant, as
     // 1-based indices into ModelVariables (value reference k is variable k + 1).
@@ -309,23 +326,14 @@ fn document<'a>(spec: &'a ModelSpec, table: &VariableTable, guid: &'a str) -> Mo
             can_serialize_fmu_state: true,
             provides_directional_derivative: false,
         },
-        unit_definitions: UnitDefinitionsXml {
-            units: units
-                .into_iter()
-                .map(|u| UnitXml {
-                    name: u.name,
-                    base_unit: BaseUnitXml { kg: u.kg, m: u.m, s: u.s, a: u.a, rad: u.rad },
-                })
+        unit_definitions: unit_definitions(table, &[]),
+        log_categories: LogCategoriesXml {
+            categories: LOG_CATEGORIES
+                .iter()
+                .map(|&(name, description)| CategoryXml { name, description: description.into() })
                 .collect(),
         },
-        log_categories: LogCategoriesXml {
-            categories: LOG_CATEGORIES.iter().map(|(name, description)| CategoryXml { name, description }).collect(),
-        },
-        default_experiment: DefaultExperimentXml {
-            start_time: 0.0,
-            stop_time: spec.default_stop_time,
-            step_size: DEFAULT_STEP,
-        },
+        default_experiment: default_experiment(spec),
         model_variables: ModelVariablesXml {
             variables: vars
                 .iter()

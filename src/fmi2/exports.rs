@@ -1,99 +1,70 @@
 //! The extern "C" entry points of FMI 2.0 (Co-Simulation; the Model Exchange functions exist
-//! and refuse). Each is thin: catch panics, turn raw pointers into checked slices, dispatch
-//! to [`Instance`], log a refusal through the importer's logger.
+//! and refuse). Each is thin: it turns FMI 2.0's C types into the shared boundary's
+//! ([`crate::fmi::boundary`]: panics caught, checked slices, refusals logged) and dispatches to
+//! the shared [`Instance`].
 #![allow(non_snake_case, clippy::missing_safety_doc, clippy::not_unsafe_ptr_arg_deref)]
 
-use std::ffi::CStr;
+use std::ffi::CString;
 use std::os::raw::c_char;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
-use super::instance::{is_boolean, is_integer, is_real, is_string, Instance};
-use super::logging::Logger;
-use super::phase::{Call, CallResult, Phase, Refusal};
-use super::snapshot::{Snapshot, SnapshotBox, SNAPSHOT_MAGIC};
+use crate::fmi::boundary::{self, nonnull_out, slice, slice_mut, string};
+use crate::fmi::instance::{is_boolean, is_integer, is_real, is_string, Instance};
+use crate::fmi::logging::{to_c_string, LogSink, Logger};
+use crate::fmi::phase::{Call, CallResult, FunctionNames, Phase, Refusal, Status};
 use fmi2_schema::types::*;
 
-/// The message of a caught panic (also what `campaign` records of a case that panicked).
-pub fn panic_text(payload: Box<dyn std::any::Any + Send>) -> String {
-    payload
-        .downcast_ref::<&str>()
-        .map(|s| s.to_string())
-        .or_else(|| payload.downcast_ref::<String>().cloned())
-        .unwrap_or_else(|| "unknown panic".into())
+/// The C names the shared instance words its messages with.
+pub static NAMES: FunctionNames = FunctionNames {
+    instantiate: "fmi2Instantiate",
+    setup_experiment: "fmi2SetupExperiment",
+    enter_initialization_mode: "fmi2EnterInitializationMode",
+    exit_initialization_mode: "fmi2ExitInitializationMode",
+    terminate: "fmi2Terminate",
+    reset: "fmi2Reset",
+    do_step: "fmi2DoStep",
+    get_state: "fmi2GetFMUstate",
+    set_state: "fmi2SetFMUstate",
+};
+
+/// fmi2Status of a shared status: the numbers are the same.
+fn status(status: Status) -> fmi2Status {
+    status.code() as fmi2Status
 }
 
-/// The instance behind a component pointer, if it is one of ours and alive.
-///
-/// # Safety
-/// `c` must be null or a pointer returned by [`fmi2Instantiate`]; the magic check only
-/// catches the common misuse of a freed or foreign pointer.
-unsafe fn instance<'a>(c: fmi2Component) -> Option<&'a mut Instance> {
-    let inst = (c as *mut Instance).as_mut()?;
-    inst.is_live().then_some(inst)
-}
-
-/// Runs `body` on the instance, catching panics and logging refusals.
+/// Runs `body` on the instance behind `c` (see [`boundary::call`]).
 fn call(c: fmi2Component, function: &'static str, body: impl FnOnce(&mut Instance) -> CallResult) -> fmi2Status {
-    // SAFETY: see `instance`.
-    let Some(inst) = (unsafe { instance(c) }) else { return fmi2Error };
-    let inst_ptr: *mut Instance = inst;
-    let outcome = catch_unwind(AssertUnwindSafe(|| {
-        // SAFETY: the pointer was checked above and the importer calls one instance from one
-        // thread at a time, as the standard requires.
-        let inst = unsafe { &mut *inst_ptr };
-        if inst.phase == Phase::Fatal {
-            return Err(Refusal::error(format!(
-                "{function}: the instance hit an internal error earlier; only fmi2FreeInstance is possible"
-            )));
-        }
-        body(inst)
-    }));
-    // SAFETY: as above; the closure's borrow has ended.
-    let inst = unsafe { &mut *inst_ptr };
-    match outcome {
-        Ok(Ok(status)) => status,
-        Ok(Err(refusal)) => {
-            inst.logger.log(refusal.status, Logger::status_category(refusal.status), &refusal.message);
-            refusal.status
-        }
-        Err(payload) => {
-            inst.phase = Phase::Fatal;
-            let message = format!("{function}: internal error (a bug, please report it): {}", panic_text(payload));
-            // Logging cannot panic in a way that matters here; guard it anyway.
-            let _ = catch_unwind(AssertUnwindSafe(|| inst.logger.log(fmi2Fatal, "logStatusFatal", &message)));
-            fmi2Fatal
+    status(boundary::call(c, function, body))
+}
+
+/// FMI 2.0's logger callback: a printf format string, with the instance's name.
+struct Fmi2Log {
+    callback: fmi2CallbackLogger,
+    environment: fmi2ComponentEnvironment,
+    instance_name: CString,
+}
+
+impl LogSink for Fmi2Log {
+    fn emit(&self, level: Status, category: &str, message: &str) {
+        let Some(callback) = self.callback else { return };
+        // The message is a printf format string for the importer: double every '%'.
+        let message = to_c_string(&message.replace('%', "%%"));
+        let category = to_c_string(category);
+        // SAFETY: the importer gave this callback for exactly this use; the strings outlive
+        // the call, and no variadic argument is passed because the format has none.
+        unsafe {
+            callback(self.environment, self.instance_name.as_ptr(), status(level), category.as_ptr(), message.as_ptr());
         }
     }
 }
 
-/// A checked view of an importer's array; a zero length needs no pointer.
-unsafe fn slice<'a, T>(ptr: *const T, n: usize, function: &str, what: &str) -> Result<&'a [T], Refusal> {
-    if n == 0 {
-        Ok(&[])
-    } else if ptr.is_null() {
-        Err(Refusal::error(format!("{function}: {what} is NULL but {n} elements were announced")))
-    } else {
-        Ok(std::slice::from_raw_parts(ptr, n))
-    }
-}
-
-unsafe fn slice_mut<'a, T>(ptr: *mut T, n: usize, function: &str, what: &str) -> Result<&'a mut [T], Refusal> {
-    if n == 0 {
-        Ok(&mut [])
-    } else if ptr.is_null() {
-        Err(Refusal::error(format!("{function}: {what} is NULL but {n} elements were announced")))
-    } else {
-        Ok(std::slice::from_raw_parts_mut(ptr, n))
-    }
-}
-
-unsafe fn string(ptr: fmi2String) -> Option<String> {
-    (!ptr.is_null()).then(|| CStr::from_ptr(ptr).to_string_lossy().into_owned())
-}
-
-fn nonnull_out<'a, T>(ptr: *mut T, function: &str, what: &str) -> Result<&'a mut T, Refusal> {
-    // SAFETY: a non-null output pointer from the importer points to writable memory.
-    unsafe { ptr.as_mut() }.ok_or_else(|| Refusal::error(format!("{function}: {what} is NULL")))
+fn fmi2_logger(functions: &fmi2CallbackFunctions, instance_name: &str, logging_on: bool) -> Logger {
+    let sink = Fmi2Log {
+        callback: functions.logger,
+        environment: functions.componentEnvironment,
+        instance_name: to_c_string(instance_name),
+    };
+    Logger::new(Box::new(sink), logging_on)
 }
 
 // ---------------------------------------------------------------------------------------
@@ -119,14 +90,9 @@ pub extern "C" fn fmi2SetDebugLogging(
 ) -> fmi2Status {
     call(c, "fmi2SetDebugLogging", |inst| {
         // SAFETY: the importer passes nCategories strings.
-        let pointers = unsafe { slice(categories, nCategories, "fmi2SetDebugLogging", "categories")? };
-        let mut names = Vec::with_capacity(pointers.len());
-        for &p in pointers {
-            // SAFETY: each non-null entry is a C string.
-            names.push(unsafe { string(p) }.ok_or_else(|| Refusal::error("fmi2SetDebugLogging: a category is NULL"))?);
-        }
-        inst.logger.configure(loggingOn != fmi2False, &names)?;
-        Ok(fmi2OK)
+        let names = unsafe { boundary::strings(categories, nCategories, "fmi2SetDebugLogging", "categories")? };
+        inst.logger.configure("fmi2SetDebugLogging", loggingOn != fmi2False, &names)?;
+        Ok(Status::Ok)
     })
 }
 
@@ -145,9 +111,9 @@ pub extern "C" fn fmi2Instantiate(
         let functions = unsafe { functions.as_ref() }?;
         // SAFETY: C strings or NULL.
         let name = unsafe { string(instanceName) }.unwrap_or_default();
-        let logger = Logger::new(functions.logger, functions.componentEnvironment, &name, loggingOn != fmi2False);
+        let logger = fmi2_logger(functions, &name, loggingOn != fmi2False);
         let refuse = |message: String| {
-            logger.log(fmi2Error, "logStatusError", &format!("fmi2Instantiate: {message}"));
+            logger.log(Status::Error, "logStatusError", &format!("fmi2Instantiate: {message}"));
             None
         };
         if name.is_empty() {
@@ -169,7 +135,7 @@ pub extern "C" fn fmi2Instantiate(
             Some(Ok(folder)) => Some(folder),
             Some(Err(reason)) if spec.resource_files.is_empty() => {
                 logger.log(
-                    fmi2Warning,
+                    Status::Warning,
                     "logStatusWarning",
                     &format!("fmi2Instantiate: resource location ignored: {reason}"),
                 );
@@ -177,15 +143,14 @@ pub extern "C" fn fmi2Instantiate(
             }
             Some(Err(reason)) => return refuse(format!("resource location: {reason}")),
         };
-        match Instance::new(spec, guid, resources, logger) {
+        match Instance::new(spec, guid, resources, logger, &NAMES) {
             Ok(inst) => {
-                inst.logger.log(fmi2OK, "logEvents", &format!("instantiated {}", spec.identifier));
-                Some(Box::into_raw(Box::new(inst)) as fmi2Component)
+                inst.logger.log(Status::Ok, "logEvents", &format!("instantiated {}", spec.identifier));
+                Some(boundary::hand_out_instance(inst))
             }
             Err(refusal) => {
                 // The logger moved into the failed instance; report through a fresh one.
-                let logger = Logger::new(functions.logger, functions.componentEnvironment, &name, true);
-                logger.log(fmi2Error, "logStatusError", &refusal.message);
+                fmi2_logger(functions, &name, true).log(Status::Error, "logStatusError", &refusal.message);
                 None
             }
         }
@@ -195,13 +160,7 @@ pub extern "C" fn fmi2Instantiate(
 
 #[no_mangle]
 pub extern "C" fn fmi2FreeInstance(c: fmi2Component) {
-    let _ = catch_unwind(AssertUnwindSafe(|| {
-        // SAFETY: see `instance`; the box was made by fmi2Instantiate.
-        if let Some(inst) = unsafe { instance(c) } {
-            inst.invalidate();
-            drop(unsafe { Box::from_raw(c as *mut Instance) });
-        }
-    }));
+    boundary::free_instance(c)
 }
 
 #[no_mangle]
@@ -368,72 +327,28 @@ pub extern "C" fn fmi2SetString(
 // FMU state
 // ---------------------------------------------------------------------------------------
 
-/// The snapshot behind an fmi2FMUstate pointer handed out by this library.
-unsafe fn snapshot_box<'a>(state: fmi2FMUstate, function: &str) -> Result<&'a mut SnapshotBox, Refusal> {
-    match (state as *mut SnapshotBox).as_mut() {
-        Some(b) if b.magic == SNAPSHOT_MAGIC => Ok(b),
-        Some(_) => Err(Refusal::error(format!("{function}: the FMU state was not made by this FMU or was freed"))),
-        None => Err(Refusal::error(format!("{function}: the FMU state is NULL"))),
-    }
-}
-
-fn hand_out(slot: &mut fmi2FMUstate, snapshot: Snapshot) {
-    // Reuse the importer's previous state object when it passes one, as the standard allows.
-    // SAFETY: a non-null *slot is a state this library handed out (checked by magic).
-    if let Ok(existing) = unsafe { snapshot_box(*slot, "") } {
-        existing.snapshot = snapshot;
-    } else {
-        *slot = Box::into_raw(Box::new(SnapshotBox { magic: SNAPSHOT_MAGIC, snapshot })) as fmi2FMUstate;
-    }
-}
-
 #[no_mangle]
 pub extern "C" fn fmi2GetFMUstate(c: fmi2Component, FMUstate: *mut fmi2FMUstate) -> fmi2Status {
     const F: &str = "fmi2GetFMUstate";
-    call(c, F, |inst| {
-        let slot = nonnull_out(FMUstate, F, "FMUstate")?;
-        let snapshot = inst.snapshot()?;
-        hand_out(slot, snapshot);
-        Ok(fmi2OK)
-    })
+    call(c, F, |inst| boundary::get_state(inst, F, FMUstate))
 }
 
 #[no_mangle]
 pub extern "C" fn fmi2SetFMUstate(c: fmi2Component, FMUstate: fmi2FMUstate) -> fmi2Status {
     const F: &str = "fmi2SetFMUstate";
-    call(c, F, |inst| {
-        // SAFETY: see snapshot_box.
-        let snapshot = unsafe { snapshot_box(FMUstate, F)? };
-        inst.restore(&snapshot.snapshot)
-    })
+    call(c, F, |inst| boundary::set_state(inst, F, FMUstate))
 }
 
 #[no_mangle]
 pub extern "C" fn fmi2FreeFMUstate(c: fmi2Component, FMUstate: *mut fmi2FMUstate) -> fmi2Status {
     const F: &str = "fmi2FreeFMUstate";
-    call(c, F, |_| {
-        let slot = nonnull_out(FMUstate, F, "FMUstate")?;
-        if slot.is_null() {
-            return Ok(fmi2OK);
-        }
-        // SAFETY: see snapshot_box; the box was made by hand_out.
-        let snapshot = unsafe { snapshot_box(*slot, F)? };
-        snapshot.magic = 0;
-        drop(unsafe { Box::from_raw(*slot as *mut SnapshotBox) });
-        *slot = std::ptr::null_mut();
-        Ok(fmi2OK)
-    })
+    call(c, F, |_| boundary::free_state(F, FMUstate))
 }
 
 #[no_mangle]
 pub extern "C" fn fmi2SerializedFMUstateSize(c: fmi2Component, FMUstate: fmi2FMUstate, size: *mut usize) -> fmi2Status {
     const F: &str = "fmi2SerializedFMUstateSize";
-    call(c, F, |_| {
-        // SAFETY: see snapshot_box.
-        let snapshot = unsafe { snapshot_box(FMUstate, F)? };
-        *nonnull_out(size, F, "size")? = snapshot.snapshot.serialize().len();
-        Ok(fmi2OK)
-    })
+    call(c, F, |_| boundary::serialized_size(F, FMUstate, size))
 }
 
 #[no_mangle]
@@ -444,18 +359,7 @@ pub extern "C" fn fmi2SerializeFMUstate(
     size: usize,
 ) -> fmi2Status {
     const F: &str = "fmi2SerializeFMUstate";
-    call(c, F, |_| {
-        // SAFETY: see snapshot_box.
-        let snapshot = unsafe { snapshot_box(FMUstate, F)? };
-        let blob = snapshot.snapshot.serialize();
-        if size < blob.len() {
-            return Err(Refusal::error(format!("{F}: the buffer holds {size} bytes, the state needs {}", blob.len())));
-        }
-        // SAFETY: the importer passes `size` writable bytes.
-        let out = unsafe { slice_mut(serializedState as *mut u8, blob.len(), F, "serializedState")? };
-        out.copy_from_slice(&blob);
-        Ok(fmi2OK)
-    })
+    call(c, F, |_| boundary::serialize_state(F, FMUstate, serializedState as *mut u8, size))
 }
 
 #[no_mangle]
@@ -466,20 +370,7 @@ pub extern "C" fn fmi2DeSerializeFMUstate(
     FMUstate: *mut fmi2FMUstate,
 ) -> fmi2Status {
     const F: &str = "fmi2DeSerializeFMUstate";
-    call(c, F, |inst| {
-        // SAFETY: the importer passes `size` readable bytes.
-        let blob = unsafe { slice(serializedState as *const u8, size, F, "serializedState")? };
-        let slot = nonnull_out(FMUstate, F, "FMUstate")?;
-        let snapshot = Snapshot::deserialize(blob).map_err(|e| Refusal::error(format!("{F}: {e}")))?;
-        if snapshot.guid != inst.guid {
-            return Err(Refusal::error(format!(
-                "{F}: the state was serialized by the model with GUID {}, this is {} ({})",
-                snapshot.guid, inst.spec.identifier, inst.guid
-            )));
-        }
-        hand_out(slot, snapshot);
-        Ok(fmi2OK)
-    })
+    call(c, F, |inst| boundary::deserialize_state(inst, F, serializedState as *const u8, size, FMUstate))
 }
 
 #[no_mangle]
@@ -555,12 +446,12 @@ fn status_inquiry(
 ) -> fmi2Status {
     call(c, function, |inst| {
         inst.require(function, Call::StatusInquiry)?;
-        answer(inst).map(|()| fmi2OK)
+        answer(inst).map(|()| Status::Ok)
     })
 }
 
 fn discard(function: &str, s: fmi2StatusKind) -> Result<(), Refusal> {
-    Err(Refusal { status: fmi2Discard, message: format!("{function}: status kind {s} is not available") })
+    Err(Refusal { status: Status::Discard, message: format!("{function}: status kind {s} is not available") })
 }
 
 #[no_mangle]
@@ -698,7 +589,7 @@ pub extern "C" fn fmi2GetNominalsOfContinuousStates(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use std::ffi::CString;
+    use std::ffi::{CStr, CString};
     use std::sync::Mutex;
 
     type Log = Mutex<Vec<(fmi2Status, String)>>;

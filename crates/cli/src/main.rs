@@ -21,7 +21,12 @@ enum Command {
     /// The FMUs this build exports.
     List,
     /// Print a model's modelDescription.xml.
-    Describe { model: String },
+    Describe {
+        model: String,
+        /// The FMI version of the description: 2 (the default) or 3.
+        #[arg(long, default_value_t = 2, value_parser = clap::value_parser!(u8).range(2..=3))]
+        fmi: u8,
+    },
     /// Estimate a frequency response from two columns of a CSV file as MATLAB's tfestimate
     /// does (Hann window, 50 % overlap, H1 = Pxy/Pxx); prints CSV: frequency [Hz], real,
     /// imaginary, magnitude [dB], phase [deg], coherence.
@@ -138,10 +143,15 @@ fn run(cli: Cli) -> Result<(), String> {
                 println!("{:<24} {}", spec.identifier, spec.description);
             }
         }
-        Command::Describe { model } => {
+        Command::Describe { model, fmi } => {
             let spec = mvms::models::find_by_identifier(&model)
                 .ok_or_else(|| format!("no model named {model}; `mvms list` shows them"))?;
-            print!("{}", mvms::fmi2::describe::model_description(spec).map_err(|e| e.to_string())?);
+            let description = if fmi == 3 {
+                mvms::fmi3::describe::model_description(spec)
+            } else {
+                mvms::fmi2::describe::model_description(spec)
+            };
+            print!("{}", description.map_err(|e| e.to_string())?);
         }
         Command::Tfestimate { file, input, output, fs, segment } => {
             let [x, y] = read_columns(&file, [&input, &output])?;

@@ -1,13 +1,13 @@
-//! One FMU instance: the FMI 2.0 Co-Simulation state machine around a [`Model`], the checks
-//! on every get/set, and logging through the importer's callback.
+//! One FMU instance: the Co-Simulation state machine around a [`Model`], the checks on every
+//! get/set, and logging through the importer's callback. The same instance serves FMI 2.0 and
+//! FMI 3.0; the standard shows only in the C names its messages use.
 
 use std::path::PathBuf;
 
 use super::logging::Logger;
-use super::phase::{Call, CallResult, Phase, Refusal};
+use super::phase::{Call, CallResult, FunctionNames, Phase, Refusal, Status};
 use super::snapshot::Snapshot;
 use crate::model::{Causality, Kind, Model, ModelSpec, Resources, ValueReference, Values, Variability, VariableTable};
-use fmi2_schema::types::*;
 
 /// Marks memory that holds a live instance, so that a stale or foreign pointer is refused
 /// instead of being used (a best effort: the standard gives no way to be certain).
@@ -38,6 +38,8 @@ pub struct Instance {
     state_before_step: Vec<f64>,
     /// The value references of the outputs, which every step checks.
     outputs: Vec<ValueReference>,
+    /// The C names of the calls, for the messages, in the standard the importer speaks.
+    names: &'static FunctionNames,
 }
 
 impl Instance {
@@ -46,10 +48,11 @@ impl Instance {
         guid: String,
         resources: Option<PathBuf>,
         logger: Logger,
+        names: &'static FunctionNames,
     ) -> Result<Self, Refusal> {
         let table = (spec.variables)();
         let model = (spec.create)(Resources(resources.as_deref()))
-            .map_err(|e| Refusal::error(format!("fmi2Instantiate: {e}")))?;
+            .map_err(|e| Refusal::error(format!("{}: {e}", names.instantiate)))?;
         let mut values = Values::from_start(&table);
         model.start_values(&mut values);
         let outputs = table.variables().iter().filter(|v| v.causality == Causality::Output).map(|v| v.vr).collect();
@@ -71,6 +74,7 @@ impl Instance {
             needs_initialize: true,
             outputs_stale: true,
             last_step: 0.0,
+            names,
         })
     }
 
@@ -88,28 +92,32 @@ impl Instance {
     }
 
     pub fn setup_experiment(&mut self, start_time: f64, stop_time: Option<f64>) -> CallResult {
-        self.require("fmi2SetupExperiment", Call::SetupExperiment)?;
+        self.require(self.names.setup_experiment, Call::SetupExperiment)?;
         if !start_time.is_finite() {
-            return Err(Refusal::error(format!("fmi2SetupExperiment: start time {start_time} is not finite")));
+            return Err(Refusal::error(format!(
+                "{}: start time {start_time} is not finite",
+                self.names.setup_experiment
+            )));
         }
         if let Some(stop) = stop_time {
             if stop.is_nan() || stop < start_time {
                 return Err(Refusal::error(format!(
-                    "fmi2SetupExperiment: stop time {stop} is before the start time {start_time}"
+                    "{}: stop time {stop} is before the start time {start_time}",
+                    self.names.setup_experiment
                 )));
             }
         }
         self.start_time = start_time;
         self.time = start_time;
-        Ok(fmi2OK)
+        Ok(Status::Ok)
     }
 
     pub fn enter_initialization_mode(&mut self) -> CallResult {
-        self.require("fmi2EnterInitializationMode", Call::EnterInitializationMode)?;
+        self.require(self.names.enter_initialization_mode, Call::EnterInitializationMode)?;
         self.phase = Phase::InitializationMode;
         self.time = self.start_time;
         self.needs_initialize = true;
-        Ok(fmi2OK)
+        Ok(Status::Ok)
     }
 
     /// Builds the model from the current parameter values if they changed.
@@ -125,25 +133,25 @@ impl Instance {
     }
 
     pub fn exit_initialization_mode(&mut self) -> CallResult {
-        self.require("fmi2ExitInitializationMode", Call::ExitInitializationMode)?;
+        self.require(self.names.exit_initialization_mode, Call::ExitInitializationMode)?;
         // On error the instance stays in initialisation mode, so that the importer can
         // correct the parameter and try again.
-        self.ensure_initialized("fmi2ExitInitializationMode")?;
+        self.ensure_initialized(self.names.exit_initialization_mode)?;
         self.phase = Phase::StepComplete;
-        self.logger.log(fmi2OK, "logEvents", "initialised; stepping may start");
-        Ok(fmi2OK)
+        self.logger.log(Status::Ok, "logEvents", "initialised; stepping may start");
+        Ok(Status::Ok)
     }
 
     pub fn terminate(&mut self) -> CallResult {
-        self.require("fmi2Terminate", Call::Terminate)?;
+        self.require(self.names.terminate, Call::Terminate)?;
         self.phase = Phase::Terminated;
-        Ok(fmi2OK)
+        Ok(Status::Ok)
     }
 
     pub fn reset(&mut self) -> CallResult {
-        self.require("fmi2Reset", Call::Reset)?;
+        self.require(self.names.reset, Call::Reset)?;
         let model = (self.spec.create)(Resources(self.resources.as_deref()))
-            .map_err(|e| Refusal::error(format!("fmi2Reset: {e}")))?;
+            .map_err(|e| Refusal::error(format!("{}: {e}", self.names.reset)))?;
         self.model = model;
         self.values = Values::from_start(&self.table);
         self.model.start_values(&mut self.values);
@@ -152,8 +160,8 @@ impl Instance {
         self.time = 0.0;
         self.needs_initialize = true;
         self.outputs_stale = true;
-        self.logger.log(fmi2OK, "logEvents", "reset to the instantiated state");
-        Ok(fmi2OK)
+        self.logger.log(Status::Ok, "logEvents", "reset to the instantiated state");
+        Ok(Status::Ok)
     }
 
     /// The variable behind `vr`, checked to be of one of the `expected` kinds. `expected` (and
@@ -213,7 +221,7 @@ impl Instance {
         for (slot, &vr) in out.iter_mut().zip(vrs) {
             *slot = convert(self.values.get(vr));
         }
-        Ok(fmi2OK)
+        Ok(Status::Ok)
     }
 
     /// Writes `values` to `vrs`, all or nothing: every value is checked before any is stored.
@@ -235,7 +243,8 @@ impl Instance {
                 }
                 Causality::Parameter if stepping && v.variability == Variability::Fixed => {
                     return Err(Refusal::error(format!(
-                        "{function}: {name} is a fixed parameter; it can only be set before fmi2ExitInitializationMode"
+                        "{function}: {name} is a fixed parameter; it can only be set before {}",
+                        self.names.exit_initialization_mode
                     )))
                 }
                 _ => {}
@@ -250,14 +259,15 @@ impl Instance {
             }
         }
         self.outputs_stale = true;
-        Ok(fmi2OK)
+        Ok(Status::Ok)
     }
 
     pub fn do_step(&mut self, current: f64, step: f64) -> CallResult {
-        self.require("fmi2DoStep", Call::DoStep)?;
+        self.require(self.names.do_step, Call::DoStep)?;
         if !(step > 0.0 && step.is_finite()) {
             return Err(Refusal::error(format!(
-                "fmi2DoStep: communication step size {step} refused, it must be positive and finite"
+                "{}: communication step size {step} refused, it must be positive and finite",
+                self.names.do_step
             )));
         }
         // The master's clock is the reference; allow for its rounding (a few units in the last
@@ -266,19 +276,19 @@ impl Instance {
         let tolerance = 1e-6 * step + 16.0 * f64::EPSILON * current.abs().max(self.time.abs());
         if !current.is_finite() || (current - self.time).abs() > tolerance {
             return Err(Refusal::error(format!(
-                "fmi2DoStep: communication point {current} s is out of sequence, the FMU is at {} s",
-                self.time
+                "{}: communication point {current} s is out of sequence, the FMU is at {} s",
+                self.names.do_step, self.time
             )));
         }
         if current + step == current {
             return Err(Refusal::error(format!(
-                "fmi2DoStep: communication step size {step:e} s is below the resolution of the time {current} s: the step would not advance time"
+                "{}: communication step size {step:e} s is below the resolution of the time {current} s: the step would not advance time", self.names.do_step
             )));
         }
         // Report real changes of the step, not the rounding jitter of a master's clock.
         if (step - self.last_step).abs() > 1e-9 * step {
             self.logger.log(
-                fmi2OK,
+                Status::Ok,
                 "logEvents",
                 &format!("communication step size {step:e} s (was {:e} s) at t = {current} s", self.last_step),
             );
@@ -295,20 +305,25 @@ impl Instance {
                     let restored = self.model.restore_state(&self.state_before_step);
                     self.phase = Phase::Error;
                     return Err(Refusal::error(format!(
-                        "fmi2DoStep from t = {current} s over h = {step:e} s: {what} is not finite at t = {} s; the instance keeps its values of t = {current} s{}",
+                        "{} from t = {current} s over h = {step:e} s: {what} is not finite at t = {} s; the instance keeps its values of t = {current} s{}", self.names.do_step,
                         current + step,
                         if restored.is_ok() { "" } else { " (its internal state could not be restored)" }
                     )));
                 }
                 self.time = current + step;
                 self.outputs_stale = false;
-                Ok(fmi2OK)
+                Ok(Status::Ok)
             }
             Err(e) => {
                 self.phase = Phase::Error;
-                Err(Refusal::error(format!("fmi2DoStep at t = {current} s, h = {step:e} s: {e}")))
+                Err(Refusal::error(format!("{} at t = {current} s, h = {step:e} s: {e}", self.names.do_step)))
             }
         }
+    }
+
+    /// The number of variables of the model's table (value references 0 to count - 1).
+    pub fn variable_count(&self) -> usize {
+        self.table.len()
     }
 
     pub fn time(&self) -> f64 {
@@ -327,7 +342,7 @@ impl Instance {
 
     /// fmi2GetFMUstate.
     pub fn snapshot(&self) -> Result<Snapshot, Refusal> {
-        self.require("fmi2GetFMUstate", Call::GetFmuState)?;
+        self.require(self.names.get_state, Call::GetFmuState)?;
         Ok(Snapshot {
             guid: self.guid.clone(),
             phase: self.phase,
@@ -343,16 +358,17 @@ impl Instance {
     /// fmi2SetFMUstate: rebuilds a model from the snapshot's parameters into a fresh object
     /// and swaps it in only when everything fits, so a bad snapshot changes nothing.
     pub fn restore(&mut self, snapshot: &Snapshot) -> CallResult {
-        self.require("fmi2SetFMUstate", Call::SetFmuState)?;
+        self.require(self.names.set_state, Call::SetFmuState)?;
         if snapshot.guid != self.guid {
             return Err(Refusal::error(format!(
-                "fmi2SetFMUstate: the state belongs to a model with GUID {}, not to {} ({})",
-                snapshot.guid, self.spec.identifier, self.guid
+                "{}: the state belongs to a model with GUID {}, not to {} ({})",
+                self.names.set_state, snapshot.guid, self.spec.identifier, self.guid
             )));
         }
         if snapshot.values.len() != self.table.len() {
             return Err(Refusal::error(format!(
-                "fmi2SetFMUstate: the state holds {} variables, the model has {}",
+                "{}: the state holds {} variables, the model has {}",
+                self.names.set_state,
                 snapshot.values.len(),
                 self.table.len()
             )));
@@ -366,20 +382,21 @@ impl Instance {
                 Causality::Output => Err(format!("output {} = {value} is not finite", v.name)),
                 _ => v.check(value).map_err(|refused| refused.to_string()),
             };
-            checked.map_err(|reason| Refusal::error(format!("fmi2SetFMUstate: the state holds {reason}")))?;
+            checked.map_err(|reason| Refusal::error(format!("{}: the state holds {reason}", self.names.set_state)))?;
         }
         if !(snapshot.start_time.is_finite() && snapshot.time.is_finite() && snapshot.time >= snapshot.start_time) {
             return Err(Refusal::error(format!(
-                "fmi2SetFMUstate: the state's time {} s (start {} s) is not a finite time at or after its start",
-                snapshot.time, snapshot.start_time
+                "{}: the state's time {} s (start {} s) is not a finite time at or after its start",
+                self.names.set_state, snapshot.time, snapshot.start_time
             )));
         }
         if let Some(x) = snapshot.model_state.iter().find(|x| !x.is_finite()) {
             return Err(Refusal::error(format!(
-                "fmi2SetFMUstate: the state's model state holds {x}, which is not finite"
+                "{}: the state's model state holds {x}, which is not finite",
+                self.names.set_state
             )));
         }
-        let refuse = |e: crate::model::ModelError| Refusal::error(format!("fmi2SetFMUstate: {e}"));
+        let refuse = |e: crate::model::ModelError| Refusal::error(format!("{}: {e}", self.names.set_state));
         if !snapshot.needs_initialize && !self.needs_initialize && self.same_parameters(&snapshot.values) {
             // The model already stands on these parameters (the usual rollback of a master):
             // restoring its state is enough, and keeps its discretisations and resources.
@@ -403,7 +420,7 @@ impl Instance {
         self.time = snapshot.time;
         self.needs_initialize = snapshot.needs_initialize;
         self.outputs_stale = snapshot.outputs_stale;
-        Ok(fmi2OK)
+        Ok(Status::Ok)
     }
 }
 
@@ -438,10 +455,23 @@ mod tests {
     use super::*;
     use crate::models::skyhook_feedback::{vr, SPEC};
 
+    /// The FMI 2.0 names, which the messages below are checked against.
+    const NAMES: FunctionNames = FunctionNames {
+        instantiate: "fmi2Instantiate",
+        setup_experiment: "fmi2SetupExperiment",
+        enter_initialization_mode: "fmi2EnterInitializationMode",
+        exit_initialization_mode: "fmi2ExitInitializationMode",
+        terminate: "fmi2Terminate",
+        reset: "fmi2Reset",
+        do_step: "fmi2DoStep",
+        get_state: "fmi2GetFMUstate",
+        set_state: "fmi2SetFMUstate",
+    };
+
     /// A SkyhookFeedback instance without a logger callback.
     fn instance() -> Instance {
-        let logger = Logger::new(None, std::ptr::null_mut(), "skyhook", false);
-        Instance::new(&SPEC, "{guid}".into(), None, logger).unwrap()
+        let logger = Logger::new(Box::new(super::super::logging::Silent), false);
+        Instance::new(&SPEC, "{guid}".into(), None, logger, &NAMES).unwrap()
     }
 
     fn stepping() -> Instance {

@@ -1,4 +1,5 @@
-//! FMU state snapshots (fmi2GetFMUstate) and their serialised form.
+//! FMU state snapshots (fmi2GetFMUstate, fmi3GetFMUState) and their serialised form, the same
+//! bytes under both standards.
 //!
 //! Blob layout, little-endian throughout:
 //!
@@ -31,10 +32,10 @@ pub struct Snapshot {
     pub model_state: Vec<f64>,
 }
 
-/// Marks memory that holds a snapshot handed out through fmi2GetFMUstate.
+/// Marks memory that holds a snapshot handed out by fmi2GetFMUstate or fmi3GetFMUState.
 pub const SNAPSHOT_MAGIC: u64 = 0x4d56_4d53_5354_4154;
 
-/// The boxed form behind an fmi2FMUstate pointer.
+/// The boxed form behind an fmi2FMUstate or fmi3FMUState pointer.
 pub struct SnapshotBox {
     pub magic: u64,
     pub snapshot: Snapshot,
