@@ -19,7 +19,9 @@ cargo build --release
 
 # The committed descriptions must be what the build generates.
 if git rev-parse --is-inside-work-tree >/dev/null 2>&1; then
-    if ! git diff --exit-code --stat -- modelDescription; then
+    # Untracked files too: a new description (a new model, a new standard) must be committed.
+    if [ -n "$(git status --porcelain -- modelDescription)" ]; then
+        git status --short -- modelDescription >&2
         echo "modelDescription/ is stale: commit the files the build regenerated" >&2
         exit 1
     fi
