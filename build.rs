@@ -98,6 +98,10 @@ fn run() -> Result<(), Failure> {
         write_if_changed(&include_dir.join(format!("{}.h", model.identifier)), model.c_header.as_bytes())?;
     }
     let _ = fs::remove_file(include_dir.join("mvms_fmi2.h"));
+    for model in &models {
+        let header = include_dir.join("fmi3").join(format!("{}.h", model.identifier));
+        write_if_changed(&header, model.fmi3_c_header.as_bytes())?;
+    }
     Ok(())
 }
 
@@ -193,6 +197,7 @@ struct ModelInfo {
     identifier: String,
     description: String,
     fmi3_description: String,
+    fmi3_c_header: String,
     resource_files: Vec<String>,
     c_header: String,
 }
@@ -223,6 +228,7 @@ fn read_models(library: &Path) -> Result<Vec<ModelInfo>, Failure> {
                     resource_files: text(i, 2)?.lines().map(str::to_owned).collect(),
                     c_header: text(i, 3)?,
                     fmi3_description: text(i, 4)?,
+                    fmi3_c_header: text(i, 5)?,
                 })
             })
             .collect()

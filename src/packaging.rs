@@ -15,6 +15,8 @@ pub const INFO_RESOURCE_FILES: u32 = 2;
 pub const INFO_C_HEADER: u32 = 3;
 /// The model's FMI 3.0 modelDescription.xml (`fmi3::describe::model_description`).
 pub const INFO_FMI3_MODEL_DESCRIPTION: u32 = 4;
+/// The C header of the FMI 3.0 twin (`fmi3::describe::c_header`).
+pub const INFO_FMI3_C_HEADER: u32 = 5;
 
 /// The number of registered models.
 #[no_mangle]
@@ -38,6 +40,7 @@ pub unsafe extern "C" fn mvms_model_info(index: usize, what: u32, buffer: *mut c
             INFO_RESOURCE_FILES => Some(spec.resource_files.join("\n")),
             INFO_C_HEADER => crate::fmi2::describe::c_header(spec).ok(),
             INFO_FMI3_MODEL_DESCRIPTION => crate::fmi3::describe::model_description(spec).ok(),
+            INFO_FMI3_C_HEADER => crate::fmi3::describe::c_header(spec).ok(),
             _ => None,
         }
     });

@@ -416,13 +416,36 @@ pub fn c_name(text: &str) -> String {
 /// declares no types and no functions: those come from the standard FMI 2.0 headers
 /// (fmi2Functions.h), which the header is meant to be included beside.
 pub fn c_header(spec: &ModelSpec) -> Result<String, DescribeError> {
-    let table = (spec.variables)();
     let prefix = c_name(spec.identifier);
     let guid = guid(spec)?;
-    let mut text = format!(
+    let head = format!(
         "/* Value references of the MVMS FMU {id} (FMI 2.0 Co-Simulation), generated from its\n   variable table; do not edit. Include it after the standard fmi2Functions.h, which\n   declares the FMI types and functions. Names: {prefix}_VR_ and the variable's name in upper\n   case, with + and - spelt P and M. */\n#ifndef {prefix}_H\n#define {prefix}_H\n\n#define {prefix}_MODEL_IDENTIFIER \"{id}\"\n#define {prefix}_GUID \"{guid}\"\n",
         id = spec.identifier
     );
+    let kind = |kind: &Kind| match kind {
+        Kind::Real(unit) => format!("Real, {}", unit.name),
+        Kind::Integer => "Integer".into(),
+        Kind::Boolean => "Boolean".into(),
+        Kind::Enumeration(e) => format!("Integer, {}", items_text(e)),
+    };
+    Ok(format!("{head}{}\n#endif /* {prefix}_H */\n", value_reference_defines(spec, &prefix, kind)?))
+}
+
+/// An enumeration's items as `1 = viscous, 2 = rayleigh`, for the headers' comments.
+pub(crate) fn items_text(e: &crate::model::EnumerationType) -> String {
+    e.items.iter().map(|(n, value, _)| format!("{value} = {n}")).collect::<Vec<_>>().join(", ")
+}
+
+/// The `#define <prefix>_VR_<NAME> <vr>u` lines of a header, parameters, inputs and outputs
+/// under a heading each, every one with its name, kind (as `kind` spells it for the standard)
+/// and description in a comment. Refused when two variables have the same C name.
+pub(crate) fn value_reference_defines(
+    spec: &ModelSpec,
+    prefix: &str,
+    kind: impl Fn(&Kind) -> String,
+) -> Result<String, DescribeError> {
+    let table = (spec.variables)();
+    let mut text = String::new();
     let mut seen = std::collections::BTreeMap::new();
     for (heading, causality) in
         [("Parameters", Causality::Parameter), ("Inputs", Causality::Input), ("Outputs", Causality::Output)]
@@ -436,21 +459,11 @@ pub fn c_header(spec: &ModelSpec) -> Result<String, DescribeError> {
                     reason: format!("variables {other} and {} have the same C name {name}", v.name),
                 });
             }
-            let kind = match v.kind {
-                Kind::Real(unit) => format!("Real, {}", unit.name),
-                Kind::Integer => "Integer".into(),
-                Kind::Boolean => "Boolean".into(),
-                Kind::Enumeration(e) => format!(
-                    "Integer, {}",
-                    e.items.iter().map(|(n, value, _)| format!("{value} = {n}")).collect::<Vec<_>>().join(", ")
-                ),
-            };
             // The description must not close the comment.
             let description = v.description.replace("*/", "* /");
-            text.push_str(&format!("#define {name} {}u /* {} ({kind}): {description} */\n", v.vr, v.name));
+            text.push_str(&format!("#define {name} {}u /* {} ({}): {description} */\n", v.vr, v.name, kind(&v.kind)));
         }
     }
-    text.push_str(&format!("\n#endif /* {prefix}_H */\n"));
     Ok(text)
 }
 

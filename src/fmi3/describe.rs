@@ -10,8 +10,8 @@ use serde::Serialize;
 
 use crate::fmi::logging::LOG_CATEGORIES;
 use crate::fmi2::describe::{
-    default_experiment, fmi_causality, fmi_variability, guid, unit_definitions, CategoryXml, DefaultExperimentXml,
-    DescribeError, LogCategoriesXml, UnitDefinitionsXml,
+    c_name, default_experiment, fmi_causality, fmi_variability, guid, items_text, unit_definitions,
+    value_reference_defines, CategoryXml, DefaultExperimentXml, DescribeError, LogCategoriesXml, UnitDefinitionsXml,
 };
 use crate::model::{Causality, EnumerationType, Kind, ModelSpec, Unit, Variable, VariableTable};
 
@@ -317,4 +317,29 @@ pub fn model_description(spec: &ModelSpec) -> Result<String, DescribeError> {
     serializer.indent(' ', 2);
     doc.serialize(serializer).map_err(|e| DescribeError::Xml { model: spec.identifier, reason: e.to_string() })?;
     Ok(format!("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n{body}\n"))
+}
+
+/// The FMI 3.0 C header of one FMU: its identifier, its instantiation token and the value
+/// reference of every variable as `<IDENTIFIER>_VR_<NAME>` (the numbers of the FMI 2.0 header,
+/// which has the same names), and `<IDENTIFIER>_VR_TIME` of the independent variable. It
+/// declares no types and no functions: those come from the standard fmi3Functions.h.
+///
+/// # Errors
+/// [`DescribeError`] when two variables have the same C name or the token cannot be formed.
+pub fn c_header(spec: &ModelSpec) -> Result<String, DescribeError> {
+    let prefix = c_name(spec.identifier);
+    let token = guid(spec)?;
+    let count = (spec.variables)().len();
+    let kind = |kind: &Kind| match kind {
+        Kind::Real(unit) => format!("Float64, {}", unit.name),
+        Kind::Integer => "Int32".into(),
+        Kind::Boolean => "Boolean".into(),
+        Kind::Enumeration(e) => format!("Enumeration {} through fmi3SetInt64, {}", e.name, items_text(e)),
+    };
+    Ok(format!(
+        "/* Value references of the MVMS FMU {id} (FMI 3.0 Co-Simulation), generated from its\n   variable table; do not edit. Include it after the standard fmi3Functions.h, which\n   declares the FMI types and functions. Names: {prefix}_VR_ and the variable's name in upper\n   case, with + and - spelt P and M; the numbers are those of the FMI 2.0 header. */\n#ifndef {prefix}_FMI3_H\n#define {prefix}_FMI3_H\n\n#define {prefix}_MODEL_IDENTIFIER \"{id}\"\n#define {prefix}_INSTANTIATION_TOKEN \"{token}\"\n\n/* The independent variable */\n#define {prefix}_VR_TIME {time}u /* time (Float64, s): simulation time, read only */\n{defines}\n#endif /* {prefix}_FMI3_H */\n",
+        id = spec.identifier,
+        time = time_reference(count),
+        defines = value_reference_defines(spec, &prefix, kind)?,
+    ))
 }
