@@ -11,7 +11,9 @@ use fmu_archive::dist::{merge_files, package, Platform};
 pub enum DistCommand {
     /// Each <id>.fmu and <name>.ssp of --source with the binary of each PLATFORM=LIBRARY put in
     /// binaries/PLATFORM/ (the host build's replaced, another platform's added), written to
-    /// --output; the headers of --source/include are copied beside them.
+    /// --output; the FMI 3.0 FMUs of --source/fmi3 likewise into --output/fmi3 (the folders
+    /// named by FMI 3.0's platform tuples); the headers of --source/include are copied beside
+    /// them.
     Package {
         /// PLATFORM=LIBRARY, PLATFORM one of linux64, linux32, win64, win32, darwin64.
         #[arg(long = "library", required = true, value_name = "PLATFORM=LIBRARY")]
@@ -49,8 +51,9 @@ pub fn run(command: DistCommand) -> Result<(), String> {
             let packaged = package(&source, &output, &libraries).map_err(|e| e.to_string())?;
             let platforms: Vec<String> = libraries.iter().map(|(p, _)| format!("binaries/{}", p.folder())).collect();
             println!(
-                "{} FMUs and {} systems with {} in {}/ ({} headers)",
+                "{} FMUs, {} FMI 3.0 FMUs and {} systems with {} in {}/ ({} headers)",
                 packaged.fmus,
+                packaged.fmi3_fmus,
                 packaged.systems,
                 platforms.join(", "),
                 output.display(),

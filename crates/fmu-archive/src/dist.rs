@@ -1,7 +1,8 @@
 //! The distribution's archives: an FMU of this machine's build with the binaries of other
 //! platforms put in (`mvms dist package`), and the builds of one FMU on several platforms
 //! merged into one (`mvms dist merge`). FMI 2.0 section 2.1.2: `binaries/<platform>/` holds
-//! each platform's shared library, named by the modelIdentifier.
+//! each platform's shared library, named by the modelIdentifier; FMI 3.0 names the folder by a
+//! platform tuple (`x86_64-linux`) instead, and an FMU's description says which it follows.
 //!
 //! Two builds are of the same FMU when every entry outside `binaries/` is the same, byte for
 //! byte (so the same description and GUID), and a platform both carry holds the same library.
@@ -33,6 +34,17 @@ impl Platform {
             Platform::Win64 => "win64",
             Platform::Win32 => "win32",
             Platform::Darwin64 => "darwin64",
+        }
+    }
+
+    /// The folder's name under `binaries/` in an FMI 3.0 FMU: the platform tuple.
+    pub fn fmi3_folder(self) -> &'static str {
+        match self {
+            Platform::Linux64 => "x86_64-linux",
+            Platform::Linux32 => "x86-linux",
+            Platform::Win64 => "x86_64-windows",
+            Platform::Win32 => "x86-windows",
+            Platform::Darwin64 => "x86_64-darwin",
         }
     }
 
@@ -92,6 +104,16 @@ fn identifier(fmu: &Archive) -> Result<String, DistError> {
         .ok_or_else(|| DistError::NoBinary(fmu.origin().to_string()))
 }
 
+/// Whether the FMU's description is of FMI 3.0 (its root element's fmiVersion), which names
+/// the binaries' folders by platform tuple.
+fn is_fmi3(fmu: &Archive) -> bool {
+    fmu.text("modelDescription.xml").is_ok_and(|text| {
+        text.split_once("<fmiModelDescription").is_some_and(|(_, root)| {
+            root.split('>').next().is_some_and(|attributes| attributes.contains("fmiVersion=\"3.0\""))
+        })
+    })
+}
+
 /// `fmu` with `binaries/<platform>/<id><suffix>` set to each library: a platform it has keeps
 /// its place, another is added at the end.
 ///
@@ -100,9 +122,11 @@ fn identifier(fmu: &Archive) -> Result<String, DistError> {
 /// [`DistError::SecondLibrary`] for a platform given twice.
 pub fn with_libraries(fmu: &Archive, libraries: &[(Platform, Vec<u8>)]) -> Result<Archive, DistError> {
     let identifier = identifier(fmu)?;
+    let fmi3 = is_fmi3(fmu);
     let mut result = fmu.clone();
     for (platform, library) in libraries {
-        let name = format!("binaries/{}/{identifier}{}", platform.folder(), platform.library_suffix());
+        let folder = if fmi3 { platform.fmi3_folder() } else { platform.folder() };
+        let name = format!("binaries/{folder}/{identifier}{}", platform.library_suffix());
         if result.entry(&name).is_some() {
             result.replace(&name, library.clone())?;
         } else {
@@ -129,6 +153,8 @@ pub fn check_libraries(libraries: &[(Platform, Vec<u8>)]) -> Result<(), DistErro
 #[derive(Debug, Default, PartialEq, Eq)]
 pub struct Packaged {
     pub fmus: usize,
+    /// The FMI 3.0 twins, from `source/fmi3` into `output/fmi3`.
+    pub fmi3_fmus: usize,
     pub systems: usize,
     pub headers: usize,
 }
@@ -148,7 +174,8 @@ fn files_with_extension(folder: &Path, extension: &str) -> Result<Vec<PathBuf>, 
 }
 
 /// Each `<id>.fmu` and `<name>.ssp` of `source` with the libraries put in (the FMUs inside a
-/// system too), written to `output`; the headers of `source/include` are copied beside them.
+/// system too), written to `output`; the FMI 3.0 FMUs of `source/fmi3` likewise into
+/// `output/fmi3`; the headers of `source/include` (and `include/fmi3`) are copied beside them.
 /// Every file is written under a temporary name first.
 ///
 /// # Errors
@@ -160,15 +187,10 @@ pub fn package(source: &Path, output: &Path, libraries: &[(Platform, Vec<u8>)]) 
     if fmus.is_empty() {
         return Err(DistError::NoFmu(source.display().to_string()));
     }
-    let io = |path: &Path| {
-        let path = path.display().to_string();
-        move |source| DistError::Io { path, source }
-    };
-    std::fs::create_dir_all(output).map_err(io(output))?;
-    let name = |path: &Path| path.file_name().map(PathBuf::from).unwrap_or_default();
-    for fmu in &fmus {
-        with_libraries(&Archive::read(fmu, Compression::Deflated)?, libraries)?.write(&output.join(name(fmu)))?;
-    }
+    package_fmus(&fmus, output, libraries)?;
+    let fmi3_source = source.join("fmi3");
+    let fmi3_fmus = if fmi3_source.is_dir() { files_with_extension(&fmi3_source, "fmu")? } else { Vec::new() };
+    package_fmus(&fmi3_fmus, &output.join("fmi3"), libraries)?;
     let systems = files_with_extension(source, "ssp")?;
     for ssp in &systems {
         let system = Archive::read(ssp, Compression::Stored)?;
@@ -183,21 +205,47 @@ pub fn package(source: &Path, output: &Path, libraries: &[(Platform, Vec<u8>)]) 
             };
             rewritten.add(entry, bytes)?;
         }
-        rewritten.write(&output.join(name(ssp)))?;
+        rewritten.write(&output.join(file_name(ssp)))?;
     }
-    let mut headers = 0;
     let include = source.join("include");
-    if include.is_dir() {
-        let target = output.join("include");
-        std::fs::create_dir_all(&target).map_err(io(&target))?;
-        for header in files_with_extension(&include, "h")? {
-            let bytes = std::fs::read(&header).map_err(io(&header))?;
-            let written = target.join(name(&header));
-            mvms_files::write_atomically(&written, &bytes).map_err(io(&written))?;
-            headers += 1;
-        }
+    let headers = copy_headers(&include, &output.join("include"))?
+        + copy_headers(&include.join("fmi3"), &output.join("include").join("fmi3"))?;
+    Ok(Packaged { fmus: fmus.len(), fmi3_fmus: fmi3_fmus.len(), systems: systems.len(), headers })
+}
+
+fn file_name(path: &Path) -> PathBuf {
+    path.file_name().map(PathBuf::from).unwrap_or_default()
+}
+
+fn io_error(path: &Path) -> impl FnOnce(std::io::Error) -> DistError {
+    let path = path.display().to_string();
+    move |source| DistError::Io { path, source }
+}
+
+/// Each FMU with the libraries put in, into `output` (made when there is one to write).
+fn package_fmus(fmus: &[PathBuf], output: &Path, libraries: &[(Platform, Vec<u8>)]) -> Result<(), DistError> {
+    if !fmus.is_empty() {
+        std::fs::create_dir_all(output).map_err(io_error(output))?;
     }
-    Ok(Packaged { fmus: fmus.len(), systems: systems.len(), headers })
+    for fmu in fmus {
+        with_libraries(&Archive::read(fmu, Compression::Deflated)?, libraries)?.write(&output.join(file_name(fmu)))?;
+    }
+    Ok(())
+}
+
+/// The `.h` files of `from` copied into `to`; none when `from` is not a folder.
+fn copy_headers(from: &Path, to: &Path) -> Result<usize, DistError> {
+    if !from.is_dir() {
+        return Ok(0);
+    }
+    std::fs::create_dir_all(to).map_err(io_error(to))?;
+    let headers = files_with_extension(from, "h")?;
+    for header in &headers {
+        let bytes = std::fs::read(header).map_err(io_error(header))?;
+        let written = to.join(file_name(header));
+        mvms_files::write_atomically(&written, &bytes).map_err(io_error(&written))?;
+    }
+    Ok(headers.len())
 }
 
 /// One FMU from the builds of it on several platforms: every entry of every part, sorted by
@@ -362,6 +410,28 @@ mod tests {
         let mut no_binary = Archive::new(Compression::Deflated);
         no_binary.add("modelDescription.xml", Vec::new()).unwrap();
         assert!(matches!(with_libraries(&no_binary, &libraries), Err(DistError::NoBinary(_))));
+    }
+
+    #[test]
+    fn an_fmi3_fmu_takes_its_libraries_under_the_platform_tuples() {
+        let mut host = Archive::new(Compression::Deflated);
+        let description = "<?xml version=\"1.0\"?>\n<fmiModelDescription fmiVersion=\"3.0\" modelName=\"Plant\">\n</fmiModelDescription>\n";
+        host.add("modelDescription.xml", description.as_bytes().to_vec()).unwrap();
+        host.add("binaries/x86_64-linux/Plant.so", b"ELF host".to_vec()).unwrap();
+        let libraries = [(Platform::Linux64, b"ELF portable".to_vec()), (Platform::Win64, b"MZ".to_vec())];
+        let packaged = with_libraries(&host, &libraries).unwrap();
+        let names: Vec<&str> = packaged.names().collect();
+        assert_eq!(
+            names,
+            ["modelDescription.xml", "binaries/x86_64-linux/Plant.so", "binaries/x86_64-windows/Plant.dll"]
+        );
+        assert_eq!(packaged.entry("binaries/x86_64-linux/Plant.so").unwrap(), b"ELF portable");
+        // fmiVersion="3.0" elsewhere than on the root does not make an FMI 3.0 FMU.
+        let mut fmi2 = Archive::new(Compression::Deflated);
+        let description = "<fmiModelDescription fmiVersion=\"2.0\"><Note fmiVersion=\"3.0\"/></fmiModelDescription>";
+        fmi2.add("modelDescription.xml", description.as_bytes().to_vec()).unwrap();
+        assert!(!is_fmi3(&fmi2));
+        assert!(is_fmi3(&host));
     }
 
     #[test]

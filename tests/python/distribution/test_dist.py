@@ -64,7 +64,9 @@ def test_shipped_binaries_are_stripped(path, tmp_path):
         binary = binary_of(fmu, tmp_path)
         sections = subprocess.run(["objdump", "-h", str(binary)], capture_output=True, text=True, check=True).stdout
         assert ".symtab" not in sections and ".debug_info" not in sections, f"{fmu} is not stripped"
-        assert binary.stat().st_size < 5_000_000, f"{fmu}: {binary.stat().st_size} bytes"
+        # A stripped library is a few MB (5.0 MB since it exports FMI 3.0's functions beside FMI
+        # 2.0's); one with its symbols and debug info is several times that.
+        assert binary.stat().st_size < 6_000_000, f"{fmu}: {binary.stat().st_size} bytes"
 
 
 @pytest.mark.parametrize("identifier,inputs", [
@@ -127,3 +129,40 @@ def test_merge_joins_the_platforms_of_one_fmu_and_refuses_another_fmu(tmp_path):
     assert done.returncode == 1
     assert "modelDescription.xml differs" in done.stderr, done.stderr
     assert not refused.exists() and not list(tmp_path.glob(".refused.fmu.*"))
+
+
+# --- The FMI 3.0 twins: dist/fmi3/ ---------------------------------------------------------------
+
+FMI3_FMUS = sorted((FMU_DIR / "fmi3").glob("*.fmu"))
+
+
+def test_dist_holds_every_fmi3_twin_and_its_header():
+    assert FMI3_FMUS
+    assert sorted(p.name for p in (DIST / "fmi3").glob("*.fmu")) == [p.name for p in FMI3_FMUS]
+    assert sorted(p.name for p in (DIST / "include" / "fmi3").glob("*.h")) == sorted(
+        p.name for p in (FMU_DIR / "include" / "fmi3").glob("*.h"))
+
+
+@pytest.mark.parametrize("path", FMI3_FMUS, ids=lambda p: p.stem)
+def test_portable_fmi3_fmu_carries_its_fmi2_twins_libraries_under_the_platform_tuples(path):
+    """The same two libraries as the FMI 2.0 twin in dist/, under FMI 3.0's folder names; every
+    other entry the host build's; and FMPy validates it."""
+    portable = DIST / "fmi3" / path.name
+    assert validate_fmu(str(portable)) == []
+    identifier = path.stem
+    with zipfile.ZipFile(path) as host, zipfile.ZipFile(portable) as dist, zipfile.ZipFile(DIST / path.name) as twin:
+        expected = sorted(host.namelist() + [f"binaries/x86_64-windows/{identifier}.dll"])
+        assert sorted(dist.namelist()) == expected
+        for name in host.namelist():
+            if not name.startswith("binaries/"):
+                assert host.read(name) == dist.read(name), name
+        assert dist.read(f"binaries/x86_64-linux/{identifier}.so") == twin.read(f"binaries/linux64/{identifier}.so")
+        assert dist.read(f"binaries/x86_64-windows/{identifier}.dll") == twin.read(f"binaries/win64/{identifier}.dll")
+
+
+def test_portable_fmi3_fmu_gives_the_host_builds_bits():
+    inputs = {"e_ACT_VB_L_-X-Y": 1.0, "a0_z": 0.1}
+    results = [simulate_fmu(str(directory / "MvmsCB.fmu"), stop_time=0.05, step_size=1e-4, output_interval=1e-4,
+                            start_values=inputs) for directory in (FMU_DIR / "fmi3", DIST / "fmi3")]
+    for name in results[0].dtype.names:
+        assert np.array_equal(results[0][name], results[1][name]), name
