@@ -9,6 +9,9 @@ on this machine: under wine.
   location, initialise, set inputs, step, get outputs, get, serialise, deserialise and set the
   state, reset, free): the win64 DLL under wine gives the outputs of the linux64 .so, bit for
   bit.
+- The FMI 3.0 twins of dist/fmi3/ likewise: a driver of the same sequence through the FMI 3.0
+  functions (fmu_driver3.c), with the resources at a native Windows path, gives under wine the
+  outputs of the x86_64-linux build and of the FMI 2.0 twin, bit for bit.
 - dist/mvms.exe simulates the shipped loops under wine, loading the FMUs' win64 binaries, and
   writes the CSV that the Linux build writes.
 
@@ -73,6 +76,11 @@ def programs(tmp_path_factory):
     windows.mkdir()
     subprocess.run([MINGW, "-O1", "-std=c99", "-Wall", "-Werror", "-I", str(FMI_HEADERS), str(source), "-o",
                     str(windows / "fmu_driver.exe")], check=True)
+    source3 = ROOT / "tests/python/support/fmu_driver3.c"
+    subprocess.run(["gcc", "-O1", "-std=c99", "-Wall", "-Werror", "-I", str(FMI_HEADERS), str(source3), "-o",
+                    str(folder / "fmu_driver3"), "-ldl"], check=True)
+    subprocess.run([MINGW, "-O1", "-std=c99", "-Wall", "-Werror", "-I", str(FMI_HEADERS), str(source3), "-o",
+                    str(windows / "fmu_driver3.exe")], check=True)
     (folder / "shim.c").write_text(SHIM)
     subprocess.run([MINGW, "-shared", "-O1", str(folder / "shim.c"), "-o", str(windows / "bcryptprimitives.dll"),
                     "-ladvapi32"], check=True)
@@ -183,3 +191,63 @@ def test_mvms_exe_under_wine_simulates_the_loops_as_the_linux_build(name, progra
     assert a.shape[0] > 100
     # The same numbers, written the same way: the same bytes.
     assert win.read_bytes() == linux.read_bytes()
+
+
+FMI3_TYPES = {"Float64": "real", "Int32": "integer", "Enumeration": "enumeration", "Boolean": "boolean"}
+
+
+def plan3_of(description, steps, step):
+    """fmu_driver.c's plan for an FMI 3.0 description: the same lines for the same variables
+    (the twins share names and value references), an Enumeration input as enumeration_input."""
+    lines = [f"guid {description.instantiationToken}", f"steps {steps} {step!r}"]
+    for v in description.modelVariables:
+        kind = FMI3_TYPES.get(v.type)
+        if v.causality == "input" and kind == "real":
+            lines.append(f"real_input {v.valueReference} {1.0 if v.start is None else max(abs(float(v.start)), 1.0)!r}")
+        elif v.causality == "input" and kind in ("integer", "enumeration"):
+            lines.append(f"{kind}_input {v.valueReference} {int(v.start or 0)}")
+        elif v.causality == "input" and kind == "boolean":
+            lines.append(f"boolean_input {v.valueReference}")
+        elif v.causality == "output" and kind == "real":
+            lines.append(f"real_output {v.valueReference}")
+    return "\n".join(lines) + "\n"
+
+
+@pytest.mark.wine
+@pytest.mark.parametrize("fmu", sorted((DIST / "fmi3").glob("*.fmu")), ids=lambda p: p.stem)
+def test_each_fmi3_fmu_under_wine_gives_the_linux_and_the_fmi2_twins_outputs(fmu, programs, tmp_path):
+    folder, windows, environment = programs
+    unpacked = tmp_path / "unpacked fmu"
+    with zipfile.ZipFile(fmu) as archive:
+        archive.extractall(unpacked)
+    resources = unpacked / "resources"
+    resources.mkdir(exist_ok=True)
+    steps, step = 300, 1e-3
+    plan = tmp_path / "plan3.txt"
+    plan.write_text(plan3_of(read_model_description(str(fmu)), steps, step))
+    linux = tmp_path / "linux.bin"
+    subprocess.run([str(folder / "fmu_driver3"), str(unpacked / f"binaries/x86_64-linux/{fmu.stem}.so"), str(plan),
+                    str(resources) + "/", str(linux)], check=True, timeout=300)
+    shutil.copyfile(unpacked / f"binaries/x86_64-windows/{fmu.stem}.dll", windows / f"{fmu.stem}.dll")
+    win = tmp_path / "win.bin"
+    done = subprocess.run(["wine", str(windows / "fmu_driver3.exe"), windows_path(windows / f"{fmu.stem}.dll"),
+                           windows_path(plan), windows_path(resources) + "\\", windows_path(win)],
+                          env=environment, capture_output=True, text=True, timeout=600)
+    assert done.returncode == 0, done.stderr[-3000:]
+    # The FMI 2.0 twin of dist/, driven through the FMI 2.0 functions with the same plan.
+    twin = DIST / fmu.name
+    twin_unpacked = tmp_path / "twin"
+    with zipfile.ZipFile(twin) as archive:
+        archive.extractall(twin_unpacked)
+    (twin_unpacked / "resources").mkdir(exist_ok=True)
+    plan2 = tmp_path / "plan2.txt"
+    plan2.write_text(plan_of(read_model_description(str(twin)), steps, step))
+    fmi2 = tmp_path / "fmi2.bin"
+    subprocess.run([str(folder / "fmu_driver"), str(twin_unpacked / f"binaries/linux64/{fmu.stem}.so"), str(plan2),
+                    "file://" + urllib.parse.quote(str(twin_unpacked / "resources")) + "/", str(fmi2)],
+                   check=True, timeout=300)
+    a, b, c = (np.frombuffer(f.read_bytes(), dtype="<f8") for f in (linux, win, fmi2))
+    assert a.size == b.size == c.size and a.size > 0
+    assert np.all(np.isfinite(a))
+    assert np.array_equal(a.view(np.uint64), b.view(np.uint64)), f"{fmu.stem}: x86_64-windows differs from x86_64-linux"
+    assert np.array_equal(a.view(np.uint64), c.view(np.uint64)), f"{fmu.stem}: FMI 3.0 differs from its FMI 2.0 twin"

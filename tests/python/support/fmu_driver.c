@@ -5,15 +5,8 @@
  *
  *   fmu_driver LIBRARY PLAN RESOURCE_URI OUTPUT
  *
- * PLAN is a text file written by the test from the FMU's modelDescription.xml:
- *   guid <guid>
- *   steps <n> <step size>
- *   real_input <vr> <amplitude>      (any number of each)
- *   integer_input <vr> <value>
- *   boolean_input <vr>
- *   real_output <vr>
- * The inputs change every step by exact arithmetic (no libm: the two platforms' libraries may
- * round sin() differently, the FMUs must not be blamed for that).
+ * PLAN is a text file written by the test from the FMU's modelDescription.xml, in the form
+ * fmu_plan.h reads (an FMI 2.0 plan has no enumeration_input lines).
  *
  * The sequence: instantiate with the resource location, setupExperiment, enter and exit
  * initialisation, then per step set the inputs, doStep and get the outputs. Halfway, the state
@@ -22,30 +15,8 @@
  * the instance is reset, initialised again and run for ten more steps, then terminated and
  * freed. Exit status 0 only when every call returned fmi2OK. */
 
-#include <stdio.h>
-#include <stdlib.h>
-#include <string.h>
-
 #include "fmi2Functions.h"
-
-#ifdef _WIN32
-#include <windows.h>
-typedef HMODULE Library;
-static Library open_library(const char *path) { return LoadLibraryA(path); }
-static void *symbol(Library library, const char *name) { return (void *)GetProcAddress(library, name); }
-#else
-#include <dlfcn.h>
-typedef void *Library;
-static Library open_library(const char *path) { return dlopen(path, RTLD_NOW | RTLD_LOCAL); }
-static void *symbol(Library library, const char *name) { return dlsym(library, name); }
-#endif
-
-#define MOST 512
-
-static fmi2ValueReference real_inputs[MOST], integer_inputs[MOST], boolean_inputs[MOST], real_outputs[MOST];
-static double amplitudes[MOST];
-static int integer_values[MOST];
-static size_t n_real_inputs, n_integer_inputs, n_boolean_inputs, n_real_outputs;
+#include "fmu_plan.h"
 
 static void logger(fmi2ComponentEnvironment env, fmi2String instance, fmi2Status status, fmi2String category,
                    fmi2String message, ...) {
@@ -68,40 +39,11 @@ static int fail(const char *what) {
         if ((call) != fmi2OK) return fail(#call " did not return fmi2OK"); \
     } while (0)
 
-/* The value of input k at step `step`: a staircase of exact binary fractions. */
-static double real_input(size_t k, long step) { return amplitudes[k] * (double)((step * 7 + (long)k * 3) % 17 - 8) / 8.0; }
-
 int main(int argc, char **argv) {
     if (argc != 5) return fail("usage: fmu_driver LIBRARY PLAN RESOURCE_URI OUTPUT");
-    FILE *plan = fopen(argv[2], "r");
-    if (!plan) return fail("cannot open the plan");
-    char guid[256] = "", word[64];
-    long steps = 0;
-    double h = 0.0;
-    while (fscanf(plan, "%63s", word) == 1) {
-        if (!strcmp(word, "guid")) {
-            if (fscanf(plan, "%255s", guid) != 1) return fail("bad guid line");
-        } else if (!strcmp(word, "steps")) {
-            if (fscanf(plan, "%ld %lf", &steps, &h) != 2) return fail("bad steps line");
-        } else if (!strcmp(word, "real_input") && n_real_inputs < MOST) {
-            if (fscanf(plan, "%u %lf", &real_inputs[n_real_inputs], &amplitudes[n_real_inputs]) != 2) return fail("bad real_input");
-            n_real_inputs++;
-        } else if (!strcmp(word, "integer_input") && n_integer_inputs < MOST) {
-            if (fscanf(plan, "%u %d", &integer_inputs[n_integer_inputs], &integer_values[n_integer_inputs]) != 2)
-                return fail("bad integer_input");
-            n_integer_inputs++;
-        } else if (!strcmp(word, "boolean_input") && n_boolean_inputs < MOST) {
-            if (fscanf(plan, "%u", &boolean_inputs[n_boolean_inputs]) != 1) return fail("bad boolean_input");
-            n_boolean_inputs++;
-        } else if (!strcmp(word, "real_output") && n_real_outputs < MOST) {
-            if (fscanf(plan, "%u", &real_outputs[n_real_outputs]) != 1) return fail("bad real_output");
-            n_real_outputs++;
-        } else {
-            return fail("an unknown or excess plan line");
-        }
-    }
-    fclose(plan);
-    if (steps < 8 || h <= 0.0) return fail("the plan needs at least 8 steps of a positive size");
+    const char *problem = read_plan(argv[2]);
+    if (problem) return fail(problem);
+    if (n_enumeration_inputs) return fail("an FMI 2.0 FMU has no enumeration inputs (they are Integers)");
 
     Library library = open_library(argv[1]);
     if (!library) return fail("cannot load the library");
@@ -144,7 +86,7 @@ int main(int argc, char **argv) {
             fmi2Integer integers[MOST];
             for (size_t k = 0; k < n_integer_inputs; k++) integers[k] = integer_values[k];
             fmi2Boolean booleans[MOST];
-            for (size_t k = 0; k < n_boolean_inputs; k++) booleans[k] = (step / 5 + (long)k) % 2 ? fmi2True : fmi2False;
+            for (size_t k = 0; k < n_boolean_inputs; k++) booleans[k] = boolean_input(k, step) ? fmi2True : fmi2False;
             if (n_real_inputs) CHECK(fmi2SetReal(c, real_inputs, n_real_inputs, inputs));
             if (n_integer_inputs) CHECK(fmi2SetInteger(c, integer_inputs, n_integer_inputs, integers));
             if (n_boolean_inputs) CHECK(fmi2SetBoolean(c, boolean_inputs, n_boolean_inputs, booleans));
