@@ -366,3 +366,89 @@ proptest! {
         fmi2FreeInstance(c);
     }
 }
+
+/// An Mvms2Dof instance through the FMI 3.0 entry points, without a logger.
+fn instantiate_fmi3() -> *mut std::ffi::c_void {
+    let name = CString::new("property").unwrap();
+    let resources = CString::new(format!("{}/data/", env!("CARGO_MANIFEST_DIR"))).unwrap();
+    let token = mvms2dof_guid();
+    mvms::fmi3::exports::fmi3InstantiateCoSimulation(
+        name.as_ptr(),
+        token.as_ptr(),
+        resources.as_ptr(),
+        false,
+        false,
+        false,
+        false,
+        std::ptr::null(),
+        0,
+        null_mut(),
+        None,
+        None,
+    )
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 1000, failure_persistence: None, rng_seed: RngSeed::Fixed(20_261_222), ..ProptestConfig::default() })]
+
+    /// The same hostile sequences through FMI 3.0: the experiment comes with entering
+    /// initialisation, an integer goes to an Enumeration through Int64, and a read may name the
+    /// independent variable (value reference 41 of Mvms2Dof's 41 variables).
+    #[test]
+    fn random_fmi3_call_sequences_never_panic_and_never_leave_a_value_that_is_not_finite(
+        calls in proptest::collection::vec(call(), 1..40),
+    ) {
+        use mvms::fmi3::exports::*;
+        use mvms::fmi3::types::*;
+        let c = instantiate_fmi3();
+        prop_assert!(!c.is_null());
+        let mut saved: fmi3FMUState = null_mut();
+        let mut time = 0.0;
+        let (mut event, mut terminate, mut early, mut last) = (false, false, false, 0.0);
+        for call in &calls {
+            let status = match *call {
+                Call::Setup(t) => fmi3EnterInitializationMode(c, false, 0.0, t, false, 0.0),
+                Call::Enter => fmi3EnterInitializationMode(c, false, 0.0, 0.0, true, 10.0),
+                Call::Exit => fmi3ExitInitializationMode(c),
+                Call::SetReal(vr, x) => fmi3SetFloat64(c, &vr, 1, &x, 1),
+                Call::SetInteger(vr, x) => fmi3SetInt64(c, &vr, 1, &i64::from(x), 1),
+                Call::GetReal(vr) => {
+                    let mut value = 0.0;
+                    let status = fmi3GetFloat64(c, &vr, 1, &mut value, 1);
+                    if status == fmi3OK {
+                        prop_assert!(value.is_finite(), "value reference {} reads {}", vr, value);
+                    }
+                    status
+                }
+                Call::Step(t, h) => fmi3DoStep(c, t, h, true, &mut event, &mut terminate, &mut early, &mut last),
+                Call::StepOnTime(h) => {
+                    let status = fmi3DoStep(c, time, h, true, &mut event, &mut terminate, &mut early, &mut last);
+                    if status == fmi3OK {
+                        time += h;
+                        prop_assert_eq!(last, time);
+                    }
+                    status
+                }
+                Call::Save => {
+                    if !saved.is_null() {
+                        fmi3FreeFMUState(c, &mut saved);
+                    }
+                    fmi3GetFMUState(c, &mut saved)
+                }
+                Call::Restore if !saved.is_null() => fmi3SetFMUState(c, saved),
+                Call::Restore => fmi3OK,
+                Call::Reset => {
+                    time = 0.0;
+                    fmi3Reset(c)
+                }
+                Call::Terminate => fmi3Terminate(c),
+            };
+            prop_assert!(status <= fmi3Error, "{:?} returned {} (fatal is a caught panic)", call, status);
+            prop_assert!(!event && !terminate && !early, "{:?} raised a flag of fmi3DoStep", call);
+        }
+        if !saved.is_null() {
+            fmi3FreeFMUState(c, &mut saved);
+        }
+        fmi3FreeInstance(c);
+    }
+}
