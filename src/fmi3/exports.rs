@@ -141,9 +141,7 @@ pub extern "C" fn fmi3InstantiateCoSimulation(
     resourcePath: fmi3String,
     _visible: fmi3Boolean,
     loggingOn: fmi3Boolean,
-    // The models have no events, so an importer that can use event mode never needs to: the
-    // flag changes nothing.
-    _eventModeUsed: fmi3Boolean,
+    eventModeUsed: fmi3Boolean,
     // The FMU never returns early, which an importer that allows it accepts.
     _earlyReturnAllowed: fmi3Boolean,
     _requiredIntermediateVariables: *const fmi3ValueReference,
@@ -163,6 +161,12 @@ pub extern "C" fn fmi3InstantiateCoSimulation(
         let name = unsafe { string(instanceName) }.unwrap_or_default();
         if name.is_empty() {
             return refuse("the instance name is NULL or empty".into());
+        }
+        // After fmi3ExitInitializationMode an importer that uses event mode expects Event
+        // Mode, which this FMU (hasEventMode=false) does not have: refused here, where the
+        // reason is plain, rather than at the first call of event mode.
+        if eventModeUsed {
+            return refuse("event mode requested (eventModeUsed); this FMU has none (hasEventMode=false)".into());
         }
         if nRequiredIntermediateVariables > 0 {
             return refuse(format!(
@@ -794,6 +798,10 @@ mod tests {
     }
 
     fn instantiate(log: &Log, name: &CStr, intermediate: usize) -> fmi3Instance {
+        instantiate_with(log, name, intermediate, false)
+    }
+
+    fn instantiate_with(log: &Log, name: &CStr, intermediate: usize, event_mode: bool) -> fmi3Instance {
         let spec = crate::models::find_by_identifier("Mvms2Dof").unwrap();
         let token = std::ffi::CString::new(crate::fmi2::describe::guid(spec).unwrap()).unwrap();
         let required = [0u32; 2];
@@ -803,7 +811,7 @@ mod tests {
             std::ptr::null(),
             false,
             false,
-            false,
+            event_mode,
             false,
             required.as_ptr(),
             intermediate,
@@ -848,17 +856,19 @@ mod tests {
     }
 
     #[test]
-    fn intermediate_variables_other_interfaces_and_bad_names_give_null() {
+    fn intermediate_variables_event_mode_other_interfaces_and_bad_names_give_null() {
         let log: Log = Mutex::new(Vec::new());
         assert!(instantiate(&log, c"x", 1).is_null());
         assert!(instantiate(&log, c"", 0).is_null());
+        assert!(instantiate_with(&log, c"x", 0, true).is_null());
         let env = &log as *const _ as fmi3InstanceEnvironment;
         let null = std::ptr::null();
         assert!(fmi3InstantiateModelExchange(null, null, null, false, false, env, Some(record)).is_null());
         let messages = log.lock().unwrap().clone();
-        assert_eq!(messages.len(), 3, "{messages:?}");
+        assert_eq!(messages.len(), 4, "{messages:?}");
         assert!(messages[0].1.contains("intermediate update"), "{messages:?}");
         assert!(messages[1].1.contains("instance name"), "{messages:?}");
-        assert!(messages[2].1.contains("Model Exchange"), "{messages:?}");
+        assert!(messages[2].1.contains("hasEventMode=false"), "{messages:?}");
+        assert!(messages[3].1.contains("Model Exchange"), "{messages:?}");
     }
 }
