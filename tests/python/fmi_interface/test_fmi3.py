@@ -267,3 +267,14 @@ def test_states_restore_bit_for_bit_and_serialise_across_the_standards():
     s.fmu.doStep(s.time, 1e-4)
     two.free()
     s.free()
+
+
+def test_mvms_describe_prints_either_standards_description():
+    mvms = ROOT / "target" / "release" / "mvms"
+    for flags, committed in ([[], ROOT / "modelDescription" / "Mvms2Dof.xml"],
+                             [["--fmi", "3"], ROOT / "modelDescription" / "fmi3" / "Mvms2Dof.xml"]):
+        done = subprocess.run([str(mvms), "describe", *flags, "Mvms2Dof"], capture_output=True, text=True)
+        assert done.returncode == 0, done.stderr
+        assert done.stdout == committed.read_text()
+    refused = subprocess.run([str(mvms), "describe", "--fmi", "4", "Mvms2Dof"], capture_output=True, text=True)
+    assert refused.returncode != 0 and "--fmi" in refused.stderr and refused.stdout == ""
