@@ -455,23 +455,11 @@ mod tests {
     use super::*;
     use crate::models::skyhook_feedback::{vr, SPEC};
 
-    /// The FMI 2.0 names, which the messages below are checked against.
-    const NAMES: FunctionNames = FunctionNames {
-        instantiate: "fmi2Instantiate",
-        setup_experiment: "fmi2SetupExperiment",
-        enter_initialization_mode: "fmi2EnterInitializationMode",
-        exit_initialization_mode: "fmi2ExitInitializationMode",
-        terminate: "fmi2Terminate",
-        reset: "fmi2Reset",
-        do_step: "fmi2DoStep",
-        get_state: "fmi2GetFMUstate",
-        set_state: "fmi2SetFMUstate",
-    };
-
     /// A SkyhookFeedback instance without a logger callback.
     fn instance() -> Instance {
         let logger = Logger::new(Box::new(super::super::logging::Silent), false);
-        Instance::new(&SPEC, "{guid}".into(), None, logger, &NAMES).unwrap()
+        // The FMI 2.0 names, which the messages below are checked against.
+        Instance::new(&SPEC, "{guid}".into(), None, logger, &crate::fmi2::exports::NAMES).unwrap()
     }
 
     fn stepping() -> Instance {

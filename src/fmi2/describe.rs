@@ -361,11 +361,16 @@ fn document<'a>(spec: &'a ModelSpec, table: &VariableTable, guid: &'a str) -> Mo
 
 fn serialise(spec: &ModelSpec, guid: &str) -> Result<String, DescribeError> {
     let table = (spec.variables)();
-    let doc = document(spec, &table, guid);
+    write_xml(spec, &document(spec, &table, guid))
+}
+
+/// A model description as the file holds it, in both standards: the XML declaration, then the
+/// document indented by two spaces.
+pub(crate) fn write_xml(spec: &ModelSpec, document: &impl Serialize) -> Result<String, DescribeError> {
     let mut body = String::new();
     let mut serializer = quick_xml::se::Serializer::new(&mut body);
     serializer.indent(' ', 2);
-    doc.serialize(serializer).map_err(|e| DescribeError::Xml { model: spec.identifier, reason: e.to_string() })?;
+    document.serialize(serializer).map_err(|e| DescribeError::Xml { model: spec.identifier, reason: e.to_string() })?;
     Ok(format!("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n{body}\n"))
 }
 

@@ -11,7 +11,8 @@ use serde::Serialize;
 use crate::fmi::logging::LOG_CATEGORIES;
 use crate::fmi2::describe::{
     c_name, default_experiment, fmi_causality, fmi_variability, guid, items_text, unit_definitions,
-    value_reference_defines, CategoryXml, DefaultExperimentXml, DescribeError, LogCategoriesXml, UnitDefinitionsXml,
+    value_reference_defines, write_xml, CategoryXml, DefaultExperimentXml, DescribeError, LogCategoriesXml,
+    UnitDefinitionsXml,
 };
 use crate::model::{Causality, EnumerationType, Kind, ModelSpec, Unit, Variable, VariableTable};
 
@@ -311,12 +312,7 @@ fn document<'a>(spec: &'a ModelSpec, table: &VariableTable, token: &'a str) -> M
 pub fn model_description(spec: &ModelSpec) -> Result<String, DescribeError> {
     let token = guid(spec)?;
     let table = (spec.variables)();
-    let doc = document(spec, &table, &token);
-    let mut body = String::new();
-    let mut serializer = quick_xml::se::Serializer::new(&mut body);
-    serializer.indent(' ', 2);
-    doc.serialize(serializer).map_err(|e| DescribeError::Xml { model: spec.identifier, reason: e.to_string() })?;
-    Ok(format!("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n{body}\n"))
+    write_xml(spec, &document(spec, &table, &token))
 }
 
 /// The FMI 3.0 C header of one FMU: its identifier, its instantiation token and the value

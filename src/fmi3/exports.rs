@@ -334,9 +334,6 @@ macro_rules! getter {
 /// A setter of the type `$ty`, for the kinds `$kinds`, the value widened to f64 by `$convert`.
 macro_rules! setter {
     ($name:ident, $ty:ty, $kinds:expr, $convert:expr) => {
-        setter!($name, $ty, $kinds, $convert, |_: &Instance, _: &[fmi3ValueReference]| Ok(()));
-    };
-    ($name:ident, $ty:ty, $kinds:expr, $convert:expr, $first:expr) => {
         #[no_mangle]
         pub extern "C" fn $name(
             instance: fmi3Instance,
@@ -355,7 +352,6 @@ macro_rules! setter {
                         slice(values, nValues, F, "values")?,
                     )
                 };
-                $first(inst, vrs)?;
                 let widened: Vec<f64> = values.iter().map($convert).collect();
                 inst.set(F, vrs, &widened, $kinds)
             })
@@ -407,7 +403,27 @@ getter!(fmi3GetUInt32, fmi3UInt32, none, |x| x as u32);
 getter!(fmi3GetUInt64, fmi3UInt64, none, |x| x as u64);
 getter!(fmi3GetString, fmi3String, none, |_| std::ptr::null());
 
-setter!(fmi3SetFloat64, fmi3Float64, is_real, |&x| x, refuse_time);
+/// fmi3SetFloat64: the values go to the instance as they are (a master sets inputs every step,
+/// so no copy), after the independent variable `time` is refused.
+#[no_mangle]
+pub extern "C" fn fmi3SetFloat64(
+    instance: fmi3Instance,
+    valueReferences: *const fmi3ValueReference,
+    nValueReferences: usize,
+    values: *const fmi3Float64,
+    nValues: usize,
+) -> fmi3Status {
+    const F: &str = "fmi3SetFloat64";
+    call(instance, F, |inst| {
+        scalars(F, nValueReferences, nValues)?;
+        // SAFETY: the importer passes nValueReferences and nValues elements.
+        let (vrs, values) = unsafe {
+            (slice(valueReferences, nValueReferences, F, "valueReferences")?, slice(values, nValues, F, "values")?)
+        };
+        refuse_time(inst, vrs)?;
+        inst.set(F, vrs, values, is_real)
+    })
+}
 setter!(fmi3SetInt32, fmi3Int32, is_int32, |&x| f64::from(x));
 // An enumeration's values are small; one that is not an item is refused by the variable's check.
 setter!(fmi3SetInt64, fmi3Int64, is_enumeration, |&x| x as f64);

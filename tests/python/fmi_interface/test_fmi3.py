@@ -12,9 +12,8 @@ from fmpy import read_model_description, simulate_fmu
 from fmpy.fmi3 import fmi3Boolean, fmi3Float64, fmi3Instance, fmi3ValueReference
 from fmpy.validation import validate_fmu
 
-from harness import FMI3_FMU_DIR, FMU_DIR, ROOT, Slave, Slave3, call_status
+from harness import ERROR, FMI3_FMU_DIR, FMU_DIR, ROOT, Slave, Slave3, call_status, refused
 
-ERROR = 3
 FMI3_FMUS = sorted(FMI3_FMU_DIR.glob("*.fmu"))
 
 
@@ -127,17 +126,6 @@ def test_fmpys_fmi3_master_gives_the_fmi2_twins_history(identifier):
     assert histories[0].shape == (201, len(outputs) + 1)
     assert np.array_equal(histories[0].view(np.uint64), histories[1].view(np.uint64))
 
-
-def refused(slave, function, *args, mentions=None):
-    """The call returns fmi3Error and logs a reason (containing `mentions`)."""
-    slave.logbook.clear()
-    status = call_status(function, *args)
-    assert status == ERROR, f"status {status}"
-    errors = slave.logbook.errors()
-    assert errors, "no reason was logged"
-    if mentions:
-        assert any(mentions in m for m in errors), errors
-    return errors
 
 
 def test_calls_in_the_wrong_state_are_refused_in_fmi3_words():

@@ -12,10 +12,9 @@ from fmpy import extract
 from fmpy.fmi2 import fmi2FMUstate, fmi2Real, fmi2ValueReference
 from fmpy.validation import validate_fmu
 
-from harness import FMU_DIR, Slave, call_status, fmu_path
+from harness import ERROR, FMU_DIR, Slave, call_status, fmu_path, refused
 from reference import OUTPUTS, STUDY, dlsim, fmu_parameters
 
-ERROR = 3
 ALL_FMUS = sorted(FMU_DIR.glob("*.fmu"))
 
 
@@ -33,17 +32,6 @@ def test_fmpy_validate_has_nothing_to_say(path):
     assert completed.returncode == 0, completed.stdout + completed.stderr
     assert completed.stdout.strip() == "No problems found." and completed.stderr == ""
 
-
-def refused(slave, function, *args, mentions=None):
-    """The call returns fmi2Error and logs a reason (containing `mentions`)."""
-    slave.logbook.clear()
-    status = call_status(function, *args)
-    assert status == ERROR, f"status {status}"
-    errors = slave.logbook.errors()
-    assert errors, "no reason was logged"
-    if mentions:
-        assert any(mentions in m for m in errors), errors
-    return errors
 
 
 def test_calls_in_the_wrong_state_are_refused_and_the_next_valid_call_works():

@@ -149,6 +149,22 @@ def call_status(function, *args):
         return e.status
 
 
+ERROR = 3
+
+
+def refused(slave, function, *args, mentions=None):
+    """The call returns the error status (3 in both standards) and logs a reason through the
+    slave's logbook (one containing `mentions`); the reasons logged."""
+    slave.logbook.clear()
+    status = call_status(function, *args)
+    assert status == ERROR, f"status {status}"
+    errors = slave.logbook.errors()
+    assert errors, "no reason was logged"
+    if mentions:
+        assert any(mentions in m for m in errors), errors
+    return errors
+
+
 def cleanup(directory):
     shutil.rmtree(directory, ignore_errors=True)
 
