@@ -14,11 +14,12 @@ const CRATES: &[(&str, &[&str])] = &[
     ("mvms-files", &[]),
     ("mvms-signal", &[]),
     ("fmi2-schema", &[]),
+    ("fmi3-schema", &[]),
     ("mvms-plot", &["mvms-files"]),
     ("fmu-archive", &["mvms-files"]),
     // fmu-archive only as build.rs's dependency (`@build`): the FMU binary does not zip.
-    ("mvms-fmu", &["mvms-files", "mvms-signal", "fmi2-schema", "fmu-archive@build"]),
-    ("mvms-cosim", &["mvms-files", "mvms-signal", "mvms-plot", "fmi2-schema"]),
+    ("mvms-fmu", &["mvms-files", "mvms-signal", "fmi2-schema", "fmi3-schema", "fmu-archive@build"]),
+    ("mvms-cosim", &["mvms-files", "mvms-signal", "mvms-plot", "fmi2-schema", "fmi3-schema"]),
     ("mvms-plant-export", &["mvms-fmu", "mvms-files", "fmi2-schema", "fmu-archive"]),
     (
         "mvms-cli",

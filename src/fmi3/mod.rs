@@ -6,4 +6,5 @@
 
 pub mod describe;
 pub mod exports;
-pub mod types;
+/// The C types, from the schema crate the master shares (one definition of the ABI).
+pub use fmi3_schema::types;
