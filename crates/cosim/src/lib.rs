@@ -1,4 +1,5 @@
-//! A fixed-step co-simulation master for SSP systems of FMI 2.0 Co-Simulation FMUs: what
+//! A fixed-step co-simulation master for SSP systems of FMI 2.0 and FMI 3.0 Co-Simulation FMUs
+//! (docs/simulate.md, "FMI 3.0 FMUs"): what
 //! `mvms simulate` runs, and what the campaign runner and the benches call. It knows nothing
 //! of the MVMS: any FMU with a binary for this platform runs.
 //!

@@ -128,6 +128,7 @@ pub(crate) fn apply(instance: &mut Instance, v: &ScalarVariable, value: &Parsed)
     let vr = [v.value_reference];
     match typed {
         Value::Real(x) => instance.set_real(&vr, &[x]),
+        Value::Integer(i) if v.value_type == ValueType::Enumeration => instance.set_enumeration(&vr, &[i]),
         Value::Integer(i) => instance.set_integer(&vr, &[i]),
         Value::Boolean(b) => instance.set_boolean(&vr, &[b as i32]),
     }

@@ -1,6 +1,6 @@
 //! The connections of a system checked against the FMUs' descriptions and resolved to buffer
 //! slots: each component's connected and recorded variables in one buffer per type (one
-//! fmi2Get/Set call moves them all), and the routes between them.
+//! Get/Set call moves them all), and the routes between them.
 
 use std::collections::HashMap;
 use std::sync::Arc;
@@ -12,11 +12,13 @@ use super::ssd::SystemStructure;
 use super::{CosimError, Options, VariablePath};
 
 /// The connected or recorded variables of one component, by type, with one buffer each so
-/// that one fmi2Get/Set call moves them all.
+/// that one Get/Set call moves them all. Enumerations have a buffer of their own: FMI 3.0
+/// moves them with other functions than Integers.
 #[derive(Default)]
 pub(crate) struct Channels {
     real: (Vec<u32>, Vec<f64>),
     integer: (Vec<u32>, Vec<i32>),
+    enumeration: (Vec<u32>, Vec<i32>),
     boolean: (Vec<u32>, Vec<i32>),
     /// For messages: the name of each Real, in order.
     real_names: Vec<String>,
@@ -30,6 +32,7 @@ impl Channels {
         let (list, kind) = match v.value_type {
             ValueType::Real => (&mut self.real.0, ValueType::Real),
             ValueType::Boolean => (&mut self.boolean.0, ValueType::Boolean),
+            ValueType::Enumeration => (&mut self.enumeration.0, ValueType::Enumeration),
             _ => (&mut self.integer.0, ValueType::Integer),
         };
         if let Some(&i) = self.slots.get(&(kind, v.value_reference)) {
@@ -43,6 +46,7 @@ impl Channels {
                 self.real_names.push(v.name.clone());
             }
             ValueType::Boolean => self.boolean.1.push(0),
+            ValueType::Enumeration => self.enumeration.1.push(0),
             _ => self.integer.1.push(0),
         }
         (kind, list.len() - 1)
@@ -52,6 +56,7 @@ impl Channels {
         match kind {
             ValueType::Real => self.real.1[i],
             ValueType::Boolean => f64::from(self.boolean.1[i]),
+            ValueType::Enumeration => f64::from(self.enumeration.1[i]),
             _ => f64::from(self.integer.1[i]),
         }
     }
@@ -62,6 +67,9 @@ impl Channels {
         }
         if !self.integer.0.is_empty() {
             instance.get_integer(&self.integer.0, &mut self.integer.1)?;
+        }
+        if !self.enumeration.0.is_empty() {
+            instance.get_enumeration(&self.enumeration.0, &mut self.enumeration.1)?;
         }
         if !self.boolean.0.is_empty() {
             instance.get_boolean(&self.boolean.0, &mut self.boolean.1)?;
@@ -75,6 +83,9 @@ impl Channels {
         }
         if !self.integer.0.is_empty() {
             instance.set_integer(&self.integer.0, &self.integer.1)?;
+        }
+        if !self.enumeration.0.is_empty() {
+            instance.set_enumeration(&self.enumeration.0, &self.enumeration.1)?;
         }
         if !self.boolean.0.is_empty() {
             instance.set_boolean(&self.boolean.0, &self.boolean.1)?;
@@ -111,6 +122,7 @@ impl Route {
                 changed
             }
             ValueType::Boolean => std::mem::replace(&mut target.boolean.1[i], x as i32) != x as i32,
+            ValueType::Enumeration => std::mem::replace(&mut target.enumeration.1[i], x as i32) != x as i32,
             _ => std::mem::replace(&mut target.integer.1[i], x as i32) != x as i32,
         }
     }
@@ -146,11 +158,12 @@ impl Lookup<'_> {
     pub(crate) fn variable(&self, component: usize, name: &str) -> Result<ScalarVariable, CosimError> {
         let fmu = &self.fmus[component];
         fmu.description.variable(name).cloned().ok_or_else(|| {
-            CosimError::Wiring(format!(
-                "component {} ({}) has no variable {name}",
-                self.names[component],
-                fmu.path.file_name().map(|f| f.to_string_lossy().into_owned()).unwrap_or_default()
-            ))
+            let file = fmu.path.file_name().map(|f| f.to_string_lossy().into_owned()).unwrap_or_default();
+            let component = &self.names[component];
+            CosimError::Wiring(match fmu.description.unsupported(name) {
+                Some(why) => format!("{component}.{name} ({file}) {why}"),
+                None => format!("component {component} ({file}) has no variable {name}"),
+            })
         })
     }
 }
@@ -259,10 +272,11 @@ mod tests {
         let (y, n, mode) = (variable("y"), variable("n"), variable("mode"));
         assert_eq!(channels.slot(&y), (ValueType::Real, 0));
         assert_eq!(channels.slot(&n), (ValueType::Integer, 0));
-        // An Enumeration travels as an Integer, in the same buffer.
-        assert_eq!(channels.slot(&mode), (ValueType::Integer, 1));
+        // An Enumeration has a buffer of its own (FMI 3.0 moves it as an Int64).
+        assert_eq!(channels.slot(&mode), (ValueType::Enumeration, 0));
         assert_eq!(channels.slot(&y), (ValueType::Real, 0), "asked again, the same slot");
-        assert_eq!((channels.real.0.clone(), channels.integer.0.clone()), (vec![0], vec![4, 3]));
+        let buffers = (channels.real.0.clone(), channels.integer.0.clone(), channels.enumeration.0.clone());
+        assert_eq!(buffers, (vec![0], vec![4], vec![3]));
         channels.real.1[0] = f64::NAN;
         assert!(matches!(channels.non_finite(), Some(("y", v)) if v.is_nan()));
     }

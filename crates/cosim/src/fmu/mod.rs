@@ -1,245 +1,23 @@
-//! An imported FMI 2.0 Co-Simulation FMU: unpacked into a temporary folder (removed when the
-//! last instance is dropped), its modelDescription.xml read, its shared library loaded with
-//! `libloading` and called through the C types of `fmi2_schema::types`, which the FMUs export
-//! with, so the exporter and the importer share one definition of the ABI.
+//! An imported FMI 2.0 or FMI 3.0 Co-Simulation FMU: unpacked into a temporary folder (removed
+//! when the last instance is dropped), its modelDescription.xml read (`description`), its
+//! shared library loaded with `libloading` and called through the standard's C types (`api`).
+//! Above this module the master does not know which standard a component speaks: an
+//! [`Instance`] gets and sets Reals, Integers, Enumerations and Booleans and steps, and calls the
+//! functions of its FMU's standard (docs/simulate.md, "FMI 3.0 FMUs").
 
-#![allow(non_upper_case_globals)] // the FMI status constants keep the standard's spelling
+mod api;
+mod description;
 
-use std::collections::HashMap;
-use std::ffi::{c_char, CStr, CString};
+use std::ffi::CString;
 use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex};
 
 use super::scratch::ScratchFolder;
-use super::xml::{self, Element};
 use super::{archive, CosimError};
+pub use api::LogSink;
+use api::{Api, Names};
+pub use description::{ModelDescription, NotSettable, ScalarVariable, Standard};
 use fmi2_schema::types::*;
-use fmi2_schema::{Causality, ValueType, Variability};
-
-#[derive(Debug, Clone, PartialEq)]
-pub struct ScalarVariable {
-    pub name: String,
-    pub value_reference: fmi2ValueReference,
-    pub causality: Causality,
-    pub variability: Variability,
-    /// Strings are read from the description but never connected or set.
-    pub value_type: ValueType,
-    /// The SimpleType of an Enumeration.
-    pub declared_type: Option<String>,
-    /// For an output: the positions (in `variables`) of the inputs it depends on directly,
-    /// from ModelStructure; `None` where the FMU does not say (then it may depend on all).
-    pub depends_on: Option<Vec<usize>>,
-}
-
-/// Why the master does not set a variable (`--set`, a parameter set, a campaign's factor).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
-pub enum NotSettable {
-    /// Only parameters and inputs are set (FMI 2.0 section 2.2.7).
-    #[error("is {0}: only parameters and inputs can be set")]
-    Causality(Causality),
-    /// A connection sets it at every communication point, over any value given.
-    #[error("is a connected input: the connection sets it")]
-    ConnectedInput,
-    /// This master neither connects nor sets String variables.
-    #[error("is a String variable, which this master does not set")]
-    String,
-}
-
-impl ScalarVariable {
-    /// Whether the master sets this variable, `connected` saying whether a connection of the
-    /// system ends on it.
-    ///
-    /// # Errors
-    /// [`NotSettable`] names the reason: a causality other than parameter or input, a
-    /// connected input, or a String.
-    pub fn settable(&self, connected: bool) -> Result<(), NotSettable> {
-        if !self.causality.is_settable() {
-            return Err(NotSettable::Causality(self.causality));
-        }
-        if connected && self.causality == Causality::Input {
-            return Err(NotSettable::ConnectedInput);
-        }
-        if self.value_type == ValueType::String {
-            return Err(NotSettable::String);
-        }
-        Ok(())
-    }
-}
-
-/// What the master needs of a modelDescription.xml.
-#[derive(Debug, Clone)]
-pub struct ModelDescription {
-    pub model_name: String,
-    pub guid: String,
-    pub model_identifier: String,
-    pub instantiate_once: bool,
-    pub variables: Vec<ScalarVariable>,
-    /// The items (name, value) of each Enumeration type.
-    pub enumerations: HashMap<String, Vec<(String, i32)>>,
-    /// The position of each variable in `variables`, by name (names are unique).
-    by_name: HashMap<String, usize>,
-}
-
-impl ModelDescription {
-    /// Reads what the master needs of a modelDescription.xml.
-    ///
-    /// # Errors
-    /// Text naming the byte offset and the problem: not an FMI 2.0 Co-Simulation description,
-    /// a missing or malformed attribute, an unknown causality, variability or type, two
-    /// variables of one name, a ModelStructure index that is no variable's, or a
-    /// modelIdentifier that is not a plain file name (it names the binary that is loaded).
-    ///
-    /// ```
-    /// use fmi2_schema::Causality;
-    /// use mvms_cosim::fmu::{ModelDescription, NotSettable};
-    /// let d = ModelDescription::parse(r#"<fmiModelDescription fmiVersion="2.0" modelName="m" guid="{1}">
-    ///     <CoSimulation modelIdentifier="m"/><ModelVariables>
-    ///     <ScalarVariable name="k" valueReference="0" causality="parameter"><Real start="1"/></ScalarVariable>
-    ///     <ScalarVariable name="y" valueReference="1" causality="output"><Real/></ScalarVariable>
-    ///     </ModelVariables></fmiModelDescription>"#).unwrap();
-    /// assert_eq!(d.variable("k").unwrap().settable(false), Ok(()));
-    /// assert_eq!(d.variable("y").unwrap().settable(false), Err(NotSettable::Causality(Causality::Output)));
-    /// ```
-    pub fn parse(text: &str) -> Result<Self, String> {
-        let root = xml::parse(text).map_err(|e| e.to_string())?;
-        if root.name != "fmiModelDescription" {
-            return Err(format!("the root element is <{}>, not <fmiModelDescription>", root.name));
-        }
-        if root.attribute("fmiVersion") != Some("2.0") {
-            return Err(format!("fmiVersion is {:?}; this master runs FMI 2.0 FMUs", root.attribute("fmiVersion")));
-        }
-        let required = |e: &Element, name: &str| {
-            e.attribute(name).map(str::to_owned).ok_or_else(|| format!("byte {}: <{}> has no {name}", e.offset, e.name))
-        };
-        let co_simulation = root.child("CoSimulation").ok_or(
-            "the FMU has no <CoSimulation> element: it is a Model Exchange FMU, which this master does not run",
-        )?;
-        let mut enumerations = HashMap::new();
-        for simple_type in root.child("TypeDefinitions").into_iter().flat_map(|t| t.children_named("SimpleType")) {
-            if let Some(enumeration) = simple_type.child("Enumeration") {
-                let mut items = Vec::new();
-                for item in enumeration.children_named("Item") {
-                    let value = required(item, "value")?;
-                    let value = value
-                        .parse()
-                        .map_err(|_| format!("byte {}: item value {value:?} is not an integer", item.offset))?;
-                    items.push((required(item, "name")?, value));
-                }
-                enumerations.insert(required(simple_type, "name")?, items);
-            }
-        }
-        let mut variables = Vec::new();
-        let mut by_name = HashMap::new();
-        for v in root.child("ModelVariables").into_iter().flat_map(|m| m.children_named("ScalarVariable")) {
-            let value_reference = required(v, "valueReference")?;
-            let value_reference = value_reference.parse().map_err(|_| {
-                format!("byte {}: valueReference {value_reference:?} is not an unsigned integer", v.offset)
-            })?;
-            let (value_type, declared_type) = match v.children.first() {
-                Some(t) => {
-                    let value_type = t
-                        .name
-                        .parse::<ValueType>()
-                        .map_err(|_| format!("byte {}: unknown variable type <{}>", t.offset, t.name))?;
-                    (value_type, t.attribute("declaredType").map(str::to_owned))
-                }
-                None => return Err(format!("byte {}: a ScalarVariable without a type element", v.offset)),
-            };
-            let name = required(v, "name")?;
-            if let Some(&first) = by_name.get(&name) {
-                let first: &ScalarVariable = &variables[first];
-                return Err(format!(
-                    "byte {}: a second variable is named {name:?} (value references {} and {value_reference}); \
-                     names must be unique",
-                    v.offset, first.value_reference
-                ));
-            }
-            by_name.insert(name.clone(), variables.len());
-            variables.push(ScalarVariable {
-                name,
-                value_reference,
-                causality: optional_attribute(v, "causality", Causality::DEFAULT)?,
-                variability: optional_attribute(v, "variability", Variability::DEFAULT)?,
-                value_type,
-                declared_type,
-                depends_on: None,
-            });
-        }
-        let outputs = root.child("ModelStructure").and_then(|m| m.child("Outputs"));
-        for unknown in outputs.into_iter().flat_map(|o| o.children_named("Unknown")) {
-            let position = |text: &str| {
-                text.parse::<usize>().ok().filter(|&k| k >= 1 && k <= variables.len()).map(|k| k - 1).ok_or_else(|| {
-                    format!("byte {}: ModelStructure index {text:?} is not a variable's", unknown.offset)
-                })
-            };
-            let output = position(&required(unknown, "index")?)?;
-            if let Some(list) = unknown.attribute("dependencies") {
-                variables[output].depends_on = Some(list.split_whitespace().map(position).collect::<Result<_, _>>()?);
-            }
-        }
-        let model_identifier = required(co_simulation, "modelIdentifier")?;
-        // The identifier names the binary that is loaded: a path in it would load a library
-        // from outside the FMU.
-        if !super::archive::is_plain_file_name(&model_identifier) {
-            return Err(format!(
-                "byte {}: modelIdentifier {model_identifier:?} is not a plain file name",
-                co_simulation.offset
-            ));
-        }
-        Ok(ModelDescription {
-            model_name: required(&root, "modelName")?,
-            guid: required(&root, "guid")?,
-            model_identifier,
-            instantiate_once: co_simulation.attribute("canBeInstantiatedOnlyOncePerProcess") == Some("true"),
-            variables,
-            enumerations,
-            by_name,
-        })
-    }
-
-    pub fn variable(&self, name: &str) -> Option<&ScalarVariable> {
-        self.position(name).map(|k| &self.variables[k])
-    }
-
-    /// The position of the variable `name` in `variables`.
-    pub fn position(&self, name: &str) -> Option<usize> {
-        self.by_name.get(name).copied()
-    }
-
-    /// The items of an Enumeration variable's type.
-    pub fn items_of(&self, variable: &ScalarVariable) -> &[(String, i32)] {
-        variable.declared_type.as_ref().and_then(|t| self.enumerations.get(t)).map(Vec::as_slice).unwrap_or(&[])
-    }
-}
-
-/// The value of an optional enumerated attribute of `element`, or `default` where it is absent.
-fn optional_attribute<T: std::str::FromStr<Err = fmi2_schema::UnknownName>>(
-    element: &Element,
-    name: &str,
-    default: T,
-) -> Result<T, String> {
-    match element.attribute(name) {
-        None => Ok(default),
-        Some(text) => text.parse().map_err(|e| format!("byte {}: {e}", element.offset)),
-    }
-}
-
-/// The entry points the master calls, copied out of the loaded library.
-struct Api {
-    instantiate: fmi2InstantiateTYPE,
-    free_instance: fmi2FreeInstanceTYPE,
-    setup_experiment: fmi2SetupExperimentTYPE,
-    enter_initialization_mode: fmi2EnterInitializationModeTYPE,
-    exit_initialization_mode: fmi2ExitInitializationModeTYPE,
-    terminate: fmi2TerminateTYPE,
-    get_real: fmi2GetRealTYPE,
-    get_integer: fmi2GetIntegerTYPE,
-    get_boolean: fmi2GetBooleanTYPE,
-    set_real: fmi2SetRealTYPE,
-    set_integer: fmi2SetIntegerTYPE,
-    set_boolean: fmi2SetBooleanTYPE,
-    do_step: fmi2DoStepTYPE,
-}
 
 /// An unpacked and loaded FMU. Instances hold it through an `Arc`, so the library stays loaded
 /// and the folder stays on disk while any instance lives.
@@ -258,7 +36,8 @@ pub struct Fmu {
 ///
 /// # Errors
 /// [`CosimError::Fmu`] for a file that is not a zip archive within the limits, has no
-/// modelDescription.xml, or whose description is not FMI 2.0 Co-Simulation as the schema reads it.
+/// modelDescription.xml, or whose description is not FMI 2.0 or 3.0 Co-Simulation as the master
+/// reads it.
 pub fn read_description(path: &Path) -> Result<ModelDescription, CosimError> {
     let fail = |reason: String| CosimError::Fmu { path: path.to_path_buf(), reason };
     let bytes =
@@ -273,7 +52,7 @@ impl Fmu {
     /// # Errors
     /// [`CosimError::Fmu`] naming the FMU for an archive that cannot be unpacked, a description
     /// that cannot be read, no binary for this platform, a library that cannot be loaded or that
-    /// lacks an FMI 2.0 function.
+    /// lacks a function of its standard the master calls.
     pub fn load(path: &Path) -> Result<Arc<Fmu>, CosimError> {
         let fail = |reason: String| CosimError::Fmu { path: path.to_path_buf(), reason };
         // The description first, from the archive: an FMU that cannot run is refused before it
@@ -282,7 +61,7 @@ impl Fmu {
         let folder =
             ScratchFolder::new("mvms-fmu-").map_err(|e| fail(format!("cannot make a temporary folder: {e}")))?;
         archive::unpack(path, folder.path(), archive::FMU).map_err(fail)?;
-        let binary = folder.path().join("binaries").join(platform_folder()).join(format!(
+        let binary = folder.path().join("binaries").join(platform_folder(description.standard)).join(format!(
             "{}{}",
             description.model_identifier,
             std::env::consts::DLL_SUFFIX
@@ -293,28 +72,8 @@ impl Fmu {
         // SAFETY: loading runs the library's initialisers; an FMU is code the user chose to run.
         let library = unsafe { libloading::Library::new(&binary) }
             .map_err(|e| fail(format!("cannot load {}: {e}", relative(folder.path(), &binary))))?;
-        macro_rules! symbol {
-            ($name:literal) => {
-                // SAFETY: the symbol's type is the one fmi2FunctionTypes.h gives it.
-                *unsafe { library.get(concat!($name, "\0").as_bytes()) }
-                    .map_err(|_| fail(format!("its binary does not export {}", $name)))?
-            };
-        }
-        let api = Api {
-            instantiate: symbol!("fmi2Instantiate"),
-            free_instance: symbol!("fmi2FreeInstance"),
-            setup_experiment: symbol!("fmi2SetupExperiment"),
-            enter_initialization_mode: symbol!("fmi2EnterInitializationMode"),
-            exit_initialization_mode: symbol!("fmi2ExitInitializationMode"),
-            terminate: symbol!("fmi2Terminate"),
-            get_real: symbol!("fmi2GetReal"),
-            get_integer: symbol!("fmi2GetInteger"),
-            get_boolean: symbol!("fmi2GetBoolean"),
-            set_real: symbol!("fmi2SetReal"),
-            set_integer: symbol!("fmi2SetInteger"),
-            set_boolean: symbol!("fmi2SetBoolean"),
-            do_step: symbol!("fmi2DoStep"),
-        };
+        let api = Api::load(&library, description.standard, |name| format!("its binary does not export {name}"))
+            .map_err(fail)?;
         Ok(Arc::new(Fmu {
             path: path.to_path_buf(),
             description,
@@ -325,25 +84,51 @@ impl Fmu {
         }))
     }
 
-    /// The resources folder as a file URI in the platform's form (`file:///tmp/...` here,
-    /// `file:///C:/...` on Windows), percent-encoded by the `url` crate.
-    fn resource_uri(&self) -> Result<String, CosimError> {
+    /// Where the FMU finds its resources folder. FMI 2.0: a file URI in the platform's form
+    /// (`file:///tmp/...` here, `file:///C:/...` on Windows), percent-encoded by the `url`
+    /// crate. FMI 3.0: the native path, ending in a separator (section 2.2.4).
+    fn resource_location(&self) -> Result<String, CosimError> {
         let resources = self.folder.path().join("resources");
-        url::Url::from_directory_path(&resources).map(String::from).map_err(|()| CosimError::Fmu {
+        let unwritable = |how: &str| CosimError::Fmu {
             path: self.path.clone(),
-            reason: format!("{} cannot be written as a file URI", resources.display()),
-        })
+            reason: format!("{} cannot be written as {how}", resources.display()),
+        };
+        match self.description.standard {
+            Standard::Fmi2 => {
+                url::Url::from_directory_path(&resources).map(String::from).map_err(|()| unwritable("a file URI"))
+            }
+            Standard::Fmi3 => {
+                let mut path = resources.to_str().ok_or_else(|| unwritable("UTF-8 text"))?.to_owned();
+                path.push(std::path::MAIN_SEPARATOR);
+                Ok(path)
+            }
+        }
     }
 }
 
-fn platform_folder() -> &'static str {
-    match (std::env::consts::OS, std::env::consts::ARCH) {
-        ("linux", "x86_64") => "linux64",
-        ("linux", _) => "linux32",
-        ("windows", "x86_64") => "win64",
-        ("windows", _) => "win32",
-        ("macos", _) => "darwin64",
-        _ => "unknown",
+/// The folder under binaries/ of this platform's library: FMI 2.0's names (section 2.2.1) or
+/// FMI 3.0's architecture-system tuples (section 2.5.1.1).
+fn platform_folder(standard: Standard) -> &'static str {
+    let (os, arch) = (std::env::consts::OS, std::env::consts::ARCH);
+    match standard {
+        Standard::Fmi2 => match (os, arch) {
+            ("linux", "x86_64") => "linux64",
+            ("linux", _) => "linux32",
+            ("windows", "x86_64") => "win64",
+            ("windows", _) => "win32",
+            ("macos", _) => "darwin64",
+            _ => "unknown",
+        },
+        Standard::Fmi3 => match (os, arch) {
+            ("linux", "x86_64") => "x86_64-linux",
+            ("linux", "aarch64") => "aarch64-linux",
+            ("linux", _) => "x86-linux",
+            ("windows", "x86_64") => "x86_64-windows",
+            ("windows", _) => "x86-windows",
+            ("macos", "aarch64") => "aarch64-darwin",
+            ("macos", _) => "x86_64-darwin",
+            _ => "unknown",
+        },
     }
 }
 
@@ -351,81 +136,40 @@ fn relative(folder: &Path, path: &Path) -> String {
     path.strip_prefix(folder).unwrap_or(path).display().to_string()
 }
 
-/// Where an instance's log messages go: standard error with the component's name, and the last
-/// warning or error kept for the report of a failure.
-pub struct LogSink {
-    pub component: String,
-    pub last_message: Mutex<Option<String>>,
-    pub quiet: bool,
-}
-
-/// The FMU's logger. C declares it variadic; a Rust function cannot be, so this one takes the
-/// five named arguments only and is called through the variadic pointer type. On the C calling
-/// conventions of the supported platforms the named arguments are passed alike either way; the
-/// message is printed as the FMU formatted it (the project's FMUs double every '%', so their
-/// messages need no expansion; a third-party FMU's '%' directives are shown unexpanded).
-unsafe extern "C" fn log_message(
-    environment: fmi2ComponentEnvironment,
-    _instance_name: fmi2String,
-    status: fmi2Status,
-    category: fmi2String,
-    message: fmi2String,
-) {
-    if environment.is_null() {
-        return;
-    }
-    // SAFETY: the environment is the LogSink this module passed at instantiation, alive until
-    // after fmi2FreeInstance; the strings are C strings or null.
-    let sink = unsafe { &*(environment as *const LogSink) };
-    let text = |s: *const c_char| {
-        if s.is_null() {
-            String::new()
-        } else {
-            unsafe { CStr::from_ptr(s) }.to_string_lossy().replace("%%", "%")
-        }
-    };
-    let (category, message) = (text(category), text(message));
-    let level = match status {
-        fmi2OK => "ok",
-        fmi2Warning => "warning",
-        fmi2Discard => "discard",
-        fmi2Error => "error",
-        fmi2Fatal => "fatal",
-        _ => "pending",
-    };
-    if status != fmi2OK {
-        if let Ok(mut last) = sink.last_message.lock() {
-            *last = Some(message.clone());
-        }
-    }
-    if !sink.quiet || status >= fmi2Warning {
-        eprintln!("[{}] {level} {category}: {message}", sink.component);
-    }
-}
-
 /// One instance of an FMU, freed on drop.
 pub struct Instance {
     pub name: String,
     pub fmu: Arc<Fmu>,
-    component: fmi2Component,
+    /// fmi2Component or fmi3Instance, both `void *`.
+    component: *mut std::ffi::c_void,
     sink: Box<LogSink>,
-    _callbacks: Box<fmi2CallbackFunctions>,
+    /// FMI 2.0 passes its callbacks in a struct that must outlive the instance.
+    _callbacks: Option<Box<fmi2CallbackFunctions>>,
     /// Whether the instance left initialisation mode and has not failed since: only then is
-    /// fmi2Terminate legal before fmi2FreeInstance.
+    /// Terminate legal before FreeInstance.
     stepping: bool,
+    /// FMI 3.0 takes the experiment on entering initialisation, FMI 2.0 before: the start
+    /// and stop time kept from [`Instance::setup_experiment`] until then.
+    experiment: (f64, Option<f64>),
+    /// FMI 3.0's Enumerations travel as Int64 and its Booleans as C bools (bytes); the
+    /// master's buffers hold 32-bit values, converted through these (kept, so that a step
+    /// allocates nothing).
+    wide: Vec<i64>,
+    bytes: Vec<u8>,
 }
 
-// SAFETY: an instance is used by one thread at a time (the master owns it); FMI 2.0 allows
-// an instance to move between threads between calls.
+// SAFETY: an instance is used by one thread at a time (the master owns it); FMI 2.0 and FMI
+// 3.0 allow an instance to move between threads between calls.
 unsafe impl Send for Instance {}
 
 impl Instance {
-    /// Instantiates the FMU as component `name` (Co-Simulation, visible = false).
+    /// Instantiates the FMU as component `name` (Co-Simulation, not visible; FMI 3.0 without
+    /// event mode, early return or intermediate updates).
     ///
     /// # Errors
     /// [`CosimError::Fmu`] for a second instance of an FMU that can be instantiated only once
-    /// per process; [`CosimError::Refused`] when `fmi2Instantiate` returns no instance (the
-    /// FMU's log says why).
+    /// per process; [`CosimError::Refused`] when instantiation returns no instance (the FMU's
+    /// log says why).
     pub fn new(fmu: &Arc<Fmu>, name: &str, quiet: bool) -> Result<Instance, CosimError> {
         {
             let mut count = fmu.instances.lock().map_err(|_| CosimError::Poisoned)?;
@@ -438,52 +182,71 @@ impl Instance {
             *count += 1;
         }
         let sink = Box::new(LogSink { component: name.to_owned(), last_message: Mutex::new(None), quiet });
-        // SAFETY: transmuting between two function pointer types whose named arguments agree;
-        // see `log_message`.
-        let logger: fmi2CallbackLogger = Some(unsafe {
-            std::mem::transmute::<
-                unsafe extern "C" fn(fmi2ComponentEnvironment, fmi2String, fmi2Status, fmi2String, fmi2String),
-                unsafe extern "C" fn(fmi2ComponentEnvironment, fmi2String, fmi2Status, fmi2String, fmi2String, ...),
-            >(log_message)
-        });
-        let callbacks = Box::new(fmi2CallbackFunctions {
-            logger,
-            allocateMemory: Some(allocate),
-            freeMemory: Some(free),
-            stepFinished: None,
-            componentEnvironment: &*sink as *const LogSink as *mut std::ffi::c_void,
-        });
+        let environment = &*sink as *const LogSink as *mut std::ffi::c_void;
+        let mut instance = Instance {
+            name: name.to_owned(),
+            fmu: fmu.clone(),
+            component: std::ptr::null_mut(),
+            sink,
+            _callbacks: None,
+            stepping: false,
+            experiment: (0.0, None),
+            wide: Vec::new(),
+            bytes: Vec::new(),
+        };
+        // From here on a failure drops `instance`, which gives the count back.
         let c_string = |s: &str| {
             CString::new(s)
                 .map_err(|_| CosimError::Fmu { path: fmu.path.clone(), reason: format!("{s:?} holds a NUL byte") })
         };
-        let (instance_name, guid, resources) =
-            (c_string(name)?, c_string(&fmu.description.guid)?, c_string(&fmu.resource_uri()?)?);
-        // SAFETY: every pointer is valid for the call; the callbacks outlive the instance.
-        let component = unsafe {
-            (fmu.api.instantiate)(
-                instance_name.as_ptr(),
-                fmi2CoSimulation,
-                guid.as_ptr(),
-                resources.as_ptr(),
-                &*callbacks,
-                fmi2False,
-                fmi2True,
-            )
+        let (instance_name, token, resources) =
+            (c_string(name)?, c_string(&fmu.description.guid)?, c_string(&fmu.resource_location()?)?);
+        instance.component = match &fmu.api {
+            Api::Fmi2(api) => {
+                let callbacks = Box::new(fmi2CallbackFunctions {
+                    logger: api::fmi2_logger(),
+                    allocateMemory: Some(api::allocate),
+                    freeMemory: Some(api::free),
+                    stepFinished: None,
+                    componentEnvironment: environment,
+                });
+                // SAFETY: every pointer is valid for the call; the callbacks outlive the instance.
+                let component = unsafe {
+                    (api.instantiate)(
+                        instance_name.as_ptr(),
+                        fmi2CoSimulation,
+                        token.as_ptr(),
+                        resources.as_ptr(),
+                        &*callbacks,
+                        fmi2False,
+                        fmi2True,
+                    )
+                };
+                instance._callbacks = Some(callbacks);
+                component
+            }
+            // SAFETY: as for FMI 2.0; the environment (the sink) outlives the instance.
+            Api::Fmi3(api) => unsafe {
+                (api.instantiate)(
+                    instance_name.as_ptr(),
+                    token.as_ptr(),
+                    resources.as_ptr(),
+                    false,
+                    true,
+                    false,
+                    false,
+                    std::ptr::null(),
+                    0,
+                    environment,
+                    Some(api::log_fmi3),
+                    None,
+                )
+            },
         };
-        let mut instance = Instance {
-            name: name.to_owned(),
-            fmu: fmu.clone(),
-            component,
-            sink,
-            _callbacks: callbacks,
-            stepping: false,
-        };
-        if component.is_null() {
-            instance.component = std::ptr::null_mut();
+        if instance.component.is_null() {
             return Err(CosimError::Refused {
                 component: name.to_owned(),
-                function: "fmi2Instantiate",
+                function: fmu.api.names().instantiate,
                 time: None,
                 message: instance.last_message(),
             });
@@ -495,109 +258,247 @@ impl Instance {
         self.sink.last_message.lock().ok().and_then(|m| m.clone()).unwrap_or_else(|| "the FMU logged no reason".into())
     }
 
-    fn check(&mut self, function: &'static str, status: fmi2Status, time: Option<f64>) -> Result<(), CosimError> {
+    /// The standard's name of each function, for messages.
+    fn names(&self) -> &'static Names {
+        self.fmu.api.names()
+    }
+
+    /// `status` (the numbering both standards share) as a result: OK and Warning go on.
+    fn check(&mut self, function: &'static str, status: u32, time: Option<f64>) -> Result<(), CosimError> {
         if status <= fmi2Warning {
             return Ok(());
         }
-        self.stepping = false;
-        Err(CosimError::Refused { component: self.name.clone(), function, time, message: self.last_message() })
+        self.refused(function, time, self.last_message())
     }
 
+    fn refused(&mut self, function: &'static str, time: Option<f64>, message: String) -> Result<(), CosimError> {
+        self.stepping = false;
+        Err(CosimError::Refused { component: self.name.clone(), function, time, message })
+    }
+
+    /// The experiment's start and, if given, stop time. FMI 2.0 passes them now; FMI 3.0 on
+    /// entering initialisation, where they are kept for.
     pub fn setup_experiment(&mut self, start: f64, stop: Option<f64>) -> Result<(), CosimError> {
-        let status = unsafe {
-            (self.fmu.api.setup_experiment)(
-                self.component,
-                fmi2False,
-                0.0,
-                start,
-                stop.is_some() as fmi2Boolean,
-                stop.unwrap_or(0.0),
-            )
-        };
-        self.check("fmi2SetupExperiment", status, Some(start))
+        match &self.fmu.api {
+            Api::Fmi2(api) => {
+                // SAFETY: the component is this library's and alive.
+                let status = unsafe {
+                    (api.setup_experiment)(
+                        self.component,
+                        fmi2False,
+                        0.0,
+                        start,
+                        stop.is_some() as fmi2Boolean,
+                        stop.unwrap_or(0.0),
+                    )
+                };
+                self.check("fmi2SetupExperiment", status, Some(start))
+            }
+            Api::Fmi3(_) => {
+                self.experiment = (start, stop);
+                Ok(())
+            }
+        }
     }
 
     pub fn enter_initialization_mode(&mut self) -> Result<(), CosimError> {
-        let status = unsafe { (self.fmu.api.enter_initialization_mode)(self.component) };
-        self.check("fmi2EnterInitializationMode", status, None)
+        let (start, stop) = self.experiment;
+        // SAFETY (every call below): the component is this library's and alive, each pointer
+        // and length describes a live buffer of the type the function takes.
+        let status = match &self.fmu.api {
+            Api::Fmi2(api) => unsafe { (api.enter_initialization_mode)(self.component) },
+            Api::Fmi3(api) => unsafe {
+                (api.enter_initialization_mode)(self.component, false, 0.0, start, stop.is_some(), stop.unwrap_or(0.0))
+            },
+        };
+        self.check(self.names().enter_initialization_mode, status, None)
     }
 
     pub fn exit_initialization_mode(&mut self) -> Result<(), CosimError> {
-        let status = unsafe { (self.fmu.api.exit_initialization_mode)(self.component) };
+        let status = match &self.fmu.api {
+            Api::Fmi2(api) => unsafe { (api.exit_initialization_mode)(self.component) },
+            Api::Fmi3(api) => unsafe { (api.exit_initialization_mode)(self.component) },
+        };
         self.stepping = true;
-        self.check("fmi2ExitInitializationMode", status, None)
+        self.check(self.names().exit_initialization_mode, status, None)
     }
 
-    pub fn get_real(&mut self, vrs: &[fmi2ValueReference], values: &mut [f64]) -> Result<(), CosimError> {
+    pub fn get_real(&mut self, vrs: &[u32], values: &mut [f64]) -> Result<(), CosimError> {
         debug_assert_eq!(vrs.len(), values.len());
-        let status = unsafe { (self.fmu.api.get_real)(self.component, vrs.as_ptr(), vrs.len(), values.as_mut_ptr()) };
-        self.check("fmi2GetReal", status, None)
+        let (c, n) = (self.component, vrs.len());
+        let status = match &self.fmu.api {
+            Api::Fmi2(api) => unsafe { (api.get_real)(c, vrs.as_ptr(), n, values.as_mut_ptr()) },
+            Api::Fmi3(api) => unsafe { (api.get_float64)(c, vrs.as_ptr(), n, values.as_mut_ptr(), n) },
+        };
+        self.check(self.names().get_real, status, None)
     }
 
-    pub fn get_integer(&mut self, vrs: &[fmi2ValueReference], values: &mut [i32]) -> Result<(), CosimError> {
-        let status =
-            unsafe { (self.fmu.api.get_integer)(self.component, vrs.as_ptr(), vrs.len(), values.as_mut_ptr()) };
-        self.check("fmi2GetInteger", status, None)
+    pub fn get_integer(&mut self, vrs: &[u32], values: &mut [i32]) -> Result<(), CosimError> {
+        debug_assert_eq!(vrs.len(), values.len());
+        let (c, n) = (self.component, vrs.len());
+        let status = match &self.fmu.api {
+            Api::Fmi2(api) => unsafe { (api.get_integer)(c, vrs.as_ptr(), n, values.as_mut_ptr()) },
+            Api::Fmi3(api) => unsafe { (api.get_int32)(c, vrs.as_ptr(), n, values.as_mut_ptr(), n) },
+        };
+        self.check(self.names().get_integer, status, None)
     }
 
-    pub fn get_boolean(&mut self, vrs: &[fmi2ValueReference], values: &mut [i32]) -> Result<(), CosimError> {
-        let status =
-            unsafe { (self.fmu.api.get_boolean)(self.component, vrs.as_ptr(), vrs.len(), values.as_mut_ptr()) };
-        self.check("fmi2GetBoolean", status, None)
+    /// Enumerations: through fmi2GetInteger, or fmi3GetInt64 narrowed to the 32 bits of the
+    /// items the description declares (a value outside them is refused, not wrapped).
+    pub fn get_enumeration(&mut self, vrs: &[u32], values: &mut [i32]) -> Result<(), CosimError> {
+        debug_assert_eq!(vrs.len(), values.len());
+        let (c, n) = (self.component, vrs.len());
+        let status = match &self.fmu.api {
+            Api::Fmi2(api) => unsafe { (api.get_integer)(c, vrs.as_ptr(), n, values.as_mut_ptr()) },
+            Api::Fmi3(api) => {
+                self.wide.resize(n, 0);
+                unsafe { (api.get_int64)(c, vrs.as_ptr(), n, self.wide.as_mut_ptr(), n) }
+            }
+        };
+        let function = self.names().get_enumeration;
+        self.check(function, status, None)?;
+        if let Api::Fmi3(_) = self.fmu.api {
+            for (k, (value, &wide)) in values.iter_mut().zip(&self.wide).enumerate() {
+                match i32::try_from(wide) {
+                    Ok(narrow) => *value = narrow,
+                    Err(_) => {
+                        let message =
+                            format!("value reference {} is {wide}, outside the 32 bits this master passes", vrs[k]);
+                        return self.refused(function, None, message);
+                    }
+                }
+            }
+        }
+        Ok(())
     }
 
-    pub fn set_real(&mut self, vrs: &[fmi2ValueReference], values: &[f64]) -> Result<(), CosimError> {
-        let status = unsafe { (self.fmu.api.set_real)(self.component, vrs.as_ptr(), vrs.len(), values.as_ptr()) };
-        self.check("fmi2SetReal", status, None)
+    pub fn get_boolean(&mut self, vrs: &[u32], values: &mut [i32]) -> Result<(), CosimError> {
+        debug_assert_eq!(vrs.len(), values.len());
+        let (c, n) = (self.component, vrs.len());
+        let status = match &self.fmu.api {
+            Api::Fmi2(api) => unsafe { (api.get_boolean)(c, vrs.as_ptr(), n, values.as_mut_ptr()) },
+            Api::Fmi3(api) => {
+                // The FMU writes C bools into bytes, which are read as bytes.
+                self.bytes.resize(n, 0);
+                unsafe { (api.get_boolean)(c, vrs.as_ptr(), n, self.bytes.as_mut_ptr().cast(), n) }
+            }
+        };
+        self.check(self.names().get_boolean, status, None)?;
+        if let Api::Fmi3(_) = self.fmu.api {
+            for (value, &byte) in values.iter_mut().zip(&self.bytes) {
+                *value = i32::from(byte != 0);
+            }
+        }
+        Ok(())
     }
 
-    pub fn set_integer(&mut self, vrs: &[fmi2ValueReference], values: &[i32]) -> Result<(), CosimError> {
-        let status = unsafe { (self.fmu.api.set_integer)(self.component, vrs.as_ptr(), vrs.len(), values.as_ptr()) };
-        self.check("fmi2SetInteger", status, None)
+    pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), CosimError> {
+        debug_assert_eq!(vrs.len(), values.len());
+        let (c, n) = (self.component, vrs.len());
+        let status = match &self.fmu.api {
+            Api::Fmi2(api) => unsafe { (api.set_real)(c, vrs.as_ptr(), n, values.as_ptr()) },
+            Api::Fmi3(api) => unsafe { (api.set_float64)(c, vrs.as_ptr(), n, values.as_ptr(), n) },
+        };
+        self.check(self.names().set_real, status, None)
     }
 
-    pub fn set_boolean(&mut self, vrs: &[fmi2ValueReference], values: &[i32]) -> Result<(), CosimError> {
-        let status = unsafe { (self.fmu.api.set_boolean)(self.component, vrs.as_ptr(), vrs.len(), values.as_ptr()) };
-        self.check("fmi2SetBoolean", status, None)
+    pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Result<(), CosimError> {
+        debug_assert_eq!(vrs.len(), values.len());
+        let (c, n) = (self.component, vrs.len());
+        let status = match &self.fmu.api {
+            Api::Fmi2(api) => unsafe { (api.set_integer)(c, vrs.as_ptr(), n, values.as_ptr()) },
+            Api::Fmi3(api) => unsafe { (api.set_int32)(c, vrs.as_ptr(), n, values.as_ptr(), n) },
+        };
+        self.check(self.names().set_integer, status, None)
     }
 
+    /// Enumerations: through fmi2SetInteger or fmi3SetInt64.
+    pub fn set_enumeration(&mut self, vrs: &[u32], values: &[i32]) -> Result<(), CosimError> {
+        debug_assert_eq!(vrs.len(), values.len());
+        let (c, n) = (self.component, vrs.len());
+        let status = match &self.fmu.api {
+            Api::Fmi2(api) => unsafe { (api.set_integer)(c, vrs.as_ptr(), n, values.as_ptr()) },
+            Api::Fmi3(api) => {
+                self.wide.clear();
+                self.wide.extend(values.iter().map(|&v| i64::from(v)));
+                unsafe { (api.set_int64)(c, vrs.as_ptr(), n, self.wide.as_ptr(), n) }
+            }
+        };
+        self.check(self.names().set_enumeration, status, None)
+    }
+
+    pub fn set_boolean(&mut self, vrs: &[u32], values: &[i32]) -> Result<(), CosimError> {
+        debug_assert_eq!(vrs.len(), values.len());
+        let (c, n) = (self.component, vrs.len());
+        let status = match &self.fmu.api {
+            Api::Fmi2(api) => unsafe { (api.set_boolean)(c, vrs.as_ptr(), n, values.as_ptr()) },
+            Api::Fmi3(api) => {
+                // Bytes of 0 or 1 only: valid C bools.
+                self.bytes.clear();
+                self.bytes.extend(values.iter().map(|&v| u8::from(v != 0)));
+                unsafe { (api.set_boolean)(c, vrs.as_ptr(), n, self.bytes.as_ptr().cast(), n) }
+            }
+        };
+        self.check(self.names().set_boolean, status, None)
+    }
+
+    /// One communication step from `time`. An FMI 3.0 FMU that asks to end the simulation
+    /// (terminateSimulation) stops the run with that reason; one that returns early, which
+    /// this master does not allow at instantiation, too.
     pub fn do_step(&mut self, time: f64, step: f64) -> Result<(), CosimError> {
-        let status = unsafe { (self.fmu.api.do_step)(self.component, time, step, fmi2True) };
-        self.check("fmi2DoStep", status, Some(time))
+        let c = self.component;
+        // terminateSimulation and earlyReturn, as bytes (the FMU writes C bools), and
+        // lastSuccessfulTime.
+        let mut flags = [0u8; 3];
+        let mut last_time = time;
+        let status = match &self.fmu.api {
+            Api::Fmi2(api) => unsafe { (api.do_step)(c, time, step, fmi2True) },
+            Api::Fmi3(api) => unsafe {
+                let [event, terminate, early] = flags.each_mut().map(|f| std::ptr::from_mut(f).cast::<bool>());
+                (api.do_step)(c, time, step, true, event, terminate, early, &mut last_time)
+            },
+        };
+        let function = self.names().do_step;
+        self.check(function, status, Some(time))?;
+        // eventHandlingNeeded (flags[0]) means nothing without event mode, which the master
+        // declined at instantiation.
+        if flags[1] != 0 {
+            let message = format!("the FMU asked to end the simulation (terminateSimulation) at t = {last_time}");
+            return self.refused(function, Some(time), message);
+        }
+        if flags[2] != 0 {
+            let message = format!("the FMU returned early at t = {last_time}, which this master did not allow");
+            return self.refused(function, Some(time), message);
+        }
+        Ok(())
     }
 }
 
 impl Drop for Instance {
     fn drop(&mut self) {
         if !self.component.is_null() {
-            // SAFETY: the component came from this library's fmi2Instantiate and is freed once.
+            // SAFETY: the component came from this library's instantiation and is freed once.
             unsafe {
-                if self.stepping {
-                    (self.fmu.api.terminate)(self.component);
+                match &self.fmu.api {
+                    Api::Fmi2(api) => {
+                        if self.stepping {
+                            (api.terminate)(self.component);
+                        }
+                        (api.free_instance)(self.component);
+                    }
+                    Api::Fmi3(api) => {
+                        if self.stepping {
+                            (api.terminate)(self.component);
+                        }
+                        (api.free_instance)(self.component);
+                    }
                 }
-                (self.fmu.api.free_instance)(self.component);
             }
         }
         if let Ok(mut count) = self.fmu.instances.lock() {
             *count = count.saturating_sub(1);
         }
     }
-}
-
-unsafe extern "C" fn allocate(count: usize, size: usize) -> *mut std::ffi::c_void {
-    // SAFETY: calloc's contract, which fmi2CallbackAllocateMemory mirrors.
-    unsafe { libc_calloc(count, size) }
-}
-
-unsafe extern "C" fn free(object: *mut std::ffi::c_void) {
-    unsafe { libc_free(object) }
-}
-
-extern "C" {
-    #[link_name = "calloc"]
-    fn libc_calloc(count: usize, size: usize) -> *mut std::ffi::c_void;
-    #[link_name = "free"]
-    fn libc_free(object: *mut std::ffi::c_void);
 }
 
 #[cfg(test)]
@@ -637,7 +538,94 @@ pub(crate) mod tests {
         let me =
             DESCRIPTION.replace(r#"<CoSimulation modelIdentifier="m"/>"#, r#"<ModelExchange modelIdentifier="m"/>"#);
         assert!(ModelDescription::parse(&me).unwrap_err().contains("Model Exchange"));
-        let fmi3 = DESCRIPTION.replace(r#"fmiVersion="2.0""#, r#"fmiVersion="3.0""#);
-        assert!(ModelDescription::parse(&fmi3).unwrap_err().contains("FMI 2.0"));
+        let fmi1 = DESCRIPTION.replace(r#"fmiVersion="2.0""#, r#"fmiVersion="1.0""#);
+        let e = ModelDescription::parse(&fmi1).unwrap_err();
+        assert_eq!(e, "fmiVersion is Some(\"1.0\"); this master runs FMI 2.0 and FMI 3.0 FMUs");
+        // An FMI 2.0 description relabelled 3.0 has ScalarVariable elements, no FMI 3.0 type.
+        let relabelled = DESCRIPTION.replace(r#"fmiVersion="2.0""#, r#"fmiVersion="3.0" instantiationToken="{g}""#);
+        let e = ModelDescription::parse(&relabelled).unwrap_err();
+        assert!(e.ends_with("unknown variable type <ScalarVariable>"), "{e}");
+    }
+
+    /// An FMI 3.0 description: an Enumeration, an Int32, a Boolean, a Float64 output depending on
+    /// two inputs (ModelStructure by value reference), one with an alias, and three variables the
+    /// master does not move (an array, a Float32, a structural parameter).
+    pub(crate) const FMI3_DESCRIPTION: &str = r#"<fmiModelDescription fmiVersion="3.0" modelName="m" instantiationToken="{t}">
+        <CoSimulation modelIdentifier="m" canBeInstantiatedOnlyOncePerProcess="true"/>
+        <TypeDefinitions><EnumerationType name="Mode">
+          <Item name="force" value="1"/><Item name="voltage" value="2"/></EnumerationType></TypeDefinitions>
+        <ModelVariables>
+          <Float64 name="time" valueReference="9" causality="independent" variability="continuous"/>
+          <Enumeration name="mode" valueReference="3" causality="parameter" variability="fixed" declaredType="Mode" start="1"/>
+          <Int32 name="n" valueReference="4" causality="parameter" variability="fixed" start="1"/>
+          <Boolean name="on" valueReference="5" causality="input" start="false"/>
+          <Float64 name="u" valueReference="1" causality="input" start="0"><Alias name="u_alias"/></Float64>
+          <Float64 name="y" valueReference="0" causality="output"/>
+          <Float64 name="wrench" valueReference="6" causality="output"><Dimension start="6"/></Float64>
+          <Float32 name="f32" valueReference="7" causality="input" start="0"/>
+          <Int32 name="size" valueReference="8" causality="structuralParameter" variability="fixed" start="2"/>
+        </ModelVariables>
+        <ModelStructure><Output valueReference="0" dependencies="1 5"/><Output valueReference="6" dependencies="1 7"/></ModelStructure>
+        </fmiModelDescription>"#;
+
+    #[test]
+    fn an_fmi3_description_reads_into_the_same_variables_by_value_reference() {
+        let d = ModelDescription::parse(FMI3_DESCRIPTION).unwrap();
+        assert_eq!((d.standard, d.guid.as_str(), d.instantiate_once), (Standard::Fmi3, "{t}", true));
+        let kind = |name: &str| d.variable(name).map(|v| (v.value_type, v.value_reference, v.causality, v.variability));
+        use fmi2_schema::{ValueType::*, Variability::*};
+        assert_eq!(kind("time"), Some((Real, 9, Causality::Independent, Continuous)));
+        assert_eq!(kind("mode"), Some((Enumeration, 3, Causality::Parameter, Fixed)));
+        assert_eq!(kind("n"), Some((Integer, 4, Causality::Parameter, Fixed)));
+        // FMI 3.0's default variability: discrete for a non-float, continuous for a float.
+        assert_eq!(kind("on"), Some((Boolean, 5, Causality::Input, Discrete)));
+        assert_eq!(kind("u"), Some((Real, 1, Causality::Input, Continuous)));
+        assert_eq!(kind("u_alias"), kind("u"), "an alias is the same variable under another name");
+        assert_eq!(d.items_of(d.variable("mode").unwrap()), [("force".into(), 1), ("voltage".into(), 2)]);
+        // y depends on u and on; the positions are those of `variables`.
+        let inputs: Vec<&str> = d
+            .variable("y")
+            .unwrap()
+            .depends_on
+            .as_ref()
+            .unwrap()
+            .iter()
+            .map(|&k| d.variables[k].name.as_str())
+            .collect();
+        assert_eq!(inputs, ["u", "on"]);
+        assert!(d.variable("u").unwrap().depends_on.is_none());
+        for (name, why) in [("wrench", "is an array"), ("f32", "is Float32"), ("size", "is a structural parameter")] {
+            assert!(d.variable(name).is_none(), "{name}");
+            assert!(d.unsupported(name).is_some_and(|w| w.starts_with(why)), "{name}: {:?}", d.unsupported(name));
+        }
+    }
+
+    #[test]
+    fn fmi3_descriptions_that_cannot_run_or_do_not_hold_together_are_refused() {
+        let refused = |from: &str, to: &str| {
+            assert!(FMI3_DESCRIPTION.contains(from), "{from}");
+            ModelDescription::parse(&FMI3_DESCRIPTION.replace(from, to)).unwrap_err()
+        };
+        assert!(refused("<CoSimulation", "<ModelExchange").contains("Model Exchange"));
+        assert!(refused("<CoSimulation", "<ScheduledExecution").contains("Scheduled Execution"));
+        assert!(
+            refused(r#" instantiationToken="{t}""#, "").ends_with("<fmiModelDescription> has no instantiationToken")
+        );
+        let e = refused(r#"causality="input" start="false""#, r#"causality="inputs" start="false""#);
+        assert!(e.ends_with("\"inputs\" is not an FMI 3.0 causality"), "{e}");
+        let e = refused(r#"dependencies="1 5""#, r#"dependencies="1 55""#);
+        assert!(e.ends_with("ModelStructure value reference \"55\" is not a variable's"), "{e}");
+        let e = refused(r#"valueReference="4""#, r#"valueReference="3""#);
+        assert!(e.contains("a second variable has value reference 3"), "{e}");
+        let e = refused(r#"name="n""#, r#"name="mode""#);
+        assert!(e.contains("a second variable is named \"mode\""), "{e}");
+        let e = refused(r#"name="size""#, r#"name="u""#);
+        assert!(e.contains("a second variable is named \"u\""), "{e}");
+        let e = refused(r#"<Float32 name"#, r#"<Float128 name"#);
+        assert!(e.contains("unknown variable type <Float128>"), "{e}");
+        let e = refused(r#"value="2""#, r#"value="4294967296""#);
+        assert!(e.contains("32 bits"), "{e}");
+        let e = refused(r#"modelIdentifier="m""#, r#"modelIdentifier="../m""#);
+        assert!(e.contains("is not a plain file name"), "{e}");
     }
 }
