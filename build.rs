@@ -90,7 +90,10 @@ fn run() -> Result<(), Failure> {
         let target = fmu_dir.join("fmi3").join(format!("{}.fmu", model.identifier));
         package(model, &model.fmi3_description, &binary, platform_tuple, &data_dir, &target)?;
     }
+    // Each system twice: of the FMI 2.0 FMUs (fmu/<name>.ssp) and of their FMI 3.0 twins
+    // (fmu/fmi3/<name>.ssp), from the same SystemStructure.ssd (the names carry over).
     package_system_structures(&manifest_dir.join("ssp"), &fmu_dir)?;
+    package_system_structures(&manifest_dir.join("ssp"), &fmu_dir.join("fmi3"))?;
     // One header per FMU; the FMI types and functions are the standard headers' (an earlier
     // header of our own redeclared them and clashed with fmi2Functions.h).
     let include_dir = fmu_dir.join("include");
@@ -105,8 +108,8 @@ fn run() -> Result<(), Failure> {
     Ok(())
 }
 
-/// Every ssp/<name>.ssd becomes fmu/<name>.ssp: the description as SystemStructure.ssd and
-/// the FMUs it names (source="resources/<id>.fmu") under resources/.
+/// Every ssp/<name>.ssd becomes `fmu_dir`/<name>.ssp: the description as SystemStructure.ssd
+/// and the FMUs of `fmu_dir` it names (source="resources/<id>.fmu") under resources/.
 fn package_system_structures(ssp_dir: &Path, fmu_dir: &Path) -> Result<(), Failure> {
     let Ok(entries) = fs::read_dir(ssp_dir) else { return Ok(()) };
     let mut descriptions: Vec<PathBuf> = entries

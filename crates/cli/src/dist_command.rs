@@ -51,10 +51,11 @@ pub fn run(command: DistCommand) -> Result<(), String> {
             let packaged = package(&source, &output, &libraries).map_err(|e| e.to_string())?;
             let platforms: Vec<String> = libraries.iter().map(|(p, _)| format!("binaries/{}", p.folder())).collect();
             println!(
-                "{} FMUs, {} FMI 3.0 FMUs and {} systems with {} in {}/ ({} headers)",
+                "{} FMUs and {} systems, {} FMI 3.0 FMUs and {} systems, with {} in {}/ ({} headers)",
                 packaged.fmus,
-                packaged.fmi3_fmus,
                 packaged.systems,
+                packaged.fmi3_fmus,
+                packaged.fmi3_systems,
                 platforms.join(", "),
                 output.display(),
                 packaged.headers

@@ -75,7 +75,7 @@ enum Command {
     /// Build an MvmsCB plant FMU from a user's Craig-Bampton (or, with --cut-off, full) mass,
     /// stiffness and optional damping matrices and a DOF map (TOML).
     ExportPlant(plant_command::ExportPlantArgs),
-    /// Run an SSP system of FMI 2.0 Co-Simulation FMUs (an .ssp, or an .ssd beside its .fmu
+    /// Run an SSP system of FMI 2.0 or 3.0 Co-Simulation FMUs (an .ssp, or an .ssd beside its .fmu
     /// files) with a fixed-step Jacobi master in libcosim's order, and write the recorded
     /// variables as CSV (docs/simulate.md).
     Simulate(simulate_command::SimulateArgs),

@@ -156,6 +156,8 @@ pub struct Packaged {
     /// The FMI 3.0 twins, from `source/fmi3` into `output/fmi3`.
     pub fmi3_fmus: usize,
     pub systems: usize,
+    /// The systems of FMI 3.0 twins, from `source/fmi3` into `output/fmi3`.
+    pub fmi3_systems: usize,
     pub headers: usize,
 }
 
@@ -174,7 +176,7 @@ fn files_with_extension(folder: &Path, extension: &str) -> Result<Vec<PathBuf>, 
 }
 
 /// Each `<id>.fmu` and `<name>.ssp` of `source` with the libraries put in (the FMUs inside a
-/// system too), written to `output`; the FMI 3.0 FMUs of `source/fmi3` likewise into
+/// system too), written to `output`; the FMI 3.0 FMUs and systems of `source/fmi3` likewise into
 /// `output/fmi3`; the headers of `source/include` (and `include/fmi3`) are copied beside them.
 /// Every file is written under a temporary name first.
 ///
@@ -192,7 +194,24 @@ pub fn package(source: &Path, output: &Path, libraries: &[(Platform, Vec<u8>)]) 
     let fmi3_fmus = if fmi3_source.is_dir() { files_with_extension(&fmi3_source, "fmu")? } else { Vec::new() };
     package_fmus(&fmi3_fmus, &output.join("fmi3"), libraries)?;
     let systems = files_with_extension(source, "ssp")?;
-    for ssp in &systems {
+    package_systems(&systems, output, libraries)?;
+    let fmi3_systems = if fmi3_source.is_dir() { files_with_extension(&fmi3_source, "ssp")? } else { Vec::new() };
+    package_systems(&fmi3_systems, &output.join("fmi3"), libraries)?;
+    let include = source.join("include");
+    let headers = copy_headers(&include, &output.join("include"))?
+        + copy_headers(&include.join("fmi3"), &output.join("include").join("fmi3"))?;
+    Ok(Packaged {
+        fmus: fmus.len(),
+        fmi3_fmus: fmi3_fmus.len(),
+        systems: systems.len(),
+        fmi3_systems: fmi3_systems.len(),
+        headers,
+    })
+}
+
+/// Each system with the libraries put in the FMUs inside it, into `output`.
+fn package_systems(systems: &[PathBuf], output: &Path, libraries: &[(Platform, Vec<u8>)]) -> Result<(), DistError> {
+    for ssp in systems {
         let system = Archive::read(ssp, Compression::Stored)?;
         let mut rewritten = system.cleared();
         for entry in system.names() {
@@ -207,10 +226,7 @@ pub fn package(source: &Path, output: &Path, libraries: &[(Platform, Vec<u8>)]) 
         }
         rewritten.write(&output.join(file_name(ssp)))?;
     }
-    let include = source.join("include");
-    let headers = copy_headers(&include, &output.join("include"))?
-        + copy_headers(&include.join("fmi3"), &output.join("include").join("fmi3"))?;
-    Ok(Packaged { fmus: fmus.len(), fmi3_fmus: fmi3_fmus.len(), systems: systems.len(), headers })
+    Ok(())
 }
 
 fn file_name(path: &Path) -> PathBuf {
