@@ -51,6 +51,7 @@ pub fn model_description(text: &str) {
         assert!(mvms_cosim::archive::is_plain_file_name(&d.model_identifier), "{:?}", d.model_identifier);
         for (k, v) in d.variables.iter().enumerate() {
             assert_eq!(d.position(&v.name), Some(k), "variable {:?} is not found at its place", v.name);
+            assert!(d.unsupported(&v.name).is_none(), "variable {:?} is also one the master cannot move", v.name);
             for &input in v.depends_on.iter().flatten() {
                 assert!(input < d.variables.len());
             }

@@ -31,6 +31,7 @@ fn the_projects_own_inputs_keep_the_readers_properties() {
     for (folder, extension, reader) in [
         ("ssp", "ssd", master_inputs::ssd as fn(&str)),
         ("modelDescription", "xml", master_inputs::model_description),
+        ("modelDescription/fmi3", "xml", master_inputs::model_description),
         ("campaigns", "toml", master_inputs::campaign),
     ] {
         for path in files(folder, extension) {
@@ -38,7 +39,27 @@ fn the_projects_own_inputs_keep_the_readers_properties() {
             seen += 1;
         }
     }
-    assert!(seen >= 20, "only {seen} inputs found");
+    assert!(seen >= 33, "only {seen} inputs found");
+}
+
+#[test]
+fn every_cut_of_the_fmi3_descriptions_is_read_or_refused() {
+    // The FMI 3.0 reader's inputs cut short at 97 places each, and with each attribute the
+    // master reads taken out: the properties hold for every one.
+    for path in files("modelDescription/fmi3", "xml") {
+        let text = text(&path);
+        for k in 0..97 {
+            let mut cut = text.len() * k / 97;
+            while !text.is_char_boundary(cut) {
+                cut -= 1;
+            }
+            master_inputs::model_description(&text[..cut]);
+        }
+        for attribute in ["valueReference=", "causality=", "variability=", "declaredType=", "dependencies=", "name="] {
+            master_inputs::model_description(&text.replacen(attribute, "x=", 1));
+            master_inputs::model_description(&text.replace(attribute, "x="));
+        }
+    }
 }
 
 #[test]
