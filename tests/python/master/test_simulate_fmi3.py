@@ -4,6 +4,7 @@ the master runs each, and systems that mix the two standards, to the same histor
 bit. The FMI 2.0 histories are the reference: test_simulate.py holds them to libcosim's and the
 FMPy master's."""
 
+import io
 import sqlite3
 import subprocess
 import zipfile
@@ -34,11 +35,11 @@ def components(ssp):
         return sorted(n for n in archive.namelist() if n.endswith(".fmu"))
 
 
-def fmi_version(fmu_bytes, path):
-    import io
+def fmi_version(fmu_bytes):
+    """The fmiVersion of an FMU held in memory."""
     with zipfile.ZipFile(io.BytesIO(fmu_bytes)) as fmu:
         text = fmu.read("modelDescription.xml").decode()
-    return text.split('fmiVersion="', 1)[1].split('"', 1)[0], path
+    return text.split('fmiVersion="', 1)[1].split('"', 1)[0]
 
 
 @pytest.mark.parametrize("system", SYSTEMS)
@@ -48,8 +49,8 @@ def test_every_system_of_fmi3_fmus_gives_the_fmi2_history_bit_for_bit(tmp_path, 
     fmi3 = FMI3_DIR / f"{system}.ssp"
     assert components(fmi3) == components(FMU_DIR / f"{system}.ssp")
     with zipfile.ZipFile(fmi3) as archive:
-        versions = {fmi_version(archive.read(n), n) for n in components(fmi3)}
-    assert {v for v, _ in versions} == {"3.0"}, versions
+        versions = {n: fmi_version(archive.read(n)) for n in components(fmi3)}
+    assert set(versions.values()) == {"3.0"}, versions
     simulate(FMU_DIR / f"{system}.ssp", tmp_path / "fmi2.csv", "--stop", 2)
     simulate(fmi3, tmp_path / "fmi3.csv", "--stop", 2)
     assert (tmp_path / "fmi3.csv").read_bytes() == (tmp_path / "fmi2.csv").read_bytes()
