@@ -17,8 +17,8 @@ import tempfile
 import pytest
 
 # The tests are grouped in folders by what they protect (README, "Tests"); what they share is in
-# support/: the FMPy harness, the FMPy master, the closed forms, the plant file's reader and the
-# helpers of more than one group.
+# support/: the FMPy harness, the FMPy master, the closed forms, edited archives, the plant
+# file's reader and the helpers of more than one group.
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent / "support"))
 
 

@@ -190,12 +190,15 @@ pub fn package(source: &Path, output: &Path, libraries: &[(Platform, Vec<u8>)]) 
         return Err(DistError::NoFmu(source.display().to_string()));
     }
     package_fmus(&fmus, output, libraries)?;
-    let fmi3_source = source.join("fmi3");
-    let fmi3_fmus = if fmi3_source.is_dir() { files_with_extension(&fmi3_source, "fmu")? } else { Vec::new() };
-    package_fmus(&fmi3_fmus, &output.join("fmi3"), libraries)?;
     let systems = files_with_extension(source, "ssp")?;
     package_systems(&systems, output, libraries)?;
-    let fmi3_systems = if fmi3_source.is_dir() { files_with_extension(&fmi3_source, "ssp")? } else { Vec::new() };
+    let fmi3_source = source.join("fmi3");
+    let (fmi3_fmus, fmi3_systems) = if fmi3_source.is_dir() {
+        (files_with_extension(&fmi3_source, "fmu")?, files_with_extension(&fmi3_source, "ssp")?)
+    } else {
+        (Vec::new(), Vec::new())
+    };
+    package_fmus(&fmi3_fmus, &output.join("fmi3"), libraries)?;
     package_systems(&fmi3_systems, &output.join("fmi3"), libraries)?;
     let include = source.join("include");
     let headers = copy_headers(&include, &output.join("include"))?

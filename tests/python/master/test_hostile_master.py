@@ -22,6 +22,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from archives import rezip
+
 ROOT = Path(__file__).resolve().parents[3]
 MVMS = str(ROOT / "target/release/mvms")
 FMU_DIR = ROOT / "fmu"
@@ -76,20 +78,6 @@ def ssd(folder, components, connections="", name="system.ssd", head=SSD_HEAD):
     path = folder / name
     path.write_text(text)
     return path
-
-
-def rezip(source, target, edit=None, extra=()):
-    """Copies the FMU `source` to `target`, passing each entry's bytes through `edit(name, data)`
-    and adding the (name, bytes) of `extra`."""
-    with zipfile.ZipFile(source) as zin, zipfile.ZipFile(target, "w", zipfile.ZIP_DEFLATED) as zout:
-        for item in zin.infolist():
-            data = zin.read(item.filename)
-            if edit is not None:
-                data = edit(item.filename, data)
-            zout.writestr(item, data)
-        for name, data in extra:
-            zout.writestr(name, data)
-    return target
 
 
 def copy_fmu(tmp_path, identifier):

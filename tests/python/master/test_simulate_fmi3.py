@@ -12,6 +12,7 @@ import zipfile
 import numpy as np
 import pytest
 
+from archives import rezip
 from campaign_files import campaign_file, contents
 from campaign_files import run as campaign
 from harness import FMU_DIR, ROOT
@@ -94,13 +95,11 @@ def test_the_sensor_loop_with_every_type_set_and_recorded_agrees_over_twenty_sec
 def mixed_system(tmp_path, name, fmi3_components):
     """`name`'s system with the FMUs named in `fmi3_components` (file names) taken from the
     FMI 3.0 build and the others from the FMI 2.0 build."""
-    path = tmp_path / f"{name}-mixed.ssp"
-    with zipfile.ZipFile(FMU_DIR / f"{name}.ssp") as fmi2, zipfile.ZipFile(FMI3_DIR / f"{name}.ssp") as fmi3, \
-            zipfile.ZipFile(path, "w") as out:
-        for entry in fmi2.namelist():
-            source = fmi3 if entry.rsplit("/", 1)[-1] in fmi3_components else fmi2
-            out.writestr(entry, source.read(entry))
-    return path
+    with zipfile.ZipFile(FMI3_DIR / f"{name}.ssp") as fmi3:
+        def pick(entry, data):
+            return fmi3.read(entry) if entry.rsplit("/", 1)[-1] in fmi3_components else data
+
+        return rezip(FMU_DIR / f"{name}.ssp", tmp_path / f"{name}-mixed.ssp", pick)
 
 
 @pytest.mark.parametrize("system,fmi3_components", [
@@ -153,14 +152,10 @@ def test_refusals_name_the_standard_s_function_and_fmi3_s_time_is_the_components
 def with_description(tmp_path, fmu, edit):
     """A copy of `fmu` whose modelDescription.xml is `edit` of the original, every other entry
     the same."""
-    path = tmp_path / fmu.name
-    with zipfile.ZipFile(fmu) as source, zipfile.ZipFile(path, "w", zipfile.ZIP_DEFLATED) as out:
-        for entry in source.namelist():
-            data = source.read(entry)
-            if entry == "modelDescription.xml":
-                data = edit(data.decode()).encode()
-            out.writestr(entry, data)
-    return path
+    def description(entry, data):
+        return edit(data.decode()).encode() if entry == "modelDescription.xml" else data
+
+    return rezip(fmu, tmp_path / fmu.name, description)
 
 
 def test_a_variable_the_master_cannot_move_is_refused_by_name_with_the_reason(tmp_path):

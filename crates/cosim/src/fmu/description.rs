@@ -213,7 +213,9 @@ impl ModelDescription {
         for definition in root.child("TypeDefinitions").into_iter().flat_map(|t| t.children_named("EnumerationType")) {
             self.enumerations.insert(required(definition, "name")?, items(definition)?);
         }
-        let mut by_reference: HashMap<u32, usize> = HashMap::new();
+        // The positions in `variables` of each variable and its aliases (pushed one after the
+        // other), by value reference.
+        let mut by_reference: HashMap<u32, std::ops::Range<usize>> = HashMap::new();
         let mut unsupported_references = std::collections::HashSet::new();
         for v in root.child("ModelVariables").into_iter().flat_map(|m| m.children.iter()) {
             let Some(variable_type) = VariableType::from_element(&v.name) else {
@@ -237,9 +239,9 @@ impl ModelDescription {
                 }
             };
             if let Some(reason) = unsupported {
-                self.refuse_duplicate(v, &name)?;
                 unsupported_references.insert(vr);
-                for alias in aliases(v)?.into_iter().chain([name]) {
+                for alias in [name].into_iter().chain(aliases(v)?) {
+                    self.claim(v, &alias, vr)?;
                     self.unsupported.insert(alias, reason.clone());
                 }
                 continue;
@@ -278,24 +280,25 @@ impl ModelDescription {
                 declared_type: v.attribute("declaredType").map(str::to_owned),
                 depends_on: None,
             };
-            if by_reference.insert(vr, self.variables.len()).is_some() {
+            if by_reference.contains_key(&vr) {
                 return Err(format!(
                     "byte {}: a second variable has value reference {vr}; FMI 3.0 makes them unique",
                     v.offset
                 ));
             }
             // An alias is another name of the same variable (section 2.4.7.5).
-            let names = aliases(v)?;
+            let (first, names) = (self.variables.len(), aliases(v)?);
             self.add(v, variable.clone())?;
             for alias in names {
                 self.add(v, ScalarVariable { name: alias, ..variable.clone() })?;
             }
+            by_reference.insert(vr, first..self.variables.len());
         }
         for output in root.child("ModelStructure").into_iter().flat_map(|m| m.children_named("Output")) {
-            let position = |text: &str| -> Result<Option<usize>, String> {
+            let position = |text: &str| -> Result<Option<std::ops::Range<usize>>, String> {
                 let vr = text.parse::<u32>().ok();
                 match vr.and_then(|vr| by_reference.get(&vr)) {
-                    Some(&k) => Ok(Some(k)),
+                    Some(positions) => Ok(Some(positions.clone())),
                     // A dependency on a variable the master does not move is one it cannot
                     // connect either: there is nothing to order.
                     None if vr.is_some_and(|vr| unsupported_references.contains(&vr)) => Ok(None),
@@ -305,15 +308,15 @@ impl ModelDescription {
                     )),
                 }
             };
-            let Some(k) = position(&required(output, "valueReference")?)? else { continue };
+            let Some(names) = position(&required(output, "valueReference")?)? else { continue };
             if let Some(list) = output.attribute("dependencies") {
+                // Each input once, under its own name (the first of its positions).
                 let mut inputs = Vec::new();
                 for text in list.split_whitespace() {
-                    inputs.extend(position(text)?);
+                    inputs.extend(position(text)?.map(|input| input.start));
                 }
-                let vr = self.variables[k].value_reference;
-                // The output and each alias of it.
-                for variable in self.variables.iter_mut().filter(|v| v.value_reference == vr) {
+                // The output under each of its names.
+                for variable in &mut self.variables[names] {
                     variable.depends_on = Some(inputs.clone());
                 }
             }
@@ -321,21 +324,19 @@ impl ModelDescription {
         Ok(())
     }
 
-    fn refuse_duplicate(&self, element: &Element, name: &str) -> Result<(), String> {
-        if self.by_name.contains_key(name) || self.unsupported.contains_key(name) {
-            return Err(format!("byte {}: a second variable is named {name:?}; names must be unique", element.offset));
-        }
-        Ok(())
+    /// Refuses `name` (of the variable `vr` in `element`) if a variable or an alias, movable or
+    /// not, already has it.
+    fn claim(&self, element: &Element, name: &str, vr: u32) -> Result<(), String> {
+        let taken = match self.by_name.get(name) {
+            Some(&first) => format!(" (value references {} and {vr})", self.variables[first].value_reference),
+            None if self.unsupported.contains_key(name) => String::new(),
+            None => return Ok(()),
+        };
+        Err(format!("byte {}: a second variable is named {name:?}{taken}; names must be unique", element.offset))
     }
 
     fn add(&mut self, element: &Element, variable: ScalarVariable) -> Result<(), String> {
-        if let Some(&first) = self.by_name.get(&variable.name) {
-            return Err(format!(
-                "byte {}: a second variable is named {:?} (value references {} and {}); names must be unique",
-                element.offset, variable.name, self.variables[first].value_reference, variable.value_reference
-            ));
-        }
-        self.refuse_duplicate(element, &variable.name)?;
+        self.claim(element, &variable.name, variable.value_reference)?;
         self.by_name.insert(variable.name.clone(), self.variables.len());
         self.variables.push(variable);
         Ok(())

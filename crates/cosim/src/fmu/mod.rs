@@ -477,22 +477,17 @@ impl Instance {
 impl Drop for Instance {
     fn drop(&mut self) {
         if !self.component.is_null() {
+            // Both standards give the two functions the same C type.
+            let (terminate, free_instance) = match &self.fmu.api {
+                Api::Fmi2(api) => (api.terminate, api.free_instance),
+                Api::Fmi3(api) => (api.terminate, api.free_instance),
+            };
             // SAFETY: the component came from this library's instantiation and is freed once.
             unsafe {
-                match &self.fmu.api {
-                    Api::Fmi2(api) => {
-                        if self.stepping {
-                            (api.terminate)(self.component);
-                        }
-                        (api.free_instance)(self.component);
-                    }
-                    Api::Fmi3(api) => {
-                        if self.stepping {
-                            (api.terminate)(self.component);
-                        }
-                        (api.free_instance)(self.component);
-                    }
+                if self.stepping {
+                    terminate(self.component);
                 }
+                free_instance(self.component);
             }
         }
         if let Ok(mut count) = self.fmu.instances.lock() {
@@ -560,7 +555,7 @@ pub(crate) mod tests {
           <Int32 name="n" valueReference="4" causality="parameter" variability="fixed" start="1"/>
           <Boolean name="on" valueReference="5" causality="input" start="false"/>
           <Float64 name="u" valueReference="1" causality="input" start="0"><Alias name="u_alias"/></Float64>
-          <Float64 name="y" valueReference="0" causality="output"/>
+          <Float64 name="y" valueReference="0" causality="output"><Alias name="y_alias"/></Float64>
           <Float64 name="wrench" valueReference="6" causality="output"><Dimension start="6"/></Float64>
           <Float32 name="f32" valueReference="7" causality="input" start="0"/>
           <Int32 name="size" valueReference="8" causality="structuralParameter" variability="fixed" start="2"/>
@@ -594,6 +589,7 @@ pub(crate) mod tests {
             .collect();
         assert_eq!(inputs, ["u", "on"]);
         assert!(d.variable("u").unwrap().depends_on.is_none());
+        assert_eq!(d.variable("y_alias").unwrap().depends_on, d.variable("y").unwrap().depends_on);
         for (name, why) in [("wrench", "is an array"), ("f32", "is Float32"), ("size", "is a structural parameter")] {
             assert!(d.variable(name).is_none(), "{name}");
             assert!(d.unsupported(name).is_some_and(|w| w.starts_with(why)), "{name}: {:?}", d.unsupported(name));
@@ -621,6 +617,9 @@ pub(crate) mod tests {
         assert!(e.contains("a second variable is named \"mode\""), "{e}");
         let e = refused(r#"name="size""#, r#"name="u""#);
         assert!(e.contains("a second variable is named \"u\""), "{e}");
+        // An alias of a variable the master does not move takes its name too.
+        let e = refused(r#"<Dimension start="6"/>"#, r#"<Dimension start="6"/><Alias name="n"/>"#);
+        assert!(e.contains("a second variable is named \"n\" (value references 4 and 6)"), "{e}");
         let e = refused(r#"<Float32 name"#, r#"<Float128 name"#);
         assert!(e.contains("unknown variable type <Float128>"), "{e}");
         let e = refused(r#"value="2""#, r#"value="4294967296""#);
