@@ -258,6 +258,8 @@ pub struct LinearBlock {
     joined: Vec<f64>,
     scratch: Vec<f64>,
     output: Vec<f64>,
+    /// The outputs a step forms, when not all (see [`LinearBlock::focus`]).
+    focus: Option<panel::RowSelection>,
 }
 
 impl LinearBlock {
@@ -269,7 +271,14 @@ impl LinearBlock {
             joined: vec![0.0; n + m],
             scratch: vec![0.0; n],
             output: vec![0.0; p],
+            focus: None,
         }
+    }
+
+    /// As [`ModalBlock::focus`]: a step forms only the outputs `rows` (None: all).
+    pub fn focus(&mut self, rows: Option<&[usize]>) {
+        let system = &self.zoh.system;
+        self.focus = rows.map(|rows| panel::RowSelection::new(&system.c, &system.d, rows));
     }
 
     fn states(&self) -> usize {
@@ -297,7 +306,13 @@ impl LinearBlock {
     pub fn advance(&mut self, step: f64) -> Result<&[f64], LtiError> {
         let discrete = self.zoh.get(step)?;
         discrete.advance(&mut self.joined, &mut self.scratch);
-        Ok(self.update_output())
+        match &self.focus {
+            Some(selection) => {
+                selection.product(&mut self.output, &self.joined);
+                Ok(&self.output)
+            }
+            None => Ok(self.update_output()),
+        }
     }
 
     pub fn state(&self) -> &[f64] {
@@ -384,6 +399,21 @@ impl Stepper {
         match self {
             Stepper::Dense(b) => b.set_state(state),
             Stepper::Modal(b) => b.set_state(state),
+        }
+    }
+
+    /// Form only the outputs `rows` at each step (None: all); see [`ModalBlock::focus`].
+    pub fn focus(&mut self, rows: Option<&[usize]>) {
+        match self {
+            Stepper::Dense(b) => b.focus(rows),
+            Stepper::Modal(b) => b.focus(rows),
+        }
+    }
+
+    pub fn outputs(&self) -> usize {
+        match self {
+            Stepper::Dense(b) => b.output.len(),
+            Stepper::Modal(b) => b.output().len(),
         }
     }
 }

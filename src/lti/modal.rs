@@ -28,7 +28,7 @@
 
 use nalgebra::{Complex, DMatrix, DVector, Matrix4};
 
-use super::panel::PanelMatrix;
+use super::panel::{PanelMatrix, RowSelection};
 use super::{LtiError, StateSpace};
 
 /// Why a system has no usable modal form.
@@ -534,6 +534,8 @@ pub struct ModalBlock {
     state_and_input: Vec<f64>,
     scratch: Vec<f64>,
     output: Vec<f64>,
+    /// The outputs a step forms, when not all (see [`ModalBlock::focus`]).
+    focus: Option<RowSelection>,
 }
 
 impl ModalBlock {
@@ -547,7 +549,15 @@ impl ModalBlock {
             state_and_input: vec![0.0; n + m],
             scratch: vec![0.0; n],
             output: vec![0.0; p],
+            focus: None,
         }
+    }
+
+    /// From the next step on, form only the outputs `rows` (None: all) at each step; the others
+    /// keep their last values until [`ModalBlock::update_output`]. Each formed output has the
+    /// bits it has when all are formed.
+    pub fn focus(&mut self, rows: Option<&[usize]>) {
+        self.focus = rows.map(|rows| RowSelection::new(&self.form.output, &self.form.feedthrough, rows));
     }
 
     pub fn form(&self) -> &ModalForm {
@@ -575,7 +585,8 @@ impl ModalBlock {
     pub fn bytes_per_step(&self) -> usize {
         let transition = self.form.lambda.len() * std::mem::size_of::<[f64; 4]>();
         let input = self.cache.first().map_or(0, |d| d.input.bytes());
-        input + transition + self.observation.bytes()
+        let observation = self.focus.as_ref().map_or(self.observation.bytes(), RowSelection::bytes);
+        input + transition + observation
     }
 
     /// The cache entry for `step`, most recently used first, discretised on first use.
@@ -619,7 +630,13 @@ impl ModalBlock {
             }
         }
         z.copy_from_slice(next);
-        Ok(self.update_output())
+        match &self.focus {
+            Some(selection) => {
+                selection.product(&mut self.output, &self.state_and_input);
+                Ok(&self.output)
+            }
+            None => Ok(self.update_output()),
+        }
     }
 
     /// The modal state z (x = V z).

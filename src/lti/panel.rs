@@ -235,9 +235,58 @@ mod avx2 {
     }
 }
 
+/// The rows of an observation [C, D] that a reader wants, packed on their own: the other rows
+/// are zeroed before packing, so they fall in no group and a product leaves them as they were.
+/// Each wanted row adds the same terms in the same order as in the whole matrix's product (see
+/// the module's comment), so its bits are the same; the rows not wanted cost nothing.
+#[derive(Debug, Clone)]
+pub struct RowSelection {
+    rows: Vec<usize>,
+    packed: PanelMatrix,
+}
+
+impl RowSelection {
+    /// `rows` of [`left`, `right`] (indices past the last row are ignored).
+    pub fn new(left: &DMatrix<f64>, right: &DMatrix<f64>, rows: &[usize]) -> Self {
+        let wanted: Vec<usize> = rows.iter().copied().filter(|&r| r < left.nrows()).collect();
+        let keep = |matrix: &DMatrix<f64>| {
+            let mut kept = DMatrix::zeros(matrix.nrows(), matrix.ncols());
+            for &r in &wanted {
+                kept.set_row(r, &matrix.row(r));
+            }
+            kept
+        };
+        RowSelection { packed: PanelMatrix::side_by_side(&keep(left), &keep(right)), rows: wanted }
+    }
+
+    /// y_r = the product's row r, for the selected rows r; the others keep their values.
+    pub fn product(&self, y: &mut [f64], x: &[f64]) {
+        for &r in &self.rows {
+            y[r] = 0.0;
+        }
+        self.packed.accumulate(y, x);
+    }
+
+    pub fn bytes(&self) -> usize {
+        self.packed.bytes()
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A matrix with exact zeros in a pattern (every `zero_every`-th entry), so that rows
+    /// read different columns.
+    fn sample(rows: usize, columns: usize, zero_every: usize) -> DMatrix<f64> {
+        DMatrix::from_fn(rows, columns, |i, j| {
+            if (i + 2 * j) % zero_every == 0 {
+                0.0
+            } else {
+                ((i * 7919 + j * 104729) % 1000) as f64 / 997.0 - 0.5
+            }
+        })
+    }
 
     /// The plain loop the panels must reproduce bit for bit.
     fn plain(y: &mut [f64], matrix: &DMatrix<f64>, x: &[f64]) {
@@ -246,6 +295,24 @@ mod tests {
                 *yi = matrix[(i, j)].mul_add(xj, *yi);
             }
         }
+    }
+
+    #[test]
+    fn a_row_selection_forms_its_rows_with_the_whole_products_bits_and_leaves_the_rest() {
+        let (left, right) = (sample(19, 40, 3), sample(19, 6, 5));
+        let x: Vec<f64> = (0..46).map(|j| ((j * 7 + 3) as f64 * 0.37).sin()).collect();
+        let mut whole = vec![0.0; 19];
+        PanelMatrix::side_by_side(&left, &right).accumulate(&mut whole, &x);
+        let rows = [0, 4, 5, 11, 18, 25];
+        let mut picked = vec![7.5; 19];
+        let selection = RowSelection::new(&left, &right, &rows);
+        selection.product(&mut picked, &x);
+        selection.product(&mut picked, &x);
+        for r in 0..19 {
+            let expected = if rows.contains(&r) { whole[r] } else { 7.5 };
+            assert_eq!(picked[r].to_bits(), expected.to_bits(), "row {r}");
+        }
+        assert!(selection.bytes() < PanelMatrix::side_by_side(&left, &right).bytes());
     }
 
     #[test]

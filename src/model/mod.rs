@@ -178,6 +178,16 @@ pub trait Model: Send {
     /// Start values that the model's data bring (a plant file's defaults), applied over the
     /// variable table's when the instance is created or reset.
     fn start_values(&self, _values: &mut Values) {}
+
+    /// The outputs the importer reads (value references). A model may then form only these at
+    /// [`Model::do_step`], leaving the others at older values, and answers whether it does; it
+    /// keeps the choice across [`Model::initialize`]. [`Model::update_outputs`] still forms
+    /// every output, with the same bits a step gives the ones it forms. The plant's step in
+    /// the six-DoF loops is mostly its outputs, of which the loops read a third (docs/simulate.md,
+    /// "Where the time goes").
+    fn focus_outputs(&mut self, _outputs: &[ValueReference]) -> bool {
+        false
+    }
 }
 
 /// A parameter that must be positive and finite (validate.rs), as a model error.

@@ -3,7 +3,7 @@
 //! inputs, advance exactly (dense or modal zero-order hold), publish the outputs.
 
 use crate::lti::{ComponentDecomposition, LtiError, ModalError, StateSpace, Stepper, Stepping};
-use crate::model::{Model, ModelError, Values};
+use crate::model::{Model, ModelError, ValueReference, Values};
 
 /// What a linear FMU adds to its [`LinearBlock`].
 pub trait LinearModel: Send {
@@ -23,6 +23,13 @@ pub trait LinearModel: Send {
     fn stored_decompositions(&self) -> Option<Stored<'_>> {
         None
     }
+    /// The system's output that [`LinearModel::publish`] writes, unchanged, to output `vr`;
+    /// None where an output is not one of the system's rows as it stands (or the model does
+    /// not say). A model that answers for its outputs lets a step form only those read
+    /// ([`Model::focus_outputs`]).
+    fn output_row(&self, _vr: ValueReference) -> Option<usize> {
+        None
+    }
 }
 
 /// Eigen-decompositions a model brings along, with the file they came from, which a refusal
@@ -36,11 +43,13 @@ pub struct Stored<'a> {
 pub struct Linear<M> {
     model: M,
     block: Option<Stepper>,
+    /// The system's outputs a step forms, when the importer reads only some.
+    focus: Option<Vec<usize>>,
 }
 
 impl<M: LinearModel + 'static> Linear<M> {
     pub fn boxed(model: M) -> Box<dyn Model> {
-        Box::new(Linear { model, block: None })
+        Box::new(Linear { model, block: None, focus: None })
     }
 }
 
@@ -71,6 +80,9 @@ impl<M: LinearModel> Model for Linear<M> {
             }
             (other, _) => ModelError::Configuration(format!("{other} (the dense stepping works for any system)")),
         })?);
+        if let Some(block) = &mut self.block {
+            block.focus(self.focus.as_deref());
+        }
         self.update_outputs(values, start_time)
     }
 
@@ -105,10 +117,26 @@ impl<M: LinearModel> Model for Linear<M> {
     }
 
     fn state_is_finite(&self) -> bool {
-        self.block.as_ref().is_none_or(|b| b.state().iter().all(|x| x.is_finite()))
+        // Every step asks this of every state: a fold without an early exit lets the compiler
+        // compare four at a time, where `all` tests and branches one by one.
+        self.block.as_ref().is_none_or(|b| b.state().iter().fold(true, |finite, x| finite & x.is_finite()))
     }
 
     fn restore_state(&mut self, state: &[f64]) -> Result<(), ModelError> {
         self.parts()?.1.set_state(state).map_err(|e| ModelError::BadState(e.to_string()))
+    }
+
+    fn focus_outputs(&mut self, outputs: &[ValueReference]) -> bool {
+        let mut rows: Vec<usize> = outputs.iter().filter_map(|&vr| self.model.output_row(vr)).collect();
+        if rows.is_empty() {
+            return false;
+        }
+        rows.sort_unstable();
+        rows.dedup();
+        if let Some(block) = &mut self.block {
+            block.focus(Some(&rows));
+        }
+        self.focus = Some(rows);
+        true
     }
 }

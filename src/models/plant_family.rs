@@ -339,6 +339,12 @@ impl<M: FilePlantModel> LinearModel for FilePlant<M> {
     fn publish(&self, y: &[f64], _time: f64, values: &mut Values) {
         publish(y, M::FIRST_OUTPUT, values);
     }
+
+    fn output_row(&self, vr: ValueReference) -> Option<usize> {
+        // publish writes row k to FIRST_OUTPUT + k; rows past the system's are ignored by the
+        // stepper.
+        vr.checked_sub(M::FIRST_OUTPUT).map(|k| k as usize)
+    }
 }
 
 /// The eigen-decompositions of the coupled components of `plant`'s system matrix for each of
