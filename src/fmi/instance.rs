@@ -2,6 +2,7 @@
 //! get/set, and logging through the importer's callback. The same instance serves FMI 2.0 and
 //! FMI 3.0; the standard shows only in the C names its messages use.
 
+use std::any::TypeId;
 use std::path::PathBuf;
 
 use super::logging::Logger;
@@ -40,6 +41,45 @@ pub struct Instance {
     outputs: Vec<ValueReference>,
     /// The C names of the calls, for the messages, in the standard the importer speaks.
     names: &'static FunctionNames,
+    /// The last get and set that passed every check (see [`Checked`]).
+    checked_get: Checked,
+    checked_set: Checked,
+    /// The outputs the importer has read so far, sorted: the model may form only these at a
+    /// step ([`Model::focus_outputs`]).
+    read_outputs: Vec<ValueReference>,
+    /// The model forms only `read_outputs` at a step.
+    focused: bool,
+    /// A step left the outputs nobody has read yet at older values; the next read of one (or a
+    /// snapshot) forms them all first.
+    unread_stale: bool,
+}
+
+/// The value references of the last get or set that passed every check, with the kind filter
+/// that checked them. A master asks for the same variables at every communication point; in the
+/// six-DoF sensor loop looking each one up again (table entry, kind, causality, variability)
+/// was about a tenth of the run (docs/simulate.md, "Where the time goes"). A call with the same
+/// references and the same filter needs none of these checks again: they depend only on the
+/// variable table, which never changes. Only the values themselves are checked anew.
+#[derive(Debug, Default)]
+struct Checked {
+    filter: Option<TypeId>,
+    vrs: Vec<ValueReference>,
+    /// For a set: each variable's [min, max] (infinite where none is declared), filled only
+    /// when every variable is a Real, whose value check is then exactly "finite and within".
+    bounds: Option<Vec<(f64, f64)>>,
+}
+
+impl Checked {
+    fn covers<F: 'static>(&self, vrs: &[ValueReference]) -> bool {
+        self.filter == Some(TypeId::of::<F>()) && self.vrs == vrs
+    }
+
+    fn remember<F: 'static>(&mut self, vrs: &[ValueReference], bounds: Option<Vec<(f64, f64)>>) {
+        self.filter = Some(TypeId::of::<F>());
+        self.vrs.clear();
+        self.vrs.extend_from_slice(vrs);
+        self.bounds = bounds;
+    }
 }
 
 impl Instance {
@@ -75,6 +115,11 @@ impl Instance {
             outputs_stale: true,
             last_step: 0.0,
             names,
+            checked_get: Checked::default(),
+            checked_set: Checked::default(),
+            read_outputs: Vec::new(),
+            focused: false,
+            unread_stale: false,
         })
     }
 
@@ -153,6 +198,7 @@ impl Instance {
         let model = (self.spec.create)(Resources(self.resources.as_deref()))
             .map_err(|e| Refusal::error(format!("{}: {e}", self.names.reset)))?;
         self.model = model;
+        self.refocus();
         self.values = Values::from_start(&self.table);
         self.model.start_values(&mut self.values);
         self.phase = Phase::Instantiated;
@@ -191,33 +237,75 @@ impl Instance {
         Ok(variable)
     }
 
-    fn prepare_outputs(&mut self, function: &str) -> Result<(), Refusal> {
+    /// Brings the outputs up to date for a read; `newly_read`: the read asks for an output
+    /// never read before, which a focused step did not form.
+    fn prepare_outputs(&mut self, function: &str, newly_read: bool) -> Result<(), Refusal> {
         if self.phase == Phase::InitializationMode {
             self.ensure_initialized(function)?;
         }
-        if self.outputs_stale && matches!(self.phase, Phase::InitializationMode | Phase::StepComplete) {
+        let inputs_changed =
+            self.outputs_stale && matches!(self.phase, Phase::InitializationMode | Phase::StepComplete);
+        // Outputs a focused step left behind are formed whatever the phase (after fmi2Terminate
+        // too), from the state they belong to.
+        let unread_behind = newly_read && self.unread_stale && !self.needs_initialize;
+        if inputs_changed || unread_behind {
             self.model
                 .update_outputs(&mut self.values, self.time)
                 .map_err(|e| Refusal::error(format!("{function}: {e}")))?;
             self.outputs_stale = false;
+            self.unread_stale = false;
         }
         Ok(())
     }
 
+    /// Adds the outputs among `vrs` to those read; when that adds one, tells the model (the
+    /// next step forms it too) and answers true.
+    fn note_read(&mut self, vrs: &[ValueReference]) -> bool {
+        let before = self.read_outputs.len();
+        for &vr in vrs {
+            let is_output = self.table.get(vr).is_some_and(|v| v.causality == Causality::Output);
+            if is_output {
+                if let Err(at) = self.read_outputs.binary_search(&vr) {
+                    self.read_outputs.insert(at, vr);
+                }
+            }
+        }
+        let added = self.read_outputs.len() != before;
+        if added {
+            self.refocus();
+        }
+        added
+    }
+
+    /// Passes the outputs read so far to the (possibly new) model.
+    fn refocus(&mut self) {
+        if !self.read_outputs.is_empty() {
+            self.focused = self.model.focus_outputs(&self.read_outputs);
+        }
+    }
+
     /// Reads `vrs` into `out` (converted by `convert`), all or nothing.
-    pub fn get<T>(
+    pub fn get<T, F>(
         &mut self,
         function: &str,
         vrs: &[ValueReference],
         out: &mut [T],
-        expected: impl Fn(&Kind) -> bool + Copy,
+        expected: F,
         convert: impl Fn(f64) -> T,
-    ) -> CallResult {
+    ) -> CallResult
+    where
+        F: Fn(&Kind) -> bool + Copy + 'static,
+    {
         self.require(function, Call::Get)?;
-        for &vr in vrs {
-            self.variable(function, vr, expected)?;
+        let mut newly_read = false;
+        if !self.checked_get.covers::<F>(vrs) {
+            for &vr in vrs {
+                self.variable(function, vr, expected)?;
+            }
+            self.checked_get.remember::<F>(vrs, None);
+            newly_read = self.note_read(vrs);
         }
-        self.prepare_outputs(function)?;
+        self.prepare_outputs(function, newly_read)?;
         for (slot, &vr) in out.iter_mut().zip(vrs) {
             *slot = convert(self.values.get(vr));
         }
@@ -225,15 +313,28 @@ impl Instance {
     }
 
     /// Writes `values` to `vrs`, all or nothing: every value is checked before any is stored.
-    pub fn set(
-        &mut self,
-        function: &str,
-        vrs: &[ValueReference],
-        values: &[f64],
-        expected: impl Fn(&Kind) -> bool + Copy,
-    ) -> CallResult {
+    pub fn set<F>(&mut self, function: &str, vrs: &[ValueReference], values: &[f64], expected: F) -> CallResult
+    where
+        F: Fn(&Kind) -> bool + Copy + 'static,
+    {
         self.require(function, Call::Set)?;
         let stepping = self.phase == Phase::StepComplete;
+        // The checks that depend on the phase (a fixed parameter, a parameter that needs the
+        // model initialised again) pass for every variable of a remembered set while stepping.
+        if stepping && self.checked_set.covers::<F>(vrs) {
+            if let Some(bounds) = &self.checked_set.bounds {
+                let within =
+                    |(&value, &(min, max)): (&f64, &(f64, f64))| value.is_finite() && value >= min && value <= max;
+                if values.iter().zip(bounds).all(within) {
+                    for (&vr, &value) in vrs.iter().zip(values) {
+                        self.values.set(vr, value);
+                    }
+                    self.outputs_stale = true;
+                    return Ok(Status::Ok);
+                }
+                // A value out of bounds: the full checks below name it.
+            }
+        }
         for (&vr, &value) in vrs.iter().zip(values) {
             let v = self.variable(function, vr, expected)?;
             let name = v.name;
@@ -257,6 +358,18 @@ impl Instance {
             if is_parameter && !stepping {
                 self.needs_initialize = true;
             }
+        }
+        if stepping {
+            let bounds = vrs
+                .iter()
+                .map(|&vr| match self.table.get(vr) {
+                    Some(v) if matches!(v.kind, Kind::Real(_)) => {
+                        Some((v.min.unwrap_or(f64::NEG_INFINITY), v.max.unwrap_or(f64::INFINITY)))
+                    }
+                    _ => None,
+                })
+                .collect();
+            self.checked_set.remember::<F>(vrs, bounds);
         }
         self.outputs_stale = true;
         Ok(Status::Ok)
@@ -312,6 +425,7 @@ impl Instance {
                 }
                 self.time = current + step;
                 self.outputs_stale = false;
+                self.unread_stale = self.focused;
                 Ok(Status::Ok)
             }
             Err(e) => {
@@ -333,6 +447,12 @@ impl Instance {
     /// The first output that is not finite, or the model's state if it is not, named for the
     /// message.
     fn not_finite(&self) -> Option<String> {
+        // The usual answer is "all finite", asked at every step: test them all without a branch
+        // each, and look for the culprit only when there is one.
+        let outputs_finite = self.outputs.iter().fold(true, |finite, &vr| finite & self.values.get(vr).is_finite());
+        if outputs_finite {
+            return (!self.model.state_is_finite()).then(|| "the model's internal state".to_owned());
+        }
         if let Some(&vr) = self.outputs.iter().find(|&&vr| !self.values.get(vr).is_finite()) {
             let name = self.table.get(vr).map(|v| v.name).unwrap_or("an output");
             return Some(format!("output {name} (= {})", self.values.get(vr)));
@@ -341,8 +461,15 @@ impl Instance {
     }
 
     /// fmi2GetFMUstate.
-    pub fn snapshot(&self) -> Result<Snapshot, Refusal> {
+    pub fn snapshot(&mut self) -> Result<Snapshot, Refusal> {
         self.require(self.names.get_state, Call::GetFmuState)?;
+        // A state holds every output as it stands, formed or not by the last step.
+        if self.unread_stale && !self.needs_initialize {
+            self.model
+                .update_outputs(&mut self.values, self.time)
+                .map_err(|e| Refusal::error(format!("{}: {e}", self.names.get_state)))?;
+            self.unread_stale = false;
+        }
         Ok(Snapshot {
             guid: self.guid.clone(),
             phase: self.phase,
@@ -413,8 +540,10 @@ impl Instance {
                     .map_err(refuse)?;
             }
             self.model = model;
+            self.refocus();
         }
         self.values = Values::from_vec(snapshot.values.clone());
+        self.unread_stale = false;
         self.phase = snapshot.phase;
         self.start_time = snapshot.start_time;
         self.time = snapshot.time;
@@ -507,6 +636,98 @@ mod tests {
         assert!(message(i.setup_experiment(1.0, Some(f64::NAN))).contains("stop time NaN"));
         i.setup_experiment(1.0, Some(2.0)).unwrap();
         assert_eq!(i.time(), 1.0);
+    }
+
+    #[test]
+    fn a_repeated_set_or_get_is_still_checked_value_by_value() {
+        let mut i = stepping();
+        let (vrs, filter) = ([vr::F_SAT, vr::A_MEAS, vr::F_FF], is_real);
+        i.set("fmi2SetReal", &vrs, &[2.0, 0.1, 0.2], filter).unwrap();
+        // The same references again: the remembered checks, the new values' own checks.
+        i.set("fmi2SetReal", &vrs, &[2.5, 0.3, 0.4], filter).unwrap();
+        assert_eq!(held(&i, vr::F_SAT), 2.5);
+        for (values, named) in
+            [([-1.0, 0.0, 0.0], "f_sat"), ([1.0, f64::NAN, 0.0], "a_meas"), ([1.0, 0.0, f64::INFINITY], "f_ff")]
+        {
+            let refused = message(i.set("fmi2SetReal", &vrs, &values, filter));
+            assert!(refused.starts_with("fmi2SetReal: ") && refused.contains(named), "{refused}");
+            // All or nothing, as without the memo.
+            assert_eq!((held(&i, vr::F_SAT), held(&i, vr::A_MEAS)), (2.5, 0.3));
+        }
+        // The same references through another type's setter are that setter's to check.
+        let refused = message(i.set("fmi2SetInteger", &vrs, &[1.0, 0.0, 0.0], is_integer));
+        assert!(refused.contains("is f_sat, which is"), "{refused}");
+        // A get remembered for Reals does not pass the same references to the Integer getter.
+        let mut out = [0.0; 2];
+        i.get("fmi2GetReal", &[vr::F_C, vr::G], &mut out, is_real, |x| x).unwrap();
+        let mut whole = [0; 2];
+        let refused = message(i.get("fmi2GetInteger", &[vr::F_C, vr::G], &mut whole, is_integer, |x| x as i32));
+        assert!(refused.contains("is f_c, which is"), "{refused}");
+        let refused = message(i.get("fmi2GetReal", &[vr::F_C, 999], &mut out, is_real, |x| x));
+        assert!(refused.contains("unknown value reference 999"), "{refused}");
+        // A remembered set made while stepping is not taken for one before initialisation,
+        // where a parameter set means initialising again.
+        i.reset().unwrap();
+        i.set("fmi2SetReal", &vrs, &[2.0, 0.1, 0.2], filter).unwrap();
+        assert!(i.needs_initialize);
+    }
+
+    /// Bits of the values behind `vrs` as `i` answers a get of them.
+    fn read_bits(i: &mut Instance, vrs: &[ValueReference]) -> Vec<u64> {
+        let mut out = vec![0.0; vrs.len()];
+        i.get("fmi2GetReal", vrs, &mut out, is_real, |x| x).unwrap();
+        out.iter().map(|x| x.to_bits()).collect()
+    }
+
+    #[test]
+    fn a_plant_read_in_part_forms_what_is_read_and_later_the_rest_with_the_same_bits() {
+        let spec = crate::models::find_by_identifier("MvmsCB").unwrap();
+        let data = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("data");
+        let table = (spec.variables)();
+        let of = |causality| table.variables().iter().filter(|v| v.causality == causality).map(|v| v.vr).collect();
+        let (inputs, outputs): (Vec<ValueReference>, Vec<ValueReference>) =
+            (of(Causality::Input), of(Causality::Output));
+        let read: Vec<ValueReference> = outputs.iter().copied().step_by(3).collect();
+        let start = || {
+            let logger = Logger::new(Box::new(super::super::logging::Silent), false);
+            let mut i =
+                Instance::new(spec, "{guid}".into(), Some(data.clone()), logger, &crate::fmi2::exports::NAMES).unwrap();
+            i.setup_experiment(0.0, None).unwrap();
+            i.enter_initialization_mode().unwrap();
+            i.exit_initialization_mode().unwrap();
+            i
+        };
+        // `every` reads every output at every step, `some` a third of them.
+        let (mut every, mut some) = (start(), start());
+        let step = |every: &mut Instance, some: &mut Instance, from: usize, count: usize| {
+            for steps in from..from + count {
+                let u: Vec<f64> = (0..inputs.len()).map(|j| 1e-3 * ((steps + j) as f64 * 0.1).sin()).collect();
+                for i in [&mut *every, &mut *some] {
+                    i.set("fmi2SetReal", &inputs, &u, is_real).unwrap();
+                    i.do_step(steps as f64 * 1e-4, 1e-4).unwrap();
+                }
+                let all = read_bits(every, &outputs);
+                let picked: Vec<u64> =
+                    outputs.iter().zip(&all).filter(|(vr, _)| read.contains(vr)).map(|(_, &b)| b).collect();
+                assert_eq!(read_bits(some, &read), picked, "step {steps}");
+            }
+        };
+        step(&mut every, &mut some, 0, 50);
+        assert!(some.focused && some.unread_stale, "the plant forms only the outputs read");
+        // The outputs not read so far, asked for after a step: formed from the same state.
+        assert_eq!(read_bits(&mut some, &outputs), read_bits(&mut every, &outputs));
+        // A snapshot holds every output as it stands.
+        let mut some = start();
+        let mut every = start();
+        step(&mut every, &mut some, 0, 20);
+        let snapshot = some.snapshot().unwrap();
+        let all = read_bits(&mut every, &outputs);
+        let held: Vec<u64> = outputs.iter().map(|&vr| snapshot.values[vr as usize].to_bits()).collect();
+        assert_eq!(held, all);
+        // And after fmi2Terminate.
+        step(&mut every, &mut some, 20, 5);
+        some.terminate().unwrap();
+        assert_eq!(read_bits(&mut some, &outputs), read_bits(&mut every, &outputs));
     }
 
     #[test]
