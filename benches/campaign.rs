@@ -8,7 +8,9 @@ use mvms_cosim::campaign::summary::{design_points, spread_text, Layout};
 use mvms_cosim::campaign::{Campaign, RunOptions, Store};
 
 fn main() {
-    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    // This bench belongs to crates/cosim; the FMUs, campaigns and peers are at the workspace's
+    // root, two folders up.
+    let root = std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../.."));
     let file = root.join("campaigns/study.toml");
     let campaign = match Campaign::read(&file) {
         Ok(c) => c,

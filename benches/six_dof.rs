@@ -45,7 +45,9 @@ fn seconds(system: &System, record: (&str, &str), settings: &[&str], threads: us
 }
 
 fn main() {
-    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    // This bench belongs to crates/cosim; the FMUs, campaigns and peers are at the workspace's
+    // root, two folders up.
+    let root = std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../.."));
     // The plant alone: a structure of MvmsCB only, in force mode, in the same master.
     let folder = tempfile::tempdir().expect("a temporary folder");
     std::fs::create_dir_all(folder.path().join("resources")).expect("resources/");
