@@ -507,15 +507,44 @@ impl Simulation {
             self.run_serial(calibrated + 1, self.steps, None, observer, progress)?;
             return Ok(());
         }
-        let begin = std::time::Instant::now();
-        self.run_lanes(&lanes, calibrated + 1, tried, observer, progress)?;
-        let on_lanes = begin.elapsed().as_secs_f64() / (tried - calibrated) as f64;
-        if on_lanes < serial {
-            self.run_lanes(&lanes, tried + 1, self.steps, observer, progress)?;
-        } else {
-            self.run_serial(tried + 1, self.steps, None, observer, progress)?;
+        let mut seconds_per_step = [serial, 0.0];
+        seconds_per_step[1] = self.run_timed(&lanes, true, calibrated + 1, tried, observer, progress)?;
+        // The rest in stretches of REVIEW_STEPS on the faster way, each followed by a trial of
+        // the other: a second core that a busy host takes away (or gives back) mid-run moves
+        // the run back to one thread (or onto the lanes) within a stretch.
+        let mut done = tried;
+        while done < self.steps {
+            let on_lanes = seconds_per_step[1] < seconds_per_step[0];
+            let stretch = self.steps.min(done + parallel::REVIEW_STEPS);
+            seconds_per_step[usize::from(on_lanes)] =
+                self.run_timed(&lanes, on_lanes, done + 1, stretch, observer, progress)?;
+            let trial = self.steps.min(stretch + parallel::TRIAL_STEPS);
+            if trial > stretch {
+                seconds_per_step[usize::from(!on_lanes)] =
+                    self.run_timed(&lanes, !on_lanes, stretch + 1, trial, observer, progress)?;
+            }
+            done = trial;
         }
         Ok(())
+    }
+
+    /// Steps `first..=last` on the lanes or on this thread; returns the wall seconds a step.
+    fn run_timed(
+        &mut self,
+        lanes: &[Vec<usize>],
+        on_lanes: bool,
+        first: u64,
+        last: u64,
+        observer: &mut dyn Observer,
+        progress: &mut dyn FnMut(f64),
+    ) -> Result<f64, CosimError> {
+        let begin = std::time::Instant::now();
+        if on_lanes {
+            self.run_lanes(lanes, first, last, observer, progress)?;
+        } else {
+            self.run_serial(first, last, None, observer, progress)?;
+        }
+        Ok(begin.elapsed().as_secs_f64() / (last + 1 - first) as f64)
     }
 
     /// Steps `first..=last` on this thread. With `costs`, each component's Jacobi steps after

@@ -9,9 +9,11 @@
 //! every connection, alone, while the other lanes wait. The values each FMU sees, and so the
 //! results, are the bits of the one-thread run in any split.
 //!
-//! The split is kept only if it pays: after the one-thread steps that time the components, a
-//! trial of [`TRIAL_STEPS`] steps runs on the lanes, and the rest of the run goes on whichever
-//! took less time a step.
+//! The split is kept only while it pays: after the one-thread steps that time the components,
+//! a trial of [`TRIAL_STEPS`] steps runs on the lanes, and the run goes on whichever took less
+//! time a step, for [`REVIEW_STEPS`] steps; then the other way has a trial again, and so on.
+//! On a virtual machine whose second core the host gives and takes, a choice made once at the
+//! start could cost a long run a fifth of its time.
 //!
 //! The lanes meet twice a step. A meeting is a counter each side publishes with release
 //! ordering and the other spins on with acquire ordering (a step of the loops here lasts a few
@@ -33,6 +35,9 @@ pub(super) const WARM_UP_STEPS: u64 = 50;
 /// the machine at hand (more between the virtual cores of a busy host), and a loop whose
 /// costliest component is most of it gains little from a second lane.
 pub(super) const TRIAL_STEPS: u64 = 2000;
+/// How many steps run on the faster way before the other is tried again: a trial costs at most
+/// about a fiftieth of a stretch, and a stretch is about a second of the six-DoF loops' wall time.
+pub(super) const REVIEW_STEPS: u64 = 100_000;
 
 /// The posted step number that tells the other lanes to stop.
 const STOP: u64 = u64::MAX;

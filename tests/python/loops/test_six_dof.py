@@ -398,3 +398,20 @@ def test_the_sensor_mode_cb_loop_gives_the_same_histories_in_libcosim_fmpy_and_m
     check_same_histories(tmp_path, "SensorModeCB", 1e-4, 0.2,
                          [("plant", "d_interferometer1"), ("plant", "d_interferometer5"), ("mplat", "f_c_ACT_MP_L_+X"),
                           ("mplat", "f_c_ACT_MP_H_+X+Y"), ("mplat", "f_iut_est_z"), ("mplat", "m_iut_est_y")])
+
+
+def test_a_run_that_reviews_its_threads_mid_run_keeps_the_one_thread_bits(tmp_path):
+    """Past 102,250 steps a run on lanes gives the other way (one thread, or the lanes) a trial
+    again and goes on with the faster (docs/simulate.md, "Threads"): 11 s of the sensor loop at
+    1e-4 s crosses that point, so whichever way each stretch takes, and however often it
+    changes, the history must be the one-thread run's, byte for byte."""
+    record = [a for v in ("f_iut_est_z", "m_iut_est_y", "f_c_ACT_MP_L_+X") for a in ("--record", f"mplat.{v}")]
+    outputs = {}
+    for threads in (1, 2, 3):
+        outputs[threads] = tmp_path / f"threads{threads}.csv"
+        history = simulate(FMU_DIR / "SensorModeCB.ssp", outputs[threads], "--stop", 11, "--step", 1e-4,
+                           "--record-interval", 1e-3, "--threads", threads, *record)
+        assert len(history["time"]) == 11001
+        assert np.any(history["mplat.f_iut_est_z"] != 0.0)
+    assert outputs[2].read_bytes() == outputs[1].read_bytes()
+    assert outputs[3].read_bytes() == outputs[1].read_bytes()
