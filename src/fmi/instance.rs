@@ -199,6 +199,7 @@ impl Instance {
             .map_err(|e| Refusal::error(format!("{}: {e}", self.names.reset)))?;
         self.model = model;
         self.refocus();
+        self.unread_stale = false;
         self.values = Values::from_start(&self.table);
         self.model.start_values(&mut self.values);
         self.phase = Phase::Instantiated;

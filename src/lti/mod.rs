@@ -409,13 +409,6 @@ impl Stepper {
             Stepper::Modal(b) => b.focus(rows),
         }
     }
-
-    pub fn outputs(&self) -> usize {
-        match self {
-            Stepper::Dense(b) => b.output.len(),
-            Stepper::Modal(b) => b.output().len(),
-        }
-    }
 }
 
 /// Copies a saved state into a block's, refusing one of another length.
