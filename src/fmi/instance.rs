@@ -250,12 +250,18 @@ impl Instance {
         // too), from the state they belong to.
         let unread_behind = newly_read && self.unread_stale && !self.needs_initialize;
         if inputs_changed || unread_behind {
-            self.model
-                .update_outputs(&mut self.values, self.time)
-                .map_err(|e| Refusal::error(format!("{function}: {e}")))?;
+            self.form_every_output(function)?;
             self.outputs_stale = false;
-            self.unread_stale = false;
         }
+        Ok(())
+    }
+
+    /// Every output from the current state and inputs, those a focused step left out included.
+    fn form_every_output(&mut self, function: &str) -> Result<(), Refusal> {
+        self.model
+            .update_outputs(&mut self.values, self.time)
+            .map_err(|e| Refusal::error(format!("{function}: {e}")))?;
+        self.unread_stale = false;
         Ok(())
     }
 
@@ -466,10 +472,7 @@ impl Instance {
         self.require(self.names.get_state, Call::GetFmuState)?;
         // A state holds every output as it stands, formed or not by the last step.
         if self.unread_stale && !self.needs_initialize {
-            self.model
-                .update_outputs(&mut self.values, self.time)
-                .map_err(|e| Refusal::error(format!("{}: {e}", self.names.get_state)))?;
-            self.unread_stale = false;
+            self.form_every_output(self.names.get_state)?;
         }
         Ok(Snapshot {
             guid: self.guid.clone(),
